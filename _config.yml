@@ -4,7 +4,7 @@ author: "the tippetop developers"
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, "**/.ipynb_checkpoints", README.md, tests, benchmarks, .ci]
+exclude_patterns: [_build, .venv, "book/_checks", "**/.ipynb_checkpoints", README.md, tests, benchmarks, .ci]
 
 execute:
   execute_notebooks: cache
@@ -15,6 +15,7 @@ execute:
 parse:
   myst_enable_extensions:
     - amsmath
+    - attrs_inline
     - colon_fence
     - deflist
     - dollarmath
@@ -52,6 +53,11 @@ sphinx:
       - [html, application/vnd.jupyter.widget-view+json, null]
       - [dirhtml, application/vnd.jupyter.widget-view+json, null]
       - [singlehtml, application/vnd.jupyter.widget-view+json, null]
+      # SymPy results are typeset by MathJax from their LaTeX, never shown as the PNG strips that
+      # SymPy's printer can attach beside it (LaTeX before PNG; matplotlib figures carry only PNG).
+      - [html, text/latex, 45]
+      - [dirhtml, text/latex, 45]
+      - [singlehtml, text/latex, 45]
     # The paper's numbering (sphinx-proof counts each type through the book in toc order).
     tippetop_paper_numbers:
       rational_convex: proposition 1

@@ -45,3 +45,13 @@ def pytest_collect_file(file_path: Path, parent):
     if (opt.nbval or opt.nbval_lax) and _is_text_notebook(file_path):
         return nbval.plugin.IPyNbFile.from_parent(parent, path=file_path)
     return None
+
+
+LAST_NOTEBOOKS = ("ledger.md",)  # pages that render what the other chapters' checks recorded
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Run the ledger page after every other chapter, as the book build reads it last (_ext/tippetop_site.py)."""
+    last = [it for it in items if Path(str(it.fspath)).name in LAST_NOTEBOOKS and BOOK in Path(str(it.fspath)).parents]
+    if last:
+        items[:] = [it for it in items if it not in last] + last

@@ -15,11 +15,21 @@
   paper's numbering silently (``tippetop_paper_counts`` gives the paper's count of each type, for
   statements the paper does not label). A kind is checked once all its labels are in the book;
   missing labels are reported by the browser test (tests/test_site.py).
+* The paper's printed numbers. ``book/_data/paper_numbers.json`` maps every ``\\label`` of the
+  paper to the number the printed paper shows ("(3)", "Fig. 3", "Proposition 2"). The role
+  ``{paper}`ddth3``` renders that number, linked to the book's copy of the item (its equation,
+  figure, statement, or ``check-<label>`` target) when there is one. After Sphinx numbers figures
+  and display equations, a display equation or figure whose label is a paper label takes the
+  paper's number, and the book's own ones are numbered B1, B2, ... through the book in reading
+  order, so that "(3)" and "Fig. 3" always mean the paper's and the two can never be confused.
+* The ledger page is read (and so executed) after every other page: it renders the rows that the
+  chapters' checks recorded while they ran.
 """
 
 from __future__ import annotations
 
 import html
+import json
 import posixpath
 import re
 from pathlib import Path
@@ -200,7 +210,132 @@ def check_paper_numbering(app: Sphinx, env: BuildEnvironment) -> None:
                                    kind, shown, target, counts[kind], location=docname)
 
 
+_PAPER_NUMBERS = Path(__file__).resolve().parent.parent / "book" / "_data" / "paper_numbers.json"
+LAST_DOCS = ("book/ledger",)
+
+
+def paper_numbers() -> dict[str, str]:
+    return json.loads(_PAPER_NUMBERS.read_text(encoding="utf-8"))
+
+
+class paper_ref(nodes.Inline, nodes.TextElement):
+    """A reference to an item of the paper by its label, resolved to its printed number."""
+
+
+def paper_role(name, rawtext, text, lineno, inliner, options=None, content=None):
+    label = text.strip()
+    numbers = paper_numbers()
+    if label not in numbers:
+        msg = inliner.reporter.error(f"{{paper}}: {label!r} is not a label of the paper "
+                                     f"(book/_data/paper_numbers.json)", line=lineno)
+        return [inliner.problematic(rawtext, rawtext, msg)], [msg]
+    node = paper_ref(rawtext, numbers[label], label=label)
+    node["classes"].append("paper-number")
+    return [node], []
+
+
+def _std_target(env: BuildEnvironment, name: str) -> tuple[str, str] | None:
+    std = env.get_domain("std")
+    for key in (name, name.lower()):
+        if key in std.labels:
+            docname, labelid, _ = std.labels[key]
+            return docname, labelid
+        if key in std.anonlabels:
+            return std.anonlabels[key]
+    return None
+
+
+def _paper_target(env: BuildEnvironment, label: str) -> tuple[str, str] | None:
+    """(docname, anchor id) of the book's copy of a paper item, or None."""
+    math = env.get_domain("math")
+    if label in math.equations:
+        docname = math.equations[label][0]
+        return docname, nodes.make_id(f"equation-{label}")
+    found = _std_target(env, label)
+    if found:
+        return found
+    proofs = getattr(env, "proof_list", {})
+    if label in proofs:
+        return proofs[label]["docname"], label
+    return _std_target(env, f"check-{label}")
+
+
+def resolve_paper_refs(app: Sphinx, doctree: nodes.document, docname: str) -> None:
+    for node in list(doctree.findall(paper_ref)):
+        text = node.astext()
+        target = _paper_target(app.env, node["label"])
+        inner = nodes.inline(text, text, classes=["paper-number"])
+        if target is None or app.builder.format != "html":
+            node.replace_self(inner)
+            continue
+        target_doc, anchor = target
+        uri = app.builder.get_relative_uri(docname, target_doc) + "#" + anchor
+        ref = nodes.reference("", "", internal=True, refuri=uri, reftitle=f"the paper's {text}")
+        ref += inner
+        node.replace_self(ref)
+
+
+def _toc_order(env: BuildEnvironment) -> list[str]:
+    order: list[str] = []
+
+    def walk(doc: str) -> None:
+        if doc in order:
+            return
+        order.append(doc)
+        for child in env.toctree_includes.get(doc, []):
+            walk(child)
+
+    walk(env.config.root_doc)
+    return order + sorted(d for d in env.toc_fignumbers if d not in order)
+
+
+def _paper_number_tuple(printed: str) -> tuple[str, ...]:
+    return (re.sub(r"[^0-9]", "", printed),)
+
+
+def renumber_to_paper(app: Sphinx, env: BuildEnvironment) -> list[str]:
+    """Give the paper's figures and equations the paper's numbers, the book's own B1, B2, ..."""
+    numbers = paper_numbers()
+    by_id = {}
+    for label, printed in numbers.items():
+        if printed.startswith("("):
+            by_id[("displaymath", nodes.make_id(f"equation-{label}"))] = _paper_number_tuple(printed)
+        elif printed.startswith("Fig."):
+            by_id[("figure", nodes.make_id(label))] = _paper_number_tuple(printed)
+    std = env.get_domain("std")
+    for label, printed in numbers.items():  # a figure's id is its normalised name
+        if printed.startswith("Fig.") and label.lower() in std.labels:
+            by_id[("figure", std.labels[label.lower()][1])] = _paper_number_tuple(printed)
+    own = {"displaymath": 0, "figure": 0}
+    for docname in _toc_order(env):
+        per_type = env.toc_fignumbers.get(docname, {})
+        for figtype in own:
+            targets = per_type.get(figtype)
+            if not targets:
+                continue
+            for node_id, _ in sorted(targets.items(), key=lambda kv: tuple(int(x) for x in kv[1] if str(x).isdigit())):
+                if (figtype, node_id) in by_id:
+                    targets[node_id] = by_id[(figtype, node_id)]
+                else:
+                    own[figtype] += 1
+                    targets[node_id] = (f"B{own[figtype]}",)
+    return []
+
+
+def ledger_last(app: Sphinx, env: BuildEnvironment, docnames: list[str]) -> None:
+    """Read (and so execute) the ledger after every chapter whose checks it renders."""
+    for doc in LAST_DOCS:
+        if doc in docnames:
+            docnames.remove(doc)
+            docnames.append(doc)
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
+    app.add_node(paper_ref)
+    app.add_role("paper", paper_role)
+    app.connect("doctree-resolved", resolve_paper_refs)
+    app.connect("env-get-updated", renumber_to_paper, priority=900)
+    app.connect("env-before-read-docs", ledger_last)
     app.add_config_value("tippetop_paper_numbers", {}, "env", types=[dict])
     app.add_config_value("tippetop_paper_counts", {}, "env", types=[dict])
     app.connect("doctree-read", add_run_note)

@@ -12,7 +12,7 @@ import html
 from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
 
-__all__ = ["Comparison", "agrees", "printed_tolerance"]
+__all__ = ["Comparison", "Table", "agrees", "printed_tolerance"]
 
 
 def _decimal(printed: str) -> Decimal:
@@ -81,3 +81,31 @@ class Comparison:
         )
         cap = f"<caption>{html.escape(self.title)}</caption>" if self.title else ""
         return f'<table class="tippetop-comparison">{cap}<thead>{head}</thead><tbody>{body}</tbody></table>'
+
+
+@dataclass
+class Table:
+    """A small result table for a chapter: a title, column headers and rows of cells.
+
+    Cells are strings (MyST: ``$math$`` is typeset) or numbers, formatted with ``fmt``; displayed
+    in a notebook it renders as a Markdown table, so a result reads as a table, not as a dict."""
+
+    title: str
+    columns: list[str]
+    rows: list[list[str]] = field(default_factory=list)
+    fmt: str = ".6g"
+
+    def add(self, *cells: object) -> Table:
+        """Append one row (as many cells as columns); returns the table, so calls can be chained."""
+        if len(cells) != len(self.columns):
+            raise ValueError(f"a row has {len(self.columns)} cells ({', '.join(self.columns)}); got {len(cells)}")
+        self.rows.append([c if isinstance(c, str) else format(float(c), self.fmt) for c in cells])  # type: ignore[arg-type]
+        return self
+
+    def _repr_markdown_(self) -> str:
+        def cell(text: str) -> str:
+            return " ".join(text.split()).replace("|", "\\|")
+
+        lines = ["| " + " | ".join(map(cell, self.columns)) + " |", "|" + "---|" * len(self.columns)]
+        lines += ["| " + " | ".join(map(cell, r)) + " |" for r in self.rows]
+        return (f"**{self.title}**\n\n" if self.title else "") + "\n".join(lines)
