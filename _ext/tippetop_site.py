@@ -234,6 +234,12 @@ def paper_role(name, rawtext, text, lineno, inliner, options=None, content=None)
     return [node], []
 
 
+def book_names(label: str) -> list[str]:
+    """The names the book may give a paper label: the label itself, and with '+' spelt '-plus-'
+    (MyST labels and HTML ids cannot hold '+'; docutils would turn 'delta+1' into 'delta-1')."""
+    return [label.replace("+", "-plus-")] if "+" in label else [label]
+
+
 def _std_target(env: BuildEnvironment, name: str) -> tuple[str, str] | None:
     std = env.get_domain("std")
     for key in (name, name.lower()):
@@ -248,6 +254,7 @@ def _std_target(env: BuildEnvironment, name: str) -> tuple[str, str] | None:
 def _paper_target(env: BuildEnvironment, label: str) -> tuple[str, str] | None:
     """(docname, anchor id) of the book's copy of a paper item, or None."""
     math = env.get_domain("math")
+    label = book_names(label)[0]
     if label in math.equations:
         docname = math.equations[label][0]
         return docname, nodes.make_id(f"equation-{label}")
@@ -298,10 +305,11 @@ def renumber_to_paper(app: Sphinx, env: BuildEnvironment) -> list[str]:
     numbers = paper_numbers()
     by_id = {}
     for label, printed in numbers.items():
-        if printed.startswith("("):
-            by_id[("displaymath", nodes.make_id(f"equation-{label}"))] = _paper_number_tuple(printed)
-        elif printed.startswith("Fig."):
-            by_id[("figure", nodes.make_id(label))] = _paper_number_tuple(printed)
+        for name in book_names(label):  # a label with '+' is written '-plus-' in the book ('delta-plus-1')
+            if printed.startswith("("):
+                by_id[("displaymath", nodes.make_id(f"equation-{name}"))] = _paper_number_tuple(printed)
+            elif printed.startswith("Fig."):
+                by_id[("figure", nodes.make_id(name))] = _paper_number_tuple(printed)
     std = env.get_domain("std")
     for label, printed in numbers.items():  # a figure's id is its normalised name
         if printed.startswith("Fig.") and label.lower() in std.labels:

@@ -193,7 +193,7 @@ class Ledger:
             raise AssertionError(f"check failed: {item} ({label}): {claim} [{method}] value={value!r} "
                                  f"tolerance={tolerance!r}")
         row = CheckRow(self.chapter, label, item, claim, method, value, tolerance, outcome, erratum,
-                       anchor or f"check-{label}", self._n)
+                       anchor or f"check-{label.replace('+', '-plus-')}", self._n)
         self._n += 1
         with self.file.open("a", encoding="utf-8") as f:
             f.write(json.dumps(asdict(row), ensure_ascii=False) + "\n")

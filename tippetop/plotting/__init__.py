@@ -31,8 +31,6 @@ STYLE = {
     "ytick.labelsize": 11.0,
     "legend.fontsize": 11.0,
     "figure.titlesize": 13.0,
-    "figure.dpi": 100,
-    "savefig.dpi": 100,
 }
 mpl.rcParams.update(STYLE)
 
@@ -56,8 +54,9 @@ def axes_has_data(ax: Axes) -> bool:
 
 
 def data_summary(fig: Figure) -> str:
-    """``"axes=N empty=K"``: the visible axes with their axis drawn, and how many of them show no data."""
-    shown = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
+    """``"axes=N empty=K"``: the visible axes, and how many of them show no data (a panel of text
+    only counts as empty: put its text in the caption)."""
+    shown = [ax for ax in fig.axes if ax.get_visible()]
     empty = sum(not axes_has_data(ax) for ax in shown)
     return f"axes={len(shown)} empty={empty}"
 

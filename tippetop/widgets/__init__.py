@@ -18,10 +18,13 @@ from typing import Any
 import ipywidgets
 import numpy as np
 import PIL.Image
+import PIL.PngImagePlugin
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+from ..plotting import data_summary as _data_summary
 
 __all__ = ["Explorer"]
 
@@ -150,14 +153,20 @@ class Explorer:
         for ax, pos in zip(fig.axes, self._layouts[key]):
             ax.set_position(pos)
 
-    def png(self) -> bytes:
+    def png(self, *, data_summary: bool = False) -> bytes:
         """The current figure as PNG bytes: one Agg draw and a fast PNG encoding (``savefig`` would
-        draw twice under the constrained layout and compress harder; measured 1.2-2x slower)."""
+        draw twice under the constrained layout and compress harder; measured 1.2-2x slower).
+        With ``data_summary`` the PNG carries the ``Tippetop-Data`` chunk of
+        :func:`tippetop.plotting.data_summary` (the static picture of the site does; slider moves don't)."""
         self._reuse_layout()
         self.figure.canvas.draw()
         rgba = np.asarray(self.figure.canvas.buffer_rgba())
         buf = io.BytesIO()
-        PIL.Image.fromarray(rgba[..., :3]).save(buf, format="png", compress_level=1)
+        info = None
+        if data_summary:
+            info = PIL.PngImagePlugin.PngInfo()
+            info.add_text("Tippetop-Data", _data_summary(self.figure))
+        PIL.Image.fromarray(rgba[..., :3]).save(buf, format="png", compress_level=1, pnginfo=info)
         return buf.getvalue()
 
     @property
@@ -173,6 +182,6 @@ class Explorer:
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
         bundle = dict(self.widget._repr_mimebundle_(**kwargs) or {})
-        bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        bundle["image/png"] = base64.b64encode(self.png(data_summary=True)).decode("ascii")
         bundle["text/plain"] = self.alt
         return bundle
