@@ -240,7 +240,9 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
         out += [f"### {{doc}}`{title} <{stem}>`", "",
                 "| item | the paper says | how the book checks it | measured | outcome |", "|---|---|---|---|---|"]
         for r in mine:
-            link = f"{{ref}}`{_cell(r.item)} <{r.anchor}>`"
+            # a link's text is plain (no math): an item with math gets the link beside it
+            link = (f"{_cell(r.item)} ({{ref}}`check <{r.anchor}>`)" if "$" in r.item or "`" in r.item
+                    else f"{{ref}}`{_cell(r.item)} <{r.anchor}>`")
             measured = _cell(r.value) + (f" (tolerance {_cell(r.tolerance)})" if r.tolerance else "")
             if r.outcome == "differs":
                 verdict = f"[**differs**]{{.ledger-differs}} {{ref}}`erratum <{r.erratum}>`"
