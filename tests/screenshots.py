@@ -17,8 +17,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from playwright.sync_api import sync_playwright  # noqa: E402
-from site_helpers import REPO, chromium, serve, site_dir, toc_docnames  # noqa: E402
+from playwright.sync_api import sync_playwright
+from site_helpers import REPO, chromium, serve, site_dir, toc_docnames
 
 WIDTHS = (1280, 390)
 MODES = ("light", "dark")
