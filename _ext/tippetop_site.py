@@ -240,6 +240,24 @@ def book_names(label: str) -> list[str]:
     return [label.replace("+", "-plus-")] if "+" in label else [label]
 
 
+def _visit_paper_ref(self, node: paper_ref) -> None:
+    """A paper reference that reached the writer unresolved (e.g. copied by a directive after
+    ``doctree-resolved``) still shows the printed number, unlinked."""
+    self.body.append(self.starttag(node, "span", "", CLASS="paper-number"))
+
+
+def _depart_paper_ref(self, node: paper_ref) -> None:
+    self.body.append("</span>")
+
+
+def _visit_plain(self, node: nodes.Node) -> None:
+    pass
+
+
+def _depart_plain(self, node: nodes.Node) -> None:
+    pass
+
+
 def _std_target(env: BuildEnvironment, name: str) -> tuple[str, str] | None:
     std = env.get_domain("std")
     for key in (name, name.lower()):
@@ -339,7 +357,9 @@ def ledger_last(app: Sphinx, env: BuildEnvironment, docnames: list[str]) -> None
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
-    app.add_node(paper_ref)
+    app.add_node(paper_ref, html=(_visit_paper_ref, _depart_paper_ref), latex=(_visit_plain, _depart_plain),
+                 text=(_visit_plain, _depart_plain), man=(_visit_plain, _depart_plain),
+                 texinfo=(_visit_plain, _depart_plain))
     app.add_role("paper", paper_role)
     app.connect("doctree-resolved", resolve_paper_refs)
     app.connect("env-get-updated", renumber_to_paper, priority=900)
