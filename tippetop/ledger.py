@@ -241,7 +241,7 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
                 "| item | the paper says | how the book checks it | measured | outcome |", "|---|---|---|---|---|"]
         for r in mine:
             # a link's text is plain (no math): an item with math gets the link beside it
-            link = (f"{_cell(r.item)} ({{ref}}`check <{r.anchor}>`)" if "$" in r.item or "`" in r.item
+            link = (f"{_cell(r.item)} ({{ref}}`check <{r.anchor}>`)" if any(ch in r.item for ch in "$`<>")
                     else f"{{ref}}`{_cell(r.item)} <{r.anchor}>`")
             measured = _cell(r.value) + (f" (tolerance {_cell(r.tolerance)})" if r.tolerance else "")
             if r.outcome == "differs":
