@@ -237,7 +237,10 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
         if not mine:
             continue
         mine.sort(key=lambda r: (order.get(r.label, len(order)), r.order))
-        out += [f"### {{doc}}`{title} <{stem}>`", "",
+        n_diff = sum(r.outcome == "differs" for r in mine)
+        out += [f"### {title}", "",
+                f"{len(mine)} checks ran in {{doc}}`{stem}`" + (f", {n_diff} of them show the paper wrong." if n_diff
+                                                                 else ", all of them hold."), "",
                 "| item | the paper says | how the book checks it | measured | outcome |", "|---|---|---|---|---|"]
         for r in mine:
             # a link's text is plain (no math): an item with math gets the link beside it
