@@ -26,9 +26,9 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from .integrals import energy, jellett, modified_energy, routh
+from .integrator import DOP853 as _dop
 from .model import TippeTop, check_finite, check_positive
 
 __all__ = [
@@ -168,14 +168,15 @@ class Trajectory:
 # ----------------------------------------------------------------------------- compiled back end
 # Parameters are passed to the compiled code as p = (m, R, alpha, I1, I3, g, mu).
 _N = 7
-_A = np.ascontiguousarray(_dop.A, dtype=np.float64)  # (16, 16); rows 13-15 are the dense-output stages
-_B = np.ascontiguousarray(_dop.B, dtype=np.float64)  # (12,)
-_C = np.ascontiguousarray(_dop.C, dtype=np.float64)  # (16,)
-_E3 = np.ascontiguousarray(_dop.E3, dtype=np.float64)  # (13,)
-_E5 = np.ascontiguousarray(_dop.E5, dtype=np.float64)  # (13,)
-_D = np.ascontiguousarray(_dop.D, dtype=np.float64)  # (4, 16)
-_N_STAGES = int(_dop.N_STAGES)  # 12
-_N_EXT = int(_dop.N_STAGES_EXTENDED)  # 16
+# The Dormand-Prince 8(5,3) tableau as data (tippetop.integrator, from Hairer-Norsett-Wanner's dop853.f).
+_A = _dop.A  # (16, 16); rows 13-15 are the dense-output stages
+_B = _dop.B  # (12,)
+_C = _dop.C  # (16,)
+_E3 = _dop.E3  # (13,)
+_E5 = _dop.E5  # (13,)
+_D = _dop.D  # (4, 16)
+_N_STAGES = _dop.n_stages  # 12
+_N_EXT = _dop.n_stages_extended  # 16
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -1.0 / 8.0
 _MAX_STEPS = 20_000_000  # a run needing more steps is reported as an integrator failure
 _RTOL_MIN = 100 * np.finfo(float).eps  # below this SciPy clips rtol with a warning; here it is an error

@@ -1,0 +1,205 @@
+"""The Dormand-Prince 8(5,3) tableau of tippetop.integrator, tested as SciPy tests its tableaux
+(scipy/integrate/_ivp/tests: consistent nodes, weights summing to one) and further: every order
+condition of Butcher's rooted trees up to order 8 for the weights, up to order 3 and 5 for the two
+embedded formulas behind the error estimators, and equality with SciPy's own arrays where importable."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from fractions import Fraction
+from functools import cache
+
+import numpy as np
+import pytest
+
+from tippetop.integrator import DOP853, RungeKuttaTableau
+
+T = DOP853
+S = T.n_stages
+# The data are 30-digit decimals rounded to doubles; a sum over 16 terms of size up to 44 (A[8, 7]) then
+# carries rounding of order 16 * 44 * 2.2e-16 = 1.6e-13. The order conditions sum products of such terms.
+ROUNDING = 2e-13
+
+
+# ------------------------------------------------------------------ Butcher's rooted trees
+# A tree is a sorted tuple of its children (each a tree); () is the single node.
+@cache
+def trees(order: int) -> tuple[tuple, ...]:
+    """All rooted trees with `order` nodes (1, 1, 2, 4, 9, 20, 48, 115 for orders 1-8)."""
+    if order == 1:
+        return ((),)
+    return tuple(sorted(set(_forests(order - 1, order - 1))))
+
+
+def _forests(nodes: int, max_child: int) -> list[tuple]:
+    """Multisets of trees with `nodes` nodes in all, children no larger than `max_child`, as sorted tuples."""
+    if nodes == 0:
+        return [()]
+    out = []
+    for size in range(min(nodes, max_child), 0, -1):
+        for child in trees(size):
+            for rest in _forests(nodes - size, size):
+                if all(_size(c) < size or c <= child for c in rest if _size(c) == size) or not rest:
+                    out.append(tuple(sorted((child, *rest))))
+    return out
+
+
+def _size(tree: tuple) -> int:
+    return 1 + sum(_size(c) for c in tree)
+
+
+def density(tree: tuple) -> int:
+    """gamma(t): the order condition is b . Phi(t) = 1 / gamma(t)."""
+    g = _size(tree)
+    for c in tree:
+        g *= density(c)
+    return g
+
+
+def stage_weights(tree: tuple, A: np.ndarray) -> np.ndarray:
+    """Phi_i(t) per stage: product over the children of (A Phi(child))_i."""
+    out = np.ones(A.shape[0])
+    for c in tree:
+        out = out * (A @ stage_weights(c, A))
+    return out
+
+
+def order_defects(b: np.ndarray, A: np.ndarray, max_order: int) -> dict[int, float]:
+    """The largest |b . Phi(t) - 1/gamma(t)| over the trees of each order."""
+    return {q: max(abs(b @ stage_weights(t, A) - 1.0 / density(t)) for t in trees(q)) for q in range(1, max_order + 1)}
+
+
+def test_tree_counts():
+    """The generator finds the known numbers of rooted trees (OEIS A000081), so no condition is missed."""
+    assert [len(trees(q)) for q in range(1, 9)] == [1, 1, 2, 4, 9, 20, 48, 115]
+
+
+def test_tree_densities_of_small_trees():
+    assert sorted(density(t) for t in trees(3)) == [3, 6]  # b.c^2 = 1/3, b.A c = 1/6
+    assert sorted(density(t) for t in trees(4)) == [4, 8, 12, 24]
+
+
+# ------------------------------------------------------------------ the tableau, as SciPy tests it
+def test_shapes_and_metadata():
+    assert (T.order, T.error_estimator_order, T.n_stages, T.n_stages_extended, T.interpolator_power) == (8, 7, 12, 16, 7)
+    assert T.A.shape == (16, 16) and T.B.shape == (12,) and T.C.shape == (16,)
+    assert T.E3.shape == T.E5.shape == (13,) and T.D.shape == (4, 16)
+    assert "Hairer" in T.source
+
+
+def test_A_strictly_lower_triangular():
+    assert np.all(np.triu(T.A) == 0.0)
+
+
+def test_row_sums_of_A_are_the_nodes():
+    """c_i = sum_j a_ij for every stage, the dense-output stages 13-15 included."""
+    assert np.max(np.abs(T.A.sum(axis=1) - T.C)) < ROUNDING
+
+
+def test_weights_sum_to_one_and_are_the_last_row():
+    assert abs(T.B.sum() - 1.0) < ROUNDING
+    assert np.array_equal(T.B, T.A[S, :S]) and T.C[S] == 1.0  # first same as last
+
+
+def test_error_estimators_vanish_on_constants():
+    """Both embedded formulas are consistent: the estimators' weights sum to zero."""
+    assert abs(T.E3.sum()) < ROUNDING and abs(T.E5.sum()) < ROUNDING
+
+
+# ------------------------------------------------------------------ order conditions
+def test_order_conditions_up_to_8():
+    """All 200 conditions of orders 1-8 hold for the propagated weights B."""
+    defects = order_defects(T.B, T.A[:S, :S], 8)
+    assert max(defects.values()) < ROUNDING, defects
+
+
+def test_order_9_fails():
+    """The method is of order exactly 8: some order-9 condition is violated by far more than rounding."""
+    defects = order_defects(T.B, T.A[:S, :S], 9)
+    assert defects[9] > 1e-6, defects[9]
+
+
+def test_embedded_third_order_formula():
+    """b - E3 is the embedded formula of order 3 (the 'bhh' weights of dop853.f), not of order 4."""
+    bhh = T.B - T.E3[:S]
+    defects = order_defects(bhh, T.A[:S, :S], 4)
+    assert max(defects[q] for q in (1, 2, 3)) < ROUNDING and defects[4] > 1e-6, defects
+
+
+def test_embedded_fifth_order_formula():
+    """b - E5 is a formula of order 5 (not 6); its difference to b gives dop853's 5th-order error estimate."""
+    b5 = T.B - T.E5[:S]
+    defects = order_defects(b5, T.A[:S, :S], 6)
+    assert max(defects[q] for q in range(1, 6)) < 1e-12 and defects[6] > 1e-6, defects
+
+
+def test_a_perturbed_coefficient_breaks_the_conditions():
+    """The checks can fail: one entry of A changed in its 10th digit breaks an order condition of order <= 8."""
+    A = T.A[:S, :S].copy()
+    A[8, 7] *= 1 + 1e-10
+    assert max(order_defects(T.B, A, 8).values()) > 10 * ROUNDING
+
+
+def test_one_step_of_exponential_growth_has_error_of_order_9():
+    """Independent of the tree calculus: one step of y' = y from y = 1 with step h has error ~ h^9,
+    so halving h divides it by about 2^9 = 512."""
+
+    def step(h: float) -> float:
+        k = np.zeros(S)
+        for i in range(S):
+            k[i] = 1.0 + h * (T.A[i, :i] @ k[:i])
+        return 1.0 + h * (T.B @ k)
+
+    errors = [abs(step(h) - np.exp(h)) for h in (0.8, 0.4)]
+    assert 300 < errors[0] / errors[1] < 900, errors
+
+
+# ------------------------------------------------------------------ a frozen record
+def test_record_is_frozen_and_read_only():
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        T.order = 5  # type: ignore[misc]
+    with pytest.raises(ValueError):
+        T.A[1, 0] = 0.0
+
+
+def test_record_rejects_bad_arrays():
+    fields = {f.name: getattr(T, f.name) for f in dataclasses.fields(T)}
+    with pytest.raises(ValueError, match="A must be a float64 array of shape"):
+        RungeKuttaTableau(**{**fields, "A": np.zeros((3, 3))})
+    writable = T.B.copy()
+    with pytest.raises(ValueError, match="B must be read-only"):
+        RungeKuttaTableau(**{**fields, "B": writable})
+
+
+# ------------------------------------------------------------------ equal to SciPy's, where it has them
+def _scipy_tableau():
+    try:
+        return importlib.import_module("scipy.integrate._ivp.dop853_coefficients")
+    except ImportError:  # a private module: SciPy may move it in any release
+        pytest.skip("scipy.integrate._ivp.dop853_coefficients is gone from this SciPy")
+
+
+@pytest.mark.parametrize("name", ["A", "B", "C", "E3", "E5", "D"])
+def test_bit_identical_to_scipy(name):
+    """Same published decimals, so the same doubles: simulate integrates exactly as SciPy's DOP853."""
+    ours, theirs = getattr(T, name), np.asarray(getattr(_scipy_tableau(), name), dtype=np.float64)
+    assert ours.shape == theirs.shape and ours.tobytes() == theirs.tobytes()
+
+
+def test_scipy_public_solver_agrees():
+    """The public scipy.integrate.DOP853 class carries the same tableau and the same orders."""
+    from scipy.integrate import DOP853 as ScipyDOP853
+
+    assert (ScipyDOP853.order, ScipyDOP853.error_estimator_order, ScipyDOP853.n_stages) == (T.order,
+            T.error_estimator_order, T.n_stages)
+    ours = {"A": T.A[:S, :S], "B": T.B, "C": T.C[:S], "E3": T.E3, "E5": T.E5}  # the solver keeps the step's stages
+    for name, value in ours.items():
+        assert np.array_equal(np.asarray(getattr(ScipyDOP853, name)), value), name
+
+
+def test_exact_fractions_where_the_source_gives_them():
+    """Nodes the source prints as short decimals or repeating fractions round to the double of that fraction."""
+    for i, frac in [(5, Fraction(1, 3)), (6, Fraction(1, 4)), (7, Fraction(4, 13)), (9, Fraction(3, 5)),
+                    (10, Fraction(6, 7)), (13, Fraction(1, 10)), (14, Fraction(1, 5)), (15, Fraction(7, 9))]:
+        assert T.C[i] == float(frac), (i, T.C[i], frac)
