@@ -99,7 +99,7 @@ def test_direct_needs_are_pinned():
 
 def test_scripts_and_readme_state_the_same_range():
     low = str(lowest_supported())
-    assert re.search(rf'^LOWEST={re.escape(low)}$', (ROOT / ".ci" / "pins").read_text(), re.M)
+    assert re.search(rf'^LOWEST={re.escape(low)}$', (ROOT / ".ci" / "pins").read_text(), re.MULTILINE)
     build = (ROOT / ".ci" / "build").read_text()
     assert f"({', '.join(low.split('.'))}) <= sys.version_info[:3]" in build
     assert "sys.version_info[:2] <= (3, 13)" in build
@@ -117,7 +117,8 @@ def _fake_python(tmp_path: Path, name: str, version: str) -> None:
 
 
 def _which_python(path: str, **env: str) -> subprocess.CompletedProcess:
-    return subprocess.run(["bash", str(ROOT / ".ci" / "build"), "--which-python"], capture_output=True, text=True,
+    return subprocess.run(["bash", str(ROOT / ".ci" / "build"), "--which-python"], check=False,
+                          capture_output=True, text=True,
                           env={"PATH": path, "HOME": os.environ.get("HOME", "/tmp"), **env}, timeout=30)
 
 
