@@ -23,8 +23,11 @@ The measures of a run (one row of ``FIELDS``):
 * ``t_stop``, ``theta_stop``: the end of the run (t_max, the inversion chunk end, or the time of
   the loss of contact) and theta there; ``theta_max`` the largest theta reached.
 
-The sweeps run over the machine's cores with joblib (any joblib backend, e.g. a dask cluster via
-``joblib.parallel_config``), with a tqdm progress bar; :func:`load_or_compute` caches the atlas in
+The sweeps run over the machine's cores with joblib, with a tqdm progress bar, and unchanged on any
+joblib backend: on a Dask cluster through joblib's dask backend (``distributed`` is pinned), e.g.
+``with distributed.Client("tcp://scheduler:8786"), joblib.parallel_config(backend="dask"): sweep(...)``,
+with the same results bit for bit (``tests/test_atlas_dask.py``: a two-process ``LocalCluster`` against
+the in-process sweep; the workers need the same pins and ``tippetop``). :func:`load_or_compute` caches the atlas in
 ``book/_data/atlas.npz`` together with the parameters and a hash of the code that made it, and
 recomputes it when the file is absent, was made by other code or other parameters.
 """
@@ -238,7 +241,9 @@ def sweep(
 ) -> FloatArray:
     """The measures of :func:`run_point` for each (top, mu, omega3_0) of the broadcast inputs, as an
     array of shape broadcast_shape + (len(FIELDS),), computed in parallel by joblib (``n_jobs`` as in
-    joblib; the active ``joblib.parallel_config`` backend is used) with a tqdm progress bar."""
+    joblib; the active ``joblib.parallel_config`` backend is used, e.g. ``backend="dask"`` with a
+    ``distributed.Client`` for a Dask cluster, where ``n_jobs=-1`` means every worker thread) with a
+    tqdm progress bar. The runs are independent and deterministic, so every backend gives the same array."""
     mus = np.asarray(mus, dtype=float)
     omega3_0s = np.asarray(omega3_0s, dtype=float)
     if isinstance(tops, TippeTop):
@@ -251,7 +256,8 @@ def sweep(
     shape = mu_b.shape
     jobs = [delayed(run_point)(t, float(m), float(w), theta0, **run_kw)
             for t, m, w in zip(top_b.ravel(), mu_b.ravel(), w_b.ravel(), strict=True)]
-    # compile (or load the numba cache) here once, so workers find it on disk
+    # compile (or load the numba cache) here once, so local workers find it on disk (the workers of a
+    # remote Dask cluster compile or load their own cache on their first run)
     simulate(TippeTop.example1(), 0.3, 0.1, 155.0, 1e-3)
     results = Parallel(n_jobs=n_jobs, return_as="generator", batch_size=4)(jobs)
     rows = list(tqdm(results, total=len(jobs), desc=desc, disable=not progress, file=sys.stderr, mininterval=1.0))
