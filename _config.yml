@@ -38,8 +38,12 @@ sphinx:
   extra_extensions:
     - sphinx_proof
     - sphinx-mathjax-offline   # serves MathJax 3.2.2 from _static/mathjax: math renders with no network
+    - sphinx.ext.autodoc       # book/api.md: the API reference, from the docstrings
+    - sphinx.ext.autosummary   # ... its summary tables (no generated stub pages: the toc lists the pages)
+    - sphinx.ext.napoleon      # ... NumPy- and Google-style docstring sections
   local_extensions:
     tippetop_site: _ext      # run note + .ipynb download on every notebook page; paper numbering check
+    tippetop_api: _ext       # book/api.md: the library's prose docstrings read as prose, short references resolved
   config:
     # MathJax from the site itself, never a CDN (sphinx-mathjax-offline copies it into _static/mathjax).
     mathjax_path: mathjax/tex-chtml.js
@@ -69,3 +73,15 @@ sphinx:
     html_show_copyright: false
     # pydata-sphinx-theme reads the colour mode from html_context; left empty it logs a console error.
     html_context: {default_mode: auto}
+    # The API reference (book/api.md). No intersphinx (no network at build time): the external types of the
+    # signatures resolve to the stub entries of the page's "Types from other libraries" section, and the library's
+    # own array alias FloatArray is shown by name and resolves to its entry there.
+    autosummary_generate: false
+    autodoc_member_order: bysource
+    autodoc_typehints: signature
+    autodoc_type_aliases: {FloatArray: tippetop.FloatArray, ArrayLike: numpy.typing.ArrayLike}
+    autodoc_default_options: {exclude-members: "__init__, __new__, __post_init__"}
+    napoleon_numpy_docstring: true
+    napoleon_use_ivar: true      # an Attributes section is a field list, not a second entry beside the members
+    napoleon_google_docstring: true
+    python_use_unqualified_type_names: true

@@ -19,3 +19,6 @@ parts:
       - file: book/ledger
       - file: book/errata
       - file: book/bibliography
+  - caption: Using the library
+    chapters:
+      - file: book/api
