@@ -2,9 +2,9 @@
 embedded error estimators and the 7th-order dense output, in a frozen record, :data:`DOP853`.
 
 Source: E. Hairer, S. P. Norsett and G. Wanner, *Solving Ordinary Differential Equations I: Nonstiff
-Problems*, 2nd rev. ed., Springer (1993), Sections II.5-II.6 and II.10 (the method DOP853 of Dormand
-and Prince with the error estimator of order "5 and 3" and the dense output of order 7), with the
-coefficients as published in the authors' Fortran code ``dop853.f`` that accompanies the book. The
+Problems*, 2nd rev. ed., Springer (1993), Chapter II (embedded methods of high order, dense output, and
+the code DOP853 with its error estimator of orders "5 and 3" and dense output of order 7, Section II.10),
+with the coefficients as published in the authors' Fortran code ``dop853.f`` that accompanies the book. The
 decimal strings below are those of ``dop853.f`` digit for digit (30 significant digits; SciPy's
 ``scipy.integrate._ivp.dop853_coefficients`` transcribes the same strings), so every float here is
 the double nearest to the published value and equals SciPy's array bit for bit
