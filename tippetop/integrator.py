@@ -34,6 +34,8 @@ from numpy.typing import NDArray
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
 
+FloatArray = NDArray[np.float64]
+
 
 @dataclass(frozen=True)
 class RungeKuttaTableau:
@@ -67,12 +69,12 @@ class RungeKuttaTableau:
         Where the coefficients were published.
     """
 
-    A: NDArray[np.float64]
-    B: NDArray[np.float64]
-    C: NDArray[np.float64]
-    E3: NDArray[np.float64]
-    E5: NDArray[np.float64]
-    D: NDArray[np.float64]
+    A: FloatArray
+    B: FloatArray
+    C: FloatArray
+    E3: FloatArray
+    E5: FloatArray
+    D: FloatArray
     order: int
     error_estimator_order: int
     n_stages: int
@@ -310,7 +312,7 @@ _D_ROWS = {
 }
 
 
-def _frozen(a: NDArray[np.float64]) -> NDArray[np.float64]:
+def _frozen(a: FloatArray) -> FloatArray:
     a = np.ascontiguousarray(a, dtype=np.float64)
     a.flags.writeable = False
     return a
