@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib.metadata as md
 import os
 import re
+import shutil
 import subprocess
 import tomllib
 from pathlib import Path
@@ -116,8 +117,18 @@ def _fake_python(tmp_path: Path, name: str, version: str) -> None:
     script.chmod(0o755)
 
 
+def _tools(tmp_path: Path) -> str:
+    """A directory with only the tools .ci/build needs before it picks a Python (no real Python in it)."""
+    tools = tmp_path / "tools"
+    tools.mkdir(exist_ok=True)
+    for tool in ("cat", "dirname"):
+        if not (tools / tool).exists():
+            (tools / tool).symlink_to(shutil.which(tool))
+    return str(tools)
+
+
 def _which_python(path: str, **env: str) -> subprocess.CompletedProcess:
-    return subprocess.run(["bash", str(ROOT / ".ci" / "build"), "--which-python"], check=False,
+    return subprocess.run([shutil.which("bash"), str(ROOT / ".ci" / "build"), "--which-python"], check=False,
                           capture_output=True, text=True,
                           env={"PATH": path, "HOME": os.environ.get("HOME", "/tmp"), **env}, timeout=30)
 
@@ -125,9 +136,7 @@ def _which_python(path: str, **env: str) -> subprocess.CompletedProcess:
 def test_build_names_the_supported_versions_when_none_fits(tmp_path):
     _fake_python(tmp_path, "python3.11", "3.11.1")
     _fake_python(tmp_path, "python3", "3.10.12")
-    res = _which_python(f"{tmp_path}:/usr/bin:/bin")
-    if "python3.12" in res.stderr and "is Python 3.12" in res.stderr:  # a real python3.12 in /usr/bin
-        pytest.skip("this machine has a supported python3.12 in /usr/bin")
+    res = _which_python(f"{tmp_path}:{_tools(tmp_path)}")
     assert res.returncode == 1, res
     assert "python3.11 is Python 3.11.1" in res.stderr and "python3 is Python 3.10.12" in res.stderr
     assert "3.11.2 or newer, up to 3.13" in res.stderr and "apt-get install python3.11 python3.11-venv" in res.stderr
@@ -136,8 +145,9 @@ def test_build_names_the_supported_versions_when_none_fits(tmp_path):
 def test_build_prefers_python311_and_skips_unsupported(tmp_path):
     _fake_python(tmp_path, "python3.11", "3.11.1")  # too old (below Debian 12's 3.11.2): passed over
     _fake_python(tmp_path, "python3.12", "3.12.3")
-    assert _which_python(f"{tmp_path}:/bin").stdout.strip() == "python3.12"
+    path = f"{tmp_path}:{_tools(tmp_path)}"
+    assert _which_python(path).stdout.strip() == "python3.12"
     _fake_python(tmp_path, "python3.11", "3.11.2")
-    assert _which_python(f"{tmp_path}:/bin").stdout.strip() == "python3.11"
-    res = _which_python(f"{tmp_path}:/bin", PYTHON=str(tmp_path / "python3.11"))
+    assert _which_python(path).stdout.strip() == "python3.11"
+    res = _which_python(path, PYTHON=str(tmp_path / "python3.11"))
     assert res.stdout.strip() == str(tmp_path / "python3.11")
