@@ -6,7 +6,7 @@ thread each), on two grid sizes over the same parameter box, against the in-proc
 Run from the repository root:
 
     python benchmarks/bench_atlas.py                    # grids 4x4 and 8x8 over mu 0.2-0.4, omega3(0) 110-200 rad/s
-    python benchmarks/bench_atlas.py --grids 2x4 4x8 --t-max 10
+    python benchmarks/bench_atlas.py --grids 2x4 4x8 --t-max 10 --mu 0.05 0.1 --omega 40 100
 
 Each grid point is one run of :func:`tippetop.atlas.run_point` (Example 1's top, theta(0) = 0.1 rad,
 until inversion or ``--t-max``). The workers are warmed first (import, numba cache, one run), so the
@@ -40,9 +40,9 @@ def _warm() -> int:
     return os.getpid()
 
 
-def grid(spec: str) -> tuple[np.ndarray, np.ndarray]:
+def grid(spec: str, mu: tuple[float, float], omega: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
     n_mu, n_w = (int(x) for x in spec.lower().split("x"))
-    return np.linspace(0.2, 0.4, n_mu)[:, None], np.linspace(110.0, 200.0, n_w)[None, :]
+    return np.linspace(*mu, n_mu)[:, None], np.linspace(*omega, n_w)[None, :]
 
 
 def best_time(fn, repeat: int) -> tuple[float, np.ndarray]:
@@ -59,6 +59,8 @@ def main() -> None:
     parser.add_argument("--grids", nargs=2, default=["4x4", "8x8"], help="two grid sizes, mu points x omega points")
     parser.add_argument("--workers", nargs="+", type=int, default=[1, 2], help="worker processes of the LocalCluster")
     parser.add_argument("--t-max", type=float, default=20.0, help="longest run, s")
+    parser.add_argument("--mu", nargs=2, type=float, default=[0.2, 0.4], help="friction range")
+    parser.add_argument("--omega", nargs=2, type=float, default=[110.0, 200.0], help="omega3(0) range, rad/s")
     parser.add_argument("--repeat", type=int, default=2, help="timings of each configuration (best is kept)")
     args = parser.parse_args()
 
@@ -68,10 +70,10 @@ def main() -> None:
     print(f"machine      : {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"numpy {np.__version__}, dask {dask.__version__}, distributed {distributed.__version__}, "
           f"joblib {joblib.__version__}, load average {os.getloadavg()[0]:.1f}")
-    print(f"runs         : Example 1, theta(0) 0.1 rad, mu 0.2-0.4 x omega3(0) 110-200 rad/s, t_max {args.t_max:g} s, "
-          f"best of {args.repeat}")
+    print(f"runs         : Example 1, theta(0) 0.1 rad, mu {args.mu[0]:g}-{args.mu[1]:g} x omega3(0) "
+          f"{args.omega[0]:g}-{args.omega[1]:g} rad/s, t_max {args.t_max:g} s, best of {args.repeat}")
     _warm()
-    grids = {g: grid(g) for g in args.grids}
+    grids = {g: grid(g, args.mu, args.omega) for g in args.grids}
     rows = []
     reference = {}
     for g, (mus, ws) in grids.items():
