@@ -79,6 +79,7 @@ sphinx:
     autosummary_generate: false
     autodoc_member_order: bysource
     autodoc_typehints: signature
+    autodoc_preserve_defaults: true   # defaults as written in the source (a SymPy default would print as raw TeX)
     autodoc_type_aliases: {FloatArray: tippetop.FloatArray, ArrayLike: numpy.typing.ArrayLike}
     autodoc_default_options: {exclude-members: "__init__, __new__, __post_init__"}
     napoleon_numpy_docstring: true
