@@ -22,10 +22,14 @@ __all__ = [
     "d_expr",
     "elimination",
     "energy3",
+    "energy3_residual",
+    "energy3_vector",
     "fz_constant_residual",
     "g_expr",
     "g_rational_residual",
     "modified_energy3",
+    "modified_energy3_residual",
+    "modified_energy3_vector",
     "rational_D0_D1_residuals",
     "rational_ab",
     "rational_potential_expr",
@@ -36,6 +40,7 @@ __all__ = [
     "sd",
     "separation_residual",
     "square_residual",
+    "total_energy_split_residual",
 ]
 
 S = SYM
@@ -66,8 +71,10 @@ def reduce_sqrt_d(expr: sp.Expr) -> sp.Expr:
     return sp.simplify(red(num) / red(den)) if red(num) != 0 else sp.Integer(0)
 
 
-def energy3(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
-    """The right-hand side of (Energy3) with cos(theta) = z and sin(theta)^2 = 1 - z^2."""
+def _printed_energy(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
+    """The right-hand side the paper prints for both (Energy3) and (modified_energy3), with
+    cos(theta) = z and sin(theta)^2 = 1 - z^2 (typed from the paper; tested against the vector
+    forms by :func:`energy3_residual` and :func:`modified_energy3_residual`)."""
     td = S.theta_dot if theta_dot is None else theta_dot
     pd = S.phi_dot if phi_dot is None else phi_dot
     w3 = S.omega3 if omega3 is None else omega3
@@ -79,21 +86,85 @@ def energy3(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
         + m * g * R * (1 - a * z)
         + sp.Rational(1, 2) * m * R**2 * ((a - z) ** 2 * (td**2 + pd**2 * s2) + s2 * (td**2 + w3**2 + 2 * w3 * pd * (a - z)))
     )
+
+
+def energy3(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
+    """The right-hand side of (Energy3) as printed, with cos(theta) = z and sin(theta)^2 = 1 - z^2."""
+    return _printed_energy(theta_dot, phi_dot, omega3, z)
 
 
 def modified_energy3(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
-    """The right-hand side of (modified_energy3): the paper prints the same expression as (Energy3)."""
-    td = S.theta_dot if theta_dot is None else theta_dot
-    pd = S.phi_dot if phi_dot is None else phi_dot
-    w3 = S.omega3 if omega3 is None else omega3
-    z = S.z if z is None else z
-    s2 = 1 - z**2
-    m, R, g, a, I1, I3 = S.m, S.R, S.g, S.alpha, S.I1, S.I3
-    return (
-        sp.Rational(1, 2) * (I1 * pd**2 * s2 + I1 * td**2 + I3 * w3**2)
-        + m * g * R * (1 - a * z)
-        + sp.Rational(1, 2) * m * R**2 * ((a - z) ** 2 * (td**2 + pd**2 * s2) + s2 * (td**2 + w3**2 + 2 * w3 * pd * (a - z)))
-    )
+    """The right-hand side of (modified_energy3) as printed: the paper prints the same expression
+    as for (Energy3). That the two coincide is no evidence; each is tested against its own vector
+    definition (:func:`energy3_residual`, :func:`modified_energy3_residual`)."""
+    return _printed_energy(theta_dot, phi_dot, omega3, z)
+
+
+def _to_z(expr_sc: sp.Expr) -> sp.Expr:
+    """An expression in s = sin(theta), c = cos(theta) (the symbols of :mod:`.eom`) rewritten in
+    z = cos(theta) with sin^2 = 1 - z^2; raises ``ValueError`` if an odd power of sin(theta)
+    survives the reduction modulo s^2 + c^2 - 1 (then it is not a function of z alone)."""
+    from . import eom
+
+    r = sp.expand(sp.rem(sp.expand(expr_sc), eom.s**2 + eom.c**2 - 1, eom.s))
+    if r.has(eom.s):
+        raise ValueError("the expression contains an odd power of sin(theta): it is not a function of z = cos(theta)")
+    return sp.expand(r.subs(eom.c, S.z))
+
+
+def energy3_vector() -> sp.Expr:
+    """E = 1/2 m s_dot^2 + 1/2 omega.L + m g s.z of the purely rolling sphere, built from the vectors
+    of Section 2 (:func:`tippetop.symbolic.eom.frame`: omega, a = R(alpha 3 - z), L = I omega, the CM
+    height s.z = -a.z from the contact condition) with the CM velocity s_dot = v_A - omega x a taken
+    at v_A = 0 (the rolling constraint); in z = cos(theta)."""
+    from . import eom
+
+    f = eom.frame()
+    s_dot = f.s_dot.subs({S.nu_x: 0, S.nu_y: 0})
+    E = sp.Rational(1, 2) * S.m * (s_dot.T * s_dot)[0, 0] + sp.Rational(1, 2) * (f.omega.T * f.L)[0, 0] \
+        + S.m * S.g * f.s_z
+    return _to_z(E)
+
+
+def modified_energy3_vector() -> sp.Expr:
+    """E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z from the vectors of Section 2 (no constraint:
+    v_A is free and E~ does not contain it); in z = cos(theta)."""
+    from . import eom
+
+    f = eom.frame()
+    wxa = f.omega.cross(f.a)
+    E = sp.Rational(1, 2) * S.m * (wxa.T * wxa)[0, 0] + sp.Rational(1, 2) * (f.omega.T * f.L)[0, 0] \
+        + S.m * S.g * f.s_z
+    return _to_z(E)
+
+
+def energy3_residual(printed: sp.Expr | None = None) -> sp.Expr:
+    """(Energy3) as printed (or ``printed``) minus :func:`energy3_vector`, expanded (zero: the printed
+    right-hand side is the energy of the rolling sphere)."""
+    printed = energy3() if printed is None else printed
+    return sp.expand(printed - energy3_vector())
+
+
+def modified_energy3_residual(printed: sp.Expr | None = None) -> sp.Expr:
+    """(modified_energy3) as printed (or ``printed``) minus :func:`modified_energy3_vector`, expanded."""
+    printed = modified_energy3() if printed is None else printed
+    return sp.expand(printed - modified_energy3_vector())
+
+
+def total_energy_split_residual() -> sp.Expr:
+    """E - E~ - (1/2 m v_A^2 - m v_A.(omega x a)) for the gliding top, E = 1/2 m s_dot^2 + 1/2 omega.L
+    + m g s.z with s_dot = v_A - omega x a: zero means E~ is E without its v_A terms ("the part of E
+    that does not depend on v_A"); reduced modulo sin^2 + cos^2 = 1."""
+    from . import eom
+
+    f = eom.frame()
+    wxa = f.omega.cross(f.a)
+    rest = sp.Rational(1, 2) * (f.omega.T * f.L)[0, 0] + S.m * S.g * f.s_z
+    E = sp.Rational(1, 2) * S.m * (f.s_dot.T * f.s_dot)[0, 0] + rest
+    Et = sp.Rational(1, 2) * S.m * (wxa.T * wxa)[0, 0] + rest
+    vA = f.v_A
+    split = sp.Rational(1, 2) * S.m * (vA.T * vA)[0, 0] - S.m * (vA.T * wxa)[0, 0]
+    return eom.reduce_circle(E - Et - split)
 
 
 def routh_printed_first() -> sp.Expr:
@@ -238,14 +309,15 @@ def rational_D0_D1_residuals() -> dict:
 def boundary_state(pole: int) -> dict:
     """The asymptotic spinning state at theta = 0 (``pole=+1``) or theta = pi (``pole=-1``): z = pole,
     sin(theta) = 0, theta_dot = 0, phi_dot finite. Returns omega3 solved from Jellett's lambda and
-    the values of D = I3 omega3 sqrt(d(z)) and of E~ (modified_energy3) there."""
+    the values of D = I3 omega3 sqrt(d(z)) and of E~ there (built from its vector definition,
+    :func:`modified_energy3_vector`)."""
     if pole not in (1, -1):
         raise ValueError(f"pole must be +1 (theta = 0) or -1 (theta = pi); got pole={pole!r}")
     z = sp.Integer(pole)
     # lambda = R I1 phi_dot sin^2 - R I3 omega3 (alpha - z), with sin^2 = 0
     w3 = sp.solve(sp.Eq(S.lam, -S.R * S.I3 * S.omega3 * (S.alpha - z)), S.omega3)[0]
     D = S.I3 * w3 * sp.sqrt(d_expr(z))
-    E = modified_energy3(theta_dot=0, phi_dot=S.phi_dot, omega3=w3, z=z)
+    E = modified_energy3_vector().subs({S.theta_dot: 0, S.omega3: w3, S.z: z}, simultaneous=True)
     return {"omega3": sp.simplify(w3), "D": sp.simplify(D), "E_tilde": sp.simplify(sp.expand(E))}
 
 
