@@ -4,7 +4,7 @@ D0 to D1, q(z) of Proposition 1, and the map of the algebraic-potential convexit
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -16,6 +16,7 @@ from ..potential import ConvexityScan, a_param, b_param, convexity_q, potential,
 
 __all__ = [
     "convexity_map",
+    "convexity_maps",
     "draw_potential",
     "draw_q",
     "figure2",
@@ -31,7 +32,7 @@ def figure2(top: TippeTop, lam: float) -> Figure:
     D1 <= D <= D0 on it, and the lines b = a (D = D1) and b = -a (D = D0). Needs a rational top."""
     lam = check_positive("lam", lam)
     bv = boundary_values(top, lam)
-    fig = Figure(figsize=(5.6, 4.4), layout="constrained")
+    fig = Figure(figsize=(8.0, 4.4), layout="constrained")
     ax = fig.add_subplot()
     D = np.linspace(bv.D1, bv.D0, 2)
     a_seg, b_seg = a_param(top, D, lam), b_param(top, D, lam)
@@ -54,7 +55,7 @@ def figure2(top: TippeTop, lam: float) -> Figure:
     ax.set_xlabel(r"$a$  (kg m$^3$ s$^{-1}$)")
     ax.set_ylabel(r"$b$  (kg m$^3$ s$^{-1}$)")
     ax.ticklabel_format(style="sci", scilimits=(-3, 3))
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(loc="center left", bbox_to_anchor=(1.02, 0.5))
     return fig
 
 
@@ -110,7 +111,7 @@ def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.
     ax.axvspan(1 - eps, 1, color="tab:green", alpha=0.12, lw=0)
     colors = [(1 - s, 0.2, s) for s in fr]
     for k in range(len(fr)):
-        ax.plot(_Z, V[k], color=colors[k], lw=1.4, label=f"$(D_0-D)/(D_0-D_1)$ = {fr[k]:.2f}")
+        ax.plot(_Z, V[k], color=colors[k], lw=1.4, label=f"$s$ = {fr[k]:.2f}")
     ax.plot(zm, potential(top, zm, D, lam), "o", color="k", ms=4, label=r"$z_{\min}$")
     lo = float(V.min())
     hi = max(bv.E0, bv.E1)
@@ -118,7 +119,7 @@ def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.
     ax.set_xlim(-1, 1)
     ax.set_xlabel(r"$z = \cos\theta$")
     ax.set_ylabel(r"$V(z, D, \lambda)$  (J)")
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), title=r"$s = \frac{D_0-D}{D_0-D_1}$")
     return fig
 
 
@@ -139,8 +140,8 @@ def zmin_track(top: TippeTop, lam: float, eps: float = 0.1) -> Figure:
     ax.set_ylim(-1.02, 1.02)
     ax.set_xlabel(r"$(D_0 - D)/(D_0 - D_1)$")
     ax.set_ylabel(r"$z_{\min}$")
-    ax.text(0.02, 1 - eps / 2, rf"$[1-\epsilon, 1]$, $\epsilon$ = {eps:g}", va="center", fontsize=8)
-    ax.text(0.6, -1 + eps / 2, r"$[-1, -1+\epsilon]$", va="center", fontsize=8)
+    ax.text(0.02, 1 - eps / 2, rf"$[1-\epsilon, 1]$, $\epsilon$ = {eps:g}", va="center", fontsize=11)
+    ax.text(0.6, -1 + eps / 2, r"$[-1, -1+\epsilon]$", va="center", fontsize=11)
     return fig
 
 
@@ -160,32 +161,52 @@ def draw_q(ax: Axes, a: float, b: float) -> float:
     return float(q[i])
 
 
+def _draw_convexity(ax: Axes, scans: Sequence[ConvexityScan], legend: bool) -> None:
+    al = np.array([s.alpha for s in scans])
+    ga = np.array([s.gamma for s in scans])
+    cv = np.array([s.convex for s in scans])
+    nc = np.array([s.nonconvex for s in scans])
+    x = np.linspace(0, 1, 101)
+    ax.plot(x, 1 - x, color="0.4", lw=1)
+    ax.plot(x, 1 + x, color="0.4", lw=1)
+    ax.plot(x, 1 - x**2, color="0.4", lw=1, ls="--", label=r"$\gamma = 1-\alpha^2$")
+    ax.axhline(1, color="0.4", lw=0.8, ls=":")
+    ax.plot(al[cv], ga[cv], "o", color="tab:green", ms=4, label="convex")
+    ax.plot(al[nc], ga[nc], "x", color="tab:red", ms=6, mew=1.5, label="not convex")
+    und = ~cv & ~nc
+    if np.any(und):
+        ax.plot(al[und], ga[und], "o", mfc="none", color="0.3", ms=4, label="undecided")
+    ax.set_xlabel(r"$\alpha$")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 2)
+    if legend:
+        ax.legend(loc="upper left", fontsize=11)
+
+
 def convexity_map(scans: Sequence[ConvexityScan], title: str = "") -> Figure:
     """Scatter of the scanned tops in the (alpha, gamma) plane: convex on the inversion range (filled),
     not convex (cross), undecided (open); the lines gamma = 1 -+ alpha, 1 - alpha^2 and gamma = 1."""
     if len(scans) == 0:
         raise ValueError("scans must not be empty")
-    al = np.array([s.alpha for s in scans])
-    ga = np.array([s.gamma for s in scans])
-    cv = np.array([s.convex for s in scans])
-    nc = np.array([s.nonconvex for s in scans])
     fig = Figure(figsize=(5.6, 4.4), layout="constrained")
     ax = fig.add_subplot()
-    x = np.linspace(0, 1, 101)
-    ax.plot(x, 1 - x, color="0.4", lw=1)
-    ax.plot(x, 1 + x, color="0.4", lw=1)
-    ax.plot(x, 1 - x**2, color="0.4", lw=1, ls="--", label=r"$\gamma = 1-\alpha^2$ (rational range below 1)")
-    ax.axhline(1, color="0.4", lw=0.8, ls=":")
-    ax.plot(al[cv], ga[cv], "o", color="tab:green", ms=4, label="convex")
-    ax.plot(al[nc], ga[nc], "x", color="tab:red", ms=5, label="not convex")
-    und = ~cv & ~nc
-    if np.any(und):
-        ax.plot(al[und], ga[und], "o", mfc="none", color="0.3", ms=4, label="undecided")
-    ax.set_xlabel(r"$\alpha$")
+    _draw_convexity(ax, scans, legend=True)
     ax.set_ylabel(r"$\gamma = I_1/I_3$")
-    ax.set_xlim(0, 1)
-    ax.set_ylim(0, 2)
     if title:
-        ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7, loc="upper left")
+        ax.set_title(title)
+    return fig
+
+
+def convexity_maps(sweeps: Mapping[float, Sequence[ConvexityScan]]) -> Figure:
+    """One :func:`convexity_map` panel per sigma of ``sweeps`` (sigma -> scans), side by side with a
+    shared gamma axis, each titled with its sigma and its count of non-convex tops."""
+    if len(sweeps) == 0 or any(len(s) == 0 for s in sweeps.values()):
+        raise ValueError("sweeps must map each sigma to a non-empty list of scans")
+    fig = Figure(figsize=(8.4, 3.9), layout="constrained")
+    axes = fig.subplots(1, len(sweeps), sharey=True)
+    axes = np.atleast_1d(axes)
+    for k, (ax, (sigma, scans)) in enumerate(zip(axes, sweeps.items())):
+        _draw_convexity(ax, scans, legend=(k == 0))
+        ax.set_title(rf"$\sigma$ = {sigma:g}: {sum(s.nonconvex for s in scans)} not convex")
+    axes[0].set_ylabel(r"$\gamma = I_1/I_3$")
     return fig

@@ -46,9 +46,10 @@ class PotentialExplorer(Explorer):
         D = bv.D0 if s == 0.0 else bv.D1 if s == 1.0 else bv.D0 - s * (bv.D0 - bv.D1)
         (ax,) = self.fresh_axes()
         self.z_min = draw_potential(ax, self.top, D, lam, eps)
-        where = ("in [1−ε, 1]" if self.z_min >= 1 - eps else "in [−1, −1+ε]" if self.z_min <= -1 + eps
-                 else "outside both ε-neighbourhoods")
-        ax.set_title(f"D = {D:.4e}, λ = {lam:.3e}: z_min = {self.z_min:.4f} {where}", fontsize=9)
+        where = (r"$\in [1-\epsilon, 1]$" if self.z_min >= 1 - eps else r"$\in [-1, -1+\epsilon]$"
+                 if self.z_min <= -1 + eps else r"outside both $\epsilon$-bands")
+        ax.set_title(rf"$D$ = {D:.3e}, $\lambda$ = {lam_ratio:g} $\lambda_{{\rm thres}}$: $z_{{\min}}$ "
+                     rf"= {self.z_min:.4f} {where}", fontsize=11)
 
 
 class QExplorer(Explorer):
@@ -69,7 +70,7 @@ class QExplorer(Explorer):
         a, b = check_finite("a", a), check_finite("b", b)
         (ax,) = self.fresh_axes()
         self.q_min = draw_q(ax, a, b)
-        case = ("a = b = 0: q ≡ 0" if a == 0 and b == 0 else "a = ±b: q = 2a²(1 ± z)³" if abs(a) == abs(b)
-                else "ab = 0: q = (a² + b²)(3z² + 1)" if a * b == 0 else
-                f"ab {'>' if a * b > 0 else '<'} 0: Sturm counts S(−1) = S(1) = {1 if a * b > 0 else 2}")
-        ax.set_title(f"a = {a:.2f}, b = {b:.2f}: min q = {self.q_min:.4g} ({case})", fontsize=9)
+        case = (r"$a = b = 0$: $q \equiv 0$" if a == 0 and b == 0 else r"$a = \pm b$: $q = 2a^2(1 \pm z)^3$"
+                if abs(a) == abs(b) else r"$ab = 0$: $q = (a^2 + b^2)(3z^2 + 1)$" if a * b == 0 else
+                rf"$ab {'>' if a * b > 0 else '<'} 0$: $S(-1) = S(1) = {1 if a * b > 0 else 2}$")
+        ax.set_title(rf"$a$ = {a:.2f}, $b$ = {b:.2f}: min $q$ = {self.q_min:.4g}" + "\n" + case, fontsize=11)
