@@ -1,6 +1,7 @@
 """Proposition 1 (rational_convex): the Sturm proof symbolically, q(z) > 0 and the convexity and unique
 minimum of V over random a, b and random rational tops; the algebraic-potential scan."""
 
+import itertools
 from fractions import Fraction
 
 import numpy as np
@@ -33,6 +34,36 @@ def test_sign_changes_equal_at_both_ends():
     assert C.sign_changes(v, -1) == (2, 2)
     with pytest.raises(ValueError, match="sign of ab"):
         C.sign_changes(v, 0)
+
+
+def test_sturm_sequence_agrees_with_sympys_own():
+    """The module's sequence against SymPy's ``sturm`` (an independent implementation): the same
+    polynomials up to factors free of z (SymPy normalises over Q(a, b), so the factors' signs depend on
+    a, b; the sign counts are compared at numeric a, b in the next test)."""
+    ours = C.sturm_sequence()
+    theirs = sp.sturm(sp.Poly(C.q_expr(), S.z, domain=sp.QQ.frac_field(S.a, S.b)))
+    assert len(theirs) == len(ours)
+    for mine, other in zip(ours, theirs):
+        ratio = sp.cancel(sp.together(mine / other.as_expr()))
+        assert not ratio.has(S.z) and ratio != 0
+
+
+@settings(derandomize=True, deadline=None, max_examples=40)
+@given(p=st.integers(-50, 50), q=st.integers(-50, 50))
+def test_sign_counts_at_numeric_a_b(p, q):
+    """Sign changes of SymPy's Sturm sequence of q evaluated at z = -1 and z = 1 for integer a, b (no
+    symbolic sign reasoning): the counts that Step 4 of the proof reads off, 1 for ab > 0, 2 for ab < 0."""
+    assume(p * q != 0 and abs(p) != abs(q))
+    poly = sp.Poly(C.q_expr().subs({S.a: p, S.b: q}), S.z)
+    seq = sp.sturm(poly)
+
+    def changes(x):
+        signs = [sp.sign(f.eval(x)) for f in seq]
+        signs = [s for s in signs if s != 0]
+        return sum(1 for u, w in itertools.pairwise(signs) if u != w)
+
+    expected = 1 if p * q > 0 else 2
+    assert changes(-1) == changes(1) == expected
 
 
 def test_printed_recursion_does_not_terminate_in_a_constant():
@@ -110,6 +141,19 @@ def test_a_nonconvex_algebraic_top_is_found_and_matches_the_upright_criterion():
     I3 = m * R * R / 2.5
     top = TippeTop(m=m, R=R, alpha=0.7, I1=1.4 * I3, I3=I3)
     assert tt.upright_curvature_D0(top) < 0
+    # u'' from the definition in 40-digit mpmath at the scan's worst point
+    import mpmath as mp
+
+    with mp.workdps(40):
+        al, ga, si = mp.mpf(top.alpha), mp.mpf(top.gamma), mp.mpf(top.sigma)
+
+        def d(x):
+            return ga + si * (al - x) ** 2 + si * ga * (1 - x * x)
+
+        t0 = mp.sqrt(d(1)) / (1 - al)
+        u2 = mp.diff(lambda x: (mp.sqrt(d(x)) + t0 * (al - x)) ** 2 / (1 - x * x), mp.mpf("0.999"), 2)
+    assert u2 < 0
+    assert float(tt.u_d2z_scaled(top, 0.999, float(t0))) == pytest.approx(float(u2), rel=1e-8)
     scan = tt.convexity_scan(top, 2 * top.lambda_thres)
     assert scan.nonconvex and scan.worst_D_fraction == 0.0 and scan.worst_z > 0.99
     assert scan.unique_min

@@ -31,15 +31,26 @@ def test_algebraic_and_rational_potential_agree_for_example1():
     assert np.max(np.abs(Va - Vr) / np.abs(Vr)) < 1e-10
 
 
-def test_potential_equals_printed_naive_formula_away_from_poles():
-    """The pole-stable numerator is the printed lam sqrt(d) + R D (alpha - z)."""
+def _sympy_numeric(top, lam, D):
+    from tippetop.symbolic import SYM as S
+
+    return {S.m: top.m, S.R: top.R, S.g: top.g, S.alpha: top.alpha, S.I1: top.I1, S.I3: top.I3,
+            S.gamma: top.gamma, S.sigma: top.sigma, S.lam: lam, S.D: D}
+
+
+def test_potential_equals_the_printed_formula_in_high_precision():
+    """The library's pole-stable V against the printed (MErTT3) V of tippetop.symbolic.mett, evaluated
+    in 30-digit mpmath (a different formula and a different precision), also next to the poles."""
+    from tippetop.symbolic import SYM as S
+    from tippetop.symbolic.mett import V_expr, d_expr
+
     lam = _lam(COHEN)
-    z = np.linspace(-0.9, 0.9, 101)
     D = 3e-4
-    N = lam * np.sqrt(tt.d_of_z(COHEN, z)) + COHEN.R * D * (COHEN.alpha - z)
-    naive = (COHEN.m * COHEN.g * COHEN.R * (1 - COHEN.alpha * z) + N**2 / (2 * COHEN.I3 * COHEN.R**2 * COHEN.gamma**2
-             * (1 - z * z)) + (COHEN.R**2 * D**2 - COHEN.sigma * lam**2) / (2 * COHEN.R**2 * COHEN.I1))
-    assert np.allclose(tt.potential(COHEN, z, D, lam), naive, rtol=1e-13, atol=0)
+    V = sp.lambdify(S.z, V_expr(sp.sqrt(d_expr())).subs(_sympy_numeric(COHEN, lam, D)), "mpmath")
+    z = np.array([-1 + 1e-7, -0.9, -0.3, 0.0, 0.4, 0.9, 1 - 1e-7])
+    with mp.workdps(30):
+        ref = np.array([float(V(mp.mpf(float(zi)))) for zi in z])
+    assert np.allclose(tt.potential(COHEN, z, D, lam), ref, rtol=1e-12, atol=0)
 
 
 def test_potential_broadcasts_over_lambda():
@@ -50,22 +61,34 @@ def test_potential_broadcasts_over_lambda():
 
 
 def test_f_of_z_and_constant_reproduce_V():
+    """The printed constant plus f(z)/(2 I3 R^2 gamma^2 k) with the library's f against (rational_pot)
+    as SymPy has it, evaluated in 30-digit mpmath."""
+    from tippetop.symbolic import SYM as S
+    from tippetop.symbolic.mett import rational_potential_expr
+
     lam = _lam(EX1)
     z = np.linspace(-0.95, 0.95, 50)
     D = 2e-4
     k = EX1.kappa
     const = EX1.m * EX1.g * EX1.R + (EX1.R**2 * D**2 * k - (1 - EX1.gamma) * lam**2) / (2 * EX1.R**2 * EX1.I1 * k)
     V = const + tt.f_of_z(EX1, z, D, lam) / (2 * EX1.I3 * EX1.R**2 * EX1.gamma**2 * k)
-    assert np.allclose(V, tt.rational_potential(EX1, z, D, lam), rtol=1e-12, atol=0)
+    Vr = sp.lambdify(S.z, rational_potential_expr().subs(_sympy_numeric(EX1, lam, D)), "mpmath")
+    with mp.workdps(30):
+        ref = np.array([float(Vr(mp.mpf(float(zi)))) for zi in z])
+    assert np.allclose(V, ref, rtol=1e-12, atol=0)
 
 
-def test_a_b_relation_and_poles():
+def test_a_b_beta_against_the_printed_definitions():
+    from tippetop.symbolic import SYM as S
+    from tippetop.symbolic.mett import rational_ab
+
     lam = _lam(EX1)
-    bv = tt.boundary_values(EX1, lam)
-    D = np.linspace(bv.D1, bv.D0, 11)
-    a, b = tt.a_param(EX1, D, lam), tt.b_param(EX1, D, lam)
-    assert np.allclose(b + EX1.alpha * a, lam * EX1.gamma * EX1.alpha, rtol=1e-12)
-    assert abs(a[-1] + b[-1]) < 1e-12 * lam and abs(a[0] - b[0]) < 1e-12 * lam
+    D = -1.5e-4
+    p = {key: float(expr.subs(_sympy_numeric(EX1, lam, D)).evalf(30)) for key, expr in rational_ab().items()}
+    assert float(tt.a_param(EX1, D, lam)) == pytest.approx(p["a"], rel=1e-13)
+    assert float(tt.b_param(EX1, D, lam)) == pytest.approx(p["b"], rel=1e-13)
+    assert tt.beta_param(EX1) == pytest.approx(p["beta"], rel=1e-13)
+    del S
 
 
 @pytest.mark.parametrize("fn", [tt.rational_potential, tt.f_of_z, tt.a_param, tt.b_param])
@@ -193,7 +216,8 @@ def test_z_min_refuses_several_minima(monkeypatch):
     monkeypatch.setattr(P, "count_minima", lambda top, D, lam, n=1024: np.full(np.shape(D), 2))
     with pytest.raises(ValueError, match="unique minimum; for this algebraic top V.* has 2 local minima"):
         tt.z_min(COHEN, 1e-4, _lam(COHEN))
-    assert float(tt.z_min(EX1, 1e-4, _lam(EX1))) == float(tt.z_min(EX1, 1e-4, _lam(EX1)))  # rational: no count
+    # a rational top is not counted (Proposition 1): z_min still answers, and answers right
+    assert abs(float(tt.z_min(EX1, 1e-4, _lam(EX1))) - float(_zmin_mp(EX1, 1e-4, _lam(EX1)))) < 1e-12
 
 
 def test_count_minima_is_one_for_cohen():
@@ -237,10 +261,27 @@ def run():
     return tt.simulate(EX1, 0.3, 0.1, 155.0, 0.3, dt_out=2e-4)
 
 
+def _E_tilde_from_vectors(run):
+    """E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z from the space-frame vectors of each state."""
+    top = run.top
+    Y = tt.vector_state_from_euler(top, run.theta, run.phi, run.theta_dot, run.phi_dot, run.omega3, run.nu_x, run.nu_y)
+    e3, w = Y[0:3], Y[3:6]
+    a = top.R * (top.alpha * e3 - np.array([0.0, 0.0, 1.0])[:, None])
+    wxa = np.cross(w, a, axis=0)
+    L = top.I1 * w + (top.I3 - top.I1) * np.sum(w * e3, axis=0) * e3
+    return 0.5 * top.m * np.sum(wxa**2, axis=0) + 0.5 * np.sum(w * L, axis=0) + top.m * top.g * top.R * (1 - top.alpha * e3[2])
+
+
 def test_mett_holds_along_a_rolling_and_gliding_run(run):
+    """A consistency check of the formulas (the METT is an identity in the state): the library's E~
+    and its g theta_dot^2 + V against E~ computed from the vectors omega x a and L."""
     assert np.max(np.abs(run.nu_x)) > 1e-3  # the run glides
-    r = tt.mett_residual(run)
-    assert np.max(np.abs(r)) < 1e-13 * np.max(np.abs(run.modified_energy))
+    Ev = _E_tilde_from_vectors(run)
+    assert np.allclose(run.modified_energy, Ev, rtol=1e-14, atol=0)
+    z = np.cos(run.theta)
+    r = Ev - tt.g_of_z(EX1, z) * run.theta_dot**2 - tt.potential(EX1, z, run.routh, run.jellett)
+    assert np.max(np.abs(r)) < 1e-13 * np.max(Ev)
+    assert np.max(np.abs(tt.mett_residual(run))) < 1e-13 * np.max(Ev)
 
 
 def test_printed_rates_match_the_run_and_a_wrong_rate_does_not(run):
@@ -260,12 +301,26 @@ def test_boundary_values_are_V_at_the_poles():
     assert float(tt.potential(EX1, -1 + eps, bv.D1, lam)) == pytest.approx(bv.E1, rel=1e-7)
 
 
-def test_upright_curvature_positive_for_rational_tops():
-    # rational: sqrt d = (alpha - (1 - gamma) z)/sqrt(kappa) is linear, N'' = 0, limit N'(1)^2 / 2
-    N1 = -(1 - EX1.gamma) / math.sqrt(EX1.kappa) - math.sqrt(float(tt.d_of_z(EX1, 1.0))) / (1 - EX1.alpha)
-    assert tt.upright_curvature_D0(EX1) == pytest.approx(N1**2 / 2, rel=1e-12)
-    z = 1 - np.geomspace(1e-3, 1e-6, 4)
-    lam = 1.0
-    bv = tt.boundary_values(COHEN, lam)
-    u2 = tt.u_d2z_scaled(COHEN, z, COHEN.R * bv.D0 / lam)
-    assert np.allclose(u2, tt.upright_curvature_D0(COHEN), rtol=1e-2)
+def _upright_u2_mp(top, z):
+    """u_t''(z) at t = R D0 / lambda in 50-digit mpmath (numerical derivative of the definition)."""
+    with mp.workdps(50):
+        al, ga, si = mp.mpf(top.alpha), mp.mpf(top.gamma), mp.mpf(top.sigma)
+
+        def d(x):
+            return ga + si * (al - x) ** 2 + si * ga * (1 - x * x)
+
+        t0 = mp.sqrt(d(1)) / (1 - al)
+        return mp.diff(lambda x: (mp.sqrt(d(x)) + t0 * (al - x)) ** 2 / (1 - x * x), mp.mpf(z), 2)
+
+
+@pytest.mark.parametrize("name", ["example1", "cohen", "nonconvex"])
+def test_upright_curvature_is_the_limit_of_u2(name):
+    """upright_curvature_D0 (a closed form) against u'' of the definition 1e-12 below the pole, in 50
+    digits (u'' approaches its limit linearly in 1 - z): positive for rational Example 1 and Cohen's
+    top, negative for the counterexample of the Proposition 1 chapter."""
+    I3 = 0.02**3 / 2.5
+    top = {"example1": EX1, "cohen": COHEN,
+           "nonconvex": TippeTop(m=0.02, R=0.02, alpha=0.7, I1=1.4 * I3, I3=I3)}[name]
+    ref = float(_upright_u2_mp(top, mp.mpf(1) - mp.mpf("1e-12")))
+    assert tt.upright_curvature_D0(top) == pytest.approx(ref, rel=1e-9)
+    assert (ref < 0) == (name == "nonconvex")

@@ -143,7 +143,7 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
     N = _N(top, z, D, lam)
     return (
         top.m * top.g * top.R * (1 - top.alpha * z)
-        + N**2 / (2 * top.I3 * top.R**2 * top.gamma**2 * (1 - z * z))
+        + N**2 / (2 * top.I3 * top.R**2 * top.gamma**2 * (1 - z) * (1 + z))
         + _const(top, D, lam)
     )
 
@@ -152,7 +152,7 @@ def potential_dz(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> F
     """dV/dz of (MErTT3): -m g R alpha + (2 N N' (1 - z^2) + 2 z N^2) / (2 I3 R^2 gamma^2 (1 - z^2)^2)."""
     z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
     N, Np = _N(top, z, D, lam), _N_dz(top, z, D, lam)
-    w = 1 - z * z
+    w = (1 - z) * (1 + z)
     return -top.m * top.g * top.R * top.alpha + (2 * N * Np * w + 2 * z * N**2) / (
         2 * top.I3 * top.R**2 * top.gamma**2 * w**2
     )
@@ -203,7 +203,7 @@ def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike
     num = (lam * (top.alpha - (1 - g_) * z) + R * D * np.sqrt(k) * (top.alpha - z)) ** 2
     return (
         top.m * top.g * R * (1 - top.alpha * z)
-        + num / (2 * top.I3 * R**2 * g_**2 * k * (1 - z * z))
+        + num / (2 * top.I3 * R**2 * g_**2 * k * (1 - z) * (1 + z))
         + (R**2 * D**2 * k - (1 - g_) * lam**2) / (2 * R**2 * top.I1 * k)
     )
 
@@ -232,7 +232,7 @@ def f_of_z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: float) -> FloatArray:
     """f(z) = -beta z + (a z + b)^2 / (1 - z^2), eq. (defn_of_fz); needs a rational top."""
     z = _check_z(z)
     a, b = a_param(top, D, lam), b_param(top, D, lam)
-    return -beta_param(top) * z + (a * z + b) ** 2 / (1 - z * z)
+    return -beta_param(top) * z + (a * z + b) ** 2 / ((1 - z) * (1 + z))
 
 
 def _bisect(fun, lo: FloatArray, hi: FloatArray) -> FloatArray:
