@@ -111,7 +111,7 @@ def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.
     ax.axvspan(1 - eps, 1, color="tab:green", alpha=0.12, lw=0)
     colors = [(1 - s, 0.2, s) for s in fr]
     for k in range(len(fr)):
-        ax.plot(_Z, V[k], color=colors[k], lw=1.4, label=f"$s$ = {fr[k]:.2f}")
+        ax.plot(_Z, V[k], color=colors[k], lw=1.4, label=f"{fr[k]:.2f}")
     ax.plot(zm, potential(top, zm, D, lam), "o", color="k", ms=4, label=r"$z_{\min}$")
     lo = float(V.min())
     hi = max(bv.E0, bv.E1)
@@ -119,7 +119,7 @@ def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.
     ax.set_xlim(-1, 1)
     ax.set_xlabel(r"$z = \cos\theta$")
     ax.set_ylabel(r"$V(z, D, \lambda)$  (J)")
-    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), title=r"$s = \frac{D_0-D}{D_0-D_1}$")
+    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), title=r"$s = (D_0-D)/(D_0-D_1)$")
     return fig
 
 
@@ -202,11 +202,18 @@ def convexity_maps(sweeps: Mapping[float, Sequence[ConvexityScan]]) -> Figure:
     shared gamma axis, each titled with its sigma and its count of non-convex tops."""
     if len(sweeps) == 0 or any(len(s) == 0 for s in sweeps.values()):
         raise ValueError("sweeps must map each sigma to a non-empty list of scans")
-    fig = Figure(figsize=(8.4, 3.9), layout="constrained")
+    fig = Figure(figsize=(8.0, 4.4), layout="constrained")
     axes = fig.subplots(1, len(sweeps), sharey=True)
     axes = np.atleast_1d(axes)
-    for k, (ax, (sigma, scans)) in enumerate(zip(axes, sweeps.items())):
-        _draw_convexity(ax, scans, legend=(k == 0))
+    for ax, (sigma, scans) in zip(axes, sweeps.items()):
+        _draw_convexity(ax, scans, legend=False)
+        ax.set_xticks([0, 0.5, 1])
         ax.set_title(rf"$\sigma$ = {sigma:g}: {sum(s.nonconvex for s in scans)} not convex")
     axes[0].set_ylabel(r"$\gamma = I_1/I_3$")
+    handles, labels = {}, {}
+    for ax in axes:  # one legend for all panels, below them
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    del labels
+    fig.legend(list(handles.values()), list(handles), loc="outside lower center", ncol=len(handles))
     return fig
