@@ -140,7 +140,7 @@ def zmin_track(top: TippeTop, lam: float, eps: float = 0.1) -> Figure:
     ax.set_ylim(-1.02, 1.02)
     ax.set_xlabel(r"$(D_0 - D)/(D_0 - D_1)$")
     ax.set_ylabel(r"$z_{\min}$")
-    ax.text(0.02, 1 - eps / 2, rf"$[1-\epsilon, 1]$, $\epsilon$ = {eps:g}", va="center", fontsize=11)
+    ax.text(0.3, 1 - eps / 2, rf"$[1-\epsilon, 1]$, $\epsilon$ = {eps:g}", va="center", fontsize=11)
     ax.text(0.6, -1 + eps / 2, r"$[-1, -1+\epsilon]$", va="center", fontsize=11)
     return fig
 
