@@ -324,3 +324,21 @@ def test_upright_curvature_is_the_limit_of_u2(name):
     ref = float(_upright_u2_mp(top, mp.mpf(1) - mp.mpf("1e-12")))
     assert tt.upright_curvature_D0(top) == pytest.approx(ref, rel=1e-9)
     assert (ref < 0) == (name == "nonconvex")
+
+
+# ---------------------------------------------------------------- (Energy3), (modified_energy3), (MErTT3)
+
+
+def test_printed_energies_equal_their_vector_definitions_and_a_wrong_one_does_not():
+    """E from 1/2 m s_dot^2 (s_dot = -omega x a, rolling) and E~ from 1/2 m (omega x a)^2, both with
+    1/2 omega.L + m g s.z built from the vectors of Section 2, against the printed right-hand sides;
+    a printed form with the sign of phi_dot flipped must fail; the METT follows from the derived E~."""
+    from tippetop.symbolic import SYM as S
+    from tippetop.symbolic import mett
+
+    assert mett.energy3_residual() == 0
+    assert mett.modified_energy3_residual() == 0
+    assert mett.total_energy_split_residual() == 0
+    assert mett.energy3_residual(mett.energy3().subs(S.phi_dot, -S.phi_dot)) != 0
+    assert mett.separation_residual(mett.modified_energy3_vector()) == 0
+    assert mett.separation_residual(mett.energy3_vector() + S.m * S.g * S.R) != 0
