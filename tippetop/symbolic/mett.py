@@ -27,6 +27,7 @@ __all__ = [
     "fz_constant_residual",
     "g_expr",
     "g_rational_residual",
+    "lambda_D_residuals",
     "modified_energy3",
     "modified_energy3_residual",
     "modified_energy3_vector",
@@ -210,6 +211,13 @@ def _check_lambda_D(elim: dict) -> tuple[sp.Expr, sp.Expr]:
     lam = S.R * S.I1 * elim[S.phi_dot] * (1 - z**2) - S.R * S.I3 * elim[S.omega3] * (S.alpha - z)
     D = S.I3 * elim[S.omega3] * sd
     return reduce_sqrt_d(lam - S.lam), reduce_sqrt_d(D - S.D)
+
+
+def lambda_D_residuals() -> tuple[sp.Expr, sp.Expr]:
+    """lambda and D recomputed from the printed elimination (:func:`elimination`) of omega3 and phi_dot,
+    minus lambda and D, reduced modulo sd^2 = d(z): (0, 0) when the elimination inverts Jellett's and
+    Routh's integrals."""
+    return _check_lambda_D(elimination())
 
 
 def separation_residual(energy: sp.Expr | None = None) -> sp.Expr:
