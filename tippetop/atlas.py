@@ -46,6 +46,7 @@ from joblib import Parallel, delayed
 from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
+from .checks import Table
 from .dynamics import SimulationError, simulate
 from .integrals import boundary_values
 from .model import TippeTop, check_finite, check_open_interval, check_positive
@@ -62,8 +63,6 @@ __all__ = [
     "compute_atlas",
     "family_top",
     "load_or_compute",
-    "plot_map",
-    "plot_rational_curve",
     "run_point",
     "sweep",
 ]
@@ -264,18 +263,6 @@ def _grid(spec: Sequence[float], log: bool) -> FloatArray:
 
 
 @dataclass
-class _Table:
-    """A small table that renders as Markdown in a notebook."""
-
-    header: list[str]
-    rows: list[list[str]]
-
-    def _repr_markdown_(self) -> str:
-        lines = ["| " + " | ".join(self.header) + " |", "|" + "---|" * len(self.header)]
-        return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in self.rows])
-
-
-@dataclass
 class Atlas:
     """The computed atlas: grids, the measures (arrays ``(..., len(FIELDS))``), the spec and code
     version that made them, and how long it took (``seconds``, ``n_runs``)."""
@@ -304,13 +291,17 @@ class Atlas:
             raise ValueError(f"name must be one of {FIELDS}; got name={name!r}")
         return getattr(self, grid)[..., _F[name]]
 
-    def summary(self) -> _Table:
-        """A table: for each grid, the number of runs with each outcome (``STATUS``)."""
-        rows = []
-        for grid in ("mu_omega", "alpha_gamma", "rational"):
-            st = self.get(grid, "status").astype(int)
-            rows.append([grid, str(st.size)] + [str(int(np.count_nonzero(st == k))) for k in STATUS])
-        return _Table(["grid", "runs"] + list(STATUS.values()), rows)
+    def summary(self) -> Table:
+        """A table (:class:`tippetop.checks.Table`): for each grid, the number of runs and of runs with
+        each outcome of ``STATUS`` that occurs."""
+        grids = {"mu_omega": "$(\\mu, \\omega_3(0))$", "alpha_gamma": "$(\\gamma, \\alpha)$",
+                 "rational": "rational curve"}
+        status = {g: self.get(g, "status").astype(int) for g in grids}
+        seen = [k for k in STATUS if any(np.any(st == k) for st in status.values())]
+        table = Table("Runs of the atlas by outcome", ["grid", "runs"] + [STATUS[k] for k in seen])
+        for g, name in grids.items():
+            table.add(name, str(status[g].size), *(str(int(np.count_nonzero(status[g] == k))) for k in seen))
+        return table
 
     def criterion(self, grid: str) -> FloatArray:
         """1.0 where T_inv > 10 T_upp, 0.0 where not, NaN where T_upp is not defined or no inversion."""
@@ -395,79 +386,12 @@ def load_or_compute(path: str | Path | None = None, spec: dict | None = None, *,
 
 
 # --------------------------------------------------------------------------- figures
-_STATUS_COLOURS = ("#4c9a2a", "#bbbbbb", "#d9534f", "#f0ad4e", "#000000", "#1f77b4")
+def __getattr__(name: str) -> Any:
+    """``plot_map`` and ``plot_rational_curve`` live in :mod:`tippetop.plotting.atlas` (the plotting
+    layer, above this one); ``from tippetop.atlas import plot_map`` keeps working through this lazy
+    re-export, which imports that module only when a figure is asked for."""
+    if name in ("plot_map", "plot_rational_curve"):
+        import importlib
 
-
-def plot_map(atlas: Atlas, grid: str):
-    """A figure of the atlas over ``grid`` ("mu_omega" or "alpha_gamma"): the outcome of each run,
-    T_inv where it inverted, and n_osc with the cells where T_inv > 10 T_upp marked."""
-    from matplotlib.colors import ListedColormap, LogNorm
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Patch
-    from matplotlib.ticker import NullFormatter
-
-    if grid not in ("mu_omega", "alpha_gamma"):
-        raise ValueError(f"grid must be 'mu_omega' or 'alpha_gamma'; got grid={grid!r}")
-    if grid == "mu_omega":
-        X, Y = np.meshgrid(atlas.omega3_0, atlas.mu)
-        xlabel, ylabel, xlog = r"$\omega_3(0)$ (rad/s)", r"$\mu$", True
-    else:
-        X, Y = atlas.gamma, np.broadcast_to(atlas.alpha[:, None], atlas.gamma.shape)
-        xlabel, ylabel, xlog = r"$\gamma = I_1/I_3$", r"$\alpha$", False
-    status = atlas.get(grid, "status")
-    t_inv = atlas.get(grid, "T_inv")
-    n_osc = atlas.get(grid, "n_osc")
-    crit = atlas.criterion(grid)
-    fig = Figure(figsize=(11.5, 3.8), layout="constrained")
-    axes = fig.subplots(1, 3, sharey=True)
-    cmap = ListedColormap(_STATUS_COLOURS)
-    axes[0].pcolormesh(X, Y, status, cmap=cmap, vmin=-0.5, vmax=5.5, shading="nearest")
-    axes[0].set_title("outcome")
-    axes[0].legend(handles=[Patch(color=_STATUS_COLOURS[k], label=STATUS[k]) for k in sorted(set(status.ravel().astype(int)))],
-                   fontsize=7, loc="lower left")
-    m1 = axes[1].pcolormesh(X, Y, t_inv, shading="nearest", cmap="viridis", norm=LogNorm())
-    fig.colorbar(m1, ax=axes[1], label=r"$T_{\rm inv}$ (s)")
-    axes[1].set_title(r"time of inversion $T_{\rm inv} = t_{\rm inverted} - t_{\min}$")
-    m2 = axes[2].pcolormesh(X, Y, n_osc, shading="nearest", cmap="magma", norm=LogNorm())
-    fig.colorbar(m2, ax=axes[2], label=r"sign changes of $\dot\theta$")
-    yes, no = crit == 1, crit == 0
-    axes[2].scatter(X[yes], Y[yes], marker="+", c="cyan", s=14, label=r"$T_{\rm inv} > 10\,T_{\rm upp}$")
-    axes[2].scatter(X[no], Y[no], marker="x", c="white", s=10, label=r"$T_{\rm inv} \leq 10\,T_{\rm upp}$")
-    if yes.any() or no.any():
-        axes[2].legend(fontsize=7, loc="lower left")
-    axes[2].set_title(r"oscillations during inversion; criterion")
-    for ax in axes:
-        ax.set_xlabel(xlabel)
-        if xlog:
-            ax.set_xscale("log")
-            ax.set_xticks([50, 100, 200, 400], ["50", "100", "200", "400"])
-            ax.xaxis.set_minor_formatter(NullFormatter())
-    if grid == "mu_omega":
-        axes[0].set_yscale("log")
-        axes[0].set_yticks([0.05, 0.1, 0.2, 0.5, 1.0], ["0.05", "0.1", "0.2", "0.5", "1"])
-        axes[0].yaxis.set_minor_formatter(NullFormatter())
-    else:
-        a = np.linspace(atlas.alpha.min(), atlas.alpha.max(), 50)
-        for ax in axes:
-            ax.plot(_rational_gamma(a, atlas.spec["family"]["I3_over_mR2"]), a, "w--", lw=1)
-    axes[0].set_ylabel(ylabel)
-    return fig
-
-
-def plot_rational_curve(atlas: Atlas):
-    """A figure along the rational curve of the (alpha, gamma) family: T_inv, 10 T_upp and n_osc against alpha."""
-    from matplotlib.figure import Figure
-
-    a = atlas.rational_alpha
-    ok = np.isfinite(atlas.get("rational", "T_inv"))
-    fig = Figure(figsize=(9, 3.4), layout="constrained")
-    ax1, ax2 = fig.subplots(1, 2)
-    ax1.semilogy(a[ok], atlas.get("rational", "T_inv")[ok], "o-", label=r"$T_{\rm inv}$ (simulated)")
-    ax1.semilogy(a, 10 * atlas.get("rational", "T_upp"), "s--", label=r"$10\,T_{\rm upp}$ (Proposition 4)")
-    ax1.set_xlabel(r"$\alpha$")
-    ax1.set_ylabel("s")
-    ax1.legend(fontsize=8)
-    ax2.plot(a[ok], atlas.get("rational", "n_osc")[ok], "o-")
-    ax2.set_xlabel(r"$\alpha$")
-    ax2.set_ylabel(r"sign changes of $\dot\theta$ during inversion")
-    return fig
+        return getattr(importlib.import_module("tippetop.plotting.atlas"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
