@@ -88,7 +88,8 @@ class WindowsPlot:
     """z_min(D) with the eps-intervals [-1, -1+eps], [1-eps, 1] (green), the windows
     |D - D1| < delta_-/(R(1+alpha)k), |D - D0| < delta_+/(R(1-alpha)k) of Proposition 2 (orange) and
     the sharp limits for each side (purple, dotted), on ``axes`` = (whole range, zoom at D1, zoom at
-    D0), e.g. from :func:`window_axes`. ``with_key`` puts the colour :attr:`key` into the top title.
+    D0), e.g. from :func:`window_axes`. ``with_key`` puts the colour :attr:`key` into the top title
+    (the static figure leaves it to its caption).
 
     The zooms show the distance from the pole in units of eps, (1 + z_min)/eps near D1 and
     (1 - z_min)/eps near D0, so the eps-interval is [0, 1] there whatever eps is: the curve is in it
@@ -96,7 +97,8 @@ class WindowsPlot:
 
     The artists are made once; :meth:`update` moves them (``set_data``, ``set_bounds``) and sets the
     x limits and the top title. That keeps a slider move of the Proposition 2 explorer to data changes
-    and the one Agg draw, with no artists created or removed. Text is plain Unicode (no mathtext)."""
+    and the one Agg draw, with no artists created or removed. Symbols are mathtext at the book's
+    text size (:data:`tippetop.plotting.STYLE`)."""
 
     scale = 1e4  # D is shown in units of 1e-4 kg m^2 s^-1
 
@@ -115,7 +117,7 @@ class WindowsPlot:
             (curve,) = a.plot([], [], color="k", lw=1.6)
             self._curves.append(curve)
             self._poles.append([a.axvline(0, color="0.4", lw=0.8, ls="--") for _ in range(2)])
-            a.set_xlabel("D / 10⁻⁴ kg m² s⁻¹")
+            a.set_xlabel(r"$D$ / $10^{-4}$ kg m$^2$ s$^{-1}$")
         ytr = ax.get_yaxis_transform()
         self._bands = [ax.add_patch(Rectangle((0, 0), 1, 0, transform=ytr, color=_BAND, alpha=0.18, lw=0))
                        for _ in range(2)]
@@ -126,14 +128,14 @@ class WindowsPlot:
         ax.set_ylim(-1.05, 1.05)
         ax.set_yticks([-1, -0.5, 0, 0.5, 1])
         self._sharp = [[a.axvline(0, color=_SHARP, lw=1.2, ls=":") for _ in range(2)] for a in (axl, axr)]
-        ax.set_ylabel("z_min = cos θ_min")
-        axl.set_ylabel("(1 + z_min) / ε")
-        axr.set_ylabel("(1 − z_min) / ε")
+        ax.set_ylabel(r"$z_{\min} = \cos\theta_{\min}$")
+        axl.set_ylabel(r"$(1 + z_{\min})/\epsilon$")
+        axr.set_ylabel(r"$(1 - z_{\min})/\epsilon$")
         # titles at a fixed height (y given): matplotlib otherwise measures the tick labels on every
         # draw to place them (about a tenth of the explorer's draw)
-        axl.set_title("near D₁", fontsize=9, y=1.0)
-        axr.set_title("near D₀", fontsize=9, y=1.0)
-        ax.set_title(" ", fontsize=9, y=1.0)
+        axl.set_title(r"near $D_1$", y=1.0)
+        axr.set_title(r"near $D_0$", y=1.0)
+        ax.set_title(" ", y=1.0)
 
     def update(self, top: TippeTop, eps: float, lam: float) -> WindowGeometry:
         """Show ``top`` at ``eps`` and ``lam``; returns the :class:`WindowGeometry` drawn."""
@@ -158,14 +160,15 @@ class WindowsPlot:
         ax.set_xlim(D_all[0] * k, D_all[-1] * k)
         axl.set_xlim((geo.D1 - geo.hl) * k, (geo.D1 + geo.hl) * k)
         axr.set_xlim((geo.D0 - geo.hr) * k, (geo.D0 + geo.hr) * k)
-        title = f"ε = {eps:.3g}, λ = {lam / top.lambda_thres:.3g} λ_thres"
-        ax.set_title(f"{title}\n{self.key}" if self.with_key else title, fontsize=9)
+        title = rf"$\epsilon = {eps:.3g}$, $\lambda = {lam / top.lambda_thres:.3g}\,\lambda_{{\rm thres}}$"
+        ax.set_title(f"{title}\n{self.key}" if self.with_key else title)
         return geo
 
 
-def draw_windows(axes: Sequence[Axes], top: TippeTop, eps: float, lam: float, n: int = 240) -> WindowsPlot:
+def draw_windows(axes: Sequence[Axes], top: TippeTop, eps: float, lam: float, n: int = 240,
+                 with_key: bool = False) -> WindowsPlot:
     """Draw the windows figure of :class:`WindowsPlot` on ``axes`` once; returns the plot."""
-    plot = WindowsPlot(axes, n)
+    plot = WindowsPlot(axes, n, with_key=with_key)
     plot.update(top, eps, lam)
     return plot
 
@@ -174,7 +177,7 @@ def figure_windows(top: TippeTop | None = None, eps: float = 0.1, C: float = 2.0
     """z_min(D) with the eps-intervals and the windows of Proposition 2 as a new Figure, for ``top``
     (Example 1 by default) and lambda = C lambda_thres."""
     top = TippeTop.example1() if top is None else top
-    fig = Figure(figsize=(7.5, 5.2), layout="constrained")
+    fig = Figure(figsize=(8.0, 6.0), layout="constrained")
     draw_windows(window_axes(fig), top, eps, C * top.lambda_thres)
     return fig
 
@@ -188,21 +191,20 @@ def figure_sharpness(top: TippeTop | None = None, C: float = 2.0, eps: ArrayLike
     lam = C * top.lambda_thres
     e = np.geomspace(1e-3, 0.95, 120) if eps is None else np.asarray(eps, float)
     em = np.asarray(eps_marks, float)
-    fig = Figure(figsize=(7.5, 3.4), layout="constrained")
+    fig = Figure(figsize=(8.0, 4.6), layout="constrained")
     axl, axr = fig.subplots(1, 2, sharey=False)
-    for a, pole, paper, sharp, name in ((axl, "D1", delta_minus, delta_minus_sharp, r"\delta_-"),
-                                        (axr, "D0", delta_plus, delta_plus_sharp, r"\delta_+")):
-        a.loglog(e, paper(top, e, lam), color=_PAPER, lw=2.2, label=rf"${name}$ (paper; upper sign, sharp)")
+    for a, pole, paper, sharp in ((axl, "D1", delta_minus, delta_minus_sharp), (axr, "D0", delta_plus, delta_plus_sharp)):
+        a.loglog(e, paper(top, e, lam), color=_PAPER, lw=2.2, label=r"the paper's $\delta_-$, $\delta_+$ (sharp for sign $+1$)")
         lower = sharp(top, e, lam, -1)
         fin = np.isfinite(lower)
-        a.loglog(e[fin], lower[fin], color=_SHARP, lw=1.4, ls="--", label="sharp bound, lower sign")
+        a.loglog(e[fin], lower[fin], color=_SHARP, lw=1.4, ls="--", label=r"sharp bound for sign $-1$")
         for sign, mk in ((1, "o"), (-1, "s")):
             got = delta_by_bisection(top, em, lam, pole, sign)
             f = np.isfinite(got)
-            a.loglog(em[f], got[f], mk, mfc="none", color="k", label=f"from $z_{{\\min}}$, sign {sign:+d}")
+            a.loglog(em[f], got[f], mk, mfc="none", color="k", label=f"from $z_{{\\min}}$, sign ${sign:+d}$")
         a.set_xlabel(r"$\epsilon$")
-        a.set_title(f"near {pole[0]}$_{pole[1]}$", fontsize=10)
+        a.set_title(f"near ${pole[0]}_{pole[1]}$")
         a.grid(True, which="major", alpha=0.3)
     axl.set_ylabel(r"largest $\delta$ / kg m$^3$ s$^{-1}$")
-    axl.legend(fontsize=7, loc="upper left")
+    fig.legend(*axl.get_legend_handles_labels(), loc="outside lower center", ncols=2)
     return fig

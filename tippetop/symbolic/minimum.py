@@ -21,6 +21,7 @@ __all__ = [
     "ab_near_D0",
     "ab_near_D1",
     "ab_symbols",
+    "aligned",
     "beta_expr",
     "delta_minus_condition",
     "delta_plus_condition",
@@ -184,3 +185,11 @@ def p_at_D1_pole_crossing() -> sp.Expr:
     """p(1 - eps) at D = D1, i.e. at delta = 2 alpha gamma lambda/(1 + alpha) on the upper side of D0."""
     a_, b_ = ab_symbols(D1_expr())
     return p_expr().subs({a: a_, b: b_}).subs(z, 1 - eps)
+
+
+def aligned(rows: list[tuple[str, sp.Expr | str]]) -> str:
+    """LaTeX of ``lhs &= rhs`` rows in an ``aligned`` block, for ``IPython.display.Math``: each row
+    is (the left-hand side as LaTeX, a SymPy expression or LaTeX string), so that a chapter shows
+    several results typeset one under the other, each short enough for the text column."""
+    body = r" \\ ".join(f"{lhs} &= {rhs if isinstance(rhs, str) else sp.latex(rhs)}" for lhs, rhs in rows)
+    return r"\begin{aligned}" + body + r"\end{aligned}"
