@@ -5,21 +5,25 @@ import math
 
 import numpy as np
 import pytest
+from matplotlib.collections import QuadMesh
 
 from tippetop import TippeTop
 from tippetop.atlas import (
     DEFAULT_SPEC,
     FIELDS,
+    STATUS,
     Atlas,
     code_version,
     family_top,
     load_or_compute,
     plot_map,
+    plot_rational_curve,
     run_point,
     sweep,
 )
 from tippetop.oscillation import inversion_times, simulate_until_inverted, theta_dot_zeros
 from tippetop.period import T_upp
+from tippetop.plotting import data_summary
 
 EX1 = TippeTop.example1()
 F = {n: i for i, n in enumerate(FIELDS)}
@@ -146,4 +150,65 @@ def test_atlas_accessors_reject_bad_names(tmp_path):
         plot_map(a, "rational")
     crit = a.criterion("mu_omega")
     assert np.all(np.isnan(crit) | (crit == 0) | (crit == 1))
-    assert len(plot_map(a, "mu_omega").axes) >= 3
+
+
+@pytest.fixture(scope="module")
+def small_atlas(tmp_path_factory):
+    return load_or_compute(tmp_path_factory.mktemp("atlas") / "a.npz", _small_spec(), n_jobs=1, progress=False)
+
+
+def test_plot_map_draws_the_atlas_fields(small_atlas):
+    """The maps show the atlas's own numbers: the arrays drawn by each panel, read back from the
+    artists, are the fields of the atlas (status, T_inv, n_osc, and T_inv/T_upp or theta_max), and
+    the + markers sit exactly at the runs with T_inv > 10 T_upp; no panel is empty."""
+    a = small_atlas
+    for grid, fourth in (("mu_omega", a.get("mu_omega", "T_inv") / a.get("mu_omega", "T_upp")),
+                         ("alpha_gamma", a.get("alpha_gamma", "theta_max"))):
+        fig = plot_map(a, grid)
+        assert data_summary(fig).endswith("empty=0")
+        panels = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+        assert len(panels) == 4
+        expected = [a.get(grid, "status"), a.get(grid, "T_inv"), a.get(grid, "n_osc"), fourth]
+        for ax, want in zip(panels, expected, strict=True):
+            (mesh,) = [c for c in ax.collections if isinstance(c, QuadMesh)]
+            got = np.ma.filled(np.ma.asarray(mesh.get_array(), dtype=float), np.nan).reshape(want.shape)
+            np.testing.assert_array_equal(got, want)
+        if grid == "mu_omega":
+            crit = a.criterion(grid)
+            marks = [c for c in panels[3].collections if not isinstance(c, QuadMesh)]
+            drawn = np.vstack([m.get_offsets() for m in marks]) if marks else np.empty((0, 2))
+            X, _ = np.meshgrid(a.omega3_0, a.mu)
+            np.testing.assert_array_equal(np.sort(drawn[:, 0]), np.sort(X[crit == 1]))
+
+
+def test_plot_rational_curve_draws_the_runs_that_invert(small_atlas):
+    a = small_atlas
+    fig = plot_rational_curve(a)
+    assert data_summary(fig) == "axes=2 empty=0"
+    ax1, ax2 = fig.axes
+    ok = np.isfinite(a.get("rational", "T_inv"))
+    x, y = ax1.lines[0].get_data()
+    np.testing.assert_array_equal(x, a.rational_alpha[ok])
+    np.testing.assert_array_equal(y, a.get("rational", "T_inv")[ok])
+    np.testing.assert_array_equal(ax2.lines[0].get_data()[1], a.get("rational", "n_osc")[ok])
+
+
+def test_summary_counts_every_run_once(small_atlas):
+    """The outcome table: per grid, the run count is the grid's size and the outcome columns add up to it."""
+    table = small_atlas.summary()
+    assert table.columns[:2] == ["grid", "runs"] and set(table.columns[2:]) <= set(STATUS.values())
+    sizes = [small_atlas.mu_omega.shape[0] * small_atlas.mu_omega.shape[1], small_atlas.alpha_gamma.shape[0]
+             * small_atlas.alpha_gamma.shape[1], small_atlas.rational.shape[0]]
+    assert [int(r[1]) for r in table.rows] == sizes == [4, 4, 2]
+    assert all(sum(int(c) for c in r[2:]) == int(r[1]) for r in table.rows)
+    assert "| grid | runs |" in table._repr_markdown_()
+
+
+def test_plot_functions_are_reexported_from_the_atlas_module():
+    import tippetop.atlas
+    import tippetop.plotting.atlas
+
+    assert tippetop.atlas.plot_map is tippetop.plotting.atlas.plot_map
+    assert tippetop.atlas.plot_rational_curve is tippetop.plotting.atlas.plot_rational_curve
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        tippetop.atlas.nope  # noqa: B018

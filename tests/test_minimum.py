@@ -2,6 +2,7 @@
 
 import math
 
+import mpmath
 import numpy as np
 import pytest
 import sympy as sp
@@ -72,12 +73,92 @@ def test_D_near_D1_and_D0_give_a_minus_b_and_a_plus_b_equal_delta():
         assert float(a + b) == pytest.approx(sign * delta, rel=1e-6)
 
 
-def test_windows_are_delta_over_R_one_pm_alpha_k():
-    k = math.sqrt(EX1.kappa)
-    assert float(tt.window_D1(EX1, 0.1, LAM1)) == pytest.approx(
-        float(tt.delta_minus(EX1, 0.1, LAM1)) / (EX1.R * 1.3 * k), rel=1e-14)
-    assert float(tt.window_D0(EX1, 0.1, LAM1)) == pytest.approx(
-        float(tt.delta_plus(EX1, 0.1, LAM1)) / (EX1.R * 0.7 * k), rel=1e-14)
+def test_windows_are_the_D_offsets_where_a_minus_b_is_delta_and_z_min_leaves():
+    """The D windows of Example 1, checked without their formula: at D = D1 + window, |a - b| of
+    (a_def), (b_def) is delta_- (and |a + b| is delta_+ at D0 - window); and for the paper's sign the
+    window is where z_min (from dV/dz) leaves the eps-interval."""
+    eps = 0.1
+    w1, w0 = float(tt.window_D1(EX1, eps, LAM1)), float(tt.window_D0(EX1, eps, LAM1))
+    bv = tt.boundary_values(EX1, LAM1)
+    for D in (bv.D1 + w1, bv.D1 - w1):
+        d = float(tt.a_param(EX1, D, LAM1) - tt.b_param(EX1, D, LAM1))
+        assert abs(d) == pytest.approx(float(tt.delta_minus(EX1, eps, LAM1)), rel=1e-9)
+    for D in (bv.D0 - w0, bv.D0 + w0):
+        d = float(tt.a_param(EX1, D, LAM1) + tt.b_param(EX1, D, LAM1))
+        assert abs(d) == pytest.approx(float(tt.delta_plus(EX1, eps, LAM1)), rel=1e-9)
+    assert float(tt.z_min(EX1, bv.D1 + 0.999 * w1, LAM1)) <= -1 + eps < float(tt.z_min(EX1, bv.D1 + 1.001 * w1, LAM1))
+    assert float(tt.z_min(EX1, bv.D0 - 0.999 * w0, LAM1)) >= 1 - eps > float(tt.z_min(EX1, bv.D0 - 1.001 * w0, LAM1))
+
+
+# ------------------------------------------------------------------ independent roots (mpmath, 40 digits)
+def _mp_quadratic_roots(top, eps, lam, sign, pole):
+    """The positive roots in delta of the paper's printed quadratics, (delta-1-1) near D1 and the
+    equality in (delta+1) near D0, with the linear term's sign flipped for sign=-1, written out
+    here from the paper and solved with mpmath at 40 digits (not the library's coefficients)."""
+    with mpmath.workdps(40):
+        al, ga, la, e = (mpmath.mpf(x) for x in (top.alpha, top.gamma, lam, eps))
+        beta = 2 * mpmath.mpf(top.m) * top.g * mpmath.mpf(top.R) ** 3 * al * top.I3 * ga**2 * (ga + al**2 - 1)
+        if pole == "D1":
+            A = al + (1 - e) * (1 + al) ** 2 / e**2
+            B = sign * al * (1 - al) * ga * la
+            C = al**2 * ga**2 * la**2 - beta / 2 * (2 - e) ** 2 * (1 + al) ** 2
+        else:
+            A = (1 - e) * (1 - al) ** 2 / e**2 - al
+            B = sign * al * ga * la * (1 + al)
+            C = al**2 * ga**2 * la**2 + beta / 2 * (2 - e) ** 2 * (1 - al) ** 2
+        roots = mpmath.polyroots([A, B, -C], maxsteps=200, extraprec=200)
+        return sorted(float(mpmath.re(r)) for r in roots if abs(mpmath.im(r)) < 1e-30 and mpmath.re(r) > 0)
+
+
+def _mp_p_root_near_D1(top, eps, lam, sign):
+    """The delta where p(-1+eps) = 0 at D = D1 + sign delta/(R(1+alpha)k), found by mpmath bisection
+    on p(z) = 2(az+b)(bz+a) - beta(1-z^2)^2 itself, with a, b, D1 written out from the paper."""
+    with mpmath.workdps(40):
+        al, ga, la, e, R = (mpmath.mpf(x) for x in (top.alpha, top.gamma, lam, eps, top.R))
+        k = mpmath.sqrt(ga + al**2 - 1)
+        beta = 2 * mpmath.mpf(top.m) * top.g * R**3 * al * top.I3 * ga**2 * (ga + al**2 - 1)
+        D1 = -la * (1 + al - ga) / (R * (1 + al) * k)
+
+        def p_at(delta):
+            D = D1 + sign * delta / (R * (1 + al) * k)
+            a, b = -(1 - ga) * la - R * D * k, al * la + al * R * D * k
+            z = -1 + e
+            return 2 * (a * z + b) * (b * z + a) - beta * (1 - z**2) ** 2
+
+        lo, hi = mpmath.mpf(0), la
+        assert p_at(lo) > 0
+        while p_at(hi) > 0:
+            hi *= 2
+        for _ in range(120):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if p_at(mid) > 0 else (lo, mid)
+        return float((lo + hi) / 2)
+
+
+TOPS = [EX1, TippeTop.rational(m=0.1, R=0.05, alpha=0.6, I3=0.5 * 0.1 * 0.05**2),
+        TippeTop.rational(m=0.3, R=0.01, alpha=0.15, I3=0.9 * 0.3 * 0.01**2)]
+
+
+@pytest.mark.parametrize("top", TOPS, ids=["example1", "alpha0.6", "alpha0.15"])
+@pytest.mark.parametrize(("eps", "C"), [(1e-3, 1.2), (0.1, 2.0), (0.5, 5.0), (0.95, 1.05)])
+@pytest.mark.parametrize("sign", [1, -1])
+def test_bounds_are_the_roots_of_the_printed_quadratics_and_of_p(top, eps, C, sign):
+    """delta_- (sign +1), delta_minus_sharp and delta_plus_sharp against the mpmath roots of the
+    paper's quadratics, and the D1 bounds against the root of p(-1+eps) itself."""
+    lam = C * top.lambda_thres
+    (r1,) = _mp_quadratic_roots(top, eps, lam, sign, "D1")
+    assert float(tt.delta_minus_sharp(top, eps, lam, sign)) == pytest.approx(r1, rel=1e-12)
+    assert r1 == pytest.approx(_mp_p_root_near_D1(top, eps, lam, sign), rel=1e-12)
+    if sign == 1:
+        assert float(tt.delta_minus(top, eps, lam)) == pytest.approx(r1, rel=1e-12)
+    r0 = _mp_quadratic_roots(top, eps, lam, sign, "D0")
+    got = float(tt.delta_plus_sharp(top, eps, lam, sign))
+    if r0:
+        assert got == pytest.approx(r0[0], rel=1e-12)  # the smallest positive root
+        if sign == 1:
+            assert float(tt.delta_two(top, eps, lam)) == pytest.approx(r0[0], rel=1e-12)
+    else:
+        assert math.isinf(got)
 
 
 # ------------------------------------------------------------------ the hypothesis property test
@@ -113,17 +194,21 @@ def test_z_min_in_the_eps_interval_below_the_bounds_for_both_signs(top, eps, C, 
 
 
 @settings(derandomize=True, deadline=None, max_examples=60)
-@given(top=tops, eps=st.floats(1e-3, 0.999), C=st.floats(1.001, 20.0))
+@given(top=tops, eps=st.floats(1e-3, 0.99), C=st.floats(1.001, 20.0))
 def test_delta_plus_is_delta_two_and_the_lower_sign_bounds_are_larger(top, eps, C):
     """delta_1 is never the minimum in delta_+ (delta_2 < 2 alpha gamma lambda/(1+alpha) < delta_1),
-    delta_- is the sharp bound for the upper sign and the lower sign allows more."""
+    delta_- is the root of the printed quadratic (mpmath) and the lower sign allows more."""
     lam = C * top.lambda_thres
     d2 = float(tt.delta_two(top, eps, lam))
     assert d2 < 2 * top.alpha * top.gamma * lam / (1 + top.alpha) < float(tt.delta_one(top, lam))
     assert float(tt.delta_plus(top, eps, lam)) == d2
-    assert float(tt.delta_minus_sharp(top, eps, lam, 1)) == float(tt.delta_minus(top, eps, lam))
-    assert float(tt.delta_plus_sharp(top, eps, lam, 1)) == d2
-    assert float(tt.delta_minus_sharp(top, eps, lam, -1)) > float(tt.delta_minus(top, eps, lam))
+    # the sharp bounds are the mpmath roots of the printed quadratics (not the library's helpers)
+    (upper,) = _mp_quadratic_roots(top, eps, lam, 1, "D1")
+    (lower,) = _mp_quadratic_roots(top, eps, lam, -1, "D1")
+    assert float(tt.delta_minus(top, eps, lam)) == pytest.approx(upper, rel=1e-11)
+    assert lower > upper
+    assert float(tt.delta_minus_sharp(top, eps, lam, -1)) == pytest.approx(lower, rel=1e-11)
+    assert d2 == pytest.approx(_mp_quadratic_roots(top, eps, lam, 1, "D0")[0], rel=1e-11)
     assert float(tt.delta_plus_sharp(top, eps, lam, -1)) > d2
 
 
@@ -172,10 +257,14 @@ def test_bad_sign_delta_pole():
         tt.delta_by_bisection(EX1, 0.1, LAM1, "north")
 
 
-def test_delta_two_without_root_raises():
-    # no positive root needs lam below the threshold, which delta_two refuses first; the internal
-    # root finder reports +inf, which delta_plus_sharp returns for the lower sign at large eps.
+def test_lower_sign_bound_near_D0_is_infinite_at_large_eps():
+    # no positive root needs lam below the threshold, which delta_two refuses first; for the lower
+    # sign at large eps the quadratic has no positive root and delta_plus_sharp is +inf: z_min
+    # (from dV/dz) stays in [1 - eps, 1] however far D moves above D0 (it tends to alpha).
     assert math.isinf(float(tt.delta_plus_sharp(EX1, 0.9, LAM1, -1)))
+    assert _mp_quadratic_roots(EX1, 0.9, LAM1, -1, "D0") == []
+    far = tt.D_near_D0(EX1, LAM1, np.geomspace(1e-12, 1e3, 60) * LAM1, -1)
+    assert np.all(tt.z_min(EX1, far, LAM1) >= 1 - 0.9)
 
 
 # ------------------------------------------------------------------ the symbolic proof

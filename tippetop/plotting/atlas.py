@@ -37,6 +37,13 @@ def _colorbar(fig: Figure, mappable, ax, label: str = "") -> None:
         cb.ax.yaxis.set_minor_formatter(fmt)
 
 
+def _log_norm(values: np.ndarray) -> LogNorm | None:
+    """A log colour scale over the finite positive values, or None (linear) when there are none
+    (a grid where no run inverted: the panel then shows only its axes)."""
+    good = values[np.isfinite(values) & (values > 0)]
+    return LogNorm(vmin=float(good.min()), vmax=float(good.max())) if good.size else None
+
+
 def plot_map(atlas: Atlas, grid: str) -> Figure:
     """The atlas over ``grid`` ("mu_omega" or "alpha_gamma") in four panels: (a) the outcome of
     each run, (b) T_inv where it inverted, (c) the sign changes n_osc of theta_dot during the
@@ -61,15 +68,17 @@ def plot_map(atlas: Atlas, grid: str) -> Figure:
     shown = sorted({int(k) for k in status.ravel() if np.isfinite(k)})
     fig.legend(handles=[Patch(color=STATUS_COLOURS[k], label=STATUS_SHORT[k]) for k in shown],
                loc="outside lower center", ncols=min(len(shown), 3), title="(a) outcome of the run")
-    m1 = a1.pcolormesh(X, Y, atlas.get(grid, "T_inv"), shading="nearest", cmap="viridis", norm=LogNorm())
+    t_inv = atlas.get(grid, "T_inv")
+    m1 = a1.pcolormesh(X, Y, t_inv, shading="nearest", cmap="viridis", norm=_log_norm(t_inv))
     _colorbar(fig, m1, a1, "s")
     a1.set_title(r"(b) time of inversion $T_{\rm inv}$")
-    m2 = a2.pcolormesh(X, Y, atlas.get(grid, "n_osc"), shading="nearest", cmap="magma", norm=LogNorm())
+    n_osc = atlas.get(grid, "n_osc")
+    m2 = a2.pcolormesh(X, Y, n_osc, shading="nearest", cmap="magma", norm=_log_norm(n_osc))
     _colorbar(fig, m2, a2)
     a2.set_title(r"(c) sign changes of $\dot\theta$")
     if grid == "mu_omega":
-        ratio = atlas.get(grid, "T_inv") / atlas.get(grid, "T_upp")
-        m3 = a3.pcolormesh(X, Y, ratio, shading="nearest", cmap="cividis", norm=LogNorm())
+        ratio = t_inv / atlas.get(grid, "T_upp")
+        m3 = a3.pcolormesh(X, Y, ratio, shading="nearest", cmap="cividis", norm=_log_norm(ratio))
         _colorbar(fig, m3, a3)
         crit = atlas.criterion(grid)
         yes = crit == 1
