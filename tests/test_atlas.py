@@ -196,7 +196,8 @@ def test_plot_rational_curve_draws_the_runs_that_invert(small_atlas):
 def test_summary_counts_every_run_once(small_atlas):
     """The outcome table: per grid, the run count is the grid's size and the outcome columns add up to it."""
     table = small_atlas.summary()
-    assert table.columns[:2] == ["grid", "runs"] and set(table.columns[2:]) <= set(STATUS.values())
+    names = {v.replace("t_max", "$t_{\\max}$") for v in STATUS.values()}  # typeset in the header
+    assert table.columns[:2] == ["grid", "runs"] and set(table.columns[2:]) <= names
     sizes = [small_atlas.mu_omega.shape[0] * small_atlas.mu_omega.shape[1], small_atlas.alpha_gamma.shape[0]
              * small_atlas.alpha_gamma.shape[1], small_atlas.rational.shape[0]]
     assert [int(r[1]) for r in table.rows] == sizes == [4, 4, 2]

@@ -298,7 +298,8 @@ class Atlas:
                  "rational": "rational curve"}
         status = {g: self.get(g, "status").astype(int) for g in grids}
         seen = [k for k in STATUS if any(np.any(st == k) for st in status.values())]
-        table = Table("Runs of the atlas by outcome", ["grid", "runs"] + [STATUS[k] for k in seen])
+        table = Table("Runs of the atlas by outcome",
+                      ["grid", "runs"] + [STATUS[k].replace("t_max", "$t_{\\max}$") for k in seen])
         for g, name in grids.items():
             table.add(name, str(status[g].size), *(str(int(np.count_nonzero(status[g] == k))) for k in seen))
         return table

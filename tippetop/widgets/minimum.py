@@ -31,7 +31,7 @@ class WindowExplorer(Explorer):
             "C": ipywidgets.FloatSlider(value=C, min=1.05, max=6.0, step=0.05, description="C = λ/λ_thres"),
         }
         self._plot: WindowsPlot | None = None
-        super().__init__(controls, figsize=(7.5, 5.2), dpi=72)
+        super().__init__(controls, figsize=(7.2, 5.0), dpi=90)  # text near body size in the picture
 
     def draw(self, eps: float, C: float) -> None:
         """Redraw for 0 < ``eps`` < 1 and ``C`` > 1 (the hypotheses of Proposition 2).
