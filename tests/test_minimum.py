@@ -305,6 +305,13 @@ def test_window_figure_and_explorer():
     out = ex.update(eps=0.02, C=1.5)
     assert out is ex.figure and len(ex.figure.axes) == 3
     assert ex.png().startswith(b"\x89PNG")
+    import base64
+    import io
+
+    import PIL.Image
+
+    static = PIL.Image.open(io.BytesIO(base64.b64decode(ex._repr_mimebundle_()["image/png"])))
+    assert static.info["Tippetop-Data"] == "axes=3 empty=0"  # the site's picture says it plots data
     with pytest.raises(ValueError, match=r"C = lambda/lambda_thres must be > 1.*got C=0.9"):
         ex.draw(eps=0.1, C=0.9)
     with pytest.raises(ValueError, match=r"eps must lie in the open interval"):

@@ -3,10 +3,17 @@ minimum z_min(D) of the rational potential with the eps-intervals and the D wind
 
 from __future__ import annotations
 
+import base64
+import io
+from typing import Any
+
 import ipywidgets
+import PIL.Image
+import PIL.PngImagePlugin
 from matplotlib.ticker import MaxNLocator
 
 from ..model import TippeTop, check_finite
+from ..plotting import data_summary
 from ..plotting.minimum import WindowsPlot, window_axes
 from . import Explorer
 
@@ -56,3 +63,15 @@ class WindowExplorer(Explorer):
                 ax.yaxis.set_label_coords(-0.07 if ax is axes[0] else -0.12, 0.5)
             self._plot = WindowsPlot(axes, n=160, with_key=False)
         self._plot.update(self.top, eps, C * self.top.lambda_thres)
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
+        """The widget bundle, its static PNG carrying the ``Tippetop-Data`` chunk of
+        :func:`tippetop.plotting.data_summary` (as figures do), so the site's test can see it plots data."""
+        bundle = super()._repr_mimebundle_(**kwargs)
+        info = PIL.PngImagePlugin.PngInfo()
+        info.add_text("Tippetop-Data", data_summary(self.figure))
+        buf = io.BytesIO()
+        with PIL.Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))) as im:
+            im.save(buf, format="png", pnginfo=info)
+        bundle["image/png"] = base64.b64encode(buf.getvalue()).decode("ascii")
+        return bundle
