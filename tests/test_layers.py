@@ -17,7 +17,7 @@ LAYERS = {
     "model": 0, "checks": 0, "ledger": 0, "symbolic": 0,
     "integrals": 1,
     "dynamics": 2,
-    "vector_model": 3, "rolling": 3, "potential": 3,
+    "vector_model": 3, "rolling": 3, "potential": 3, "engine": 3,
     "minimum": 4, "period": 4, "oscillation": 4,
     "atlas": 5,
     "plotting": 6,

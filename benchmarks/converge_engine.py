@@ -1,0 +1,87 @@
+"""Convergence of the MuJoCo tippe top (tippetop.engine) as the timestep and the contact softness
+shrink (issue 17). Prints two markdown tables:
+
+1. mu = 0, Fig. 3's start of Example 1 (theta(0) = 0.1 rad, omega3(0) = 155 rad/s), 2 s:
+   max |theta_MuJoCo - theta_simulate| against tippetop.simulate (the paper's equations, which are
+   exact for mu = 0 up to rtol 1e-10), and the relative drift of Jellett's lambda;
+2. mu = 0.3, the same start, 12 s: the relative drift of lambda, the relative change of MuJoCo's
+   energy, the largest gliding speed, the inversion time (first step with theta >= pi/2), and
+   max |delta theta| over 2 s and 12 s against the finest run of the table.
+
+The contact time constant tau is solref[0], d is solimp's d_min = d_max; everything else is the
+engine's default (Newton, elliptic cone, RK4). Run from the repository root:
+
+    python benchmarks/converge_engine.py
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+import tippetop
+from tippetop.engine import simulate_mujoco
+
+TOP = tippetop.TippeTop.example1()
+START = {"theta0": 0.1, "omega3_0": 155.0}
+
+
+def _settings(dt, tau_steps, d):
+    return {"timestep": dt, "solref": (tau_steps * dt, 1.0), "solimp": (d, d, 0.001, 0.5, 2.0)}
+
+
+ROWS = [  # (timestep, tau in timesteps, d)
+    (2e-4, 2, 0.9999),
+    (1e-4, 2, 0.9999),
+    (5e-5, 2, 0.9999),
+    (2.5e-5, 2, 0.9999),
+    (5e-5, 8, 0.9999),
+    (5e-5, 32, 0.9999),
+    (5e-5, 2, 0.99),
+    (5e-5, 2, 0.9),
+]
+
+
+def frictionless() -> None:
+    ref = tippetop.simulate(TOP, 0.0, START["theta0"], START["omega3_0"], 2.0)
+    print("| timestep (s) | tau (s) | d | max abs dtheta, 2 s (rad) | max rel lambda drift | max penetration (m) | wall (s) |")
+    print("|---|---|---|---|---|---|---|")
+    for dt, k, d in ROWS:
+        t0 = time.perf_counter()
+        run = simulate_mujoco(TOP, 0.0, START["theta0"], START["omega3_0"], 2.0, **_settings(dt, k, d))
+        wall = time.perf_counter() - t0
+        dth = np.max(np.abs(run.theta - ref.theta))
+        lam = np.max(np.abs(run.jellett / run.jellett[0] - 1))
+        print(f"| {dt:.3g} | {k * dt:.3g} | {d} | {dth:.2e} | {lam:.2e} | {run.penetration.max():.2e} | {wall:.1f} |",
+              flush=True)
+
+
+def coulomb() -> None:
+    runs = {}
+    for dt, k, d in ROWS:
+        t0 = time.perf_counter()
+        runs[(dt, k, d)] = (simulate_mujoco(TOP, 0.3, START["theta0"], START["omega3_0"], 12.0, **_settings(dt, k, d)),
+                            time.perf_counter() - t0)
+    finest = runs[(2.5e-5, 2, 0.9999)][0]
+    two = finest.t <= 2.0
+    print("| timestep (s) | tau (s) | d | max rel lambda drift, 12 s | rel energy change | max gliding speed (m/s) "
+          "| inversion time (s) | max abs dtheta vs finest, 2 s | 12 s | wall (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for (dt, k, d), (run, wall) in runs.items():
+        lam = np.max(np.abs(run.jellett / run.jellett[0] - 1))
+        dE = run.energy[-1] / run.energy[0] - 1
+        inv = "none by 12 s" if run.inversion_time is None else f"{run.inversion_time:.5f}"
+        d2 = np.max(np.abs(run.theta[two] - finest.theta[two]))
+        d12 = np.max(np.abs(run.theta - finest.theta))
+        print(f"| {dt:.3g} | {k * dt:.3g} | {d} | {lam:.2e} | {dE:.2e} | {run.gliding_speed.max():.2e} | {inv} "
+              f"| {d2:.2e} | {d12:.2e} | {wall:.1f} |", flush=True)
+
+
+if __name__ == "__main__":
+    print(f"MuJoCo {__import__('mujoco').__version__}; Example 1, theta(0) = {START['theta0']}, "
+          f"omega3(0) = {START['omega3_0']} rad/s, pi/2 = {math.pi / 2:.6f}\n")
+    frictionless()
+    print()
+    coulomb()

@@ -1,0 +1,422 @@
+"""The same tippe top in an independent engine, MuJoCo (issue 17): :func:`mjcf` writes the MJCF
+model of any :class:`~tippetop.model.TippeTop`, :func:`simulate_mujoco` runs it from the state
+that :func:`tippetop.dynamics.simulate` starts from and returns a :class:`MujocoRun`.
+
+The model (Section 2 of the paper)
+----------------------------------
+One free body whose frame sits at the centre of mass CM with its z axis along the symmetry axis
+3-hat; mass m and principal moments (I1, I1, I3) about CM (``<inertial>``, so MuJoCo computes no
+inertia from the geometry). The collision geometry is a sphere of radius R centred at the geometric
+centre O = CM + alpha R 3-hat: the vector from CM to the lowest point A = O - R z-hat is then
+a = R (alpha 3-hat - z-hat), the paper's (TT_diagram_3). The plane z = 0 is the table; gravity is
+-g z-hat. The one contact is an explicit ``<pair>`` (the geoms themselves collide with nothing)
+with ``condim=3`` and friction (mu, mu) in the two tangent directions: Coulomb's law
+|F_t| <= mu g_n, no torsional and no rolling friction, as in the paper's model; with mu = 0 it has
+``condim=1`` (normal force only).
+
+Contact settings (the defaults of :func:`mjcf` and :func:`simulate_mujoco`; see CONVERGED)
+------------------------------------------------------------------------------------------
+MuJoCo's contacts are soft: the constraint force drives the penetration r towards
+a_ref = -b r' - k r with k = 1/(d_max^2 tau^2 zeta^2), b = 2/(d_max tau), where
+``solref = (tau, zeta)`` (time constant, damping ratio) and the impedance d of
+``solimp = (d_min, d_max, width, mid, power)`` mixes that reference with the unconstrained motion
+(d -> 1 is a hard contact; MuJoCo caps d at 0.9999). A resting top penetrates by about
+(1 - d)/d g/k. The settings used here:
+
+- ``solver="Newton"``, ``cone="elliptic"`` (the exact circular Coulomb cone; the pyramidal cone
+  is a 4-sided polygon that makes the friction anisotropic), ``impratio=1``, no noslip iterations;
+- ``solimp = (0.9999, 0.9999, 0.001, 0.5, 2)``: d = 0.9999 everywhere, the stiffest MuJoCo allows;
+- ``solref = (tau, 1)`` with tau = 2 timestep (MuJoCo's own floor, ``refsafe``), critically damped;
+- ``integrator="RK4"``; solver ``tolerance=1e-12``, ``iterations=100``;
+- ``timestep`` as in CONVERGED.
+
+The convergence of theta(t) and of lambda with the timestep and the softness is measured by
+:func:`convergence_table` (reported in issue 17; its numbers are in the module's tests).
+
+State conversion
+----------------
+The library's state is (theta, theta_dot, phi_dot, omega3, nu_x, nu_y) with phi = 0 and the top
+touching the plane. The Euler angles are those of Section 2: the body frame is
+Rz(phi) Ry(theta) Rz(psi) of the world frame, so with phi = psi = 0 the body quaternion is
+(cos theta/2, 0, sin theta/2, 0), the body axes are (1-hat, 2-hat, 3-hat) and the body angular
+velocity is omega = (-phi_dot sin theta, theta_dot, omega3). The CM sits at height
+R (1 - alpha cos theta) (A on the plane) and moves with s' = v_A - omega x a, where the gliding
+velocity v_A = nu_x x-hat + nu_y y-hat is horizontal. MuJoCo's free joint takes qpos =
+(CM position, quaternion) and qvel = (CM velocity in the world frame, angular velocity in the body
+frame).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .model import TippeTop, check_finite, check_positive
+
+__all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "simulate_mujoco"]
+
+FloatArray = NDArray[np.float64]
+
+CONES = ("elliptic", "pyramidal")
+SOLVERS = ("Newton", "CG", "PGS")
+INTEGRATORS = ("RK4", "Euler", "implicit", "implicitfast")
+
+#: the settings chosen from the convergence table (see the module docstring)
+CONVERGED = {"timestep": 1e-5}
+_DEFAULT_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+_ZHAT = np.array([0.0, 0.0, 1.0])
+
+
+def _import_mujoco():
+    try:
+        import mujoco
+    except ImportError as exc:  # pragma: no cover - mujoco is a dependency
+        raise ImportError("tippetop.engine needs the mujoco package (pip install mujoco)") from exc
+    return mujoco
+
+
+def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {choices!r}; got {name}={value!r}")
+    return value
+
+
+def _check_top(top: TippeTop) -> None:
+    if not isinstance(top, TippeTop):
+        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule: ValueError
+
+
+def _check_mu(mu: float) -> float:
+    mu = check_finite("mu", mu)
+    if mu < 0:
+        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
+    return mu
+
+
+def _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
+                      tolerance, iterations):
+    """The checked contact and solver settings as a dict (the values written into the MJCF)."""
+    timestep = check_positive("timestep", timestep)
+    if timestep > 1e-3:
+        raise ValueError(f"timestep must lie in (0, 1e-3] s (the top spins at ~100 rad/s); got timestep={timestep!r}")
+    if solref is None:
+        solref = (2.0 * timestep, 1.0)
+    try:
+        tau, zeta = (float(v) for v in solref)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"solref must be a pair (timeconst, dampratio); got solref={solref!r}") from exc
+    if not (math.isfinite(tau) and tau >= 2.0 * timestep * (1 - 1e-12)):
+        raise ValueError(
+            f"solref[0] (the contact time constant) must be finite and >= 2 timestep = {2 * timestep!r} s "
+            f"(below it MuJoCo silently raises it to 2 timestep); got solref={solref!r}"
+        )
+    if not (math.isfinite(zeta) and zeta > 0):
+        raise ValueError(f"solref[1] (the damping ratio) must be finite and > 0; got solref={solref!r}")
+    try:
+        imp = tuple(float(v) for v in solimp)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"solimp must be 5 numbers (dmin, dmax, width, mid, power); got solimp={solimp!r}") from exc
+    if len(imp) != 5:
+        raise ValueError(f"solimp must be 5 numbers (dmin, dmax, width, mid, power); got solimp={solimp!r}")
+    dmin, dmax, width, mid, power = imp
+    if not (1e-4 <= dmin <= 0.9999 and 1e-4 <= dmax <= 0.9999):
+        raise ValueError(f"solimp dmin and dmax must lie in [0.0001, 0.9999] (MuJoCo clamps outside); got solimp={solimp!r}")
+    if not (math.isfinite(width) and width > 0 and 0 < mid < 1 and math.isfinite(power) and power >= 1):
+        raise ValueError(f"solimp needs width > 0, 0 < mid < 1 and power >= 1; got solimp={solimp!r}")
+    impratio = check_positive("impratio", impratio)
+    tolerance = check_positive("tolerance", tolerance)
+    for name, v in (("noslip_iterations", noslip_iterations), ("iterations", iterations)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (0 if name == "noslip_iterations" else 1):
+            lo = 0 if name == "noslip_iterations" else 1
+            raise ValueError(f"{name} must be an integer >= {lo}; got {name}={v!r}")
+    return {
+        "timestep": timestep,
+        "solref": (tau, zeta),
+        "solimp": imp,
+        "cone": _check_choice("cone", cone, CONES),
+        "solver": _check_choice("solver", solver, SOLVERS),
+        "integrator": _check_choice("integrator", integrator, INTEGRATORS),
+        "impratio": impratio,
+        "noslip_iterations": int(noslip_iterations),
+        "tolerance": tolerance,
+        "iterations": int(iterations),
+    }
+
+
+def mjcf(
+    top: TippeTop,
+    mu: float,
+    *,
+    timestep: float = CONVERGED["timestep"],
+    solref: tuple[float, float] | None = None,
+    solimp: tuple[float, ...] = _DEFAULT_SOLIMP,
+    cone: str = "elliptic",
+    solver: str = "Newton",
+    integrator: str = "RK4",
+    impratio: float = 1.0,
+    noslip_iterations: int = 0,
+    tolerance: float = 1e-12,
+    iterations: int = 100,
+) -> str:
+    """The MJCF (MuJoCo XML) model of ``top`` on a plane with Coulomb friction ``mu`` (Section 2's
+    sphere, CM alpha R below the centre O along 3-hat, a = R (alpha 3-hat - z-hat)).
+
+    ``solref`` defaults to (2 timestep, 1); the other settings are described in the module
+    docstring. Raises ``ValueError`` for a bad top, mu or setting."""
+    _check_top(top)
+    mu = _check_mu(mu)
+    return _write_mjcf(top, mu, _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio,
+                                                  noslip_iterations, tolerance, iterations))
+
+
+def _write_mjcf(top: TippeTop, mu: float, s: dict) -> str:
+    """The MJCF text of checked inputs (see :func:`mjcf`)."""
+    R, a = top.R, top.alpha
+    condim = 1 if mu == 0 else 3
+    solref_s = " ".join(repr(v) for v in s["solref"])
+    solimp_s = " ".join(repr(v) for v in s["solimp"])
+    return f"""<mujoco model="tippetop">
+  <compiler inertiafromgeom="false" angle="radian"/>
+  <option timestep="{s['timestep']!r}" gravity="0 0 {-top.g!r}" integrator="{s['integrator']}" cone="{s['cone']}"
+          solver="{s['solver']}" impratio="{s['impratio']!r}" noslip_iterations="{s['noslip_iterations']}"
+          tolerance="{s['tolerance']!r}" iterations="{s['iterations']}">
+    <flag energy="enable"/>
+  </option>
+  <worldbody>
+    <geom name="table" type="plane" size="0 0 1" contype="0" conaffinity="0"/>
+    <body name="top">
+      <freejoint name="free"/>
+      <inertial pos="0 0 0" mass="{top.m!r}" diaginertia="{top.I1!r} {top.I1!r} {top.I3!r}"/>
+      <geom name="sphere" type="sphere" size="{R!r}" pos="0 0 {a * R!r}" contype="0" conaffinity="0"/>
+    </body>
+  </worldbody>
+  <contact>
+    <pair geom1="table" geom2="sphere" condim="{condim}" friction="{mu!r} {mu!r} 0 0 0"
+          solref="{solref_s}" solimp="{solimp_s}" margin="0" gap="0"/>
+  </contact>
+</mujoco>
+"""
+
+
+def initial_state(
+    top: TippeTop,
+    theta0: float,
+    omega3_0: float,
+    theta_dot0: float = 0.0,
+    phi_dot0: float = 0.0,
+    nu_x0: float = 0.0,
+    nu_y0: float = 0.0,
+) -> tuple[FloatArray, FloatArray]:
+    """MuJoCo's free-joint ``(qpos, qvel)`` of the library's initial state (see the module docstring):
+    phi = psi = 0, A on the plane, body angular velocity (-phi_dot sin theta, theta_dot, omega3) and
+    CM velocity v_A - omega x a with v_A = (nu_x, nu_y, 0)."""
+    _check_top(top)
+    theta0 = check_finite("theta0", theta0)
+    if not 0.0 < theta0 < math.pi:
+        raise ValueError(f"theta0 must lie in the open interval (0, pi); got theta0={theta0!r}")
+    w3, thd, phd, nx, ny = (check_finite(n, v) for n, v in (("omega3_0", omega3_0), ("theta_dot0", theta_dot0),
+                                                           ("phi_dot0", phi_dot0), ("nu_x0", nu_x0), ("nu_y0", nu_y0)))
+    s, c = math.sin(theta0), math.cos(theta0)
+    rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])  # Ry(theta): columns 1-hat, 2-hat, 3-hat
+    w_body = np.array([-phd * s, thd, w3])
+    a = top.R * (top.alpha * rot[:, 2] - _ZHAT)
+    v_cm = np.array([nx, ny, 0.0]) - np.cross(rot @ w_body, a)
+    qpos = np.array([0.0, 0.0, -a[2], math.cos(theta0 / 2), 0.0, math.sin(theta0 / 2), 0.0])
+    qvel = np.concatenate([v_cm, w_body])
+    return qpos, qvel
+
+
+def _quat_to_mat(q: FloatArray) -> FloatArray:
+    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4) in MuJoCo's (w, x, y, z) order."""
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    w, x, y, z = q.T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
+        ],
+        axis=1,
+    )
+
+
+def paper_state(top: TippeTop, qpos: FloatArray, qvel: FloatArray) -> dict[str, FloatArray]:
+    """The paper's variables of MuJoCo free-joint states ``qpos`` (n, 7), ``qvel`` (n, 6):
+    theta, phi (unwrapped), theta_dot, phi_dot, omega3, nu_x, nu_y (v_A = s' + omega x a at the
+    lowest point A = O - R z-hat, in the x-hat, y-hat frame), the gliding speed |v_A| and
+    Jellett's lambda = -L.a, computed from the vectors (no Euler angles)."""
+    qpos = np.atleast_2d(np.asarray(qpos, dtype=float))
+    qvel = np.atleast_2d(np.asarray(qvel, dtype=float))
+    M = _quat_to_mat(qpos[:, 3:7])
+    e3 = M[:, :, 2]
+    theta = np.arccos(np.clip(e3[:, 2], -1.0, 1.0))
+    phi = np.unwrap(np.arctan2(e3[:, 1], e3[:, 0]))
+    w_body = qvel[:, 3:6]
+    w = np.einsum("nij,nj->ni", M, w_body)
+    L = np.einsum("nij,nj->ni", M, w_body * np.array([top.I1, top.I1, top.I3]))
+    a = top.R * (top.alpha * e3 - _ZHAT)
+    vA = qvel[:, 0:3] + np.cross(w, a)
+    cp, sp = np.cos(phi), np.sin(phi)
+    xhat = np.stack([cp, sp, np.zeros_like(cp)], axis=1)
+    yhat = np.stack([-sp, cp, np.zeros_like(cp)], axis=1)
+    one = np.cos(theta)[:, None] * xhat - np.sin(theta)[:, None] * _ZHAT
+    with np.errstate(divide="ignore", invalid="ignore"):
+        phi_dot = -np.einsum("ni,ni->n", w, one) / np.sin(theta)
+    return {
+        "theta": theta,
+        "phi": phi,
+        "theta_dot": np.einsum("ni,ni->n", w, yhat),
+        "phi_dot": phi_dot,
+        "omega3": np.einsum("ni,ni->n", w, e3),
+        "nu_x": np.einsum("ni,ni->n", vA, xhat),
+        "nu_y": np.einsum("ni,ni->n", vA, yhat),
+        "gliding_speed": np.linalg.norm(vA[:, :2], axis=1),
+        "jellett": -np.einsum("ni,ni->n", L, a),
+    }
+
+
+@dataclass(frozen=True)
+class MujocoRun:
+    """A MuJoCo run sampled at ``t``: the paper's variables (see :func:`paper_state`), the normal
+    force g_n and penetration depth of the contact (0 when there is none), and MuJoCo's own energy
+    (kinetic + m g z_CM, from ``mjData.energy``).
+
+    ``inversion_time`` is the time of the first MuJoCo step at which theta >= pi/2 (None if theta
+    stays below), found at the resolution of one timestep from MuJoCo's own states;
+    ``info`` records the settings, the model XML and the number of steps."""
+
+    top: TippeTop
+    mu: float
+    t: FloatArray
+    theta: FloatArray
+    phi: FloatArray
+    theta_dot: FloatArray
+    phi_dot: FloatArray
+    omega3: FloatArray
+    nu_x: FloatArray
+    nu_y: FloatArray
+    gliding_speed: FloatArray = field(repr=False)
+    normal_force: FloatArray = field(repr=False)
+    penetration: FloatArray = field(repr=False)
+    jellett: FloatArray = field(repr=False)
+    energy: FloatArray = field(repr=False)
+    inversion_time: float | None = None
+    info: dict = field(default_factory=dict, repr=False, compare=False)
+
+
+def _inverted(qpos: FloatArray) -> bool:
+    """theta >= pi/2 for a free-joint qpos: 3-hat_z = 1 - 2 (x^2 + y^2) / |q|^2 <= 0."""
+    q = qpos[3:7]
+    return bool(2.0 * (q[1] * q[1] + q[2] * q[2]) >= q @ q)
+
+
+def _record(mujoco, model, data, force6):
+    """(qpos, qvel, g_n, penetration, energy) of the current state; recomputes the forward dynamics
+    so that the contact force is that of this state."""
+    mujoco.mj_forward(model, data)
+    gn = 0.0
+    depth = 0.0
+    for i in range(data.ncon):
+        mujoco.mj_contactForce(model, data, i, force6)
+        gn += force6[0]
+        depth = max(depth, -data.contact[i].dist)
+    return data.qpos.copy(), data.qvel.copy(), gn, depth, data.energy[0] + data.energy[1]
+
+
+def simulate_mujoco(
+    top: TippeTop,
+    mu: float,
+    theta0: float,
+    omega3_0: float,
+    t_end: float,
+    theta_dot0: float = 0.0,
+    phi_dot0: float = 0.0,
+    nu_x0: float = 0.0,
+    nu_y0: float = 0.0,
+    *,
+    timestep: float = CONVERGED["timestep"],
+    dt_out: float = 1e-3,
+    solref: tuple[float, float] | None = None,
+    solimp: tuple[float, ...] = _DEFAULT_SOLIMP,
+    cone: str = "elliptic",
+    solver: str = "Newton",
+    integrator: str = "RK4",
+    impratio: float = 1.0,
+    noslip_iterations: int = 0,
+    tolerance: float = 1e-12,
+    iterations: int = 100,
+) -> MujocoRun:
+    """Run the MJCF model of ``top`` (:func:`mjcf`, settings passed on) from the initial state of
+    :func:`tippetop.dynamics.simulate` (same arguments) to ``t_end``, sampled every ``dt_out``
+    (a whole multiple of ``timestep``) and at ``t_end``. ``ValueError`` for bad input."""
+    mujoco = _import_mujoco()
+    _check_top(top)
+    mu = _check_mu(mu)
+    settings = _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
+                                 tolerance, iterations)
+    xml = _write_mjcf(top, mu, settings)
+    qpos0, qvel0 = initial_state(top, theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
+    t_end = check_positive("t_end", t_end)
+    dt_out = check_positive("dt_out", dt_out)
+    per = round(dt_out / timestep)
+    if per < 1 or abs(per * timestep - dt_out) > 1e-9 * dt_out:
+        raise ValueError(
+            f"dt_out must be a whole multiple of timestep = {timestep!r} s; got dt_out={dt_out!r}"
+        )
+    n_steps = round(t_end / timestep)
+    if abs(n_steps * timestep - t_end) > 1e-9 * t_end or n_steps < 1:
+        raise ValueError(f"t_end must be a whole multiple of timestep = {timestep!r} s; got t_end={t_end!r}")
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos0
+    data.qvel[:] = qvel0
+    force6 = np.zeros(6)
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    saved = np.empty(mujoco.mj_stateSize(model, spec))
+    marks = list(range(0, n_steps, per)) + [n_steps]
+    rows = [_record(mujoco, model, data, force6)]
+    inversion_step = None
+    watch = float(theta0) < math.pi / 2  # look for the first step with theta >= pi/2
+    for k0, k1 in itertools.pairwise(marks):
+        if watch:
+            mujoco.mj_getState(model, data, saved, spec)
+        mujoco.mj_step(model, data, k1 - k0)
+        if watch and _inverted(data.qpos):
+            # replay the chunk one step at a time from MuJoCo's saved state (deterministic)
+            mujoco.mj_setState(model, data, saved, spec)
+            for j in range(k0, k1):
+                mujoco.mj_step(model, data, 1)
+                if _inverted(data.qpos):
+                    inversion_step = j + 1
+                    mujoco.mj_step(model, data, k1 - j - 1)
+                    break
+            watch = False
+        rows.append(_record(mujoco, model, data, force6))
+    qpos = np.array([r[0] for r in rows])
+    qvel = np.array([r[1] for r in rows])
+    t = np.array(marks, dtype=float) * timestep
+    t[-1] = t_end
+    st = paper_state(top, qpos, qvel)
+    info = {
+        "engine": f"MuJoCo {mujoco.__version__}",
+        "settings": settings,
+        "nsteps": n_steps,
+        "xml": xml,
+        "qpos": qpos,
+        "qvel": qvel,
+    }
+    return MujocoRun(
+        top=top,
+        mu=mu,
+        t=t,
+        **st,
+        normal_force=np.array([r[2] for r in rows]),
+        penetration=np.array([r[3] for r in rows]),
+        energy=np.array([r[4] for r in rows]),
+        inversion_time=None if inversion_step is None else inversion_step * timestep,
+        info=info,
+    )
