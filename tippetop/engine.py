@@ -55,6 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from .dynamics import SimulationError, output_times
 from .model import TippeTop, check_finite, check_positive
 
 __all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "simulate_mujoco"]
@@ -66,7 +67,7 @@ SOLVERS = ("Newton", "CG", "PGS")
 INTEGRATORS = ("RK4", "Euler", "implicit", "implicitfast")
 
 #: the settings chosen from the convergence table (see the module docstring)
-CONVERGED = {"timestep": 1e-5}
+CONVERGED = {"timestep": 5e-5}
 _DEFAULT_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 _ZHAT = np.array([0.0, 0.0, 1.0])
 
@@ -282,7 +283,8 @@ def paper_state(top: TippeTop, qpos: FloatArray, qvel: FloatArray) -> dict[str, 
 @dataclass(frozen=True)
 class MujocoRun:
     """A MuJoCo run sampled at ``t``: the paper's variables (see :func:`paper_state`), the normal
-    force g_n and penetration depth of the contact (0 when there is none), and MuJoCo's own energy
+    force g_n, the size |F_t| of the friction force and the penetration depth of the contact (0 when
+    there is none), and MuJoCo's own energy
     (kinetic + m g z_CM, from ``mjData.energy``).
 
     ``inversion_time`` is the time of the first MuJoCo step at which theta >= pi/2 (None if theta
@@ -301,6 +303,7 @@ class MujocoRun:
     nu_y: FloatArray
     gliding_speed: FloatArray = field(repr=False)
     normal_force: FloatArray = field(repr=False)
+    friction_force: FloatArray = field(repr=False)
     penetration: FloatArray = field(repr=False)
     jellett: FloatArray = field(repr=False)
     energy: FloatArray = field(repr=False)
@@ -314,17 +317,27 @@ def _inverted(qpos: FloatArray) -> bool:
     return bool(2.0 * (q[1] * q[1] + q[2] * q[2]) >= q @ q)
 
 
+def _check_warnings(mujoco, data, t: float) -> None:
+    """Raise SimulationError if MuJoCo met a non-finite or huge acceleration: it then resets the
+    state silently, and the run would go on from the initial state."""
+    for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL):
+        if data.warning[w].number:
+            raise SimulationError(f"MuJoCo reported {w.name} (unstable step; try a smaller timestep)", t)
+
+
 def _record(mujoco, model, data, force6):
     """(qpos, qvel, g_n, penetration, energy) of the current state; recomputes the forward dynamics
     so that the contact force is that of this state."""
     mujoco.mj_forward(model, data)
     gn = 0.0
+    ft = 0.0
     depth = 0.0
     for i in range(data.ncon):
-        mujoco.mj_contactForce(model, data, i, force6)
+        mujoco.mj_contactForce(model, data, i, force6)  # (normal, tangent 1, tangent 2, torques) in the contact frame
         gn += force6[0]
+        ft += math.hypot(force6[1], force6[2])
         depth = max(depth, -data.contact[i].dist)
-    return data.qpos.copy(), data.qvel.copy(), gn, depth, data.energy[0] + data.energy[1]
+    return data.qpos.copy(), data.qvel.copy(), gn, ft, depth, data.energy[0] + data.energy[1]
 
 
 def simulate_mujoco(
@@ -385,6 +398,7 @@ def simulate_mujoco(
         if watch:
             mujoco.mj_getState(model, data, saved, spec)
         mujoco.mj_step(model, data, k1 - k0)
+        _check_warnings(mujoco, data, k1 * timestep)
         if watch and _inverted(data.qpos):
             # replay the chunk one step at a time from MuJoCo's saved state (deterministic)
             mujoco.mj_setState(model, data, saved, spec)
@@ -398,8 +412,9 @@ def simulate_mujoco(
         rows.append(_record(mujoco, model, data, force6))
     qpos = np.array([r[0] for r in rows])
     qvel = np.array([r[1] for r in rows])
-    t = np.array(marks, dtype=float) * timestep
-    t[-1] = t_end
+    t = output_times(t_end, dt_out)  # the library's grid: k dt_out (= MuJoCo's k per timestep up to rounding)
+    if t.size != len(marks):  # pragma: no cover - guarded by the whole-multiple checks above
+        raise RuntimeError(f"output grid mismatch: {t.size} times, {len(marks)} samples")
     st = paper_state(top, qpos, qvel)
     info = {
         "engine": f"MuJoCo {mujoco.__version__}",
@@ -415,8 +430,9 @@ def simulate_mujoco(
         t=t,
         **st,
         normal_force=np.array([r[2] for r in rows]),
-        penetration=np.array([r[3] for r in rows]),
-        energy=np.array([r[4] for r in rows]),
+        friction_force=np.array([r[3] for r in rows]),
+        penetration=np.array([r[4] for r in rows]),
+        energy=np.array([r[5] for r in rows]),
         inversion_time=None if inversion_step is None else inversion_step * timestep,
         info=info,
     )
