@@ -30,8 +30,50 @@ a_ref = -b r' - k r with k = 1/(d_max^2 tau^2 zeta^2), b = 2/(d_max tau), where
 - ``integrator="RK4"``; solver ``tolerance=1e-12``, ``iterations=100``;
 - ``timestep`` as in CONVERGED.
 
-The convergence of theta(t) and of lambda with the timestep and the softness is measured by
-:func:`convergence_table` (reported in issue 17; its numbers are in the module's tests).
+Convergence (``benchmarks/converge_engine.py``, MuJoCo 4.0.1, Example 1 from Fig. 3's start
+theta(0) = 0.1 rad, omega3(0) = 155 rad/s; tau = solref[0], d = d_min = d_max):
+
+=========  ========  ======  ====================  ===========  =======================  ==============
+timestep   tau       d       mu = 0, 2 s:          mu = 0.3, 12 s:
+                             max |dtheta| vs       lambda       max gliding speed,       inversion
+                             ``simulate`` (rad)    rel. drift   energy change            (theta = pi/2)
+=========  ========  ======  ====================  ===========  =======================  ==============
+2e-4       4e-4      0.9999  2.2e-6                5.3e-5       1.1 m/s, -62 %           4.025 s
+1e-4       2e-4      0.9999  5.6e-7                2.9e-5       1.0 m/s, -62 %           7.1205 s
+5e-5       1e-4      0.9999  1.4e-7                1.8e-9       4.8e-4 m/s, -0.056 %     none by 12 s
+2.5e-5     5e-5      0.9999  3.7e-8                1.8e-10      2.5e-5 m/s, -0.00089 %   none by 12 s
+5e-5       4e-4      0.9999  2.3e-6                2.5e-5       1.1 m/s, -62 %           4.0966 s
+5e-5       1.6e-3    0.9999  3.4e-5                1.2e-4       1.1 m/s, -62 %           1.7655 s
+5e-5       1e-4      0.99    1.4e-7                9.8e-10      4.5e-4 m/s, -0.049 %     none by 12 s
+5e-5       1e-4      0.9     1.5e-7                1.6e-9       2.3e-4 m/s, -0.028 %     none by 12 s
+=========  ========  ======  ====================  ===========  =======================  ==============
+
+At mu = 0.3, theta(t) over 2 s differs from the finest row's by 2.8e-4 rad at timestep 5e-5 s
+(1.3e-3 at 1e-4, 7.7e-3 at 2e-4). The chosen settings, :data:`CONVERGED`, are timestep 5e-5 s with
+tau = 1e-4 s and d = 0.9999: the frictionless theta agrees with the paper's equations to 1.4e-7 rad
+(the target is 2e-4), lambda drifts by 1.8e-9 (target 1e-6), and theta over 2 s at mu = 0.3 is
+within 2.8e-4 rad of the run with half the timestep. A 12 s run costs about 240 000 steps
+(~20 us each: RK4 solves the contact four times a step).
+
+What limits the agreement (measured in the table):
+
+- at mu = 0 the difference from the paper's rigid contact is the soft contact's lag: it scales as
+  tau^2 (1.4e-7, 2.3e-6, 3.4e-5 rad for tau = 1e-4, 4e-4, 1.6e-3 s at one timestep; the same
+  2.2e-6 rad for tau = 4e-4 s at timesteps 2e-4 and 5e-5 s), not with the timestep or the impedance
+  d (0.9 to 0.9999 change it by < 5 %);
+- at mu = 0.3 from Fig. 3's start (no gliding, v_A = 0) MuJoCo's Coulomb friction holds the top in
+  rolling: it does not glide but creeps, |v_A| ~ 1e-5 to 5e-4 m/s, at a speed set by the contact
+  softness (friction's reference dynamics share solref). The creep dissipates energy and so drives
+  the paper's mechanism at a rate set by tau: the top inverts at 1.8 s (tau = 1.6e-3 s), 4.0-4.1 s
+  (tau = 4e-4 s, either timestep) and 7.1 s (tau = 2e-4 s), and not within 12 s for tau <= 1e-4 s.
+  MuJoCo's inversion time from a rolling start is therefore a property of its soft contact and
+  does not converge; as the contact hardens the top keeps rolling. The same holds for Cohen's top
+  (omega3(0) = 100 rad/s): no inversion within 12 s at timesteps 5e-5 and 2.5e-5 s.
+- lambda is conserved to 2e-9 while the top rolls or creeps; it drifts by 3e-5 to 1.2e-4 only in
+  the softer runs that glide at ~1 m/s through the inversion. The cause was not isolated; candidates
+  are that MuJoCo applies the friction at the middle of the penetration rather than at A (which
+  breaks lambda's conservation by a term proportional to the depth) and the timestep error of a
+  gliding contact.
 
 State conversion
 ----------------
@@ -66,7 +108,8 @@ CONES = ("elliptic", "pyramidal")
 SOLVERS = ("Newton", "CG", "PGS")
 INTEGRATORS = ("RK4", "Euler", "implicit", "implicitfast")
 
-#: the settings chosen from the convergence table (see the module docstring)
+#: the settings chosen from the convergence table (see the module docstring); solref defaults to
+#: (2 timestep, 1) = (1e-4 s, 1) and solimp to d = 0.9999
 CONVERGED = {"timestep": 5e-5}
 _DEFAULT_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 _ZHAT = np.array([0.0, 0.0, 1.0])
