@@ -9,7 +9,14 @@ shrink (issue 17). Prints two markdown tables:
    max |delta theta| over 2 s and 12 s against the finest run of the table.
 
 The contact time constant tau is solref[0], d is solimp's d_min = d_max; everything else is the
-engine's default (Newton, elliptic cone, RK4). Run from the repository root:
+engine's default (Newton, elliptic cone, RK4).
+
+3. the budget of lambda's drift in a soft run that inverts (timestep 2e-4 s, tau = 4e-4 s, mu = 0.3,
+   12 s): the drift against the integral of -(a' x F).a, the torque about CM of MuJoCo's contact
+   force F applied at MuJoCo's contact point (the middle of the penetration, CM + a') rather than at
+   the paper's A = CM + a. If they agree, that offset is what breaks lambda.
+
+Run from the repository root:
 
     python benchmarks/converge_engine.py
 """
@@ -19,10 +26,11 @@ from __future__ import annotations
 import math
 import time
 
+import mujoco
 import numpy as np
 
 import tippetop
-from tippetop.engine import simulate_mujoco
+from tippetop.engine import initial_state, mjcf, paper_state, simulate_mujoco
 
 TOP = tippetop.TippeTop.example1()
 START = {"theta0": 0.1, "omega3_0": 155.0}
@@ -79,9 +87,40 @@ def coulomb() -> None:
               f"| {d2:.2e} | {d12:.2e} | {wall:.1f} |", flush=True)
 
 
+def jellett_budget(dt: float = 2e-4, tau: float = 4e-4, t_end: float = 12.0) -> None:
+    model = mujoco.MjModel.from_xml_string(mjcf(TOP, 0.3, timestep=dt, solref=(tau, 1.0)))
+    data = mujoco.MjData(model)
+    data.qpos[:], data.qvel[:] = initial_state(TOP, START["theta0"], START["omega3_0"])
+    body = model.body("top").id
+    f6 = np.zeros(6)
+    n = round(t_end / dt)
+    lam = np.empty(n + 1)
+    rate = np.zeros(n + 1)
+    for k in range(n + 1):
+        mujoco.mj_forward(model, data)
+        lam[k] = paper_state(TOP, data.qpos, data.qvel)["jellett"][0]
+        e3 = data.xmat[body].reshape(3, 3)[:, 2]
+        a = TOP.R * (TOP.alpha * e3 - np.array([0.0, 0.0, 1.0]))
+        for i in range(data.ncon):
+            c = data.contact[i]
+            mujoco.mj_contactForce(model, data, i, f6)
+            F = c.frame.reshape(3, 3).T @ f6[:3]  # contact frame (rows) -> world
+            rate[k] += -np.cross(c.pos - data.xipos[body], F) @ a
+        if k < n:
+            mujoco.mj_step(model, data)
+    predicted = np.concatenate([[0.0], np.cumsum(rate[:-1]) * dt])
+    drift = lam - lam[0]
+    print(f"lambda budget (timestep {dt:.3g} s, tau {tau:.3g} s, mu = 0.3, {t_end:g} s): "
+          f"max |drift| / lambda0 = {np.max(np.abs(drift)) / lam[0]:.3e}, max |predicted| / lambda0 = "
+          f"{np.max(np.abs(predicted)) / lam[0]:.3e}, max |drift - predicted| / lambda0 = "
+          f"{np.max(np.abs(drift - predicted)) / lam[0]:.3e}")
+
+
 if __name__ == "__main__":
     print(f"MuJoCo {__import__('mujoco').__version__}; Example 1, theta(0) = {START['theta0']}, "
           f"omega3(0) = {START['omega3_0']} rad/s, pi/2 = {math.pi / 2:.6f}\n")
     frictionless()
     print()
     coulomb()
+    print()
+    jellett_budget()

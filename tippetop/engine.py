@@ -70,10 +70,12 @@ What limits the agreement (measured in the table):
   does not converge; as the contact hardens the top keeps rolling. The same holds for Cohen's top
   (omega3(0) = 100 rad/s): no inversion within 12 s at timesteps 5e-5 and 2.5e-5 s.
 - lambda is conserved to 2e-9 while the top rolls or creeps; it drifts by 3e-5 to 1.2e-4 only in
-  the softer runs that glide at ~1 m/s through the inversion. The cause was not isolated; candidates
-  are that MuJoCo applies the friction at the middle of the penetration rather than at A (which
-  breaks lambda's conservation by a term proportional to the depth) and the timestep error of a
-  gliding contact.
+  the softer runs that glide at ~1 m/s through the inversion. The drift is the torque of the
+  friction applied at MuJoCo's contact point, the middle of the penetration, instead of at A:
+  d lambda/dt = -(a' x F).a with CM + a' that point, which is (depth/2) (a' x F).z-hat, zero for a
+  rigid contact. Integrated along the run with timestep 2e-4 s, tau = 4e-4 s it predicts a drift of
+  5.49e-5 lambda(0) against the measured 5.27e-5 (difference 2.7e-6, the quadrature of the budget),
+  so the offset accounts for the drift (``converge_engine.jellett_budget``).
 
 State conversion
 ----------------
