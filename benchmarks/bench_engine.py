@@ -50,7 +50,7 @@ def main(repeat: int) -> None:
     for law in laws:
         kw = {} if law == "viscous" and len(laws) == 1 else {"friction": law}
         wall, cpu, run = best_time(lambda kw=kw: tippetop.simulate(top, **RUN, **kw), repeat)
-        lib[law] = wall
+        lib[law] = (wall, cpu)
         print(f"tippetop.simulate ({law:7s})          : {wall * 1e3:8.1f} ms wall, {cpu * 1e3:8.1f} ms CPU, "
               f"{run.info.get('nsteps', '?')} steps")
     if len(laws) == 1:
@@ -59,8 +59,8 @@ def main(repeat: int) -> None:
     wall, cpu, run = best_time(lambda: simulate_mujoco(top, **RUN), repeat)
     print(f"simulate_mujoco (timestep {dt:.3g} s)  : {wall * 1e3:8.1f} ms wall, {cpu * 1e3:8.1f} ms CPU, "
           f"{run.info['nsteps']} steps, {wall / run.info['nsteps'] * 1e6:.1f} us/step")
-    for law, t in lib.items():
-        print(f"ratio MuJoCo / simulate ({law}): {wall / t:.0f}")
+    for law, (w, c) in lib.items():
+        print(f"ratio MuJoCo / simulate ({law}): {wall / w:.0f} (wall), {cpu / c:.0f} (CPU)")
 
 
 if __name__ == "__main__":

@@ -62,7 +62,7 @@ What limits the agreement (measured in the table):
   2.2e-6 rad for tau = 4e-4 s at timesteps 2e-4 and 5e-5 s), not with the timestep or the impedance
   d (0.9 to 0.9999 change it by < 5 %);
 - at mu = 0.3 from Fig. 3's start (no gliding, v_A = 0) MuJoCo's Coulomb friction holds the top in
-  rolling: it does not glide but creeps, |v_A| ~ 1e-5 to 5e-4 m/s, at a speed set by the contact
+  rolling: it does not glide but creeps, |v_A| up to 2.5e-5 to 5e-4 m/s, at a speed set by the contact
   softness (friction's reference dynamics share solref). The creep dissipates energy and so drives
   the paper's mechanism at a rate set by tau: the top inverts at 1.8 s (tau = 1.6e-3 s), 4.0-4.1 s
   (tau = 4e-4 s, either timestep) and 7.1 s (tau = 2e-4 s), and not within 12 s for tau <= 1e-4 s.
@@ -102,7 +102,7 @@ from numpy.typing import NDArray
 from .dynamics import SimulationError, output_times
 from .model import TippeTop, check_finite, check_positive
 
-__all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "simulate_mujoco"]
+__all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
 FloatArray = NDArray[np.float64]
 
