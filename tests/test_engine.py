@@ -145,6 +145,20 @@ def test_jellett_is_conserved_under_coulomb_friction(coulomb_fig3):
     assert np.max(np.diff(E)) < 1e-7 * E[0]
 
 
+def test_coulomb_from_a_rolling_start_keeps_rolling():
+    """mu = 0.3 from Fig. 3's start (v_A = 0): the friction that rolling needs stays far below
+    mu g_n, so MuJoCo's top rolls, and theta follows the library's purely rolling top
+    (simulate_rolling, vector form) within 1e-3 rad over 2 s (measured 4.7e-4 at timestep 5e-5 s,
+    1.5e-3 at 1e-4 s: the soft contact's creep, see the module docstring)."""
+    run = simulate_mujoco(EX1, 0.3, 0.1, 155.0, 2.0)
+    roll = tippetop.simulate_rolling(EX1, 0.1, 155.0, 2.0)
+    assert np.max(np.abs(run.theta - roll.theta)) < 1e-3
+    touching = run.normal_force > 0  # 0 where the sphere is momentarily <= 1e-11 m above the plane
+    assert np.mean(touching) > 0.99
+    assert np.max(run.friction_force[touching] / run.normal_force[touching]) < 0.3 / 5
+    assert np.max(run.gliding_speed) < 1e-3
+
+
 def test_jellett_is_conserved_while_the_top_glides():
     """A start gliding at 0.3 m/s: Coulomb friction stops the gliding within 0.1 s, lambda stays."""
     run = simulate_mujoco(EX1, 0.3, 0.1, 155.0, 1.0, nu_y0=0.3)

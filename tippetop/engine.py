@@ -67,7 +67,11 @@ What limits the agreement (measured in the table):
   the paper's mechanism at a rate set by tau: the top inverts at 1.8 s (tau = 1.6e-3 s), 4.0-4.1 s
   (tau = 4e-4 s, either timestep) and 7.1 s (tau = 2e-4 s), and not within 12 s for tau <= 1e-4 s.
   MuJoCo's inversion time from a rolling start is therefore a property of its soft contact and
-  does not converge; as the contact hardens the top keeps rolling. The same holds for Cohen's top
+  does not converge; as the contact hardens the top keeps rolling: over 2 s theta follows the
+  library's purely rolling top (:func:`tippetop.rolling.simulate_rolling`) within 1.5e-3 rad at
+  timestep 1e-4 s and 4.7e-4 rad at 5e-5 s, and the friction used is at most 0.033 g_n.
+  The soft contact also chatters: in 122 of the 40 000 steps of that 2 s run the sphere is up to
+  1e-11 m above the plane and the normal force is 0 (none at mu = 0). The same holds for Cohen's top
   (omega3(0) = 100 rad/s): no inversion within 12 s at timesteps 5e-5 and 2.5e-5 s.
 - lambda is conserved to 2e-9 while the top rolls or creeps; it drifts by 3e-5 to 1.2e-4 only in
   the softer runs that glide at ~1 m/s through the inversion. The drift is the torque of the
