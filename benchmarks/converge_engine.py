@@ -11,7 +11,9 @@ shrink (issue 17). Prints two markdown tables:
 The contact time constant tau is solref[0], d is solimp's d_min = d_max; everything else is the
 engine's default (Newton, elliptic cone, RK4).
 
-3. the budget of lambda's drift in a soft run that inverts (timestep 2e-4 s, tau = 4e-4 s, mu = 0.3,
+3. mu = 0.3 from a gliding start (nu_y(0) = 0.3 m/s), 2 s: max |delta theta| against the finest
+   timestep, elliptic and pyramidal cones, when the gliding stops, lambda's drift;
+4. the budget of lambda's drift in a soft run that inverts (timestep 2e-4 s, tau = 4e-4 s, mu = 0.3,
    12 s): the drift against the integral of -(a' x F).a, the torque about CM of MuJoCo's contact
    force F applied at MuJoCo's contact point (the middle of the penetration, CM + a') rather than at
    the paper's A = CM + a. If they agree, that offset is what breaks lambda.
@@ -87,6 +89,20 @@ def coulomb() -> None:
               f"| {d2:.2e} | {d12:.2e} | {wall:.1f} |", flush=True)
 
 
+def gliding_start() -> None:
+    cases = [(1e-4, "elliptic"), (5e-5, "elliptic"), (2.5e-5, "elliptic"), (5e-5, "pyramidal")]
+    runs = {c: simulate_mujoco(TOP, 0.3, START["theta0"], START["omega3_0"], 2.0, nu_y0=0.3, timestep=c[0], cone=c[1])
+            for c in cases}
+    finest = runs[(2.5e-5, "elliptic")]
+    print("| timestep (s) | cone | max abs dtheta vs 2.5e-5 elliptic, 2 s | gliding < 1 mm/s from (s) "
+          "| max rel lambda drift |")
+    print("|---|---|---|---|---|")
+    for (dt, cone), run in runs.items():
+        stop = run.t[np.argmax(run.gliding_speed < 1e-3)]
+        print(f"| {dt:.3g} | {cone} | {np.max(np.abs(run.theta - finest.theta)):.2e} | {stop:.3f} "
+              f"| {np.max(np.abs(run.jellett / run.jellett[0] - 1)):.1e} |", flush=True)
+
+
 def jellett_budget(dt: float = 2e-4, tau: float = 4e-4, t_end: float = 12.0) -> None:
     model = mujoco.MjModel.from_xml_string(mjcf(TOP, 0.3, timestep=dt, solref=(tau, 1.0)))
     data = mujoco.MjData(model)
@@ -122,5 +138,7 @@ if __name__ == "__main__":
     frictionless()
     print()
     coulomb()
+    print()
+    gliding_start()
     print()
     jellett_budget()

@@ -73,6 +73,11 @@ What limits the agreement (measured in the table):
   The soft contact also chatters: in 122 of the 40 000 steps of that 2 s run the sphere is up to
   1e-11 m above the plane and the normal force is 0 (none at mu = 0). The same holds for Cohen's top
   (omega3(0) = 100 rad/s): no inversion within 12 s at timesteps 5e-5 and 2.5e-5 s.
+- from a gliding start (nu_y(0) = 0.3 m/s, mu = 0.3) the friction stops the gliding (|v_A| < 1 mm/s)
+  at t = 0.038 s and the top rolls on near theta = 0.037; theta over 2 s differs from the run at
+  timestep 2.5e-5 s by 7.6e-3 rad (1e-4 s) and 1.3e-3 rad (5e-5 s), and the pyramidal cone moves it
+  by 6.4e-3 rad (at 5e-5 s): a comparison at the 2e-3 rad level from a gliding start needs the
+  elliptic cone and timestep 2.5e-5 s; lambda drifts by < 5e-8 in these runs.
 - lambda is conserved to 2e-9 while the top rolls or creeps; it drifts by 3e-5 to 1.2e-4 only in
   the softer runs that glide at ~1 m/s through the inversion. The drift is the torque of the
   friction applied at MuJoCo's contact point, the middle of the penetration, instead of at A:
