@@ -13,7 +13,9 @@ engine's default (Newton, elliptic cone, RK4).
 
 3. mu = 0.3 from a gliding start (nu_y(0) = 0.3 m/s), 2 s: max |delta theta| against the finest
    timestep, elliptic and pyramidal cones, when the gliding stops, lambda's drift;
-4. the budget of lambda's drift in a soft run that inverts (timestep 2e-4 s, tau = 4e-4 s, mu = 0.3,
+4. which softness sets the creep: normal and friction time constants (solref, solreffriction)
+   swapped at timestep 5e-5 s, mu = 0.3, 12 s, inversion time;
+5. the budget of lambda's drift in a soft run that inverts (timestep 2e-4 s, tau = 4e-4 s, mu = 0.3,
    12 s): the drift against the integral of -(a' x F).a, the torque about CM of MuJoCo's contact
    force F applied at MuJoCo's contact point (the middle of the penetration, CM + a') rather than at
    the paper's A = CM + a. If they agree, that offset is what breaks lambda.
@@ -103,6 +105,16 @@ def gliding_start() -> None:
               f"| {np.max(np.abs(run.jellett / run.jellett[0] - 1)):.1e} |", flush=True)
 
 
+def friction_softness() -> None:
+    print("| timestep (s) | normal tau (s) | friction tau (s) | max gliding speed, 2 s (m/s) | inversion time (s) |")
+    print("|---|---|---|---|---|")
+    for tn, tf in [(4e-4, 1e-4), (1e-4, 4e-4)]:
+        run = simulate_mujoco(TOP, 0.3, START["theta0"], START["omega3_0"], 12.0, timestep=5e-5, solref=(tn, 1.0),
+                              solreffriction=(tf, 1.0))
+        inv = "none by 12 s" if run.inversion_time is None else f"{run.inversion_time:.5f}"
+        print(f"| 5e-05 | {tn:.3g} | {tf:.3g} | {np.max(run.gliding_speed[run.t <= 2]):.2e} | {inv} |", flush=True)
+
+
 def jellett_budget(dt: float = 2e-4, tau: float = 4e-4, t_end: float = 12.0) -> None:
     model = mujoco.MjModel.from_xml_string(mjcf(TOP, 0.3, timestep=dt, solref=(tau, 1.0)))
     data = mujoco.MjData(model)
@@ -140,5 +152,7 @@ if __name__ == "__main__":
     coulomb()
     print()
     gliding_start()
+    print()
+    friction_softness()
     print()
     jellett_budget()

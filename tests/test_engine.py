@@ -57,14 +57,17 @@ def test_mjcf_round_trips_mass_inertia_and_centre_of_mass(top):
 
 
 def test_mjcf_writes_the_stated_settings():
-    model, _ = _compiled(EX1, 0.3, timestep=2e-5, solref=(1e-4, 0.8), cone="pyramidal", solver="CG", integrator="Euler")
+    model, _ = _compiled(EX1, 0.3, timestep=2e-5, solref=(1e-4, 0.8), solreffriction=(3e-4, 1.2), cone="pyramidal",
+                         solver="CG", integrator="Euler")
     assert model.opt.timestep == 2e-5
     np.testing.assert_allclose(model.pair_solref[0], [1e-4, 0.8])
+    np.testing.assert_allclose(model.pair_solreffriction[0], [3e-4, 1.2])
     assert model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
     assert model.opt.solver == mujoco.mjtSolver.mjSOL_CG
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
     default, _ = _compiled(EX1, 0.3)
     np.testing.assert_allclose(default.pair_solref[0], [2 * CONVERGED["timestep"], 1.0])
+    np.testing.assert_allclose(default.pair_solreffriction[0], [2 * CONVERGED["timestep"], 1.0])
     np.testing.assert_allclose(default.pair_solimp[0], [0.9999, 0.9999, 0.001, 0.5, 2.0])
     assert default.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     assert default.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
@@ -206,6 +209,8 @@ BAD_SETTINGS = [
     ("solref", (1e-6, 1.0)),
     ("solref", (1e-3, 0.0)),
     ("solref", (1e-3,)),
+    ("solreffriction", (1e-6, 1.0)),
+    ("solreffriction", "stiff"),
     ("solimp", (0.9, 0.95)),
     ("solimp", (1.0, 1.0, 0.001, 0.5, 2)),
     ("solimp", (0.9, 0.95, 0.0, 0.5, 2)),

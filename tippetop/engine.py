@@ -26,7 +26,8 @@ a_ref = -b r' - k r with k = 1/(d_max^2 tau^2 zeta^2), b = 2/(d_max tau), where
 - ``solver="Newton"``, ``cone="elliptic"`` (the exact circular Coulomb cone; the pyramidal cone
   is a 4-sided polygon that makes the friction anisotropic), ``impratio=1``, no noslip iterations;
 - ``solimp = (0.9999, 0.9999, 0.001, 0.5, 2)``: d = 0.9999 everywhere, the stiffest MuJoCo allows;
-- ``solref = (tau, 1)`` with tau = 2 timestep (MuJoCo's own floor, ``refsafe``), critically damped;
+- ``solref = (tau, 1)`` with tau = 2 timestep (MuJoCo's own floor, ``refsafe``), critically damped,
+  for the normal and (``solreffriction``, by default the same) the friction rows;
 - ``integrator="RK4"``; solver ``tolerance=1e-12``, ``iterations=100``;
 - ``timestep`` as in CONVERGED.
 
@@ -62,8 +63,11 @@ What limits the agreement (measured in the table):
   2.2e-6 rad for tau = 4e-4 s at timesteps 2e-4 and 5e-5 s), not with the timestep or the impedance
   d (0.9 to 0.9999 change it by < 5 %);
 - at mu = 0.3 from Fig. 3's start (no gliding, v_A = 0) MuJoCo's Coulomb friction holds the top in
-  rolling: it does not glide but creeps, |v_A| up to 2.5e-5 to 5e-4 m/s, at a speed set by the contact
-  softness (friction's reference dynamics share solref). The creep dissipates energy and so drives
+  rolling: it does not glide but creeps, |v_A| up to 2.5e-5 to 5e-4 m/s, at a speed set by the
+  friction rows' time constant: at timestep 5e-5 s, normal tau 4e-4 s with friction tau 1e-4 s gives
+  no inversion within 12 s and a creep below 1.2e-5 m/s over 2 s; normal tau 1e-4 s with friction
+  tau 4e-4 s creeps at up to 3.3e-4 m/s and inverts at 4.06305 s, as both at 4e-4 s do (4.09655 s). In its sticking
+  regime MuJoCo's soft Coulomb contact thus acts as a stiff viscous friction. The creep dissipates energy and so drives
   the paper's mechanism at a rate set by tau: the top inverts at 1.8 s (tau = 1.6e-3 s), 4.0-4.1 s
   (tau = 4e-4 s, either timestep) and 7.1 s (tau = 2e-4 s), and not within 12 s for tau <= 1e-4 s.
   MuJoCo's inversion time from a rolling start is therefore a property of its soft contact and
@@ -152,25 +156,31 @@ def _check_mu(mu: float) -> float:
     return mu
 
 
+def _check_solref(name: str, solref, timestep: float) -> tuple[float, float]:
+    try:
+        tau, zeta = (float(v) for v in solref)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a pair (timeconst, dampratio); got {name}={solref!r}") from exc
+    if not (math.isfinite(tau) and tau >= 2.0 * timestep * (1 - 1e-12)):
+        raise ValueError(
+            f"{name}[0] (the contact time constant) must be finite and >= 2 timestep = {2 * timestep!r} s "
+            f"(below it MuJoCo silently raises it to 2 timestep); got {name}={solref!r}"
+        )
+    if not (math.isfinite(zeta) and zeta > 0):
+        raise ValueError(f"{name}[1] (the damping ratio) must be finite and > 0; got {name}={solref!r}")
+    return tau, zeta
+
+
 def _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
-                      tolerance, iterations):
+                      tolerance, iterations, solreffriction=None):
     """The checked contact and solver settings as a dict (the values written into the MJCF)."""
     timestep = check_positive("timestep", timestep)
     if timestep > 1e-3:
         raise ValueError(f"timestep must lie in (0, 1e-3] s (the top spins at ~100 rad/s); got timestep={timestep!r}")
     if solref is None:
         solref = (2.0 * timestep, 1.0)
-    try:
-        tau, zeta = (float(v) for v in solref)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"solref must be a pair (timeconst, dampratio); got solref={solref!r}") from exc
-    if not (math.isfinite(tau) and tau >= 2.0 * timestep * (1 - 1e-12)):
-        raise ValueError(
-            f"solref[0] (the contact time constant) must be finite and >= 2 timestep = {2 * timestep!r} s "
-            f"(below it MuJoCo silently raises it to 2 timestep); got solref={solref!r}"
-        )
-    if not (math.isfinite(zeta) and zeta > 0):
-        raise ValueError(f"solref[1] (the damping ratio) must be finite and > 0; got solref={solref!r}")
+    solref = _check_solref("solref", solref, timestep)
+    solreffriction = solref if solreffriction is None else _check_solref("solreffriction", solreffriction, timestep)
     try:
         imp = tuple(float(v) for v in solimp)
     except (TypeError, ValueError) as exc:
@@ -190,7 +200,8 @@ def _contact_settings(timestep, solref, solimp, cone, solver, integrator, imprat
             raise ValueError(f"{name} must be an integer >= {lo}; got {name}={v!r}")
     return {
         "timestep": timestep,
-        "solref": (tau, zeta),
+        "solref": solref,
+        "solreffriction": solreffriction,
         "solimp": imp,
         "cone": _check_choice("cone", cone, CONES),
         "solver": _check_choice("solver", solver, SOLVERS),
@@ -208,6 +219,7 @@ def mjcf(
     *,
     timestep: float = CONVERGED["timestep"],
     solref: tuple[float, float] | None = None,
+    solreffriction: tuple[float, float] | None = None,
     solimp: tuple[float, ...] = _DEFAULT_SOLIMP,
     cone: str = "elliptic",
     solver: str = "Newton",
@@ -220,12 +232,12 @@ def mjcf(
     """The MJCF (MuJoCo XML) model of ``top`` on a plane with Coulomb friction ``mu`` (Section 2's
     sphere, CM alpha R below the centre O along 3-hat, a = R (alpha 3-hat - z-hat)).
 
-    ``solref`` defaults to (2 timestep, 1); the other settings are described in the module
-    docstring. Raises ``ValueError`` for a bad top, mu or setting."""
+    ``solref`` defaults to (2 timestep, 1) and ``solreffriction`` (the friction rows' own reference
+    dynamics) to ``solref``; the other settings are described in the module docstring. Raises ``ValueError`` for a bad top, mu or setting."""
     _check_top(top)
     mu = _check_mu(mu)
     return _write_mjcf(top, mu, _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio,
-                                                  noslip_iterations, tolerance, iterations))
+                                                  noslip_iterations, tolerance, iterations, solreffriction))
 
 
 def _write_mjcf(top: TippeTop, mu: float, s: dict) -> str:
@@ -233,6 +245,7 @@ def _write_mjcf(top: TippeTop, mu: float, s: dict) -> str:
     R, a = top.R, top.alpha
     condim = 1 if mu == 0 else 3
     solref_s = " ".join(repr(v) for v in s["solref"])
+    solreffriction_s = " ".join(repr(v) for v in s["solreffriction"])
     solimp_s = " ".join(repr(v) for v in s["solimp"])
     return f"""<mujoco model="tippetop">
   <compiler inertiafromgeom="false" angle="radian"/>
@@ -251,7 +264,7 @@ def _write_mjcf(top: TippeTop, mu: float, s: dict) -> str:
   </worldbody>
   <contact>
     <pair geom1="table" geom2="sphere" condim="{condim}" friction="{mu!r} {mu!r} 0 0 0"
-          solref="{solref_s}" solimp="{solimp_s}" margin="0" gap="0"/>
+          solref="{solref_s}" solreffriction="{solreffriction_s}" solimp="{solimp_s}" margin="0" gap="0"/>
   </contact>
 </mujoco>
 """
@@ -408,6 +421,7 @@ def simulate_mujoco(
     timestep: float = CONVERGED["timestep"],
     dt_out: float = 1e-3,
     solref: tuple[float, float] | None = None,
+    solreffriction: tuple[float, float] | None = None,
     solimp: tuple[float, ...] = _DEFAULT_SOLIMP,
     cone: str = "elliptic",
     solver: str = "Newton",
@@ -424,7 +438,7 @@ def simulate_mujoco(
     _check_top(top)
     mu = _check_mu(mu)
     settings = _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
-                                 tolerance, iterations)
+                                 tolerance, iterations, solreffriction)
     xml = _write_mjcf(top, mu, settings)
     qpos0, qvel0 = initial_state(top, theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
     t_end = check_positive("t_end", t_end)
