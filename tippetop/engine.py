@@ -433,7 +433,12 @@ def simulate_mujoco(
 ) -> MujocoRun:
     """Run the MJCF model of ``top`` (:func:`mjcf`, settings passed on) from the initial state of
     :func:`tippetop.dynamics.simulate` (same arguments) to ``t_end``, sampled every ``dt_out``
-    (a whole multiple of ``timestep``) and at ``t_end``. ``ValueError`` for bad input."""
+    (a whole multiple of ``timestep``; ``t_end`` too) and at ``t_end``: the same times as
+    :func:`~tippetop.dynamics.simulate`. ``inversion_time`` is located at one-step resolution by
+    replaying, from MuJoCo's saved state, the sampling interval in which theta passes pi/2.
+    Raises ``ValueError`` for bad input and :class:`~tippetop.dynamics.SimulationError` if MuJoCo
+    meets a bad acceleration or state (it would otherwise reset the run silently). Unlike
+    ``simulate``, a run goes on through a lift-off: the normal force is then 0."""
     mujoco = _import_mujoco()
     _check_top(top)
     mu = _check_mu(mu)
