@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import tippetop
-from tippetop import TippeTop
+from tippetop import SimulationError, TippeTop
 from tippetop.engine import CONVERGED, initial_state, mjcf, paper_state, simulate_mujoco
 from tippetop.integrals import energy, jellett
 
@@ -181,6 +181,12 @@ def test_inversion_time_is_the_first_step_past_pi_over_2():
     assert coarse.inversion_time == fine.inversion_time == pytest.approx(first, abs=1e-12)
     np.testing.assert_array_equal(coarse.theta, fine.theta[::10])  # the replay does not change the run
     assert simulate_mujoco(EX1, 0.0, 0.1, 155.0, 0.01).inversion_time is None
+
+
+def test_an_unstable_step_raises_instead_of_resetting():
+    """Euler at timestep 1e-3 s with omega3 = 1e4 rad/s blows up; MuJoCo would reset the state and go on."""
+    with pytest.raises(SimulationError, match="mjWARN_BADQACC"):
+        simulate_mujoco(EX1, 0.3, 0.1, 1e4, 1.0, timestep=1e-3, integrator="Euler")
 
 
 # ------------------------------------------------------------------------------- bad input
