@@ -15,11 +15,18 @@ The compiled functions are cached on disk (``cache=True``), so only the first im
 machine pays the compile time. The tests check the compiled right-hand side against :func:`rhs`
 and the compiled integrator against SciPy's ``solve_ivp(method="DOP853")`` with :func:`rhs`
 (:func:`simulate_reference`).
+
+A run keeps the integrator's dense output (:class:`DenseOutput`: the 7th-order interpolating
+polynomial of every step), so that times and extrema are located, not read off samples:
+:meth:`Trajectory.at` evaluates the state at any t and :meth:`Trajectory.locate` finds the times
+where a state component (or g_n) crosses a value, by bisection on the interpolant to float
+resolution in t. Their accuracy is the integrator's, about rtol of the run.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numba
@@ -33,6 +40,7 @@ from .model import TippeTop, check_finite, check_positive
 
 __all__ = [
     "STATE_NAMES",
+    "DenseOutput",
     "SimulationError",
     "Trajectory",
     "normal_force",
@@ -42,6 +50,7 @@ __all__ = [
 ]
 
 STATE_NAMES = ("theta", "phi", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y")
+_N_STATE = len(STATE_NAMES)
 FloatArray = NDArray[np.float64]
 
 
@@ -130,10 +139,13 @@ class Trajectory:
     energy: FloatArray = field(repr=False)
     modified_energy: FloatArray = field(repr=False)
     info: dict = field(default_factory=dict, repr=False, compare=False)
+    dense: DenseOutput | None = field(default=None, repr=False, compare=False)
 
     @classmethod
-    def from_states(cls, top: TippeTop, mu: float, t: FloatArray, Y: FloatArray, info: dict | None = None) -> Trajectory:
-        """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n), computing the integrals."""
+    def from_states(cls, top: TippeTop, mu: float, t: FloatArray, Y: FloatArray, info: dict | None = None,
+                    dense: DenseOutput | None = None) -> Trajectory:
+        """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n), computing the integrals;
+        ``dense`` is the run's :class:`DenseOutput` (None for a run without one)."""
         th, ph, thd, phd, w3, nx, ny = (np.ascontiguousarray(row, dtype=float) for row in Y)
         return cls(
             top=top,
@@ -152,7 +164,35 @@ class Trajectory:
             energy=energy(top, th, thd, phd, w3, nx, ny),
             modified_energy=modified_energy(top, th, thd, phd, w3),
             info=dict(info or {}),
+            dense=dense,
         )
+
+    def _dense(self) -> DenseOutput:
+        if self.dense is None:
+            raise ValueError(
+                "this trajectory has no dense output (made with dense=False, joined from samples, or longer than "
+                f"tippetop.dynamics.DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps); re-run it with simulate(..., dense=True)"
+            )
+        return self.dense
+
+    def at(self, t: ArrayLike) -> FloatArray:
+        """The state at time(s) ``t`` from the integrator's dense output: shape (7,) or (7, m)."""
+        return self._dense()(t)
+
+    def locate(self, quantity: str, value: float = 0.0, direction: int = 0,
+               t_span: tuple[float, float] | None = None) -> FloatArray:
+        """The times where ``quantity`` (a name of ``STATE_NAMES`` or ``"normal_force"``) crosses
+        ``value``, located on the dense output (see :meth:`DenseOutput.locate`)."""
+        return self._dense().locate(quantity, value, direction, t_span)
+
+    def extrema(self, kind: str = "max", t_span: tuple[float, float] | None = None) -> tuple[FloatArray, FloatArray]:
+        """(times, theta values) of the maxima (``kind="max"``) or minima (``"min"``) of theta: the
+        zeros of theta_dot where it changes sign from + to - (maxima) or - to + (minima), located on
+        the dense output."""
+        if kind not in ("max", "min"):
+            raise ValueError(f"kind must be 'max' or 'min'; got kind={kind!r}")
+        t = self.locate("theta_dot", 0.0, -1 if kind == "max" else 1, t_span)
+        return t, (self.at(t)[0] if t.size else np.empty(0))
 
     @property
     def state(self) -> FloatArray:
@@ -163,6 +203,78 @@ class Trajectory:
         """The symmetry axis 3-hat(t) = (sin th cos phi, sin th sin phi, cos th) as a (3, n) array."""
         s = np.sin(self.theta)
         return np.vstack([s * np.cos(self.phi), s * np.sin(self.phi), np.cos(self.theta)])
+
+
+#: a run keeps its dense output only up to this many steps (about 470 bytes each, so 90 MB at most);
+#: a longer run is returned without it (``Trajectory.dense`` None, ``info["dense"]`` says why)
+DENSE_MAX_STEPS = 200_000
+
+_QUANTITY = {name: k for k, name in enumerate(STATE_NAMES)} | {"normal_force": _N_STATE}
+
+
+@dataclass(frozen=True)
+class DenseOutput:
+    """The integrator's own interpolant of a run: DOP853's 7th-order dense output, one polynomial per
+    step (SciPy's ``Dop853DenseOutput``). Step k covers [t0[k], t0[k] + h[k]] with the state ``y0[k]``
+    at its start and the coefficients ``F[k]`` (7, 7); the last step may end early, at ``t_end``
+    (a stop event). ``params`` are (m, R, alpha, I1, I3, g, mu), for g_n."""
+
+    t0: FloatArray
+    h: FloatArray
+    y0: FloatArray
+    F: FloatArray
+    t_end: float
+    params: FloatArray
+
+    @property
+    def t_start(self) -> float:
+        return float(self.t0[0])
+
+    def __call__(self, t: ArrayLike) -> FloatArray:
+        """The state at time(s) ``t`` in [t_start, t_end]: (7,) for a scalar, (7, m) for an array."""
+        tq = np.asarray(t, dtype=float)
+        flat = np.atleast_1d(tq).ravel()
+        if flat.size and not (flat.min() >= self.t_start and flat.max() <= self.t_end):
+            bad = flat[(flat < self.t_start) | (flat > self.t_end) | np.isnan(flat)][0]
+            raise ValueError(f"t must lie in the run's interval [{self.t_start!r}, {self.t_end!r}]; got t={float(bad)!r}")
+        out = np.empty((_N_STATE, flat.size))
+        _dense_many(self.t0, self.h, self.y0, self.F, flat, out)
+        return out[:, 0] if tq.ndim == 0 else out
+
+    def locate(self, quantity: str, value: float = 0.0, direction: int = 0,
+               t_span: tuple[float, float] | None = None) -> FloatArray:
+        """The times in ``t_span`` (default the whole run) where ``quantity`` - ``value`` changes sign,
+        upwards (``direction`` = 1), downwards (-1) or both (0), as an increasing array.
+
+        ``quantity`` is a name of ``STATE_NAMES`` or ``"normal_force"`` (g_n of (equ_for_g_n)). Each
+        step's polynomial is scanned at 16 equal sub-intervals for sign changes (a value exactly 0 at
+        the start of a sub-interval does not count, so theta_dot(0) = 0 of a run from rest is not a
+        crossing), and each change is bisected to float resolution in t. The times are roots of the
+        interpolant; against the exact solution they carry the integrator's error (about rtol)."""
+        if quantity not in _QUANTITY:
+            raise ValueError(f"quantity must be one of {sorted(_QUANTITY)}; got quantity={quantity!r}")
+        if direction not in (-1, 0, 1):
+            raise ValueError(f"direction must be -1, 0 or 1; got direction={direction!r}")
+        value = check_finite("value", value)
+        lo, hi = (self.t_start, self.t_end) if t_span is None else (float(t_span[0]), float(t_span[1]))
+        if not lo <= hi:
+            raise ValueError(f"t_span must be an interval (t0, t1) with t0 <= t1; got t_span={t_span!r}")
+        t = _roots_nb(_QUANTITY[quantity], value, direction, self.params, self.t0, self.h, self.y0, self.F,
+                      self.t_end, 16)
+        return t[(t >= lo) & (t <= hi)]
+
+    def shifted(self, dt: float, dphi: float) -> DenseOutput:
+        """The same interpolant with time shifted by ``dt`` and phi by ``dphi`` (to join runs)."""
+        y0 = self.y0.copy()
+        y0[:, 1] += dphi
+        return DenseOutput(self.t0 + dt, self.h, y0, self.F, self.t_end + dt, self.params)
+
+    @staticmethod
+    def join(parts: Sequence[DenseOutput]) -> DenseOutput:
+        """One interpolant from consecutive pieces (each starting where the previous one ends)."""
+        return DenseOutput(np.concatenate([p.t0 for p in parts]), np.concatenate([p.h for p in parts]),
+                           np.concatenate([p.y0 for p in parts]), np.concatenate([p.F for p in parts]),
+                           parts[-1].t_end, parts[0].params)
 
 
 # ----------------------------------------------------------------------------- compiled back end
@@ -239,6 +351,73 @@ def _dense_eval(F, y_old, x, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _dense_many(T0, H, Y0, F, tq, out):  # pragma: no cover - compiled
+    """The states at the times ``tq`` (each in the interpolant's range) into ``out`` (7, m)."""
+    n = T0.shape[0]
+    buf = np.empty(_N)
+    for i in range(tq.shape[0]):
+        t = tq[i]
+        k = np.searchsorted(T0, t, side="right") - 1
+        k = min(max(k, 0), n - 1)
+        _dense_eval(F[k], Y0[k], (t - T0[k]) / H[k], buf)
+        for j in range(_N):
+            out[j, i] = buf[j]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _quantity(kind, p, y):  # pragma: no cover - compiled
+    if kind < _N:
+        return y[kind]
+    return _gn_nb(p, y)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _roots_nb(kind, value, direction, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
+    """Times where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign in the
+    direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is scanned at
+    ``nsub`` sub-intervals and each sign change bisected to float resolution in t."""
+    cap = 64
+    out = np.empty(cap)
+    n_out = 0
+    buf = np.empty(_N)
+    eps4 = 4 * 2.220446049250313e-16
+    for k in range(T0.shape[0]):
+        h = H[k]
+        xend = min(1.0, (t_end - T0[k]) / h)
+        _dense_eval(F[k], Y0[k], 0.0, buf)
+        fa = _quantity(kind, p, buf) - value
+        xa = 0.0
+        for i in range(1, nsub + 1):
+            xb = xend * i / nsub
+            _dense_eval(F[k], Y0[k], xb, buf)
+            fb = _quantity(kind, p, buf) - value
+            up = fa < 0.0 and fb >= 0.0
+            down = fa > 0.0 and fb <= 0.0
+            if (up and direction >= 0) or (down and direction <= 0):
+                lo, hi = xa, xb
+                for _ in range(200):
+                    if (hi - lo) * h <= eps4 * max(1.0, abs(T0[k])):
+                        break
+                    mid = 0.5 * (lo + hi)
+                    _dense_eval(F[k], Y0[k], mid, buf)
+                    fm = _quantity(kind, p, buf) - value
+                    if (fm < 0.0) == up:
+                        lo = mid
+                    else:
+                        hi = mid
+                if n_out == cap:
+                    bigger = np.empty(2 * cap)
+                    bigger[:cap] = out
+                    out = bigger
+                    cap *= 2
+                out[n_out] = T0[k] + 0.5 * (lo + hi) * h
+                n_out += 1
+            fa = fb
+            xa = xb
+    return out[:n_out].copy()
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _event(kind, p, y):  # pragma: no cover - compiled
     if kind == 0:
         return _gn_nb(p, y)
@@ -262,12 +441,21 @@ def _locate(kind, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _integrate(p, y0, t_eval, t_end, rtol, atol, max_steps, A, B, C, E3, E5, Dm):  # pragma: no cover - compiled
-    """Dormand-Prince 8(5,3) with SciPy's step control; returns (Y, n_out, status, t_stop, nfev, nsteps).
+def _integrate(p, y0, t_eval, t_end, rtol, atol, max_steps, A, B, C, E3, E5, Dm, dense_max):  # pragma: no cover - compiled
+    """Dormand-Prince 8(5,3) with SciPy's step control; returns (Y, n_out, status, t_stop, nfev, nsteps,
+    (T0, H, Y0, F, n_dense)).
 
     Y[:, :n_out] are the states at t_eval[:n_out]; integration stops at the first downward zero of
     g_n (status 1) or of sin(theta) (status 2), at a too-small step (3), too many steps (4) or a
-    non-finite state (5)."""
+    non-finite state (5). The dense output of the first n_dense steps is T0, H, Y0, F[:n_dense]
+    (start, length, start state, coefficients of each step); it is kept for at most ``dense_max``
+    steps (n_dense = -1 when the run took more, 0 when dense_max = 0)."""
+    cap = 256 if dense_max > 0 else 1
+    DT = np.empty(cap)
+    DH = np.empty(cap)
+    DY = np.empty((cap, _N))
+    DF = np.empty((cap, 7, _N))
+    nd = 0
     n_eval = t_eval.shape[0]
     Y = np.empty((_N, n_eval))
     K = np.empty((_N_EXT, _N))
@@ -326,7 +514,7 @@ def _integrate(p, y0, t_eval, t_end, rtol, atol, max_steps, A, B, C, E3, E5, Dm)
         t_new = t
         while not accepted:
             if h_abs < min_step:
-                return Y, k, _TOO_SMALL, t, nfev, nsteps
+                return Y, k, _TOO_SMALL, t, nfev, nsteps, (DT, DH, DY, DF, nd)
             t_new = t + h_abs
             t_new = min(t_new, t_end)
             h = t_new - t
@@ -382,7 +570,7 @@ def _integrate(p, y0, t_eval, t_end, rtol, atol, max_steps, A, B, C, E3, E5, Dm)
         nsteps += 1
         for j in range(_N):
             if not math.isfinite(y_new[j]):
-                return Y, k, _NONFINITE, t, nfev, nsteps
+                return Y, k, _NONFINITE, t, nfev, nsteps, (DT, DH, DY, DF, nd)
         # dense output coefficients (SciPy's DOP853._dense_output_impl)
         for s in range(_N_STAGES + 1, _N_EXT):
             for j in range(_N):
@@ -402,6 +590,28 @@ def _integrate(p, y0, t_eval, t_end, rtol, atol, max_steps, A, B, C, E3, E5, Dm)
                 for q in range(_N_EXT):
                     acc += Dm[r, q] * K[q, j]
                 F[3 + r, j] = h * acc
+        if dense_max > 0 and nd >= 0:
+            if nd == dense_max:
+                nd = -1  # too many steps to keep: the run is returned without its dense output
+            else:
+                if nd == cap:
+                    cap = min(2 * cap, dense_max)
+                    DT2 = np.empty(cap)
+                    DH2 = np.empty(cap)
+                    DY2 = np.empty((cap, _N))
+                    DF2 = np.empty((cap, 7, _N))
+                    DT2[:nd] = DT[:nd]
+                    DH2[:nd] = DH[:nd]
+                    DY2[:nd] = DY[:nd]
+                    DF2[:nd] = DF[:nd]
+                    DT, DH, DY, DF = DT2, DH2, DY2, DF2
+                DT[nd] = t
+                DH[nd] = h
+                for j in range(_N):
+                    DY[nd, j] = y[j]
+                    for r in range(7):
+                        DF[nd, r, j] = F[r, j]
+                nd += 1
         # terminal events: g_n or sin(theta) reaching 0 from above
         ev_new0 = _event(0, p, y_new)
         ev_new1 = _event(1, p, y_new)
@@ -425,16 +635,16 @@ def _integrate(p, y0, t_eval, t_end, rtol, atol, max_steps, A, B, C, E3, E5, Dm)
                     Y[j, k] = ybuf[j]
             k += 1
         if status != 0:
-            return Y, k, status, t_stop, nfev, nsteps
+            return Y, k, status, t_stop, nfev, nsteps, (DT, DH, DY, DF, nd)
         if nsteps >= max_steps:
-            return Y, k, _TOO_MANY, t_new, nfev, nsteps
+            return Y, k, _TOO_MANY, t_new, nfev, nsteps, (DT, DH, DY, DF, nd)
         t = t_new
         for j in range(_N):
             y[j] = y_new[j]
             f[j] = K[_N_STAGES, j]
         ev_old0 = ev_new0
         ev_old1 = ev_new1
-    return Y, k, _OK, t, nfev, nsteps
+    return Y, k, _OK, t, nfev, nsteps, (DT, DH, DY, DF, nd)
 
 
 def _params(top: TippeTop, mu: float) -> FloatArray:
@@ -505,6 +715,7 @@ def simulate(
     dt_out: float = 1e-3,
     rtol: float = 1e-10,
     atol: float = 1e-12,
+    dense: bool = True,
 ) -> Trajectory:
     """Integrate (ddth3)-(nu_y3) with g_n from (equ_for_g_n) from t = 0 to ``t_end``.
 
@@ -515,7 +726,9 @@ def simulate(
 
     The integrator is a numba-compiled Dormand-Prince 8(5,3) (SciPy's DOP853 algorithm) with a
     compiled right-hand side; ``info`` records the method, the number of right-hand-side
-    evaluations ``nfev`` and of steps ``nsteps``."""
+    evaluations ``nfev`` and of steps ``nsteps``. With ``dense`` (default) the trajectory keeps
+    the integrator's dense output (:class:`DenseOutput`, up to ``DENSE_MAX_STEPS`` steps), for
+    :meth:`Trajectory.at` and :meth:`Trajectory.locate`."""
     mu, theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = _check_inputs(
         top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol
     )
@@ -524,9 +737,16 @@ def simulate(
     p = _params(top, mu)
     if _gn_nb(p, y0) <= 0:
         raise SimulationError("the normal force g_n is <= 0 at the initial state: no contact", 0.0)
-    Y, n, status, t_stop, nfev, nsteps = _integrate(p, y0, t_eval, t_end, rtol, atol, _MAX_STEPS, _A, _B, _C, _E3, _E5, _D)
+    Y, n, status, t_stop, nfev, nsteps, (DT, DH, DY, DF, nd) = _integrate(
+        p, y0, t_eval, t_end, rtol, atol, _MAX_STEPS, _A, _B, _C, _E3, _E5, _D, DENSE_MAX_STEPS if dense else 0)
     info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": rtol, "atol": atol}
-    traj = Trajectory.from_states(top, mu, t_eval[:n], Y[:, :n], info) if n else None
+    dense_out = None
+    if nd > 0:
+        t_last = float(t_stop) if status in (_CONTACT, _POLE) else float(DT[nd - 1] + DH[nd - 1])
+        dense_out = DenseOutput(DT[:nd], DH[:nd], DY[:nd], DF[:nd], t_last, p)  # views: at most 2x the used size
+    info["dense"] = ("kept" if dense_out is not None else "not requested" if not dense else
+                     f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps" if nd < 0 else "no step taken")
+    traj = Trajectory.from_states(top, mu, t_eval[:n], Y[:, :n], info, dense_out) if n else None
     if status != _OK:
         raise SimulationError(_REASONS[int(status)], float(t_stop), traj)
     return traj

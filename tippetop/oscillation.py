@@ -6,10 +6,12 @@ by V(cos theta_pm, D(t), lambda) = E~(t), the METT residual, the sign changes of
 measures of the inversion time, with the runs of Fig. 3 (quadplot) and scans over mu and
 lambda/lambda_thres.
 
-Definitions of the measured times (all interpolated linearly between output samples):
+Definitions of the measured times, all located on the integrator's dense output (the run's own
+7th-order interpolant, :class:`tippetop.DenseOutput`), to float resolution in t on the interpolant
+and to the integrator's accuracy against the exact solution; sampled output is for plotting only:
 
-* ``t_min``: the time of the lowest sampled theta before theta first reaches pi/2 (where theta
-  "starts to rise");
+* ``t_min``: the time of the lowest minimum of theta (a located zero of theta_dot) before theta
+  first reaches pi/2, where theta "starts to rise" (t = 0 if theta is lowest there);
 * ``t_D0``: the first time D(t) <= D0: the minimiser arccos z_min(D(t), lambda) of the potential
   is then at the north pole, and it moves south afterwards (0 if D(0) <= D0);
 * ``t_half``: the first time theta(t) >= pi/2;
@@ -31,8 +33,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from .dynamics import SimulationError, Trajectory, simulate
-from .integrals import boundary_values
+from .dynamics import DenseOutput, SimulationError, Trajectory, simulate
+from .integrals import boundary_values, routh
 from .model import TippeTop, check_finite, check_positive
 from .potential import g_of_z, potential, potential_dz, turning_points, z_min
 
@@ -45,6 +47,7 @@ __all__ = [
     "InversionRow",
     "InversionTimes",
     "Orbit",
+    "band_at",
     "band_crossing",
     "band_violation",
     "closed_orbit",
@@ -61,6 +64,7 @@ __all__ = [
     "relative_mett_residual",
     "run_lambda",
     "simulate_until_inverted",
+    "states_at",
     "theta_dot_sign_changes",
     "theta_dot_zeros",
 ]
@@ -288,38 +292,50 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
     return (E - traj.modified_energy) / traj.modified_energy
 
 
-def theta_dot_sign_changes(traj: Trajectory) -> int:
-    """The number of sign changes of theta_dot(t) between consecutive samples (exact zeros, such as
-    theta_dot(0) = 0 of Fig. 3, are skipped): Section 5's measure of an oscillatory theta(t)."""
-    s = np.sign(traj.theta_dot)
-    s = s[s != 0]
-    return int(np.count_nonzero(s[1:] != s[:-1]))
+def theta_dot_sign_changes(traj: Trajectory, t_span: tuple[float, float] | None = None) -> int:
+    """The number of sign changes of theta_dot(t) in ``t_span`` (default the whole run), located on
+    the dense output (an exact zero at the start, such as theta_dot(0) = 0 of Fig. 3, is not a
+    change): Section 5's measure of an oscillatory theta(t)."""
+    return int(theta_dot_zeros(traj, t_span).size)
 
 
-def theta_dot_zeros(traj: Trajectory) -> FloatArray:
-    """The times of the sign changes of theta_dot (the turning times of theta), linearly
-    interpolated between samples; consecutive differences are the passing times of Section 5."""
-    keep = traj.theta_dot != 0
-    t, v = traj.t[keep], traj.theta_dot[keep]
-    i = np.flatnonzero(np.sign(v[1:]) != np.sign(v[:-1]))
-    return t[i] - v[i] * (t[i + 1] - t[i]) / (v[i + 1] - v[i])
+def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None) -> FloatArray:
+    """The times of the sign changes of theta_dot (the turning times of theta: maxima and minima),
+    located on the run's dense output; consecutive differences are the passing times of Section 5."""
+    return traj.locate("theta_dot", 0.0, 0, t_span)
+
+
+def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
+    """A :class:`Trajectory` of the run's states at the times ``t`` (from its dense output), with
+    their integrals: for quantities at located times (the band at the turning times, say)."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info)
+
+
+def band_at(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """(theta_-, theta_+) at the times ``t``, from the run's states there (dense output); ``band``
+    is accepted for symmetry with the sampled functions and ignored (the band at located times is
+    computed from the located states, not interpolated)."""
+    del band
+    return nutational_band(states_at(traj, t))
 
 
 def band_crossing(
-    traj: Trajectory, band: tuple[FloatArray, FloatArray], edges: ArrayLike
+    traj: Trajectory, band: tuple[FloatArray, FloatArray] | None, edges: ArrayLike
 ) -> list[tuple[float | None, float | None, float | None, int]]:
     """How much of the band theta(t) crosses per half-nutation: for each window [edges[k], edges[k+1])
     the (median, min, max, count) over the half-nutations starting in it of
-    |theta(t_{j+1}) - theta(t_j)| / (theta_+(t_j) - theta_-(t_j)), t_j the zeros of theta_dot.
+    |theta(t_{j+1}) - theta(t_j)| / (theta_+(t_j) - theta_-(t_j)), t_j the zeros of theta_dot, all
+    located on the dense output (``band``, the sampled band, is not used and may be None).
     1 means the run crosses its instantaneous band exactly, as a frozen orbit would; a window
     without a half-nutation gives (None, None, None, 0)."""
     edges = np.asarray(edges, dtype=float)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
         raise ValueError(f"edges must be an increasing 1-d array of >= 2 times; got edges={edges!r}")
     z = theta_dot_zeros(traj)
-    th = np.interp(z, traj.t, traj.theta)
-    width = np.interp(z, traj.t, band[1]) - np.interp(z, traj.t, band[0])
-    frac = np.abs(np.diff(th)) / width[:-1]
+    at = states_at(traj, z)
+    lo, hi = nutational_band(at) if band is None else band_at(traj, band, z)
+    frac = np.abs(np.diff(at.theta)) / (hi - lo)[:-1]
     out = []
     for a, b in pairwise(edges):
         sel = (z[:-1] >= a) & (z[:-1] < b)
@@ -353,15 +369,37 @@ class InversionTimes:
         return self.t_inverted - self.t_D0
 
 
-def _first_crossing(t: FloatArray, f: FloatArray) -> float | None:
-    """The first time f(t) >= 0, linearly interpolated (t[0] if f[0] >= 0); None if never."""
-    idx = np.flatnonzero(f >= 0)
+def _first_up(traj: Trajectory, quantity: str, value: float) -> float | None:
+    """The first located time ``quantity`` >= ``value`` (the start if it already is); None if never."""
+    if float(getattr(traj, quantity)[0]) >= value:
+        return float(traj.t[0])
+    t = traj.locate(quantity, value, 1)
+    return float(t[0]) if t.size else None
+
+
+def _first_routh_below(traj: Trajectory, D0: float) -> float:
+    """The first time D(t) <= D0 (t[0] if D(0) <= D0), D = I3 omega3 sqrt(d(cos theta)) evaluated on
+    the dense output: the first sample bracket is scanned at 64 sub-points, then Brent's method."""
+    from scipy.optimize import brentq
+
+    D = traj.routh
+    if D[0] <= D0:
+        return float(traj.t[0])
+    idx = np.flatnonzero(D <= D0)
     if idx.size == 0:
-        return None
-    i = int(idx[0])
-    if i == 0:
-        return float(t[0])
-    return float(t[i - 1] + (t[i] - t[i - 1]) * (-f[i - 1]) / (f[i] - f[i - 1]))
+        return math.nan
+    top = traj.top
+
+    def f(t):
+        y = traj.at(t)
+        return float(routh(top, y[0], y[4])) - D0
+
+    t_lo, t_hi = float(traj.t[idx[0] - 1]), float(traj.t[idx[0]])
+    grid = np.linspace(t_lo, t_hi, 65)
+    y = traj.at(grid)
+    g = routh(top, y[0], y[4]) - D0
+    j = int(np.flatnonzero(g <= 0)[0])
+    return float(brentq(f, grid[j - 1], grid[j], xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
 
 def _check_margin(margin: float) -> float:
@@ -377,18 +415,20 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
     Raises ``ValueError`` when the run does not invert, i.e. theta never reaches pi - margin."""
     margin = _check_margin(margin)
     t, th = traj.t, traj.theta
-    t_inv = _first_crossing(t, th - (math.pi - margin))
+    t_inv = _first_up(traj, "theta", math.pi - margin)
     if t_inv is None:
         raise ValueError(
             f"the run does not invert: theta reaches at most {float(th.max())!r} < pi - margin = "
             f"{math.pi - margin!r} by t = {float(t[-1])!r} s (extend t_end or use simulate_until_inverted)"
         )
-    t_half = _first_crossing(t, th - 0.5 * math.pi)
-    before = t <= t_half
-    i = int(np.argmin(np.where(before, th, np.inf)))
+    t_half = _first_up(traj, "theta", 0.5 * math.pi)
+    t_lows, th_lows = traj.extrema("min", (float(t[0]), t_half))
+    cand_t = np.concatenate([[float(t[0])], t_lows])
+    cand_th = np.concatenate([[float(th[0])], th_lows])
+    i = int(np.argmin(cand_th))
     D0 = boundary_values(traj.top, _lam(traj)).D0
-    t_D0 = _first_crossing(t, D0 - traj.routh)
-    return InversionTimes(t_min=float(t[i]), theta_min=float(th[i]), t_D0=float(t_D0), t_half=float(t_half),
+    t_D0 = _first_routh_below(traj, D0)
+    return InversionTimes(t_min=float(cand_t[i]), theta_min=float(cand_th[i]), t_D0=float(t_D0), t_half=float(t_half),
                           t_inverted=float(t_inv), margin=margin)
 
 
@@ -406,7 +446,15 @@ def _concat(parts: Sequence[Trajectory]) -> Trajectory:
         phi0 += float(p.phi[-1])
     info = dict(parts[0].info)
     info["chunks"] = len(parts)
-    return Trajectory.from_states(top, mu, np.concatenate(ts), np.hstack(Ys), info)
+    dense = None
+    if all(p.dense is not None for p in parts):
+        pieces, t0, phi0 = [], 0.0, 0.0
+        for p in parts:
+            pieces.append(p.dense.shifted(t0, phi0))
+            t0 += float(p.t[-1])
+            phi0 += float(p.phi[-1])
+        dense = DenseOutput.join(pieces)
+    return Trajectory.from_states(top, mu, np.concatenate(ts), np.hstack(Ys), info, dense)
 
 
 def simulate_until_inverted(

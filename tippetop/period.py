@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.special import elliprf, elliprj
 
-from .integrals import boundary_values
+from .integrals import boundary_values, modified_energy, routh
 from .model import TippeTop, check_positive
 from .potential import (
     a_param,
@@ -44,6 +44,7 @@ __all__ = [
     "T_max_factor",
     "T_upp",
     "eps_param",
+    "gliding_relaxation_rates",
     "h1",
     "h2",
     "h3",
@@ -53,6 +54,9 @@ __all__ = [
     "period_roots",
     "prop4_extrema",
     "run_periods",
+    "smooth_plane_integrals",
+    "smooth_plane_period",
+    "smooth_plane_roots",
     "theta_maxima",
     "w_param",
     "z2z3_roots",
@@ -507,41 +511,211 @@ def prop4_extrema(
     return out
 
 
+# --------------------------------------------------------------------------- the top on a smooth plane
+def smooth_plane_integrals(
+    top: TippeTop, theta: ArrayLike, theta_dot: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(E_s, L_z, L_3): the integrals of the top on a smooth plane (mu = 0) at the state given.
+
+    For mu = 0 the only force besides gravity is the vertical g_n, so the horizontal momentum is
+    conserved (and drops out), and so are, about the centre of mass, L_z = I1 phi_dot sin^2 theta +
+    I3 omega3 cos theta (the torque of g_n is horizontal) and L_3 = I3 omega3 (it is perpendicular
+    to the symmetry axis too); E_s = 1/2 I1 (theta_dot^2 + phi_dot^2 sin^2 theta) + 1/2 m R^2
+    alpha^2 sin^2 theta theta_dot^2 + m g R (1 - alpha cos theta) is the energy without the
+    horizontal motion of the centre of mass and without the constant 1/2 I3 omega3^2
+    (:func:`tippetop.symbolic.period.smooth_plane_reduction` certifies these along (ddth3)-(dot_om3)
+    at mu = 0)."""
+    th = np.asarray(theta, dtype=float)
+    s, c = np.sin(th), np.cos(th)
+    thd, phd, w3 = (np.asarray(v, dtype=float) for v in (theta_dot, phi_dot, omega3))
+    E = (0.5 * top.I1 * (thd**2 + phd**2 * s * s) + 0.5 * top.m * top.R**2 * top.alpha**2 * s * s * thd**2
+         + top.m * top.g * top.R * (1.0 - top.alpha * c))
+    return E, top.I1 * phd * s * s + top.I3 * w3 * c, top.I3 * w3 * np.ones_like(E)
+
+
+def _smooth_cubic(top: TippeTop, E: FloatArray, Lz: FloatArray, L3: FloatArray) -> FloatArray:
+    """Coefficients (c3, c2, c1, c0) of P(z) = (1 - z^2)(E_s - m g R (1 - alpha z)) - (L_z - L_3 z)^2 / (2 I1)."""
+    mgR, a, I1 = top.m * top.g * top.R, top.alpha, top.I1
+    return np.stack([np.full(E.shape, -mgR * a), -(E - mgR) - L3**2 / (2 * I1), mgR * a + Lz * L3 / I1,
+                     (E - mgR) - Lz**2 / (2 * I1)])
+
+
+def smooth_plane_roots(top: TippeTop, E_s: ArrayLike, L_z: ArrayLike, L_3: ArrayLike
+                       ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The roots z3 < -1 <= z1 < z2 <= 1 of P(z) = (1 - z^2)(E_s - m g R (1 - alpha z)) - (L_z - L_3 z)^2/(2 I1),
+    the smooth-plane top's analogue of (equz1z2z3): theta nutates between arccos z2 and arccos z1.
+
+    Raises ``ValueError`` where P has no two roots in [-1, 1] with P > 0 between them (no nutation)."""
+    E, Lz, L3 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (E_s, L_z, L_3)))
+    C = _smooth_cubic(top, E, Lz, L3)
+    comp = np.zeros(E.shape + (3, 3))
+    comp[..., 0, :] = -np.moveaxis(C[1:], 0, -1) / C[0][..., None]
+    comp[..., 1, 0] = comp[..., 2, 1] = 1.0
+    r = np.linalg.eigvals(comp)
+    bad = np.any(np.abs(r.imag) > 1e-9 * (1 + np.abs(r.real)), axis=-1)
+    r = np.sort(r.real, axis=-1)
+    z3, z1, z2 = r[..., 0], r[..., 1], r[..., 2]
+    for _ in range(2):  # Newton polish of the two turning points
+        for z in (z1, z2):
+            P = ((C[0] * z + C[1]) * z + C[2]) * z + C[3]
+            dP = (3 * C[0] * z + 2 * C[1]) * z + C[2]
+            z -= P / dP
+    # P(-1), P(1) = -(L_z +- L_3)^2 / (2 I1) <= 0: z1, z2 lie in [-1, 1] up to rounding
+    bad |= ~((z3 < z1) & (z1 >= -1 - 1e-9) & (z1 < z2) & (z2 <= 1 + 1e-9))
+    z1, z2 = np.clip(z1, -1.0, 1.0), np.clip(z2, -1.0, 1.0)
+    if np.any(bad):
+        raise ValueError(f"smooth_plane_roots: no nutation for E_s={_first(E, bad)!r}, L_z={_first(Lz, bad)!r}, "
+                         f"L_3={_first(L3, bad)!r} (P(z) needs two roots in [-1, 1] and a third below -1)")
+    return z1, z2, z3
+
+
+def smooth_plane_period(top: TippeTop, E_s: ArrayLike, L_z: ArrayLike, L_3: ArrayLike) -> FloatArray:
+    """The nutation period of the top on a smooth plane (mu = 0) with integrals E_s, L_z, L_3
+    (:func:`smooth_plane_integrals`): T_s = 2 int_{z1}^{z2} sqrt(M(z)/2) dz / sqrt(P(z)), with
+    M(z) = I1 + m R^2 alpha^2 (1 - z^2) and the cubic P of :func:`smooth_plane_roots`.
+
+    This is the 1-D reduction 1/2 M theta_dot^2 + (L_z - L_3 cos theta)^2/(2 I1 sin^2 theta) + m g R
+    (1 - alpha cos theta) = E_s of the smooth-plane top, integrated exactly as the frozen period is:
+    P = m g R alpha (z - z1)(z2 - z)(z - z3), and z = (z1+z2)/2 - (z2-z1)/2 cos psi leaves the smooth
+    integrand sqrt(M/2) / sqrt(m g R alpha (z - z3)) on [0, pi] (midpoint rule, doubled from 32 nodes
+    until two values agree to 1e-13). Vectorised; ``ValueError`` where there is no nutation."""
+    z1, z2, z3 = smooth_plane_roots(top, E_s, L_z, L_3)
+    mgRa = top.m * top.g * top.R * top.alpha
+
+    def quad(n):
+        psi = (np.arange(n) + 0.5) * (np.pi / n)
+        z = 0.5 * (z1 + z2)[..., None] - 0.5 * (z2 - z1)[..., None] * np.cos(psi)
+        M = top.I1 + top.m * top.R**2 * top.alpha**2 * (1.0 - z) * (1.0 + z)
+        return 2.0 * np.sum(np.sqrt(0.5 * M / (mgRa * (z - z3[..., None]))), axis=-1) * (np.pi / n)
+
+    n, T = 32, quad(32)
+    for _ in range(6):
+        n *= 2
+        T2 = quad(n)
+        if np.all(np.abs(T2 - T) <= 1e-13 * np.abs(T2)):
+            return T2
+        T = T2
+    return T
+
+
+def gliding_relaxation_rates(top: TippeTop, mu: float, theta: ArrayLike, normal_force: ArrayLike
+                             ) -> tuple[FloatArray, FloatArray]:
+    """(gamma_x, gamma_y) in 1/s: the rates at which friction damps the gliding velocity, the
+    coefficients of -nu_x in (nu_x3) and of -nu_y in (nu_y3):
+    gamma_x = mu g_n (I1 + m R^2 (1 - alpha cos theta)^2) / (m I1),
+    gamma_y = mu g_n (I1 I3 + m R^2 I3 (alpha - cos theta)^2 + m R^2 I1 sin^2 theta) / (m I1 I3)."""
+    th = np.asarray(theta, dtype=float)
+    s, c = np.sin(th), np.cos(th)
+    mg = mu * np.asarray(normal_force, dtype=float)
+    m, R, a, I1, I3 = top.m, top.R, top.alpha, top.I1, top.I3
+    gx = mg / (m * I1) * (I1 + m * R * R * (1 - a * c) ** 2)
+    gy = mg / (m * I1 * I3) * (I1 * I3 + m * R * R * I3 * (a - c) ** 2 + m * R * R * I1 * s * s)
+    return gx, gy
+
+
 # --------------------------------------------------------------------------- along a simulated run
 @dataclass(frozen=True)
 class RunPeriods:
-    """Nutation periods along a run: ``t`` are the midpoints between successive maxima of theta,
-    ``measured`` the times between them; ``frozen`` is T(E~(t), D(t)) of (Integral_for_period) at
-    those midpoints (the potential frozen there); ``D``, ``E_tilde`` the interpolated values there."""
+    """Nutation periods along a run, one per nutation: ``t_start``, ``t_end`` are successive maxima
+    of theta and ``t`` their midpoints, ``measured`` = t_end - t_start; ``frozen`` is T(E~, D) of
+    (Integral_for_period), the period of the rolling top with the potential frozen at the nutation's
+    mean D and E~ (``D``, ``E_tilde``), and ``smooth`` the period of the top on a smooth plane
+    (:func:`smooth_plane_period`) with the nutation's mean E_s, L_z, L_3. ``located`` says whether
+    the maxima were located on the integrator's dense output (else linearly interpolated between
+    samples, for a trajectory without one)."""
 
-    t: FloatArray
+    t_start: FloatArray
+    t_end: FloatArray
     measured: FloatArray
     frozen: FloatArray
+    smooth: FloatArray
     D: FloatArray
     E_tilde: FloatArray
     lam: float
+    located: bool
+
+    @property
+    def t(self) -> FloatArray:
+        """Midpoints of the nutations."""
+        return 0.5 * (self.t_start + self.t_end)
 
     @property
     def ratio(self) -> FloatArray:
-        """measured / frozen for each nutation: 1 where the frozen potential describes the run."""
+        """measured / frozen for each nutation: 1 where the frozen (rolling) potential describes the run."""
         return self.measured / self.frozen
+
+    @property
+    def smooth_ratio(self) -> FloatArray:
+        """measured / smooth for each nutation: 1 where the run nutates as the top on a smooth plane."""
+        return self.measured / self.smooth
 
 
 def theta_maxima(t: ArrayLike, theta_dot: ArrayLike) -> FloatArray:
-    """Times of the maxima of theta: theta_dot changes sign from + to -, linearly interpolated."""
+    """Times of the maxima of theta from samples: theta_dot changes sign from + to -, linearly
+    interpolated (for sampled signals without dense output; runs of :func:`tippetop.simulate` use
+    :meth:`tippetop.Trajectory.extrema`)."""
     t, v = np.asarray(t, float), np.asarray(theta_dot, float)
     i = np.flatnonzero((v[:-1] > 0) & (v[1:] <= 0))
     return t[i] + v[i] * (t[i + 1] - t[i]) / (v[i] - v[i + 1])
 
 
-def run_periods(traj) -> RunPeriods:
-    """Measured and frozen-potential nutation periods along a simulated run (a tippetop Trajectory)."""
-    tm = theta_maxima(traj.t, traj.theta_dot)
+def _frozen_or_nan(top: TippeTop, E: FloatArray, D: FloatArray, lam: float) -> FloatArray:
+    try:
+        return nutation_period(top, E, D, lam)
+    except ValueError:
+        pass
+    out = np.full(E.shape, np.nan)
+    for i in range(E.size):  # a nutation whose mean state sits at the potential's minimum has no frozen orbit
+        try:
+            out[i] = float(nutation_period(top, E[i], D[i], lam))
+        except ValueError:
+            pass
+    return out
+
+
+def _smooth_or_nan(top: TippeTop, E: FloatArray, Lz: FloatArray, L3: FloatArray) -> FloatArray:
+    try:
+        return smooth_plane_period(top, E, Lz, L3)
+    except ValueError:
+        out = np.full(E.shape, np.nan)
+        for i in range(E.size):
+            try:
+                out[i] = float(smooth_plane_period(top, E[i], Lz[i], L3[i]))
+            except ValueError:
+                pass
+        return out
+
+
+def run_periods(traj, *, nodes: int = 16) -> RunPeriods:
+    """Measured, frozen (rolling) and smooth-plane nutation periods along a run (a
+    :class:`tippetop.Trajectory`, or any trajectory with ``t``, ``theta``, ``theta_dot``, ``phi_dot``,
+    ``omega3``, ``routh``, ``jellett``, such as :class:`tippetop.RollingTrajectory`).
+
+    The maxima of theta are located on the run's dense output when it has one (else interpolated
+    between samples); the means of D, E~ (and E_s, L_z, L_3) over each nutation are Gauss-Legendre
+    means with ``nodes`` points of the dense output (or of the linearly interpolated samples)."""
+    located = getattr(traj, "dense", None) is not None
+    tm = traj.extrema("max")[0] if located else theta_maxima(traj.t, traj.theta_dot)
     if tm.size < 2:
         raise ValueError(f"run_periods needs at least two maxima of theta; found {tm.size}")
-    mid = 0.5 * (tm[1:] + tm[:-1])
-    D = np.interp(mid, traj.t, traj.routh)
-    E = np.interp(mid, traj.t, traj.modified_energy)
+    a, b = tm[:-1], tm[1:]
+    x, wq = np.polynomial.legendre.leggauss(int(nodes))
+    tq = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * x
+    if located:
+        Y = traj.at(tq.ravel())
+        th, thd, phd, w3 = (Y[k].reshape(tq.shape) for k in (0, 2, 3, 4))
+    else:
+        th, thd, phd, w3 = (np.interp(tq, traj.t, getattr(traj, n)) for n in ("theta", "theta_dot", "phi_dot", "omega3"))
+    top = traj.top
+    D = routh(top, th, w3)
+    Et = modified_energy(top, th, thd, phd, w3)
+    Es, Lz, L3 = smooth_plane_integrals(top, th, thd, phd, w3)
+
+    def mean(v):
+        return 0.5 * (v @ wq)
+
     lam = float(np.mean(traj.jellett))
-    T = nutation_period(traj.top, E, D, lam)
-    return RunPeriods(t=mid, measured=np.diff(tm), frozen=T, D=D, E_tilde=E, lam=lam)
+    Dm, Em = mean(D), mean(Et)
+    return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dm, lam),
+                      smooth=_smooth_or_nan(top, mean(Es), mean(Lz), mean(L3)), D=Dm, E_tilde=Em, lam=lam,
+                      located=located)
