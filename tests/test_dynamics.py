@@ -193,3 +193,82 @@ def test_runs_end_at_t_end(sim):
     one sample short (simulate) or a SciPy error (simulate_vector), as it did before output_times clamped the last one."""
     r = sim(TippeTop.example1(), 0.3, 0.1, 155.0, 0.3, dt_out=1e-5)
     assert r.t.size == 30001 and r.t[-1] == 0.3
+
+
+# ------------------------------------------------------------------------- dense output and location
+def test_dense_output_reproduces_the_samples_and_rejects_bad_times():
+    r = simulate(EX1, 0.3, 0.1, 155.0, 1.0)
+    assert r.info["dense"] == "kept"
+    np.testing.assert_array_equal(r.at(r.t), r.state)  # the samples are the same interpolant
+    assert r.at(0.5).shape == (7,) and r.at([0.1, 0.2]).shape == (7, 2)
+    for bad in (-1e-3, 1.0 + 1e-6, math.nan):
+        with pytest.raises(ValueError, match="t must lie in the run's interval"):
+            r.at(bad)
+    with pytest.raises(ValueError, match="quantity must be one of"):
+        r.locate("psi")
+    with pytest.raises(ValueError, match="direction must be"):
+        r.locate("theta", 0.1, 2)
+    with pytest.raises(ValueError, match="kind must be"):
+        r.extrema("lowest")
+    plain = simulate(EX1, 0.3, 0.1, 155.0, 0.1, dense=False)
+    assert plain.dense is None and plain.info["dense"] == "not requested"
+    with pytest.raises(ValueError, match="no dense output"):
+        plain.locate("theta_dot")
+
+
+def test_dense_output_between_samples_is_what_the_integrator_writes_at_finer_output():
+    # Trajectory.at (searchsorted + _dense_many, after the run) against the output the integrator writes while
+    # stepping at 10 us (the step sequence does not depend on dt_out); a wrong step lookup or fraction would show
+    r = simulate(EX1, 0.3, 0.1, 155.0, 0.5)
+    fine = simulate(EX1, 0.3, 0.1, 155.0, 0.5, dt_out=1e-5)
+    scale = np.max(np.abs(fine.state), axis=1, keepdims=True)
+    assert np.max(np.abs(r.at(fine.t) - fine.state) / scale) < 1e-12
+
+
+def _bisect(f, lo, hi, n=200):
+    flo = f(lo)
+    for _ in range(n):
+        mid = 0.5 * (lo + hi)
+        if (f(mid) < 0) == (flo < 0):
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def test_located_extrema_agree_with_an_independent_bisection_and_with_scipy_events():
+    from scipy.integrate import solve_ivp
+
+    r = simulate(EX1, 0.3, 0.1, 155.0, 2.0)
+    tmax, thmax = r.extrema("max")
+    tmin, thmin = r.extrema("min")
+    assert tmax.size > 40 and abs(tmax.size - tmin.size) <= 1
+    for t in np.concatenate([tmax[::7], tmin[::7]]):  # an independent bisection of theta_dot on the dense output
+        assert abs(_bisect(lambda s: r.at(s)[2], t - 1e-4, t + 1e-4) - t) < 1e-9
+    # a maximum is above, a minimum below every sample within 2 ms of it
+    for t, th in zip(tmax, thmax, strict=True):
+        near = np.abs(r.t - t) < 2e-3
+        assert th >= r.theta[near].max()
+    for t, th in zip(tmin, thmin, strict=True):
+        near = np.abs(r.t - t) < 2e-3
+        assert th <= r.theta[near].min()
+
+    def up(_t, y):
+        return y[2]
+
+    up.direction = 1
+    sol = solve_ivp(lambda _t, y: rhs(EX1, 0.3, y)[0], (0, 2.0), [0.1, 0, 0, 0, 155.0, 0, 0], method="DOP853",
+                    rtol=1e-12, atol=1e-14, events=up)
+    assert sol.t_events[0].size == tmin.size
+    assert np.max(np.abs(sol.t_events[0] - tmin)) < 1e-7
+    assert np.max(np.abs(sol.y_events[0][:, 0] - thmin)) < 1e-9
+
+
+def test_contact_loss_time_is_the_located_zero_of_g_n():
+    with pytest.raises(SimulationError) as exc:
+        simulate(EX1, 1.0, 0.1, 155.0, 3.0)
+    tr = exc.value.trajectory
+    assert tr.dense is not None and tr.dense.t_end == exc.value.t
+    assert abs(normal_force(EX1, 1.0, *tr.at(exc.value.t)[[0, 2, 3, 4, 5]])) < 1e-9
+    t_gn = tr.locate("normal_force", 0.0, -1)
+    assert t_gn.size == 1 and abs(t_gn[0] - exc.value.t) < 1e-12

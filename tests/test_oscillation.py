@@ -102,26 +102,84 @@ def test_band_of_a_perturbed_run_is_rejected(short_run):
         tt.nutational_band(bad)
 
 
-def test_sign_changes_count_on_a_known_signal():
-    t = np.linspace(0, 10, 5001)
-    Y = np.zeros((7, t.size))
-    Y[0] = 1.0 + 0.1 * np.sin(2 * np.pi * t)  # theta_dot = 0.2 pi cos(2 pi t): 20 sign changes in [0, 10]
-    Y[2] = 0.2 * np.pi * np.cos(2 * np.pi * t)
-    Y[4] = 100.0
-    tr = tt.Trajectory.from_states(EX1, 0.3, t, Y)
-    assert tt.theta_dot_sign_changes(tr) == 20
+def test_sign_changes_are_the_located_zeros_and_sampling_agrees_where_it_resolves(short_run):
+    # located zeros of theta_dot; on the first 2 s, where consecutive zeros are > 10 samples apart,
+    # the count of sign changes between samples (an independent reading) is the same
+    z = tt.theta_dot_zeros(short_run)
+    assert tt.theta_dot_sign_changes(short_run) == z.size > 50
+    assert np.diff(z).min() > 10e-3
+    sgn = np.sign(short_run.theta_dot[1:])  # theta_dot(0) = 0 exactly is not a change
+    assert np.count_nonzero(sgn[1:] != sgn[:-1]) == z.size
+    assert np.max(np.abs(short_run.at(z)[2])) < 1e-6  # theta_dot vanishes there
+
+
+def _bisect(f, lo, hi, n=200):
+    """Plain bisection of a sign change of f on [lo, hi] (independent of the library's)."""
+    flo = f(lo)
+    for _ in range(n):
+        mid = 0.5 * (lo + hi)
+        if (f(mid) < 0) == (flo < 0):
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 def test_inversion_times_of_figure3a(fig3):
     ex1, _ = fig3
     it = tt.inversion_times(ex1)
-    assert 0 < it.t_min < it.t_half < it.t_inverted
+    assert 0 < it.t_min < it.t_D0 < it.t_half < it.t_inverted
+    # the crossings are where theta (and D) take their values, on the dense output
+    assert ex1.at(it.t_inverted)[0] == pytest.approx(math.pi - 0.1, abs=1e-12)
+    assert ex1.at(it.t_half)[0] == pytest.approx(math.pi / 2, abs=1e-12)
+    y = ex1.at(it.t_D0)
+    assert float(tt.routh(EX1, y[0], y[4])) == pytest.approx(tt.boundary_values(EX1, ex1.jellett[0]).D0, rel=1e-13)
     i = np.searchsorted(ex1.t, it.t_inverted)
     assert ex1.theta[i - 1] < math.pi - 0.1 <= ex1.theta[i]
     assert np.all(ex1.theta[ex1.t < it.t_inverted - 1e-3] < math.pi - 0.1)
-    assert it.theta_min == pytest.approx(ex1.theta[ex1.t <= it.t_half].min(), abs=0)
+    # the located lowest theta before the rise is not above any sampled theta there
+    before = ex1.t <= it.t_half
+    assert it.theta_min <= ex1.theta[before].min()
+    # it is a minimum of the interpolant: an independent bisection of theta_dot finds the same time
+    t_b = _bisect(lambda t: ex1.at(t)[2], it.t_min - 2e-4, it.t_min + 2e-4)
+    assert abs(t_b - it.t_min) < 1e-9
+    assert ex1.at(it.t_min - 1e-5)[0] > it.theta_min < ex1.at(it.t_min + 1e-5)[0]
     assert ex1.routh[0] > tt.boundary_values(EX1, ex1.jellett[0]).D0  # D starts above D0
-    assert it.duration == pytest.approx(it.t_inverted - it.t_min)
+
+
+def test_inversion_times_agree_with_a_tight_scipy_run_with_events():
+    # independent code path: SciPy's solve_ivp (DOP853, rtol 1e-12) with the plain-Python rhs and its own events
+    from scipy.integrate import solve_ivp
+
+    tr = tt.simulate(EX1, 0.3, 0.1, 155.0, 7.0)
+    it = tt.inversion_times(tr)
+
+    def f(_t, y):
+        return tt.rhs(EX1, 0.3, y)[0]
+
+    def lows(_t, y):
+        return y[2]
+
+    def half(_t, y):
+        return y[0] - math.pi / 2
+
+    def inv(_t, y):
+        return y[0] - (math.pi - 0.1)
+
+    lows.direction, half.direction, inv.direction = 1, 1, 1
+    sol = solve_ivp(f, (0, 7.0), [0.1, 0, 0, 0, 155.0, 0, 0], method="DOP853", rtol=1e-12, atol=1e-14,
+                    events=(lows, half, inv))
+    assert abs(sol.t_events[1][0] - it.t_half) < 1e-6
+    assert abs(sol.t_events[2][0] - it.t_inverted) < 1e-6
+    t_lows, y_lows = sol.t_events[0], sol.y_events[0]
+    keep = t_lows < sol.t_events[1][0]
+    j = int(np.argmin(y_lows[keep, 0]))
+    assert abs(t_lows[keep][j] - it.t_min) < 1e-6
+    assert abs(y_lows[keep][j, 0] - it.theta_min) < 1e-6 * 1e-1
+    # and the located minima before the rise are SciPy's, one for one
+    lo = tr.extrema("min", (0.0, it.t_half))[0]
+    assert lo.size == np.count_nonzero(keep)
+    assert np.max(np.abs(lo - t_lows[keep])) < 1e-6
 
 
 def test_inversion_times_rejects_a_run_that_has_not_inverted(short_run):
@@ -145,6 +203,8 @@ def test_simulate_until_inverted_matches_one_long_run(fig3):
     assert np.max(np.abs(np.diff(tr.t))) < 1.5e-3  # no gap or repeat at the joins
     assert np.max(np.abs(tr.phi[:n] - ex1.phi[:n])) < 1e-4  # phi continues across the joins
     assert tt.inversion_times(tr).t_inverted == pytest.approx(tt.inversion_times(ex1).t_inverted, abs=1e-6)
+    assert tr.dense is not None and tr.dense.t_end == pytest.approx(tr.t[-1], abs=1e-12)  # joined dense output
+    assert tt.inversion_times(tr).t_min == pytest.approx(tt.inversion_times(ex1).t_min, abs=1e-6)
 
 
 def test_simulate_until_inverted_raises_when_not_inverted():

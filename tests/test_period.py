@@ -189,10 +189,15 @@ def test_T_max_formula_and_vectorisation():
     assert np.allclose(tt.T_max(TOP, D, LAM), alt, rtol=1e-13)
 
 
-def test_T_upp_is_21_95_over_2_pi_T_max():
+def test_T_upp_is_the_printed_formula_from_the_raw_parameters():
+    # T_upp = 21.95 R I3 gamma (alpha + 1 - gamma) / b with b of (b_def), written out here from m, R, alpha,
+    # I1, I3 (not through the library's factor or b_param)
     D = np.linspace(BV.D1, BV.D0, 11)[1:-1]
-    assert np.allclose(tt.T_upp(TOP, D, LAM) / tt.T_max(TOP, D, LAM), 21.95 / (2 * np.pi), rtol=1e-14)
-    assert np.allclose(tt.T_upp(TOP, D, LAM, constant=19.5) / tt.T_upp(TOP, D, LAM), 19.5 / 21.95, rtol=1e-14)
+    gam = TOP.I1 / TOP.I3
+    b = TOP.alpha * LAM + TOP.alpha * TOP.R * D * np.sqrt(gam + TOP.alpha**2 - 1)
+    printed = 21.95 * TOP.R * TOP.I3 * gam * (TOP.alpha + 1 - gam) / b
+    assert np.allclose(tt.T_upp(TOP, D, LAM), printed, rtol=1e-13)
+    assert np.allclose(tt.T_upp(TOP, D, LAM, constant=19.5), printed * 19.5 / 21.95, rtol=1e-13)
 
 
 @pytest.mark.parametrize("f", [tt.T_max, tt.T_upp])
@@ -267,3 +272,67 @@ def test_theta_maxima_of_a_cosine():
     t = np.linspace(0, 10, 10001)
     tm = tt.theta_maxima(t, -np.sin(2 * np.pi * t / 0.7))  # theta = cos(2 pi t / 0.7)
     assert np.allclose(np.diff(tm), 0.7, atol=1e-6)
+
+
+# ----------------------------------------------------------------------------- the top on a smooth plane
+def test_smooth_plane_reduction_is_certified_and_fails_with_friction():
+    from tippetop.symbolic import period as P
+
+    assert all(v == 0 for v in P.smooth_plane_reduction().values())
+    with_mu = P.smooth_plane_reduction(tt.symbolic.SYM.mu)
+    assert with_mu["dE_s"] != 0 and with_mu["dL_z"] != 0 and with_mu["dL_3"] != 0  # negative control
+
+
+@pytest.mark.parametrize(("theta0", "omega3_0"), [(0.1, 155.0), (0.7, 100.0), (1.2, 60.0)])
+def test_smooth_plane_period_is_the_period_of_a_mu_0_run(theta0, omega3_0):
+    # independent: the quadrature of the 1-D reduction against the maxima of a simulated mu = 0 run
+    run = tt.simulate(TOP, 0.0, theta0, omega3_0, 0.5)
+    tm, _ = run.extrema("max")
+    Ts = float(tt.smooth_plane_period(TOP, *tt.smooth_plane_integrals(TOP, theta0, 0.0, 0.0, omega3_0)))
+    assert np.max(np.abs(np.diff(tm) / Ts - 1)) < 1e-8
+    rp = tt.run_periods(run)
+    assert rp.located and np.max(np.abs(rp.smooth_ratio - 1)) < 1e-8
+    # and the mu = 0 run keeps E_s, L_z, L_3
+    Es, Lz, L3 = tt.smooth_plane_integrals(TOP, run.theta, run.theta_dot, run.phi_dot, run.omega3)
+    assert max(np.ptp(Es) / Es[0], np.ptp(Lz) / abs(Lz[0]), np.ptp(L3) / abs(L3[0])) < 1e-9
+
+
+def test_smooth_plane_roots_bound_the_motion_and_bad_input():
+    z1, z2, z3 = tt.smooth_plane_roots(TOP, *tt.smooth_plane_integrals(TOP, 0.7, 3.0, 10.0, 100.0))
+    assert z3 < -1 <= z1 < np.cos(0.7) < z2 <= 1
+    E, Lz, L3 = tt.smooth_plane_integrals(TOP, 0.7, 0.0, 0.0, 100.0)
+    with pytest.raises(ValueError, match="no nutation"):
+        tt.smooth_plane_roots(TOP, E - 1.0, Lz, L3)
+
+
+def test_gliding_relaxation_rates_are_the_friction_coefficients_of_nu():
+    # independent: d(nu_x_dot)/d(nu_x) and d(nu_y_dot)/d(nu_y) of the printed (nu_x3), (nu_y3) in SymPy, g_n held
+    import sympy as sp
+
+    from tippetop.symbolic import SYM, eom
+
+    sysm = eom.printed_system()
+    vals = {SYM.m: TOP.m, SYM.R: TOP.R, SYM.alpha: TOP.alpha, SYM.I1: TOP.I1, SYM.I3: TOP.I3, SYM.mu: 0.3,
+            SYM.g_n: 0.19, eom.s: math.sin(0.5), eom.c: math.cos(0.5)}
+    kx = float(sp.diff(sysm[eom.nu_x_dot], SYM.nu_x).subs(vals))
+    ky = float(sp.diff(sysm[eom.nu_y_dot], SYM.nu_y).subs(vals))
+    gx, gy = tt.gliding_relaxation_rates(TOP, 0.3, 0.5, 0.19)
+    assert kx == pytest.approx(-gx, rel=1e-12) and ky == pytest.approx(-gy, rel=1e-12)
+
+
+def test_run_periods_located_maxima_agree_with_a_scipy_run_with_events():
+    from scipy.integrate import solve_ivp
+
+    run = tt.simulate(TOP, 0.3, 0.1, 155.0, 1.0)
+    rp = tt.run_periods(run)
+
+    def maxima(_t, y):
+        return y[2]
+
+    maxima.direction = -1
+    sol = solve_ivp(lambda _t, y: tt.rhs(TOP, 0.3, y)[0], (0, 1.0), [0.1, 0, 0, 0, 155.0, 0, 0], method="DOP853",
+                    rtol=1e-12, atol=1e-14, events=maxima)
+    tm = sol.t_events[0]
+    tm = tm[tm > 0]  # SciPy reports theta_dot(0) = 0 of the start at rest; the library does not count it
+    assert tm.size == rp.measured.size + 1
+    assert np.max(np.abs(np.diff(tm) - rp.measured)) < 1e-8

@@ -14,7 +14,7 @@ The measures of a run (one row of ``FIELDS``):
 * ``t_min``, ``t_inverted``, ``T_inv = t_inverted - t_min``: the inversion times of
   :func:`tippetop.oscillation.inversion_times` (the time of inversion "from the moment when
   theta(t) starts to rise" of Section 5);
-* ``n_osc``: the sign changes of theta_dot between t_min and t_inverted (Section 5 calls theta(t)
+* ``n_osc``: the located sign changes of theta_dot between t_min and t_inverted (Section 5 calls theta(t)
   oscillatory when theta_dot changes sign a number of times);
 * ``T_upp``: the largest T_upp(D(t)) of Proposition 4 over the samples of [t_min, t_inverted] at
   which its hypotheses hold (D1 < D < D0, |w| <= 1 - 1e-4, eps < 0.9); NaN when they hold
@@ -211,9 +211,10 @@ def run_point(
 
 
 def _measure(traj, margin: float, out: FloatArray) -> None:
-    """Fill the inversion measures of ``out`` from an inverting run."""
+    """Fill the inversion measures of ``out`` from an inverting run (times and sign changes of
+    theta_dot located on the run's dense output)."""
     times = inversion_times(traj, margin)
-    zeros = theta_dot_zeros(traj)
+    zeros = theta_dot_zeros(traj, (times.t_min, times.t_inverted))
     lam = float(traj.jellett[0])
     t_upp, cover = _t_upp_along(traj, lam, times.t_min, times.t_inverted) if lam > 0 else (math.nan, 0.0)
     out[_F["t_min"]] = times.t_min

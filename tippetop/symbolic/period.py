@@ -19,6 +19,7 @@ __all__ = [
     "leading_period",
     "normalised",
     "pq_normalisation",
+    "smooth_plane_reduction",
     "sqrtz2z3_expansion",
     "substitution",
 ]
@@ -211,4 +212,46 @@ def epsilon_estimate() -> dict[str, sp.Expr]:
         "rho_at_gamma1": sp.simplify(rho.subs(ga, 1)),
         "quarter_gap": sp.factor(sp.Rational(1, 4) - al / (1 + al) ** 2),
         "drho_dgamma": sp.factor(sp.diff(rho, ga)),
+    }
+
+
+def smooth_plane_reduction(mu: sp.Expr | int = 0) -> dict[str, sp.Expr]:
+    """The top on a smooth plane (mu = 0) and its 1-D reduction, certified along the printed
+    (ddth3), (ddph3), (dot_om3) at mu = 0 with g_n from (equ_for_g_n) (s = sin theta, c = cos theta
+    as independent symbols reduced modulo s^2 + c^2 - 1). Returns, each of which must vanish:
+
+    * ``dE_s``: d/dt of E_s = 1/2 I1 (theta_dot^2 + phi_dot^2 s^2) + 1/2 m R^2 alpha^2 s^2 theta_dot^2
+      + m g R (1 - alpha c);
+    * ``dL_z``: d/dt of L_z = I1 phi_dot s^2 + I3 omega3 c;
+    * ``dL_3``: d/dt of I3 omega3;
+    * ``reduction``: E_s minus 1/2 M theta_dot^2 + (L_z - L_3 c)^2/(2 I1 s^2) + m g R (1 - alpha c),
+      M = I1 + m R^2 alpha^2 s^2, with phi_dot eliminated through L_z (the 1-D equation whose
+      quadrature is :func:`tippetop.smooth_plane_period`);
+    * ``cubic``: s^2 (E_s - U), U the last two terms, minus the cubic
+      P(c) = (1 - c^2)(E_s - m g R (1 - alpha c)) - (L_z - L_3 c)^2 / (2 I1) of :func:`tippetop.smooth_plane_roots`.
+
+    ``mu`` other than 0 (e.g. the symbol mu) is the negative control: then the three rates do not vanish.
+    """
+    from . import eom
+
+    m, R, g, al, I1, I3 = SYM.m, SYM.R, SYM.g, SYM.alpha, SYM.I1, SYM.I3
+    s, c, thd, phd, w3 = eom.s, eom.c, SYM.theta_dot, SYM.phi_dot, SYM.omega3
+    system = {k: v.subs(SYM.mu, mu) for k, v in eom.printed_system().items()}
+    gn = eom.printed_normal_force().subs(SYM.mu, mu)
+    system = {k: v.subs(SYM.g_n, gn) for k, v in system.items()}
+    E_s = (sp.Rational(1, 2) * I1 * (thd**2 + phd**2 * s**2) + sp.Rational(1, 2) * m * R**2 * al**2 * s**2 * thd**2
+           + m * g * R * (1 - al * c))
+    L_z = I1 * phd * s**2 + I3 * w3 * c
+    L_3 = I3 * w3
+    Lz, L3, Es = sp.symbols("L_z L_3 E_s", real=True)
+    M = I1 + m * R**2 * al**2 * s**2
+    U = (Lz - L3 * c) ** 2 / (2 * I1 * s**2) + m * g * R * (1 - al * c)
+    reduced = sp.Rational(1, 2) * M * thd**2 + U
+    P = (1 - c**2) * (Es - m * g * R * (1 - al * c)) - (Lz - L3 * c) ** 2 / (2 * I1)
+    return {
+        "dE_s": eom.reduce_circle(eom.ddt(E_s).subs(system)),
+        "dL_z": eom.reduce_circle(eom.ddt(L_z).subs(system)),
+        "dL_3": eom.reduce_circle(eom.ddt(L_3).subs(system)),
+        "reduction": eom.reduce_circle(E_s - reduced.subs({Lz: L_z, L3: L_3})),
+        "cubic": eom.reduce_circle(s**2 * (Es - U) - P),
     }
