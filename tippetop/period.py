@@ -32,6 +32,7 @@ from .potential import (
     potential_dz,
     rational_potential,
     turning_points,
+    z_min,
 )
 
 __all__ = [
@@ -622,7 +623,8 @@ class RunPeriods:
     mean D and E~ (``D``, ``E_tilde``), and ``smooth`` the period of the top on a smooth plane
     (:func:`smooth_plane_period`) with the nutation's mean E_s, L_z, L_3. ``located`` says whether
     the maxima were located on the integrator's dense output (else linearly interpolated between
-    samples, for a trajectory without one)."""
+    samples, for a trajectory without one). ``E_tilde_swing`` is the range of E~ over the nutation's
+    quadrature nodes in units of its nutation energy E~ - V(z_min(D), D, lambda) at the means."""
 
     t_start: FloatArray
     t_end: FloatArray
@@ -633,6 +635,7 @@ class RunPeriods:
     E_tilde: FloatArray
     lam: float
     located: bool
+    E_tilde_swing: FloatArray | None = None
 
     @property
     def t(self) -> FloatArray:
@@ -643,6 +646,13 @@ class RunPeriods:
     def ratio(self) -> FloatArray:
         """measured / frozen for each nutation: 1 where the frozen (rolling) potential describes the run."""
         return self.measured / self.frozen
+
+    def between(self, t0: float, t1: float) -> RunPeriods:
+        """The nutations whose midpoint lies in [t0, t1)."""
+        sel = (self.t >= t0) & (self.t < t1)
+        return RunPeriods(self.t_start[sel], self.t_end[sel], self.measured[sel], self.frozen[sel], self.smooth[sel],
+                          self.D[sel], self.E_tilde[sel], self.lam, self.located,
+                          None if self.E_tilde_swing is None else self.E_tilde_swing[sel])
 
     @property
     def smooth_ratio(self) -> FloatArray:
@@ -716,6 +726,7 @@ def run_periods(traj, *, nodes: int = 16) -> RunPeriods:
 
     lam = float(np.mean(traj.jellett))
     Dm, Em = mean(D), mean(Et)
+    depth = Em - potential(top, z_min(top, Dm, lam), Dm, lam)
     return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dm, lam),
                       smooth=_smooth_or_nan(top, mean(Es), mean(Lz), mean(L3)), D=Dm, E_tilde=Em, lam=lam,
-                      located=located)
+                      located=located, E_tilde_swing=np.ptp(Et, axis=-1) / depth)

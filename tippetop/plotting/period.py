@@ -12,22 +12,36 @@ from ..period import DELTA_PROP4, RunPeriods, T_max, T_upp, h1, h3, k_squared, w
 __all__ = ["draw_gliding_vs_rolling", "draw_h_functions", "periods_figure"]
 
 
-def periods_figure(top, rp: RunPeriods) -> Figure:
-    """Measured periods (time between successive maxima of theta) along a run, the frozen-potential
-    period T(E~(t), D(t)) of (Integral_for_period), and T_max, T_upp where Propositions 3-4 apply."""
-    fig = Figure(figsize=(7.5, 4.2), layout="constrained")
-    ax = fig.add_subplot()
-    ax.plot(rp.t, rp.measured, ".", ms=3, label="measured: time between maxima of θ")
-    ax.plot(rp.t, rp.frozen, "-", lw=1.2, label="frozen potential T(Ẽ(t), D(t))")
+def periods_figure(top, rp: RunPeriods, marks: dict[str, float] | None = None) -> Figure:
+    """Nutation periods along a run, one point per nutation: the measured one (time between located
+    maxima of theta), the smooth-plane (mu = 0) period of the run's own integrals and the frozen
+    (rolling) period T(E~, D) of (Integral_for_period), above, and measured / smooth-plane and
+    measured / frozen below; T_max, T_upp where Propositions 3-4 apply. ``marks`` draws vertical
+    lines at named times (e.g. t_min, t_inv)."""
+    fig = Figure(figsize=(8.0, 6.4), layout="constrained")
+    ax, bx = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    ax.plot(rp.t, rp.measured, "o", ms=3.5, color="k", label="measured")
+    ax.plot(rp.t, rp.smooth, "-", lw=1.6, color="tab:blue", label=r"smooth plane $T_s$ ($\mu = 0$)")
+    ax.plot(rp.t, rp.frozen, "--", lw=1.6, color="tab:orange", label=r"rolling (frozen) $T(\tilde E, D)$")
     bv = boundary_values(top, rp.lam)
     ok = (rp.D > bv.D1) & (rp.D < bv.D0)
     ok[ok] = np.abs(w_param(top, rp.D[ok], rp.lam)) <= 1 - DELTA_PROP4
-    ax.plot(rp.t[ok], T_max(top, rp.D[ok], rp.lam), "--", label="T_max (Prop. 3)")
-    ax.plot(rp.t[ok], T_upp(top, rp.D[ok], rp.lam), ":", lw=2, label="T_upp (Prop. 4)")
+    ax.plot(rp.t[ok], T_max(top, rp.D[ok], rp.lam), "-.", color="0.45", label=r"$T_{\max}$ (Prop. 3)")
+    ax.plot(rp.t[ok], T_upp(top, rp.D[ok], rp.lam), ":", lw=2, color="0.3", label=r"$T_{\mathrm{upp}}$ (Prop. 4)")
     ax.set_yscale("log")
-    ax.set_xlabel("t (s)")
     ax.set_ylabel("period (s)")
-    ax.legend(fontsize=8)
+    ax.legend(loc="upper left", ncols=2)
+    bx.plot(rp.t, rp.smooth_ratio, "o", ms=3.5, color="tab:blue", label=r"measured / $T_s$")
+    bx.plot(rp.t, rp.ratio, "s", ms=3.0, color="tab:orange", label=r"measured / $T(\tilde E, D)$")
+    bx.axhline(1.0, color="k", lw=0.8)
+    bx.set_ylim(0.7, 1.3)
+    bx.set_xlabel(r"$t$ (s)")
+    bx.set_ylabel("ratio")
+    bx.legend(loc="lower left", ncols=2)
+    for name, t in (marks or {}).items():
+        for a in (ax, bx):
+            a.axvline(t, color="0.6", lw=0.8)
+        ax.text(t, 0.98, f" {name}", transform=ax.get_xaxis_transform(), va="top", fontsize=11, color="0.35")
     return fig
 
 

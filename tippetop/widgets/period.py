@@ -18,16 +18,23 @@ __all__ = ["GlidingExplorer", "PeriodExplorer"]
 
 
 def _period_ratios(glide, roll) -> dict[str, float]:
-    """The median over their nutations of measured period / frozen period T(E~, D) of
-    (Integral_for_period) for a gliding and a rolling run, as ``"gliding"`` and ``"rolling"`` (NaN,
-    shown as such, where a run has fewer than two maxima of theta)."""
-    ratios = {}
-    for name, run in (("gliding", glide), ("rolling", roll)):
-        try:
-            p = run_periods(run)
-            ratios[name] = float(np.median(p.ratio))
-        except ValueError:  # fewer than two maxima of theta in the run
-            ratios[name] = float("nan")
+    """Medians over the nutations of the runs: ``"gliding"`` and ``"rolling"`` are measured period /
+    frozen period T(E~, D) of (Integral_for_period) for the gliding and the rolling run,
+    ``"smooth"`` is the gliding run's measured period / smooth-plane period, and ``"T_glide"``,
+    ``"T_smooth"``, ``"T_frozen"`` (s) are the gliding run's measured, smooth-plane and frozen
+    (rolling) periods. NaN, shown as such, where a run has fewer than two maxima of theta."""
+    ratios = dict.fromkeys(("gliding", "rolling", "smooth", "T_glide", "T_smooth", "T_frozen"), float("nan"))
+    try:
+        p = run_periods(glide)
+        ratios.update(gliding=float(np.median(p.ratio)), smooth=float(np.median(p.smooth_ratio)),
+                      T_glide=float(np.median(p.measured)), T_smooth=float(np.median(p.smooth)),
+                      T_frozen=float(np.median(p.frozen)))
+    except ValueError:  # fewer than two maxima of theta in the run
+        pass
+    try:
+        ratios["rolling"] = float(np.median(run_periods(roll).ratio))
+    except ValueError:
+        pass
     return ratios
 
 
@@ -60,12 +67,14 @@ class PeriodExplorer(Explorer):
 class GlidingExplorer(Explorer):
     """Sliders for mu (log scale, 0.001 to 1000), theta(0) and omega3(0): theta(t) over ``t_end``
     seconds for the gliding top (:func:`tippetop.simulate`, rtol 1e-9) and for the purely rolling top
-    (:func:`tippetop.simulate_rolling`) from the same start, with each one's nutation period over the
-    frozen-potential period. Runs are cached by slider values; a change of mu re-runs only the gliding
+    (:func:`tippetop.simulate_rolling`) from the same start, with three periods side by side: the
+    gliding run's measured nutation period, the smooth-plane (mu = 0) period of its integrals and the
+    frozen-potential (rolling) period. Runs are cached by slider values; a change of mu re-runs only the gliding
     top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s)."""
 
     alt = ("theta(t) of the gliding tippe top (black) and of the purely rolling top (orange, dashed) from the same "
-           "start, with each one's nutation period divided by the frozen-potential period.")
+           "start, titled with three nutation periods: the gliding run's measured one, the smooth-plane one and "
+           "the rolling (frozen-potential) one.")
 
     def __init__(self, top: TippeTop | None = None, *, mu: float = 0.3, theta0: float = 0.1, omega3_0: float = 155.0,
                  t_end: float = 0.2, dt_out: float = 2e-4) -> None:
@@ -125,6 +134,6 @@ class GlidingExplorer(Explorer):
         draw_gliding_vs_rolling(ax, glide, roll)
         ax.set_xlim(0, self.t_end)
         r = self.ratios
-        ax.set_title(f"μ = {mu:.3g}, θ(0) = {theta0:g} rad, ω3(0) = {omega3_0:g} rad/s\nnutation period / frozen "
-                     f"period: gliding {r['gliding']:.4f} (black), rolling {r['rolling']:.4f} (orange, dashed)",
-                     fontsize=9)
+        ax.set_title(f"μ = {mu:.3g}, θ(0) = {theta0:g} rad, ω3(0) = {omega3_0:g} rad/s\nperiod: measured "
+                     f"{1e3 * r['T_glide']:.2f} ms, smooth plane {1e3 * r['T_smooth']:.2f} ms, rolling "
+                     f"{1e3 * r['T_frozen']:.2f} ms (rolling run / frozen: {r['rolling']:.4f})", fontsize=9)
