@@ -696,14 +696,15 @@ def _smooth_or_nan(top: TippeTop, E: FloatArray, Lz: FloatArray, L3: FloatArray)
         return out
 
 
-def run_periods(traj, *, nodes: int = 16) -> RunPeriods:
+def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     """Measured, frozen (rolling) and smooth-plane nutation periods along a run (a
     :class:`tippetop.Trajectory`, or any trajectory with ``t``, ``theta``, ``theta_dot``, ``phi_dot``,
     ``omega3``, ``routh``, ``jellett``, such as :class:`tippetop.RollingTrajectory`).
 
     The maxima of theta are located on the run's dense output when it has one (else interpolated
     between samples); the means of D, E~ (and E_s, L_z, L_3) over each nutation are Gauss-Legendre
-    means with ``nodes`` points of the dense output (or of the linearly interpolated samples)."""
+    means with ``nodes`` points of the dense output (or of the linearly interpolated samples).
+    ``swing=False`` skips ``E_tilde_swing`` (None then), which needs z_min at every nutation."""
     located = getattr(traj, "dense", None) is not None
     tm = traj.extrema("max")[0] if located else theta_maxima(traj.t, traj.theta_dot)
     if tm.size < 2:
@@ -726,7 +727,9 @@ def run_periods(traj, *, nodes: int = 16) -> RunPeriods:
 
     lam = float(np.mean(traj.jellett))
     Dm, Em = mean(D), mean(Et)
-    depth = Em - potential(top, z_min(top, Dm, lam), Dm, lam)
+    swing_v = None
+    if swing:
+        swing_v = np.ptp(Et, axis=-1) / (Em - potential(top, z_min(top, Dm, lam), Dm, lam))
     return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dm, lam),
                       smooth=_smooth_or_nan(top, mean(Es), mean(Lz), mean(L3)), D=Dm, E_tilde=Em, lam=lam,
-                      located=located, E_tilde_swing=np.ptp(Et, axis=-1) / depth)
+                      located=located, E_tilde_swing=swing_v)

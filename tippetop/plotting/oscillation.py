@@ -66,7 +66,7 @@ def figure3(runs: Sequence[Trajectory] | None = None) -> Figure:
         right.set_xlim(0, 3.3)
         for ax, letter in ((left, "abcd"[2 * row]), (right, "abcd"[2 * row + 1])):
             ax.set_title(f"{letter}: {name}, " + rf"$\mu$ = {tr.mu:g}, $\omega_3(0)$ = {tr.omega3[0]:g} rad/s",
-                         fontsize=9, loc="left")
+                         fontsize=11, loc="left")
     return fig
 
 
@@ -88,14 +88,14 @@ def figure_band(runs: Sequence[tuple[Trajectory, Band, str]], zoom: tuple[float,
     axs = np.atleast_2d(fig.subplots(nrow, len(runs), squeeze=False))
     for j, (tr, band, title) in enumerate(runs):
         draw_band(axs[0, j], tr, band)
-        axs[0, j].set_title(title, fontsize=10)
-        axs[0, j].legend(loc="upper left", fontsize=8)
+        axs[0, j].set_title(title, fontsize=11)
+        axs[0, j].legend(loc="upper left", fontsize=11)
         if zoom is not None:
             draw_band(axs[1, j], tr, band, lw=0.4)
             sel = (tr.t >= zoom[0]) & (tr.t <= zoom[1])
             axs[1, j].set_xlim(*zoom)
             axs[1, j].set_ylim(0, 1.1 * float(np.max(band[1][sel])))
-            axs[1, j].set_title(f"{title}: t in [{zoom[0]:g}, {zoom[1]:g}] s", fontsize=9)
+            axs[1, j].set_title(rf"{title}: ${zoom[0]:g} \le t \le {zoom[1]:g}$ s", fontsize=11)
     return fig
 
 
@@ -106,18 +106,18 @@ def figure_boundary_values(runs: Sequence[tuple[Trajectory, str]]) -> Figure:
     for j, (tr, title) in enumerate(runs):
         bv = boundary_values(tr.top, float(tr.jellett[0]))
         a, b = axs[0, j], axs[1, j]
-        a.plot(tr.t, tr.routh * 1e4, color="k", lw=0.7, label="D(t)")
+        a.plot(tr.t, tr.routh * 1e4, color="k", lw=0.7, label=r"$D(t)$")
         a.axhline(bv.D0 * 1e4, color="tab:blue", ls="--", lw=1, label=r"$D_0$")
         a.axhline(bv.D1 * 1e4, color="tab:red", ls="--", lw=1, label=r"$D_1$")
         a.set_ylabel(r"$D$ ($10^{-4}$ kg m$^2$/s)")
-        a.set_title(title, fontsize=10)
-        a.legend(fontsize=8)
+        a.set_title(title, fontsize=11)
+        a.legend(fontsize=11)
         b.plot(tr.t, tr.modified_energy * 1e3, color="k", lw=0.7, label=r"$\tilde E(t)$")
         b.axhline(bv.E0 * 1e3, color="tab:blue", ls="--", lw=1, label=r"$\tilde E_0$")
         b.axhline(bv.E1 * 1e3, color="tab:red", ls="--", lw=1, label=r"$\tilde E_1$")
         b.set_ylabel(r"$\tilde E$ (mJ)")
         b.set_xlabel("t (s)")
-        b.legend(fontsize=8)
+        b.legend(fontsize=11)
         for ax in (a, b):
             ax.set_xlim(tr.t[0], tr.t[-1])
     return fig
@@ -127,20 +127,20 @@ def figure_orbits(groups: Sequence[tuple[Sequence[Orbit], str]], traj: Trajector
                   window: tuple[float, float] | None = None) -> Figure:
     """Closed orbits of (dyn_sys_theta) in the (theta, theta_dot) plane, one panel per (orbits,
     title); with ``traj`` and ``window`` the last panel also shows the run over that time window."""
-    fig = _new((4.6 * len(groups), 3.8))
+    fig = _new((4.6 * len(groups), 5.6))
     axs = fig.subplots(1, len(groups), squeeze=False)[0]
     for ax, (orbits, title) in zip(axs, groups, strict=True):
         for k, o in enumerate(orbits):
             ax.plot(o.theta, o.y, lw=1.2, color=f"C{k}", label=rf"$\tilde E$ = {o.E_tilde * 1e3:.4f} mJ")
         ax.set_xlabel(r"$\theta$ (rad)")
         ax.set_ylabel(r"$y = \dot\theta$ (rad/s)")
-        ax.set_title(title, fontsize=10)
-        ax.legend(fontsize=7, loc="upper right")
+        ax.set_title(title, fontsize=11)
     if traj is not None and window is not None:
         sel = (traj.t >= window[0]) & (traj.t <= window[1])
         axs[-1].plot(traj.theta[sel], traj.theta_dot[sel], color="k", lw=0.5, alpha=0.6,
-                     label=f"the run, t in [{window[0]:g}, {window[1]:g}] s")
-        axs[-1].legend(fontsize=7, loc="upper right")
+                     label=rf"the run, ${window[0]:g} \le t \le {window[1]:g}$ s")
+    for ax in axs:
+        ax.legend(fontsize=11, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2, frameon=False)
     return fig
 
 
@@ -179,9 +179,9 @@ def figure_sphere(traj: Trajectory, band: Band, times: Sequence[float]) -> Figur
         c = cmap(k / max(1, len(idx) - 1))
         for th in (band[0][i], band[1][i]):
             ax.plot(*_circle(float(th)), color=c, lw=1.4)
-        ax.text(*(1.08 * e3[:, i]), f"{traj.t[i]:.1f} s", color=c, fontsize=8)
+        ax.text(*(1.08 * e3[:, i]), f"{traj.t[i]:.1f} s", color=c, fontsize=11)
     ax.view_init(elev=12, azim=-60)
-    ax.set_title(r"$\hat{\mathbf{3}}(t)$ on $S^2$ and the band at a few times", fontsize=10)
+    ax.set_title(r"$\hat{\mathbf{3}}(t)$ on $S^2$ and the band at a few times", fontsize=11)
     return fig
 
 
@@ -209,7 +209,7 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
     lo, = ax.plot([], [], [], color="tab:orange", lw=1.6)
     hi, = ax.plot([], [], [], color="tab:orange", lw=1.6)
     tip, = ax.plot([], [], [], "o", color="tab:red", ms=4)
-    label = ax.text2D(0.03, 0.95, "", transform=ax.transAxes, fontsize=9)
+    label = ax.text2D(0.03, 0.95, "", transform=ax.transAxes, fontsize=11)
     dt = float(np.median(np.diff(traj.t)))
     ntrail = max(2, int(trail / dt))
 
@@ -261,6 +261,6 @@ def figure_inversion_times(rows_mu: Sequence[InversionRow], rows_lam: Sequence[I
         ax.set_ylabel("time (s)")
         ax.set_ylim(bottom=0)
         ax.legend(fontsize=7)
-    axs[0].set_title(rf"Example 1, $\omega_3(0)$ = {rows_mu[0].omega3_0:g} rad/s", fontsize=10)
-    axs[1].set_title(rf"Example 1, $\mu$ = {rows_lam[0].mu:g}", fontsize=10)
+    axs[0].set_title(rf"Example 1, $\omega_3(0)$ = {rows_mu[0].omega3_0:g} rad/s", fontsize=11)
+    axs[1].set_title(rf"Example 1, $\mu$ = {rows_lam[0].mu:g}", fontsize=11)
     return fig

@@ -17,6 +17,23 @@ from . import Explorer
 __all__ = ["GlidingExplorer", "PeriodExplorer"]
 
 
+_ROLLING_RATIO: dict[int, tuple[object, float]] = {}
+
+
+def _rolling_ratio(roll) -> float:
+    """Median measured / frozen period of a rolling run, cached by the run (kept alive with it)."""
+    hit = _ROLLING_RATIO.get(id(roll))
+    if hit is None or hit[0] is not roll:
+        try:
+            value = float(np.median(run_periods(roll, swing=False).ratio))
+        except ValueError:
+            value = float("nan")
+        if len(_ROLLING_RATIO) > 64:
+            _ROLLING_RATIO.clear()
+        _ROLLING_RATIO[id(roll)] = hit = (roll, value)
+    return hit[1]
+
+
 def _period_ratios(glide, roll) -> dict[str, float]:
     """Medians over the nutations of the runs: ``"gliding"`` and ``"rolling"`` are measured period /
     frozen period T(E~, D) of (Integral_for_period) for the gliding and the rolling run,
@@ -25,16 +42,13 @@ def _period_ratios(glide, roll) -> dict[str, float]:
     (rolling) periods. NaN, shown as such, where a run has fewer than two maxima of theta."""
     ratios = dict.fromkeys(("gliding", "rolling", "smooth", "T_glide", "T_smooth", "T_frozen"), float("nan"))
     try:
-        p = run_periods(glide)
+        p = run_periods(glide, swing=False)
         ratios.update(gliding=float(np.median(p.ratio)), smooth=float(np.median(p.smooth_ratio)),
                       T_glide=float(np.median(p.measured)), T_smooth=float(np.median(p.smooth)),
                       T_frozen=float(np.median(p.frozen)))
     except ValueError:  # fewer than two maxima of theta in the run
         pass
-    try:
-        ratios["rolling"] = float(np.median(run_periods(roll).ratio))
-    except ValueError:
-        pass
+    ratios["rolling"] = _rolling_ratio(roll)
     return ratios
 
 
@@ -72,6 +86,8 @@ class GlidingExplorer(Explorer):
     frozen-potential (rolling) period. Runs are cached by slider values; a change of mu re-runs only the gliding
     top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s)."""
 
+    caption = ("Black: the gliding top; orange, dashed: the rolling top. T: the gliding run's measured nutation "
+               "period | the smooth-plane period of its integrals | the rolling (frozen-potential) period.")
     alt = ("theta(t) of the gliding tippe top (black) and of the purely rolling top (orange, dashed) from the same "
            "start, titled with three nutation periods: the gliding run's measured one, the smooth-plane one and "
            "the rolling (frozen-potential) one.")
@@ -134,6 +150,5 @@ class GlidingExplorer(Explorer):
         draw_gliding_vs_rolling(ax, glide, roll)
         ax.set_xlim(0, self.t_end)
         r = self.ratios
-        ax.set_title(f"μ = {mu:.3g}, θ(0) = {theta0:g} rad, ω3(0) = {omega3_0:g} rad/s\nperiod: measured "
-                     f"{1e3 * r['T_glide']:.2f} ms, smooth plane {1e3 * r['T_smooth']:.2f} ms, rolling "
-                     f"{1e3 * r['T_frozen']:.2f} ms (rolling run / frozen: {r['rolling']:.4f})", fontsize=9)
+        ax.set_title(f"μ = {mu:.3g}: T = {1e3 * r['T_glide']:.2f} | {1e3 * r['T_smooth']:.2f} | "
+                     f"{1e3 * r['T_frozen']:.2f} ms", fontsize=10)
