@@ -10,6 +10,7 @@ parts:
       - file: book/proposition1
       - file: book/proposition2
       - file: book/oscillation
+      - file: book/inversion_scan
       - file: book/period
   - caption: Beyond the paper
     chapters:

@@ -95,7 +95,7 @@ def figure_band(runs: Sequence[tuple[Trajectory, Band, str]], zoom: tuple[float,
             sel = (tr.t >= zoom[0]) & (tr.t <= zoom[1])
             axs[1, j].set_xlim(*zoom)
             axs[1, j].set_ylim(0, 1.1 * float(np.max(band[1][sel])))
-            axs[1, j].set_title(rf"{title}: ${zoom[0]:g} \le t \le {zoom[1]:g}$ s", fontsize=11)
+            axs[1, j].set_title(rf"{title}: ${zoom[0]:g} \leq t \leq {zoom[1]:g}$ s", fontsize=11)
     return fig
 
 
@@ -138,7 +138,7 @@ def figure_orbits(groups: Sequence[tuple[Sequence[Orbit], str]], traj: Trajector
     if traj is not None and window is not None:
         sel = (traj.t >= window[0]) & (traj.t <= window[1])
         axs[-1].plot(traj.theta[sel], traj.theta_dot[sel], color="k", lw=0.5, alpha=0.6,
-                     label=rf"the run, ${window[0]:g} \le t \le {window[1]:g}$ s")
+                     label=rf"the run, ${window[0]:g} \leq t \leq {window[1]:g}$ s")
     for ax in axs:
         ax.legend(fontsize=11, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2, frameon=False)
     return fig
@@ -209,7 +209,7 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
     lo, = ax.plot([], [], [], color="tab:orange", lw=1.6)
     hi, = ax.plot([], [], [], color="tab:orange", lw=1.6)
     tip, = ax.plot([], [], [], "o", color="tab:red", ms=4)
-    label = ax.text2D(0.03, 0.95, "", transform=ax.transAxes, fontsize=11)
+    label = ax.text2D(0.03, 0.95, "", transform=ax.transAxes, fontsize=9)
     dt = float(np.median(np.diff(traj.t)))
     ntrail = max(2, int(trail / dt))
 
