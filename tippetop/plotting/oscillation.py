@@ -209,7 +209,7 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
     lo, = ax.plot([], [], [], color="tab:orange", lw=1.6)
     hi, = ax.plot([], [], [], color="tab:orange", lw=1.6)
     tip, = ax.plot([], [], [], "o", color="tab:red", ms=4)
-    label = ax.text2D(0.03, 0.95, "", transform=ax.transAxes, fontsize=9)
+    label = ax.text2D(0.03, 0.95, "", transform=ax.transAxes, fontsize=11)
     dt = float(np.median(np.diff(traj.t)))
     ntrail = max(2, int(trail / dt))
 
