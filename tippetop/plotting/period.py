@@ -30,14 +30,14 @@ def periods_figure(top, rp: RunPeriods, marks: dict[str, float] | None = None) -
     ax.plot(rp.t[ok], T_upp(top, rp.D[ok], rp.lam), ":", lw=2, color="0.3", label=r"$T_{\mathrm{upp}}$ (Prop. 4)")
     ax.set_yscale("log")
     ax.set_ylabel("period (s)")
-    ax.legend(loc="upper left", ncols=2)
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=3, frameon=False, fontsize=11)
     bx.plot(rp.t, rp.smooth_ratio, "o", ms=3.5, color="tab:blue", label=r"measured / $T_s$")
     bx.plot(rp.t, rp.ratio, "s", ms=3.0, color="tab:orange", label=r"measured / $T(\tilde E, D)$")
     bx.axhline(1.0, color="k", lw=0.8)
     bx.set_ylim(0.7, 1.3)
     bx.set_xlabel(r"$t$ (s)")
     bx.set_ylabel("ratio")
-    bx.legend(loc="lower left", ncols=2)
+    bx.legend(loc="lower left", ncols=2, fontsize=11)
     for name, t in (marks or {}).items():
         for a in (ax, bx):
             a.axvline(t, color="0.6", lw=0.8)
