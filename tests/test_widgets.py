@@ -135,8 +135,13 @@ def test_bad_values_are_refused():
 def test_gliding_explorer_compares_with_the_rolling_top():
     ex = GlidingExplorer(t_end=0.1)
     assert 1.16 < ex.ratios["gliding"] < 1.18 and abs(ex.ratios["rolling"] - 1) < 1e-6
+    # the three periods side by side: measured, smooth-plane, rolling; the smooth-plane one is an independent
+    # quadrature of the run's own integrals, and at mu = 0.3 it is the measured one to 1 %
+    assert abs(ex.ratios["T_glide"] / ex.ratios["T_smooth"] - 1) < 1e-2
+    assert abs(ex.ratios["T_glide"] / ex.ratios["T_frozen"] - ex.ratios["gliding"]) < 0.02
     ex.update(mu=1000.0)  # strong friction stops the gliding
     assert abs(ex.ratios["gliding"] - 1) < 1e-3
+    assert ex.ratios["smooth"] < 0.9  # and the smooth-plane model no longer applies
     with pytest.raises(ValueError, match=r"mu must be >= 0 \(valid range \[0, inf\)\); got mu=-0\.1"):
         ex.draw(mu=-0.1, theta0=0.1, omega3_0=155.0)
     with pytest.raises(ValueError, match=r"theta0 must lie in the open interval \(0\.0, 3\.14159"):
