@@ -48,9 +48,9 @@ def test_every_module_with_public_names_has_its_section(modname):
     mod = importlib.import_module(modname)
     if not hasattr(mod, "__all__"):
         pytest.skip(f"{modname} has no __all__")
-    assert modname in SECTIONS, f"book/api.md has no section for {modname}"
+    assert modname in SECTIONS, f"book/api.md has no section for {modname} (run .venv/bin/python .ci/api-page.py)"
     listed, documented = SECTIONS[modname]
-    assert listed == list(mod.__all__), f"{modname}: the summary table must list __all__ in order"
+    assert listed == list(mod.__all__), f"{modname}: the summary table must list __all__ in order (.ci/api-page.py)"
     assert set(mod.__all__) <= set(documented)
 
 
