@@ -712,15 +712,22 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     a, b = tm[:-1], tm[1:]
     x, wq = np.polynomial.legendre.leggauss(int(nodes))
     tq = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * x
+    top = traj.top
     if located:
         Y = traj.at(tq.ravel())
         th, thd, phd, w3 = (Y[k].reshape(tq.shape) for k in (0, 2, 3, 4))
+        D = routh(top, th, w3)
+        Et = modified_energy(top, th, thd, phd, w3)
+        Es, Lz, L3 = smooth_plane_integrals(top, th, thd, phd, w3)
     else:
-        th, thd, phd, w3 = (np.interp(tq, traj.t, getattr(traj, n)) for n in ("theta", "theta_dot", "phi_dot", "omega3"))
-    top = traj.top
-    D = routh(top, th, w3)
-    Et = modified_energy(top, th, thd, phd, w3)
-    Es, Lz, L3 = smooth_plane_integrals(top, th, thd, phd, w3)
+        # no dense output: the quantities are computed at the samples and then interpolated (a quantity
+        # that is constant along the run stays exactly constant, which interpolating the state would not do)
+        ts = np.asarray(traj.t, float)
+        th_s, thd_s, phd_s, w3_s = (np.asarray(getattr(traj, n), float)
+                                    for n in ("theta", "theta_dot", "phi_dot", "omega3"))
+        D, Et, Es, Lz, L3 = (np.interp(tq, ts, q) for q in (
+            routh(top, th_s, w3_s), modified_energy(top, th_s, thd_s, phd_s, w3_s),
+            *smooth_plane_integrals(top, th_s, thd_s, phd_s, w3_s)))
 
     def mean(v):
         return 0.5 * (v @ wq)
