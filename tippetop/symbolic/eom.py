@@ -17,6 +17,7 @@ fraction is a multiple of s^2 + c^2 - 1; :func:`vanishes` tests this by polynomi
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -35,6 +36,7 @@ __all__ = [
     "ddt",
     "ddt_vec",
     "difference",
+    "display_lines",
     "energy_rate",
     "euler_system",
     "frame",
@@ -120,21 +122,82 @@ def canonical(expr: sp.Expr) -> sp.Expr:
     return sp.factor(num_r) / sp.factor(den_r)
 
 
-def latex_rhs(lhs: sp.Expr | str, expr: sp.Expr) -> str:
-    """LaTeX of ``lhs = expr`` for display: ``expr`` split into its part free of g_n and its g_n
-    part, each in the :func:`canonical` form, on two aligned lines (in sin and cos)."""
-    parts = sp.collect(sp.expand(expr), g_n, evaluate=False)
-    rest, coeff = parts.get(sp.Integer(1), sp.Integer(0)), parts.get(g_n, sp.Integer(0))
-    if set(parts) - {sp.Integer(1), g_n}:
-        return f"{lhs if isinstance(lhs, str) else sp.latex(lhs)} = {sp.latex(to_trig(canonical(expr)))}"
+def _width(tex: str) -> float:
+    """A rough rendered width of LaTeX ``tex`` in character widths: a function name three, a binary
+    operator with its spacing two and a half, a super- or subscript character a half, any other
+    symbol one."""
+    tex = re.sub(r"\\(left|right|big|Big)\b.?", "", tex)
+    tex = re.sub(r"\\(sin|cos|tan)\b", "sss", tex)
+    scripts = sum(len(re.sub(r"\\[a-zA-Z]+", "x", m)) for m in re.findall(r"[_^]\{([^{}]*)\}", tex))
+    tex = re.sub(r"[_^]\{[^{}]*\}", "", tex)
+    tex = re.sub(r"\\[a-zA-Z]+", "x", tex)
+    ops = len(re.findall(r"[+\-=]", tex))
+    tex = re.sub(r"[{}\s+\-=]", "", tex)
+    return len(tex) + 2.5 * ops + 0.5 * scripts
+
+
+def _tex(expr: sp.Expr) -> str:
+    return sp.latex(to_trig(expr), fold_func_brackets=True)
+
+
+def display_lines(expr: sp.Expr, width: int = 52) -> tuple[sp.Expr, list[sp.Expr]]:
+    """``expr`` in the :func:`canonical` form split for display: ``(denominator, lines)`` with
+    ``expr == sum(lines) / denominator`` where s = sin, c = cos; the terms of the expanded numerator
+    are grouped, in order, into lines whose LaTeX is at most about ``width`` symbols wide."""
+    num, den = sp.fraction(canonical(expr))
+    terms = sp.expand(num).as_ordered_terms()
+    lines: list[list[sp.Expr]] = [[]]
+    for t in terms:
+        if lines[-1] and _width(_tex(sp.Add(*lines[-1], t, evaluate=False))) > width:
+            lines.append([])
+        lines[-1].append(t)
+    return den, [sp.Add(*ln) for ln in lines]
+
+
+def _part_tex(expr: sp.Expr, width: int, prefix: str) -> list[str]:
+    """Display lines of one part of a right-hand side: the compact factored form when it fits
+    (in parentheses after a non-empty ``prefix``), else 1/denominator times the numerator's terms
+    over several lines; a denominator too wide for a line is written Delta (see :func:`latex_rhs`)."""
+    compact = _tex(canonical(expr))
+    if _width(compact) <= width + 8:
+        return [prefix + (r"\left(" + compact + r"\right)" if prefix.strip(" +") else compact)]
+    den, lines = display_lines(expr, width)
+    den_tex = r"\Delta" if _width(_tex(den)) > width / 3 else _tex(den)
+    first = prefix + (r"\frac{1}{" + den_tex + r"}" if den != 1 else "") + r"\Big("
+    out = []
+    for k, ln in enumerate(lines):
+        body = _tex(ln)
+        if k and not body.startswith("-"):
+            body = "+ " + body
+        out.append((first if k == 0 else r"\quad ") + body + (r"\Big)" if k == len(lines) - 1 else ""))
+    return out
+
+
+def latex_rhs(lhs: sp.Expr | str, expr: sp.Expr, width: int = 52) -> str:
+    """LaTeX of ``lhs = expr`` for display, as an ``aligned`` block that fits a text column:
+    ``expr`` is split into its part free of g_n and its g_n part, each in the :func:`canonical`
+    form (in sin and cos); a part too wide for one line of about ``width`` symbols is written as
+    1/denominator times its numerator's terms over several lines (:func:`display_lines`), and a
+    denominator wider than a third of a line is written Delta and given on lines of its own."""
     left = lhs if isinstance(lhs, str) else sp.latex(lhs)
-    lines = []
-    if rest != 0:
-        lines.append(sp.latex(to_trig(canonical(rest))))
-    if coeff != 0:
-        lines.append(("+ " if lines else "") + sp.latex(g_n) + r"\left(" + sp.latex(to_trig(canonical(coeff))) + r"\right)")
-    body = r" \\ &\quad ".join(lines)
-    return rf"\begin{{aligned}} {left} &= {body} \end{{aligned}}"
+    parts = sp.collect(sp.expand(expr), g_n, evaluate=False)
+    if set(parts) - {sp.Integer(1), g_n}:
+        parts = {sp.Integer(1): expr}
+    rest, coeff = parts.get(sp.Integer(1), sp.Integer(0)), parts.get(g_n, sp.Integer(0))
+    lines: list[str] = []
+    extra: list[str] = []
+    for part, prefix in ((rest, ""), (coeff, sp.latex(g_n))):
+        if part == 0:
+            continue
+        lines += _part_tex(part, width, ("+ " if lines else "") + prefix)
+        den, _ = display_lines(part, width)
+        if _width(_tex(den)) > width / 3 and _width(_tex(canonical(part))) > width + 8:
+            _one, dlines = display_lines(den, width)
+            extra.append(r"\Delta &= " + r" \\ &\quad ".join(
+                (_tex(d) if k == 0 or _tex(d).startswith("-") else "+ " + _tex(d)) for k, d in enumerate(dlines)))
+    body = r" \\ &\quad ".join(lines) if lines else "0"
+    rows = [rf"{left} &= {body}"] + extra
+    return r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}"
 
 
 # ----------------------------------------------------------------------------- kinematics
