@@ -137,3 +137,22 @@ def test_canonical_form_and_latex_display():
         assert not eom.canonical(es.rhs[q]).has(eom.s**2)
     tex = eom.latex_rhs(S[0], es.rhs[S[0]])
     assert tex.startswith(r"\begin{aligned}") and "g_{n}" in tex
+
+
+def test_display_lines_recombine_to_the_derived_expression():
+    # the split display is a certificate too: sum(lines) / denominator is the derived right-hand side
+    es = eom.euler_system()
+    for expr in [es.rhs[q] for q in S] + [es.g_n]:
+        den, lines = eom.display_lines(expr, width=52)
+        assert eom.vanishes(sp.Add(*lines) / den - expr)
+        assert len(lines) >= 1
+    # the long ones are broken: g_n and nu_x_dot need several lines at this width
+    assert len(eom.display_lines(es.g_n, width=52)[1]) >= 2
+    tex = eom.latex_rhs(SYM.g_n, es.g_n)
+    assert r"\Delta &=" in tex and tex.count(r"\\") >= 2
+
+
+def test_display_width_estimate():
+    assert eom._width(r"\sin {\theta}") == 4  # sin + theta
+    assert eom._width("a + b") == 4.5
+    assert eom._width(r"R^{2}") == 1.5

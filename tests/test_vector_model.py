@@ -147,14 +147,34 @@ def test_bad_state_shapes_and_vertical_axis():
 
 
 def test_compare_runs_and_table():
+    # two synthetic runs with a known difference: theta of b differs by 3e-7 at t = 0.6 (in the
+    # crossing) and by 1e-8 at t = 0.1 (upright); the comparison must find both, and nothing else
+    from types import SimpleNamespace
+
+    t = np.linspace(0.0, 1.0, 11)
+    theta = np.linspace(0.1, 3.0, 11)
+    base = {"t": t, "theta": theta, "omega3": 100.0 + 0 * t, "nu_x": 0 * t, "nu_y": 0 * t,
+            "jellett": 1.0 + 0 * t}
+    a = SimpleNamespace(**base)
+    b = SimpleNamespace(**(base | {"theta": theta + np.where(t == t[6], 3e-7, 0) + np.where(t == t[1], 1e-8, 0),
+                                   "omega3": base["omega3"] + np.where(t == t[4], 2.0, 0),
+                                   "jellett": 1.0 + 1e-9 * t}))
+    r = compare_runs(a, b)
+    assert r.max_dtheta == pytest.approx(3e-7, rel=1e-6) and r.t_at_max == t[6] and r.theta_at_max == theta[6]
+    assert math.pi / 4 <= theta[6] <= 3 * math.pi / 4
+    assert r.max_dtheta_crossing == r.max_dtheta
+    assert r.max_dtheta_upright == pytest.approx(1e-8, rel=1e-6)
+    assert r.max_dtheta_inverted == 0.0
+    assert r.max_domega3_rel == pytest.approx(2.0 / 100.0) and r.max_dnu == 0.0
+    assert r.lambda_drift_a == 0.0 and r.lambda_drift_b == pytest.approx(1e-9)
+    # a real pair of runs, upright only: no crossing sample
     e = tt.simulate(EX1, 0.3, 0.1, 155.0, 0.5)
     v = simulate_vector(EX1, 0.3, 0.1, 155.0, 0.5)
-    r = compare_runs(e, v)
-    assert r.max_dtheta == pytest.approx(np.abs(e.theta - v.theta).max(), rel=0, abs=0)
-    assert r.max_dtheta_upright == r.max_dtheta and r.max_dtheta_crossing is None
-    md = RunTable({"a | b": r})._repr_markdown_()
+    rr = compare_runs(e, v)
+    assert rr.max_dtheta_upright == rr.max_dtheta and rr.max_dtheta_crossing is None
+    md = RunTable({"a | b": rr})._repr_markdown_()
     assert md.count("\n") == 2 and "a \\| b" in md and "—" in md
-    assert "<table" in RunTable({"x": r})._repr_html_()
+    assert "<table" in RunTable({"x": rr})._repr_html_()
     short = simulate_vector(EX1, 0.3, 0.1, 155.0, 0.2)
     with pytest.raises(ValueError, match="same times"):
         compare_runs(e, short)
