@@ -29,20 +29,39 @@ def test_routh_with_dimensionally_consistent_form():
     assert tt.routh(TOP, theta, w3) == pytest.approx(D, rel=1e-14)
 
 
-def test_energy_equals_modified_energy_without_gliding_and_exceeds_by_kinetic_term():
-    args = (0.9, 2.0, 5.0, 100.0)
-    assert tt.energy(TOP, *args, 0.0, 0.0) == pytest.approx(tt.modified_energy(TOP, *args), rel=1e-15)
-    # direct formula: E = 1/2 m (v_A - w x a)^2 + 1/2 w.L + m g s.z
-    theta, thd, phd, w3 = args
-    nx, ny = 0.03, -0.02
+def _vectors(top, theta, thd, phd, w3, nx=0.0, ny=0.0):
+    """omega, a, L, v_A in (1, 2, 3) components, built as vectors (Section 2), for the direct formulas."""
     s, c = math.sin(theta), math.cos(theta)
     w = np.array([-phd * s, thd, w3])
-    a = TOP.R * np.array([s, 0.0, TOP.alpha - c])
+    a = top.R * np.array([s, 0.0, top.alpha - c])
+    L = np.array([top.I1, top.I1, top.I3]) * w
     vA = np.array([nx * c, ny, nx * s])
-    sdot = vA - np.cross(w, a)
-    L = np.array([TOP.I1, TOP.I1, TOP.I3]) * w
-    E = 0.5 * TOP.m * sdot @ sdot + 0.5 * w @ L + TOP.m * TOP.g * TOP.R * (1 - TOP.alpha * c)
-    assert tt.energy(TOP, theta, thd, phd, w3, nx, ny) == pytest.approx(E, rel=1e-13)
+    return w, a, L, vA
+
+
+@settings(derandomize=True, deadline=None, max_examples=60)
+@given(top=st.sampled_from([TOP, tt.TippeTop.cohen()]), theta=st.floats(0.0, math.pi), thd=st.floats(-10, 10),
+       phd=st.floats(-200, 200), w3=st.floats(-200, 200), nx=st.floats(-0.5, 0.5), ny=st.floats(-0.5, 0.5))
+def test_energies_against_the_vector_formulas(top, theta, thd, phd, w3, nx, ny):
+    # E~ = 1/2 m (w x a)^2 + 1/2 w.L + m g s.z and E = 1/2 m (v_A - w x a)^2 + ..., with numpy's cross
+    # product, against the library's scalar formulas (modified_energy3) and energy()
+    w, a, L, vA = _vectors(top, theta, thd, phd, w3, nx, ny)
+    pot = top.m * top.g * top.R * (1 - top.alpha * math.cos(theta))  # s.z = -a.z by the contact condition
+    wxa = np.cross(w, a)
+    Et = 0.5 * top.m * wxa @ wxa + 0.5 * w @ L + pot
+    sdot = vA - wxa
+    E = 0.5 * top.m * sdot @ sdot + 0.5 * w @ L + pot
+    assert float(tt.modified_energy(top, theta, thd, phd, w3)) == pytest.approx(Et, rel=1e-12)
+    assert float(tt.energy(top, theta, thd, phd, w3, nx, ny)) == pytest.approx(E, rel=1e-12)
+
+
+def test_energy_exceeds_modified_energy_by_the_gliding_terms():
+    # E - E~ = 1/2 m |v_A|^2 - m v_A.(w x a), computed here from the vectors
+    theta, thd, phd, w3, nx, ny = 0.9, 2.0, 5.0, 100.0, 0.03, -0.02
+    w, a, _L, vA = _vectors(TOP, theta, thd, phd, w3, nx, ny)
+    gap = 0.5 * TOP.m * vA @ vA - TOP.m * vA @ np.cross(w, a)
+    diff = float(tt.energy(TOP, theta, thd, phd, w3, nx, ny) - tt.modified_energy(TOP, theta, thd, phd, w3))
+    assert diff == pytest.approx(gap, rel=1e-9)
 
 
 def test_vectorised_over_arrays():
