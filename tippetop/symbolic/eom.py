@@ -189,7 +189,13 @@ def latex_rhs(lhs: sp.Expr | str, expr: sp.Expr, width: int = 52) -> str:
     for part, prefix in ((rest, ""), (coeff, sp.latex(g_n))):
         if part == 0:
             continue
-        lines += _part_tex(part, width, ("+ " if lines else "") + prefix)
+        sign = "+ " if lines else ""
+        if prefix and canonical(part).could_extract_minus_sign():
+            part, sign = -part, "- "
+        if prefix and part == 1:
+            lines.append(sign + prefix)
+            continue
+        lines += _part_tex(part, width, sign + prefix)
         den, _ = display_lines(part, width)
         if _width(_tex(den)) > width / 3 and _width(_tex(canonical(part))) > width + 8:
             _one, dlines = display_lines(den, width)

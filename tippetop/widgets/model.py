@@ -22,7 +22,7 @@ class TopExplorer(Explorer):
             "theta": ipywidgets.FloatSlider(value=theta, min=0.0, max=3.14159, step=0.01, description="θ (rad)"),
             "alpha": ipywidgets.FloatSlider(value=self.top.alpha, min=0.05, max=0.95, step=0.01, description="α"),
         }
-        super().__init__(controls, figsize=(6.4, 4.6), dpi=80)
+        super().__init__(controls, figsize=(6.4, 4.6), dpi=100)
 
     def draw(self, theta: float, alpha: float) -> None:
         """Redraw Fig. 1 for inclination ``theta`` in [0, pi] and offset ``alpha`` in (0, 1)."""
