@@ -74,7 +74,9 @@ def _omega_cross_a(top: TippeTop, theta, theta_dot, phi_dot, omega3):
 def modified_energy(
     top: TippeTop, theta: ArrayLike, theta_dot: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLike
 ) -> FloatArray:
-    """The modified energy E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z, eq. (modified_energy3)."""
+    """The modified energy E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z, evaluated by the scalar
+    formula the paper prints in (modified_energy3) (``tests/test_integrals.py`` compares it with the
+    vector form built from omega, a and L; ``book/equations.md`` proves the two equal in SymPy)."""
     theta, theta_dot, phi_dot, omega3 = _finite(theta=theta, theta_dot=theta_dot, phi_dot=phi_dot, omega3=omega3)
     s, c = np.sin(theta), np.cos(theta)
     rot = 0.5 * (top.I1 * phi_dot**2 * s**2 + top.I1 * theta_dot**2 + top.I3 * omega3**2)
