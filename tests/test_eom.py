@@ -66,8 +66,12 @@ def test_jellett_conserved_for_any_normal_force():
 def test_energy_balance_and_sign():
     r = eom.energy_rate()
     assert r["rate_minus_power"] == 0 and r["power_difference"] == 0
-    # F.v_A = -mu g_n |v_A|^2 <= 0 for mu >= 0, g_n >= 0
-    assert sp.factor(r["friction_power"]) == -SYM.mu * SYM.g_n * (SYM.nu_x**2 + SYM.nu_y**2)
+    # F.v_A = -mu g_n |v_A|^2 <= 0 for mu >= 0, g_n >= 0, from the frame's vectors (not from
+    # r["friction_power"], which is that formula typed in)
+    f = eom.frame()
+    power = (f.F.T * f.v_A)[0, 0]
+    assert eom.vanishes(power + SYM.mu * SYM.g_n * (SYM.nu_x**2 + SYM.nu_y**2))
+    assert not eom.vanishes(power + SYM.g_n * (SYM.nu_x**2 + SYM.nu_y**2))  # the factor mu is needed
 
 
 def test_energy_balance_needs_the_normal_force():
