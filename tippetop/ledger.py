@@ -193,7 +193,7 @@ class Ledger:
             raise AssertionError(f"check failed: {item} ({label}): {claim} [{method}] value={value!r} "
                                  f"tolerance={tolerance!r}")
         row = CheckRow(self.chapter, label, item, claim, method, value, tolerance, outcome, erratum,
-                       anchor or f"check-{label}", self._n)
+                       anchor or f"check-{label.replace('+', '-plus-')}", self._n)
         self._n += 1
         with self.file.open("a", encoding="utf-8") as f:
             f.write(json.dumps(asdict(row), ensure_ascii=False) + "\n")
@@ -240,7 +240,9 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
         out += [f"### {{doc}}`{title} <{stem}>`", "",
                 "| item | the paper says | how the book checks it | measured | outcome |", "|---|---|---|---|---|"]
         for r in mine:
-            link = f"{{ref}}`{_cell(r.item)} <{r.anchor}>`"
+            # a link's text is plain (no math): an item with math gets the link beside it
+            link = (f"{_cell(r.item)} ({{ref}}`check <{r.anchor}>`)" if "$" in r.item or "`" in r.item
+                    else f"{{ref}}`{_cell(r.item)} <{r.anchor}>`")
             measured = _cell(r.value) + (f" (tolerance {_cell(r.tolerance)})" if r.tolerance else "")
             if r.outcome == "differs":
                 verdict = f"[**differs**]{{.ledger-differs}} {{ref}}`erratum <{r.erratum}>`"
