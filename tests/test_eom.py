@@ -66,8 +66,12 @@ def test_jellett_conserved_for_any_normal_force():
 def test_energy_balance_and_sign():
     r = eom.energy_rate()
     assert r["rate_minus_power"] == 0 and r["power_difference"] == 0
-    # F.v_A = -mu g_n |v_A|^2 <= 0 for mu >= 0, g_n >= 0
-    assert sp.factor(r["friction_power"]) == -SYM.mu * SYM.g_n * (SYM.nu_x**2 + SYM.nu_y**2)
+    # F.v_A = -mu g_n |v_A|^2 <= 0 for mu >= 0, g_n >= 0, from the frame's vectors (not from
+    # r["friction_power"], which is that formula typed in)
+    f = eom.frame()
+    power = (f.F.T * f.v_A)[0, 0]
+    assert eom.vanishes(power + SYM.mu * SYM.g_n * (SYM.nu_x**2 + SYM.nu_y**2))
+    assert not eom.vanishes(power + SYM.g_n * (SYM.nu_x**2 + SYM.nu_y**2))  # the factor mu is needed
 
 
 def test_energy_balance_needs_the_normal_force():
@@ -137,3 +141,22 @@ def test_canonical_form_and_latex_display():
         assert not eom.canonical(es.rhs[q]).has(eom.s**2)
     tex = eom.latex_rhs(S[0], es.rhs[S[0]])
     assert tex.startswith(r"\begin{aligned}") and "g_{n}" in tex
+
+
+def test_display_lines_recombine_to_the_derived_expression():
+    # the split display is a certificate too: sum(lines) / denominator is the derived right-hand side
+    es = eom.euler_system()
+    for expr in [es.rhs[q] for q in S] + [es.g_n]:
+        den, lines = eom.display_lines(expr, width=52)
+        assert eom.vanishes(sp.Add(*lines) / den - expr)
+        assert len(lines) >= 1
+    # the long ones are broken: g_n and nu_x_dot need several lines at this width
+    assert len(eom.display_lines(es.g_n, width=52)[1]) >= 2
+    tex = eom.latex_rhs(SYM.g_n, es.g_n)
+    assert r"\Delta &=" in tex and tex.count(r"\\") >= 2
+
+
+def test_display_width_estimate():
+    assert eom._width(r"\sin {\theta}") == 4  # sin + theta
+    assert eom._width("a + b") == 4.5
+    assert eom._width(r"R^{2}") == 1.5
