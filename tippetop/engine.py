@@ -32,22 +32,22 @@ a_ref = -b r' - k r with k = 1/(d_max^2 tau^2 zeta^2), b = 2/(d_max tau), where
 - ``timestep`` as in CONVERGED.
 
 Convergence (``benchmarks/converge_engine.py``, MuJoCo 4.0.1, Example 1 from Fig. 3's start
-theta(0) = 0.1 rad, omega3(0) = 155 rad/s; tau = solref[0], d = d_min = d_max):
+theta(0) = 0.1 rad, omega3(0) = 155 rad/s; tau = solref[0], d = d_min = d_max)::
 
-=========  ========  ======  ====================  ===========  =======================  ==============
-timestep   tau       d       mu = 0, 2 s:          mu = 0.3, 12 s:
-                             max |dtheta| vs       lambda       max gliding speed,       inversion
-                             ``simulate`` (rad)    rel. drift   energy change            (theta = pi/2)
-=========  ========  ======  ====================  ===========  =======================  ==============
-2e-4       4e-4      0.9999  2.2e-6                5.3e-5       1.1 m/s, -62 %           4.025 s
-1e-4       2e-4      0.9999  5.6e-7                2.9e-5       1.0 m/s, -62 %           7.1205 s
-5e-5       1e-4      0.9999  1.4e-7                1.8e-9       4.8e-4 m/s, -0.056 %     none by 12 s
-2.5e-5     5e-5      0.9999  3.7e-8                1.8e-10      2.5e-5 m/s, -0.00089 %   none by 12 s
-5e-5       4e-4      0.9999  2.3e-6                2.5e-5       1.1 m/s, -62 %           4.0966 s
-5e-5       1.6e-3    0.9999  3.4e-5                1.2e-4       1.1 m/s, -62 %           1.7655 s
-5e-5       1e-4      0.99    1.4e-7                9.8e-10      4.5e-4 m/s, -0.049 %     none by 12 s
-5e-5       1e-4      0.9     1.5e-7                1.6e-9       2.3e-4 m/s, -0.028 %     none by 12 s
-=========  ========  ======  ====================  ===========  =======================  ==============
+    =========  ========  ======  ====================  ===========  =======================  ==============
+    timestep   tau       d       mu = 0, 2 s:          mu = 0.3, 12 s:
+                                 max |dtheta| vs       lambda       max gliding speed,       inversion
+                                 ``simulate`` (rad)    rel. drift   energy change            (theta = pi/2)
+    =========  ========  ======  ====================  ===========  =======================  ==============
+    2e-4       4e-4      0.9999  2.2e-6                5.3e-5       1.1 m/s, -62 %           4.025 s
+    1e-4       2e-4      0.9999  5.6e-7                2.9e-5       1.0 m/s, -62 %           7.1205 s
+    5e-5       1e-4      0.9999  1.4e-7                1.8e-9       4.8e-4 m/s, -0.056 %     none by 12 s
+    2.5e-5     5e-5      0.9999  3.7e-8                1.8e-10      2.5e-5 m/s, -0.00089 %   none by 12 s
+    5e-5       4e-4      0.9999  2.3e-6                2.5e-5       1.1 m/s, -62 %           4.0966 s
+    5e-5       1.6e-3    0.9999  3.4e-5                1.2e-4       1.1 m/s, -62 %           1.7655 s
+    5e-5       1e-4      0.99    1.4e-7                9.8e-10      4.5e-4 m/s, -0.049 %     none by 12 s
+    5e-5       1e-4      0.9     1.5e-7                1.6e-9       2.3e-4 m/s, -0.028 %     none by 12 s
+    =========  ========  ======  ====================  ===========  =======================  ==============
 
 At mu = 0.3, theta(t) over 2 s differs from the finest row's by 2.8e-4 rad at timestep 5e-5 s
 (1.3e-3 at 1e-4, 7.7e-3 at 2e-4). The chosen settings, :data:`CONVERGED`, are timestep 5e-5 s with

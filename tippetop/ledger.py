@@ -258,7 +258,7 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
 
 def book_chapters(toc: Path | str) -> list[tuple[str, str]]:
     """(docname stem, title) of every page of a Jupyter Book ``_toc.yml``, in reading order; the
-    title is the page's first ``# `` heading."""
+    title is the first heading of the page (a line starting with "# ")."""
     import yaml
 
     toc = Path(toc)

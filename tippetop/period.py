@@ -663,7 +663,7 @@ class RunPeriods:
 def theta_maxima(t: ArrayLike, theta_dot: ArrayLike) -> FloatArray:
     """Times of the maxima of theta from samples: theta_dot changes sign from + to -, linearly
     interpolated (for sampled signals without dense output; runs of :func:`tippetop.simulate` use
-    :meth:`tippetop.Trajectory.extrema`)."""
+    :meth:`tippetop.dynamics.Trajectory.extrema`)."""
     t, v = np.asarray(t, float), np.asarray(theta_dot, float)
     i = np.flatnonzero((v[:-1] > 0) & (v[1:] <= 0))
     return t[i] + v[i] * (t[i + 1] - t[i]) / (v[i] - v[i + 1])

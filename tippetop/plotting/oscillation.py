@@ -189,7 +189,7 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
                    trail: float = 0.4, dpi: int = 60, size: float = 4.0,
                    alt: str = "The symmetry axis of the tippe top moving on the unit sphere with its nutational band") -> str:
     """An HTML/JavaScript animation (matplotlib ``to_jshtml``, frames embedded as PNG; no kernel and
-    no network request: see :func:`_offline`) of 3-hat(t) on the unit sphere with the current nutational band: ``frames``
+    no network request: the CDN link of the buttons is dropped) of 3-hat(t) on the unit sphere with the current nutational band: ``frames``
     frames evenly spaced over ``t_span`` (default the whole run), the last ``trail`` seconds of the
     path drawn; ``alt`` is the frames' alternative text. Returns the HTML string."""
     if not (isinstance(frames, int) and 2 <= frames <= 400):
