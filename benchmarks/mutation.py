@@ -13,7 +13,8 @@ test runs counts as not caught.
 Each module runs in its own scratch project under ``benchmarks/results/mutation/<module>/`` (git-ignored):
 a copy of ``tippetop/``, the selected test files and a ``pyproject.toml`` holding the mutmut settings, so
 neither the repository's ``pyproject.toml`` nor its tree is touched, and mutmut's ``mutants/`` folder lives
-there too. Hypothesis runs with a fixed seed, so a rerun tries the same examples.
+there too. Hypothesis runs with a fixed seed and no example database, so a rerun tries the same examples, and
+without shrinking (a failure is a kill as it stands).
 
 Needs mutmut (``requirements-dev.txt``), in its own virtual environment that sees the project's packages::
 
@@ -49,6 +50,14 @@ STATUS = {1: "killed", 3: "killed", 0: "survived", 36: "timeout", -24: "timeout"
           255: "timeout", 33: "no tests", 5: "no tests", 34: "skipped", None: "not checked", -11: "segfault",
           -9: "segfault"}
 
+# A failing Hypothesis test is a kill as soon as it fails: skip the shrinking (which can run past the
+# mutant's time limit) and the example database (so a run does not depend on the runs before it).
+HYPOTHESIS_PROFILE = """from hypothesis import Phase, settings
+
+settings.register_profile("mutation", phases=[Phase.explicit, Phase.generate], database=None)
+settings.load_profile("mutation")
+"""
+
 
 def _toml_list(values: list[str]) -> str:
     return "[" + ", ".join(json.dumps(v) for v in values) + "]"
@@ -65,6 +74,7 @@ def prepare(module: str, workdir: Path, with_mutant_tests: bool, timeout_multipl
         tests.append(f"tests/test_mutants_{module}.py")
     for name in [t.removeprefix("tests/") for t in tests] + list(HELPERS):
         shutil.copy2(ROOT / "tests" / name, workdir / "tests" / name)
+    (workdir / "tests" / "conftest.py").write_text(HYPOTHESIS_PROFILE, encoding="utf-8")
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
     filterwarnings = project["tool"]["pytest"]["ini_options"].get("filterwarnings", [])
     (workdir / "pyproject.toml").write_text(
