@@ -11,6 +11,7 @@
 """
 
 import math
+import re
 from types import SimpleNamespace
 
 import mpmath as mp
@@ -22,6 +23,7 @@ import tippetop as tt
 from tippetop import TippeTop
 
 EX1 = TippeTop.example1()  # gamma = 131/140
+COHEN = TippeTop.cohen()  # gamma = 1
 SPINDLY = TippeTop(m=0.02, R=0.02, alpha=0.35, I1=1.25 * 3.2e-6, I3=3.2e-6)  # gamma = 1.25
 # non-convex near the upright pole (tests/test_convexity.py): alpha = 0.7, gamma = 1.4, sigma = 2.5
 NONCONVEX = TippeTop(m=0.02, R=0.02, alpha=0.7, I1=1.4 * 0.02 * 0.02**2 / 2.5, I3=0.02 * 0.02**2 / 2.5)
@@ -163,3 +165,110 @@ def test_rate_check_input_rules():
     run.t = run.t + 1000.0  # spacing uniform, absolute times large: still accepted
     tt.rate_check(run, rates)
     assert math.isfinite(tt.rate_check(run, rates).deriv_D)
+
+
+def test_rate_check_integral_errors_are_relative_to_the_range():
+    """With rates wrong by 1 % (D) and by +0.01 (E~), the Simpson integrals drift by 0.01 sin t and
+    0.01 t: relative to the ranges sin 1 and e^(1/2) - 1 of D and E~ over t in [0, 1]."""
+    run, rates = _fake_run(101)
+    bad = tt.rate_check(run, (1.01 * rates[0], rates[1] + 0.01))
+    assert bad.integral_D == pytest.approx(0.01, rel=1e-6)
+    assert bad.integral_E == pytest.approx(0.01 / (math.exp(0.5) - 1), rel=1e-6)
+
+
+def _V_ref(top, z, D, lam, dps=50):
+    with mp.workdps(dps):
+        return _V_mp(top, mp.mpf(z), mp.mpf(D), mp.mpf(lam))
+
+
+@pytest.mark.parametrize("top", [EX1, TippeTop.cohen()], ids=["example1", "cohen"])
+@pytest.mark.parametrize("pole", ["upright", "inverted"])
+def test_potential_keeps_its_digits_next_to_the_poles(top, pole):
+    """V at z = +-(1 - 1e-9) with D within 1e-9 of the matching pole value agrees with the printed V
+    in 50-digit arithmetic to 1e-12 relative (the numerator is written about the nearer pole)."""
+    lam = 2.0 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    z, D = (1 - 1e-9, bv.D0 * (1 - 1e-9)) if pole == "upright" else (-1 + 1e-9, bv.D1 * (1 - 1e-9))
+    ref = float(_V_ref(top, z, D, lam))
+    assert float(tt.potential(top, z, D, lam)) == pytest.approx(ref, rel=1e-12)
+
+
+def _turning_points_mp(top, E, D, lam):
+    """z1 < z2 with V = E~ by bisection in 50-digit arithmetic on the printed V, either side of z_min."""
+    with mp.workdps(50):
+        zm = mp.mpf(float(tt.z_min(top, D, lam)))
+
+        def root(lo, hi, sign):
+            for _ in range(200):
+                mid = (lo + hi) / 2
+                if sign * (_V_mp(top, mid, mp.mpf(D), mp.mpf(lam)) - mp.mpf(E)) > 0:
+                    lo = mid
+                else:
+                    hi = mid
+            return float((lo + hi) / 2)
+
+        return root(mp.mpf(-1) + mp.mpf(10) ** -30, zm, 1), root(mp.mpf(1) - mp.mpf(10) ** -30, zm, 1)
+
+
+@pytest.mark.parametrize("frac", [0.05, 0.5, 0.95])
+def test_turning_points_agree_with_a_50_digit_bisection(frac):
+    """Across the inversion range D1 < D < D0 (z_min from near +1 to near -1)."""
+    top = EX1
+    lam = 2.0 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    D = bv.D0 - frac * (bv.D0 - bv.D1)
+    zm = float(tt.z_min(top, D, lam))
+    E = float(tt.potential(top, zm, D, lam)) * (1 + 2e-3)
+    z1, z2 = tt.turning_points(top, E, D, lam)
+    r1, r2 = _turning_points_mp(top, E, D, lam)
+    assert abs(float(z1) - r1) < 1e-10 and abs(float(z2) - r2) < 1e-10
+
+
+def test_turning_points_refuse_E_at_or_below_the_minimum():
+    """E~ = V(z_min) exactly has no two turning points; the message names the first offending E~ and its D."""
+    lam = 2.0 * EX1.lambda_thres
+    D = np.array([1e-4, 2e-4])
+    zm = tt.z_min(EX1, D, lam)
+    vmin = tt.potential(EX1, zm, D, lam)
+    with pytest.raises(ValueError, match="turning_points needs E_tilde > V"):
+        tt.turning_points(EX1, float(vmin[0]), 1e-4, lam)
+    E = np.array([vmin[0] * 1.01, vmin[1] * 0.99])
+    with pytest.raises(ValueError, match=re.escape(f"= {vmin[1]!r}; got E_tilde={E[1]!r} (at D={D[1]!r})")):
+        tt.turning_points(EX1, E, D, lam)
+
+
+def test_turning_points_bad_input_named():
+    lam = 2.0 * EX1.lambda_thres
+    with pytest.raises(ValueError, match=r"^E_tilde must be finite; got E_tilde=nan$"):
+        tt.turning_points(EX1, np.array([1.0, float("nan")]), 1e-4, lam)
+    with pytest.raises(ValueError, match=r"^lam must be finite and > 0"):
+        tt.turning_points(EX1, 1.0, 1e-4, -lam)
+    with pytest.raises(ValueError, match=r"^lam must be finite and > 0"):
+        tt.count_minima(EX1, 1e-4, 0.0)
+
+
+def test_count_minima_smallest_grid_is_8():
+    lam = 2.0 * tt.TippeTop.cohen().lambda_thres
+    assert int(tt.count_minima(tt.TippeTop.cohen(), 1e-4, lam, n=8)) == 1
+    with pytest.raises(ValueError, match="n must be an integer >= 8; got n=7"):
+        tt.count_minima(tt.TippeTop.cohen(), 1e-4, lam, n=7)
+
+
+def test_z_min_names_the_D_with_several_minima(monkeypatch):
+    import importlib
+
+    P = importlib.import_module("tippetop.potential")
+    monkeypatch.setattr(P, "count_minima", lambda top, D, lam, n=1024: np.where(np.asarray(D) > 1.5e-4, 2, 1))
+    lam = 2.0 * COHEN.lambda_thres
+    with pytest.raises(ValueError, match=r"has 2 local minima at D=np.float64\(0.0002\)|has 2 local minima at D=0.0002"):
+        tt.z_min(COHEN, np.array([1e-4, 2e-4]), lam)
+
+
+@pytest.mark.parametrize("fn, args, subject", [
+    (tt.rational_potential, (0.1, 1e-4, 1e-5), "rational_potential"), (tt.f_of_z, (0.1, 1e-4, 1e-5), "a (a_def)"),
+    (tt.a_param, (1e-4, 1e-5), "a (a_def)"), (tt.b_param, (1e-4, 1e-5), "b (b_def)"), (tt.beta_param, (), "beta (beta_def)"),
+])
+def test_rational_only_functions_name_themselves(fn, args, subject):
+    """The refusal names the formula that needs a rational top."""
+    with pytest.raises(ValueError, match=rf"^{subject.replace('(', '[(]').replace(')', '[)]')} needs a rational top"):
+        fn(COHEN, *args)
