@@ -88,3 +88,15 @@ def test_proposition2_numbers_are_the_named_quantities():
 def test_delta_by_bisection_wants_one_lambda():
     with pytest.raises(ValueError, match=r"^lam must be a single number here; got an array of shape \(2,\)"):
         tt.delta_by_bisection(EX1, 0.1, np.array([2.0, 3.0]) * EX1.lambda_thres)
+
+
+def test_defaults_are_the_papers_choices():
+    """Configuration: the sharp deltas default to the paper's upper sign (+1), and Example 1's
+    numbers to eps = 0.1, eps_tight = 0.01; scalars come back as NumPy floats, not 0-d arrays."""
+    lam = 2.0 * EX1.lambda_thres
+    assert tt.delta_minus_sharp(EX1, 0.1, lam) == tt.delta_minus_sharp(EX1, 0.1, lam, +1)
+    assert tt.delta_plus_sharp(EX1, 0.1, lam) == tt.delta_plus_sharp(EX1, 0.1, lam, +1)
+    p = tt.proposition2_numbers(EX1, lam)
+    assert (p.eps, p.eps_tight) == (0.1, 0.01)
+    for value in (tt.delta_minus(EX1, 0.1, lam), tt.delta_one(EX1, lam), tt.window_D0(EX1, 0.1, lam)):
+        assert type(value) is np.float64
