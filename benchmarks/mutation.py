@@ -16,9 +16,11 @@ neither the repository's ``pyproject.toml`` nor its tree is touched, and mutmut'
 there too. Hypothesis runs with a fixed seed and no example database, so a rerun tries the same examples, and
 without shrinking (a failure is a kill as it stands).
 
-Needs mutmut (``requirements-dev.txt``), in its own virtual environment that sees the project's packages::
+Needs mutmut (``requirements-dev.txt``) in an environment that also has the project's requirements,
+e.g. its own virtual environment (the mutants run with ``PYTHONPATH`` removed, so that mutmut's copy of
+``tippetop`` is the one imported)::
 
-    python -m venv --system-site-packages .mutvenv && .mutvenv/bin/pip install -r requirements-dev.txt
+    python -m venv .mutvenv && .mutvenv/bin/pip install -r requirements.txt -r requirements-dev.txt
     nice -n 19 .mutvenv/bin/python benchmarks/mutation.py model integrals potential
     nice -n 19 .mutvenv/bin/python benchmarks/mutation.py period --sample 4 --budget 1200
 
@@ -150,7 +152,8 @@ def main() -> int:
         start = time.monotonic()
         with open(workdir / "mutmut.log", "w", encoding="utf-8") as log:
             if opts.sample > 1:
-                # a first call that only generates the mutants: an unknown name runs nothing
+                # a first call that only generates the mutants and collects the coverage: mutmut stops with
+                # "nothing matches" for an unknown name (logged in mutmut.log), having run no mutant
                 finished = run_mutmut([f"tippetop.{module}.no_such_function__mutmut_0"], workdir, opts.budget, log)
                 names = [n for n in mutant_names(module, workdir)
                          if (int(n.rsplit("_", 1)[1]) - 1) % opts.sample == 0]
