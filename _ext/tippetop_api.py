@@ -34,12 +34,42 @@ _PROTECTED = re.compile(r"(``.+?``|:[\w:.+-]+:`[^`]*`|`[^`]*`_{0,2})")
 _TRAILING_UNDERSCORE = re.compile(r"(?<=\w)(_{1,2})(?=\W|$)")
 
 
+def _paper_numbers() -> dict[str, str]:
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "book" / "_data" / "paper_numbers.json"
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+_NUMBERS = _paper_numbers()
+
+
+def _paper_labels() -> list[str]:
+    return sorted(_NUMBERS, key=len, reverse=True)
+
+
+# "(ddth3)": a label of the paper in parentheses, as the docstrings name the equations they implement;
+# the reader of the API page sees the printed number instead, through the {paper} role
+_PAPER_LABEL = re.compile(r"\(({})\)".format("|".join(map(re.escape, _paper_labels()))))
+
+
 def escape_prose(line: str) -> str:
-    """Escape ``|`` and word-final underscores of a docstring line outside literals and roles."""
+    """Escape ``|`` and word-final underscores of a docstring line outside literals and roles, and
+    show a paper label in parentheses, ``(ddth3)``, as the paper's printed number (``:paper:`ddth3```)."""
     parts = _PROTECTED.split(line)
     for i in range(0, len(parts), 2):  # the even parts are outside the protected spans
-        text = parts[i].replace("|", r"\|")
-        parts[i] = _TRAILING_UNDERSCORE.sub(lambda m: "\\" + m.group(1), text)
+        pieces = _PAPER_LABEL.split(parts[i])  # [text, label, text, label, ...]
+        for j in range(0, len(pieces), 2):
+            text = pieces[j].replace("|", r"\|")
+            pieces[j] = _TRAILING_UNDERSCORE.sub(lambda m: "\\" + m.group(1), text)
+        for j in range(1, len(pieces), 2):
+            printed = _NUMBERS[pieces[j]]
+            if pieces[j - 1].rstrip().endswith(printed):  # "Fig. 3 (quadplot)": the number is there already
+                pieces[j - 1], pieces[j] = pieces[j - 1].rstrip(), ""
+            else:
+                pieces[j] = f":paper:`{pieces[j]}`"
+        parts[i] = "".join(pieces)
     return "".join(parts)
 
 

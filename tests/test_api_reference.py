@@ -83,3 +83,6 @@ def test_escape_prose():
     assert escape_prose("|D - D0| < delta_+ and delta_-") == r"\|D - D0\| < delta\_+ and delta\_-"
     assert escape_prose("theta_dot and ``a|b_`` and :func:`x_` and `y|z`") == "theta_dot and ``a|b_`` and :func:`x_` and `y|z`"
     assert escape_prose("E~ (E_)") == r"E~ (E\_)"
+    # the paper's labels in parentheses become its printed numbers; "Fig. 3 (quadplot)" keeps one "Fig. 3"
+    assert escape_prose("g_n, eq. (equ_for_g_n)") == "g_n, eq. :paper:`equ_for_g_n`"
+    assert escape_prose("Fig. 3 (quadplot) of the paper") == "Fig. 3 of the paper"

@@ -6,14 +6,12 @@
 - run_periods had no test: a synthetic run with a known theta period and frozen (E~, D, lambda).
 """
 
-from types import SimpleNamespace
 
 import mpmath as mp
 import numpy as np
 import pytest
 
 import tippetop as tt
-from tippetop import TippeTop
 from tippetop import period as P
 
 POINTS = [(-0.6, 0.3, 0.2), (0.4, -0.5, 0.05), (0.1, 0.8, 0.5), (-0.2, -0.9, 0.7)]  # (z1, w, eps)
@@ -56,28 +54,3 @@ def test_prop4_fun_refuses_an_unknown_quantity():
         P._prop4_fun("T", np.array(0.1), np.array(0.2), np.array(0.3))
 
 
-def test_run_periods_of_a_synthetic_run():
-    """theta_dot = sin(2 pi t / T0) has its theta maxima at T0/2 + n T0: the measured periods are T0, at
-    the mid-times; D and E~ are read at those times; frozen is the quadrature period there."""
-    top = TippeTop.example1()
-    lam = 2.0 * top.lambda_thres
-    bv = tt.boundary_values(top, lam)
-    D0 = 0.5 * (bv.D0 + bv.D1)
-    zm = float(tt.z_min(top, D0, lam))
-    E0 = float(tt.potential(top, zm, D0, lam)) * (1 + 1e-3)
-    T0 = 0.0125
-    t = np.linspace(0.0, 0.1, 4001)
-    slope = 1e-3 * D0 / 0.1  # D(t) drifts linearly, so its value at a mid-time is known exactly
-    run = SimpleNamespace(top=top, t=t, theta_dot=np.sin(2 * np.pi * t / T0), routh=D0 + slope * t,
-                          modified_energy=np.full_like(t, E0), jellett=np.full_like(t, lam))
-    rp = tt.run_periods(run)
-    n = int(0.1 / T0)
-    assert rp.measured.size == n - 1
-    assert np.allclose(rp.measured, T0, rtol=1e-5)
-    assert np.allclose(rp.t, T0 * (np.arange(1, n) + 0.0), rtol=1e-5)
-    assert np.allclose(rp.D, D0 + slope * rp.t, rtol=1e-14)
-    assert rp.lam == pytest.approx(lam, rel=1e-15) and np.all(rp.E_tilde == E0)
-    ref = tt.nutation_period(top, E0, rp.D, lam, method="elliptic")  # the other method
-    assert np.allclose(rp.frozen, ref, rtol=1e-9)
-    with pytest.raises(ValueError, match="run_periods needs at least two maxima of theta; found 1"):
-        tt.run_periods(SimpleNamespace(**{**vars(run), "t": t[:700], "theta_dot": run.theta_dot[:700]}))

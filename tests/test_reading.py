@@ -26,14 +26,20 @@ import pytest
 from playwright.sync_api import sync_playwright
 from site_helpers import REPO, chromium, serve, site_dir, toc_docnames, watch
 
+import tippetop
+
 PAGES = toc_docnames()
 NOTEBOOK_PAGES = [d for d in PAGES if "kernelspec:" in (REPO / f"{d}.md").read_text(encoding="utf-8")[:800]]
 LABELS = (REPO / "book" / "_data" / "paper_labels.txt").read_text().split()
 FIGURE_REPR = re.compile(r"<Figure size \d+x\d+ with \d+ Axes>")
 # a label of the paper as a reader would read it: "(ddth3)" or the bare name, outside code
+# labels that are also names of the library (tippetop.T_upp, tippetop.dyn_sys_theta) are code, not labels,
+# when they stand alone; in parentheses they are always the paper's label
+_LIBRARY_NAMES = {lab for lab in LABELS if re.fullmatch(r"[A-Za-z_]\w*", lab) and hasattr(tippetop, lab)}
 LABEL_TEXT = re.compile(r"\((?:{})\)|\b(?:{})\b".format(
     "|".join(map(re.escape, LABELS)),
-    "|".join(re.escape(lab) for lab in LABELS if re.search(r"[_0-9]|[a-z][A-Z]", lab))))
+    "|".join(re.escape(lab) for lab in LABELS
+             if re.search(r"[_0-9]|[a-z][A-Z]", lab) and lab not in _LIBRARY_NAMES)))
 MIN_SCALE_DESKTOP = 0.9
 DOI = "doi.org/10.3842/SIGMA.2014.017"
 
@@ -80,7 +86,7 @@ _EQUATIONS = """() => {
 
 _VISIBLE_TEXT = """() => {
     const article = (document.querySelector('article.bd-article') || document.querySelector('main')).cloneNode(true);
-    article.querySelectorAll('pre, code, script, style, mjx-container, .cell_input, .highlight').forEach(e => e.remove());
+    article.querySelectorAll('pre, code, script, style, mjx-container, .cell_input, .highlight, .sig, span.pre').forEach(e => e.remove());
     return article.innerText || article.textContent;
 }"""
 

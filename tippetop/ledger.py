@@ -183,6 +183,8 @@ class Ledger:
         if (outcome == "differs") != bool(erratum):
             raise ValueError(f"a 'differs' row names its erratum and only such a row does; got outcome={outcome!r}, "
                              f"erratum={erratum!r}")
+        if erratum and not re.fullmatch(r"erratum-\d+", erratum):
+            raise ValueError(f"erratum must name an entry of the errata page, 'erratum-N'; got erratum={erratum!r}")
         if not _ID.match(label):
             raise ValueError(f"label must be a paper label or an id of letters, digits and _+-.; got label={label!r}")
         if item is None:
