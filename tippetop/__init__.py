@@ -2,7 +2,7 @@
 *Dynamics of an Inverting Tippe Top*, SIGMA 10 (2014) 017, as a small typed library.
 
 Modules (data flows downwards; nothing imports a module below it in this list):
-model -> integrals -> dynamics -> potential, vector_model, rolling -> minimum, period, oscillation -> atlas
+model, motion -> integrator, integrals -> dynamics -> potential, vector_model, rolling -> minimum, period, oscillation -> atlas
 -> plotting -> widgets (tests/test_layers.py checks it; symbolic stands apart, beside model).
 """
 

@@ -50,7 +50,7 @@ from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
 from .checks import Table
-from .dynamics import SimulationError, simulate
+from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
 from .model import TippeTop, check_finite, check_open_interval, check_positive
 from .oscillation import inversion_times, simulate_until_inverted, theta_dot_zeros
@@ -182,7 +182,7 @@ def run_point(
     try:
         traj = simulate_until_inverted(top, mu, theta0, omega3_0, margin=margin, t_max=t_max, **kw)
     except SimulationError as exc:
-        code = 2 if exc.reason.startswith("loss of contact") else 3 if exc.reason.startswith("theta") else 4
+        code = {StopReason.CONTACT: 2, StopReason.POLE: 3}.get(exc.reason, 4)
         out[_F["status"]] = code
         out[_F["t_stop"]] = exc.t
         traj = exc.trajectory

@@ -27,10 +27,14 @@ private SciPy module.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
+
+from .motion import event_nb, normal_force_nb, rhs_nb
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
 
@@ -347,3 +351,375 @@ def _dop853() -> RungeKuttaTableau:
 DOP853: RungeKuttaTableau = _dop853()
 """Dormand-Prince 8(5,3): order 8, error estimate of order 7, dense output of degree 7, 12 stages (16 with
 the first-same-as-last and dense-output stages). The tableau :func:`tippetop.simulate` integrates with."""
+
+
+# ------------------------------------------------------------------------ the compiled integrator
+# Small compiled kernels and one short loop, :func:`integrate`: SciPy's DOP853 algorithm (initial
+# step, error norm, step-size control, 7th-order dense output, events located on the dense output)
+# on the top's equations of :mod:`tippetop.motion`, whose friction law is an integer code (so no
+# function is passed to compiled code and numba's on-disk cache holds in fresh processes).
+# Events are data: arrays of event codes (:func:`tippetop.motion.event_nb`), directions (-1, 0, 1,
+# as SciPy's ``find_active_events``) and terminal flags; only terminal events are supported.
+
+_N = 7
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -1.0 / 8.0
+_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+_KERNEL = _JIT | {"inline": "always"}  # inlined into the loop at numba IR level
+
+#: status codes of :func:`integrate` (an event stop is ``EVENT``, with the index of the event)
+OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE = 0, 1, 3, 4, 5
+_N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
+
+
+@numba.njit(**_KERNEL)
+def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compiled
+    """SciPy's ``select_initial_step`` for order 8 (one extra right-hand side evaluation)."""
+    scale = np.empty(_N)
+    ytmp = np.empty(_N)
+    ybuf = np.empty(_N)
+    d0 = 0.0
+    d1 = 0.0
+    for j in range(_N):
+        scale[j] = atol + abs(y[j]) * rtol
+        d0 += (y[j] / scale[j]) ** 2
+        d1 += (f[j] / scale[j]) ** 2
+    d0 = math.sqrt(d0 / _N)
+    d1 = math.sqrt(d1 / _N)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, t_end)
+    for j in range(_N):
+        ytmp[j] = y[j] + h0 * f[j]
+    rhs_nb(law, p, ytmp, ybuf)
+    d2 = 0.0
+    for j in range(_N):
+        d2 += ((ybuf[j] - f[j]) / scale[j]) ** 2
+    d2 = math.sqrt(d2 / _N) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 9.0)
+    h_abs = min(100 * h0, h1, t_end)
+    if not (h_abs > 0.0 and math.isfinite(h_abs)):  # degenerate scales (e.g. atol ~ 1e-300)
+        h_abs = min(1e-6, t_end)
+    return h_abs
+
+
+@numba.njit(**_KERNEL)
+def stages(law, p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compiled
+    """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y))."""
+    for s in range(first, last):
+        for j in range(_N):
+            acc = 0.0
+            for q in range(s):
+                acc += K[q, j] * A[s, q]
+            ytmp[j] = y[j] + acc * h
+        rhs_nb(law, p, ytmp, K[s])
+
+
+@numba.njit(**_KERNEL)
+def rk_step(law, p, y, h, A, B, K, y_new, ytmp):  # pragma: no cover - compiled
+    """One DOP853 step of length h from y (K[0] = f(y)): y_new and its f in K[n_stages]."""
+    stages(law, p, y, h, A, K, 1, _N_STAGES, ytmp)
+    for j in range(_N):
+        acc = 0.0
+        for q in range(_N_STAGES):
+            acc += K[q, j] * B[q]
+        y_new[j] = y[j] + h * acc
+    rhs_nb(law, p, y_new, K[_N_STAGES])
+
+
+@numba.njit(**_KERNEL)
+def error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5):  # pragma: no cover - compiled
+    """SciPy's DOP853 error norm of a step (the 5th- and 3rd-order estimators combined)."""
+    e5 = 0.0
+    e3 = 0.0
+    for j in range(_N):
+        sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
+        a5 = 0.0
+        a3 = 0.0
+        for q in range(_N_STAGES + 1):
+            a5 += K[q, j] * E5[q]
+            a3 += K[q, j] * E3[q]
+        e5 += (a5 / sc) ** 2
+        e3 += (a3 / sc) ** 2
+    if e5 == 0.0 and e3 == 0.0:
+        return 0.0
+    return h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * _N)
+
+
+@numba.njit(**_KERNEL)
+def step_factor(err, rejected):  # pragma: no cover - compiled
+    """(accepted, factor for the next step length) after a step with error norm ``err``."""
+    if err < 1.0:
+        factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
+        if rejected:
+            factor = min(1.0, factor)
+        return True, factor
+    if err >= 1.0:
+        return False, max(_MIN_FACTOR, _SAFETY * err**_ERR_EXP)
+    return False, _MIN_FACTOR  # NaN
+
+
+@numba.njit(**_KERNEL)
+def dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp):  # pragma: no cover - compiled
+    """The step's 7th-order interpolant into F (7, 7) (SciPy's ``DOP853._dense_output_impl``);
+    K[12] is f(y_new); evaluates the dense-output stages 13-15 (three right-hand sides)."""
+    n_fsal = _N_STAGES
+    stages(law, p, y, h, A, K, n_fsal + 1, _N_EXT, ytmp)
+    for j in range(_N):
+        dy = y_new[j] - y[j]
+        F[0, j] = dy
+        F[1, j] = h * K[0, j] - dy
+        F[2, j] = 2 * dy - h * (K[n_fsal, j] + K[0, j])
+        for r in range(4):
+            acc = 0.0
+            for q in range(_N_EXT):
+                acc += D[r, q] * K[q, j]
+            F[3 + r, j] = h * acc
+
+
+@numba.njit(**_KERNEL)
+def dense_eval(F, y_old, x, out):  # pragma: no cover - compiled
+    """DOP853 dense output at fraction x of the step (SciPy's Dop853DenseOutput)."""
+    npow = F.shape[0]
+    for j in range(_N):
+        out[j] = 0.0
+    for i in range(npow):
+        f = F[npow - 1 - i]
+        for j in range(_N):
+            out[j] += f[j]
+            if i % 2 == 0:
+                out[j] *= x
+            else:
+                out[j] *= 1.0 - x
+    for j in range(_N):
+        out[j] += y_old[j]
+
+
+@numba.njit(**_JIT)
+def dense_many(T0, H, Y0, F, tq, out):  # pragma: no cover - compiled
+    """The states at the times ``tq`` (each in the interpolant's range) into ``out`` (7, m)."""
+    n = T0.shape[0]
+    buf = np.empty(_N)
+    for i in range(tq.shape[0]):
+        t = tq[i]
+        k = np.searchsorted(T0, t, side="right") - 1
+        k = min(max(k, 0), n - 1)
+        dense_eval(F[k], Y0[k], (t - T0[k]) / H[k], buf)
+        for j in range(_N):
+            out[j, i] = buf[j]
+
+
+@numba.njit(**_JIT)
+def _quantity(kind, law, p, y):  # pragma: no cover - compiled
+    if kind < _N:
+        return y[kind]
+    return normal_force_nb(law, p, y)
+
+
+@numba.njit(**_JIT)
+def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
+    """Times where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign in the
+    direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is scanned at
+    ``nsub`` sub-intervals and each sign change bisected to float resolution in t."""
+    cap = 64
+    out = np.empty(cap)
+    n_out = 0
+    buf = np.empty(_N)
+    eps4 = 4 * 2.220446049250313e-16
+    for k in range(T0.shape[0]):
+        h = H[k]
+        xend = min(1.0, (t_end - T0[k]) / h)
+        dense_eval(F[k], Y0[k], 0.0, buf)
+        fa = _quantity(kind, law, p, buf) - value
+        xa = 0.0
+        for i in range(1, nsub + 1):
+            xb = xend * i / nsub
+            dense_eval(F[k], Y0[k], xb, buf)
+            fb = _quantity(kind, law, p, buf) - value
+            up = fa < 0.0 and fb >= 0.0
+            down = fa > 0.0 and fb <= 0.0
+            if (up and direction >= 0) or (down and direction <= 0):
+                lo, hi = xa, xb
+                for _ in range(200):
+                    if (hi - lo) * h <= eps4 * max(1.0, abs(T0[k])):
+                        break
+                    mid = 0.5 * (lo + hi)
+                    dense_eval(F[k], Y0[k], mid, buf)
+                    fm = _quantity(kind, law, p, buf) - value
+                    if (fm < 0.0) == up:
+                        lo = mid
+                    else:
+                        hi = mid
+                if n_out == cap:
+                    bigger = np.empty(2 * cap)
+                    bigger[:cap] = out
+                    out = bigger
+                    cap *= 2
+                out[n_out] = T0[k] + 0.5 * (lo + hi) * h
+                n_out += 1
+            fa = fb
+            xa = xb
+    return out[:n_out].copy()
+
+
+@numba.njit(**_KERNEL)
+def evaluate_events(codes, law, p, y, g):  # pragma: no cover - compiled
+    """The values of the events ``codes`` at the state ``y`` into ``g``."""
+    for i in range(codes.shape[0]):
+        g[i] = event_nb(codes[i], law, p, y)
+
+
+@numba.njit(**_KERNEL)
+def is_active(g_old, g_new, direction):  # pragma: no cover - compiled
+    """Whether an event went from g_old to g_new across 0 in ``direction`` (SciPy's find_active_events)."""
+    up = g_old <= 0.0 and g_new >= 0.0
+    down = g_old >= 0.0 and g_new <= 0.0
+    return (up and direction > 0) or (down and direction < 0) or ((up or down) and direction == 0)
+
+
+@numba.njit(**_KERNEL)
+def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
+    """Time in [t_old, t_old + h] where event ``code`` crosses 0 (downwards if ``down``), by
+    bisection on the dense output to float resolution in t; the end of the bracket past the crossing."""
+    lo, hi = 0.0, 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if (hi - lo) * abs(h) <= 4 * 2.220446049250313e-16 * max(1.0, abs(t_old)):
+            break
+        dense_eval(F, y_old, mid, ybuf)
+        g = event_nb(code, law, p, ybuf)
+        if (g > 0) if down else (g < 0):
+            lo = mid
+        else:
+            hi = mid
+    return t_old + hi * h
+
+
+@numba.njit(**_KERNEL)
+def first_event(codes, directions, g_old, g_new, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
+    """(index, time) of the first event crossing in the step, or (-1, t_old + h) if none."""
+    hit = -1
+    t_stop = t_old + h
+    for i in range(codes.shape[0]):
+        if is_active(g_old[i], g_new[i], directions[i]):
+            down = g_old[i] >= 0.0 and g_new[i] <= 0.0 and directions[i] <= 0
+            ti = bisect_event(codes[i], down, law, p, F, y_old, t_old, h, ybuf)
+            if hit < 0 or ti < t_stop:
+                hit, t_stop = i, ti
+    return hit, t_stop
+
+
+@numba.njit(**_KERNEL)
+def sample(F, y, y_new, t, h, t_new, t_stop, t_eval, k, Y, ybuf):  # pragma: no cover - compiled
+    """Write the states at the output times t_eval[k:] <= t_stop of the step into Y; the next k."""
+    while k < t_eval.shape[0] and t_eval[k] <= t_stop:
+        if t_eval[k] == t_new:
+            for j in range(_N):
+                Y[j, k] = y_new[j]
+        else:
+            dense_eval(F, y, (t_eval[k] - t) / h, ybuf)
+            for j in range(_N):
+                Y[j, k] = ybuf[j]
+        k += 1
+    return k
+
+
+@numba.njit(**_KERNEL)
+def keep_dense(store, nd, dense_max, t, h, y, F):  # pragma: no cover - compiled
+    """Append one step to the dense store (T0, H, Y0, F), growing it; nd = -1 once over ``dense_max``."""
+    DT, DH, DY, DF = store
+    if dense_max <= 0 or nd < 0:
+        return store, nd
+    if nd == dense_max:
+        return store, -1  # too many steps to keep: the run is returned without its dense output
+    if nd == DT.shape[0]:
+        cap = min(2 * nd, dense_max)
+        DT2, DH2, DY2, DF2 = np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
+        DT2[:nd] = DT[:nd]
+        DH2[:nd] = DH[:nd]
+        DY2[:nd] = DY[:nd]
+        DF2[:nd] = DF[:nd]
+        DT, DH, DY, DF = DT2, DH2, DY2, DF2
+    DT[nd] = t
+    DH[nd] = h
+    for j in range(_N):
+        DY[nd, j] = y[j]
+        for r in range(7):
+            DF[nd, r, j] = F[r, j]
+    return (DT, DH, DY, DF), nd + 1
+
+
+@numba.njit(**_KERNEL)
+def _finite(y):  # pragma: no cover - compiled
+    for j in range(_N):
+        if not math.isfinite(y[j]):
+            return False
+    return True
+
+
+@numba.njit(**_JIT)
+def integrate(law, p, y0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+              A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+    """DOP853 from t = 0 to ``t_end`` for friction law ``law`` with the terminal events ``codes``
+    crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop, nfev, nsteps,
+    (T0, H, Y0, F), n_dense).
+
+    Y[:, :n_out] are the states at t_eval[:n_out]; status is OK, EVENT (event ``codes[index]``
+    at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
+    dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
+    when the run took more, 0 when dense_max = 0)."""
+    cap = 256 if dense_max > 0 else 1
+    store = (np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N)))
+    nd = 0
+    n_st, n_ext = _N_STAGES, _N_EXT
+    Y = np.empty((_N, t_eval.shape[0]))
+    K = np.empty((n_ext, _N))
+    F = np.empty((7, _N))
+    y, y_new, ytmp = y0.copy(), np.empty(_N), np.empty(_N)
+    g_old, g_new = np.empty(codes.shape[0]), np.empty(codes.shape[0])
+    t = 0.0
+    rhs_nb(law, p, y, K[0])
+    h_abs = initial_step(law, p, y, K[0], t_end, rtol, atol)
+    nfev = 2
+    k = sample(F, y, y, t, 1.0, t, t, t_eval, 0, Y, ytmp)  # t_eval[0] = 0: y0 itself
+    nsteps = 0
+    evaluate_events(codes, law, p, y, g_old)
+    while t < t_end:
+        min_step = 10 * abs(np.nextafter(t, np.inf) - t)
+        h_abs = max(h_abs, min_step)
+        accepted, rejected = False, False
+        h, t_new = 0.0, t
+        while not accepted:
+            if h_abs < min_step:
+                return Y, k, TOO_SMALL, -1, t, nfev, nsteps, store, nd
+            t_new = min(t + h_abs, t_end)
+            h = t_new - t
+            h_abs = abs(h)
+            rk_step(law, p, y, h, A, B, K, y_new, ytmp)
+            nfev += n_st
+            accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5), rejected)
+            h_abs *= factor
+            rejected = rejected or not accepted
+        nsteps += 1
+        if not _finite(y_new):
+            return Y, k, NONFINITE, -1, t, nfev, nsteps, store, nd
+        dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp)
+        nfev += n_ext - n_st - 1
+        store, nd = keep_dense(store, nd, dense_max, t, h, y, F)
+        evaluate_events(codes, law, p, y_new, g_new)
+        hit, t_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
+        k = sample(F, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
+        if hit >= 0:
+            return Y, k, EVENT, hit, t_stop, nfev, nsteps, store, nd
+        if nsteps >= max_steps:
+            return Y, k, TOO_MANY, -1, t_new, nfev, nsteps, store, nd
+        t = t_new
+        for j in range(_N):
+            y[j] = y_new[j]
+            K[0, j] = K[n_st, j]
+        for i in range(g_old.shape[0]):
+            g_old[i] = g_new[i]
+    return Y, k, OK, -1, t, nfev, nsteps, store, nd
+
+assert (_N_STAGES, _N_EXT) == (DOP853.n_stages, DOP853.n_stages_extended)

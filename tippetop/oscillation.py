@@ -491,7 +491,7 @@ def simulate_until_inverted(
             if exc.trajectory is not None and exc.trajectory.t.size > 1:
                 parts.append(exc.trajectory)
             whole = _concat(parts) if parts else None
-            raise SimulationError(exc.reason, t_sofar + exc.t, whole) from exc
+            raise SimulationError(exc.message, t_sofar + exc.t, whole, reason=exc.reason) from exc
         parts.append(p)
         t_sofar += float(p.t[-1])
         if done_at is not None:

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from .dynamics import SimulationError, output_times
+from .dynamics import SimulationError, StopReason, output_times
 from .model import TippeTop, check_finite, check_positive
 
 __all__ = [
@@ -286,13 +286,15 @@ def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray
     contact.terminal = True
     contact.direction = -1
     if rhs_gn(y0.tolist())[1] <= 0:
-        raise SimulationError("the normal force g_n is <= 0 at the initial state: no contact", 0.0)
+        raise SimulationError("the normal force g_n is <= 0 at the initial state: no contact", 0.0,
+                              reason=StopReason.NO_CONTACT)
     sol = solve_ivp(f, (0.0, t_end), y0, method="DOP853", t_eval=output_times(t_end, dt_out), rtol=rtol, atol=atol,
                     events=(contact,))
     info = {"method": method, "nfev": int(sol.nfev), "rtol": rtol, "atol": atol}
     traj = build(sol.t, sol.y, info) if sol.t.size else None
     if sol.status == 1:
-        raise SimulationError("loss of contact: the normal force g_n reached 0", float(sol.t_events[0][0]), traj)
+        raise SimulationError("loss of contact: the normal force g_n reached 0", float(sol.t_events[0][0]), traj,
+                              reason=StopReason.CONTACT)
     if sol.status != 0:
         raise SimulationError(f"integrator failure: {sol.message}", float(sol.t[-1]) if sol.t.size else 0.0, traj)
     return traj

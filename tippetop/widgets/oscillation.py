@@ -69,7 +69,7 @@ class OscillationExplorer(Explorer):
                 tr, msg = simulate(self.top, mu, theta0, omega3_0, self.t_end, dt_out=self.dt_out,
                                    rtol=1e-8, atol=1e-10), ""
             except SimulationError as exc:
-                tr, msg = exc.trajectory, f"stopped at t = {exc.t:.2f} s: {exc.reason}"
+                tr, msg = exc.trajectory, f"stopped at t = {exc.t:.2f} s: {exc.message}"
             self._cache[key] = (tr, msg)
         return self._cache[key]
 

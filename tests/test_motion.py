@@ -1,0 +1,59 @@
+"""The equations of motion written once (tippetop.motion), the friction law chosen at the run API,
+the stop reason as an enum, and the split integrator (tippetop.integrator) keeping the runs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import tippetop as tt
+from tippetop.dynamics import StopReason
+from tippetop.motion import FRICTION_LAWS, check_friction
+from tippetop.oscillation import figure3_runs
+
+# theta at t = 0, 1, ..., 12 s of the two Fig. 3 runs, printed by the code before issue 18 (commit
+# fb99cf7, the monolithic compiled _integrate): the split integrator must reproduce them to 1e-13 rad
+BEFORE = {
+    "ex1": [0.1, 0.09020545202890162, 0.06960569588595172, 0.021083583203261244, 0.20391959757615433,
+            0.5974333427398829, 1.793214487335546, 3.0552683376192404, 3.133823263417104, 3.1378886287326946,
+            3.1388791071829525, 3.1395647300481, 3.1400767843317863],
+    "coh": [0.1, 0.08820780475848643, 0.0774891812667753, 0.11583868449752674, 0.13480121062045092,
+            0.2641667780468657, 0.9385483987863437, 2.018240494803393, 2.729349950023922, 3.0063322077457646,
+            3.0879970289826515, 3.108574999701565, 3.1133198741657253],
+}
+
+
+def test_fig3_runs_unchanged_by_the_split_integrator():
+    for run, key in zip(figure3_runs(), ("ex1", "coh"), strict=True):
+        theta = run.theta[::1000]
+        assert theta.shape == (13,)
+        assert np.max(np.abs(theta - np.array(BEFORE[key]))) <= 1e-13, key
+
+
+def test_friction_law_is_chosen_by_name():
+    assert check_friction("viscous") == FRICTION_LAWS["viscous"]
+    top = tt.TippeTop.example1()
+    a = tt.simulate(top, 0.3, 0.1, 155.0, 0.2)
+    b = tt.simulate(top, 0.3, 0.1, 155.0, 0.2, friction="viscous")
+    np.testing.assert_array_equal(a.theta, b.theta)
+    for fn in (tt.simulate, tt.simulate_reference):
+        with pytest.raises(ValueError, match=r"friction must be one of \['viscous'\]; got friction='coulomb'"):
+            fn(top, 0.3, 0.1, 155.0, 0.2, friction="coulomb")
+
+
+@pytest.mark.parametrize("fn", [tt.simulate, tt.simulate_reference])
+@pytest.mark.parametrize(("args", "kw", "reason"), [
+    ((1.0, 0.1, 155.0, 3.0), {}, StopReason.CONTACT),  # mu = 1 at the Fig. 3 spin: the top jumps at 1.6 s
+    ((0.3, 0.1, 0.0, 1.0), {"theta_dot0": -5.0}, StopReason.POLE),
+    ((0.3, 2.5, 0.0, 1.0), {"theta_dot0": 100.0}, StopReason.NO_CONTACT),
+])
+def test_stop_reason_is_an_enum(fn, args, kw, reason):
+    with pytest.raises(tt.SimulationError) as exc:
+        fn(tt.TippeTop.example1(), *args, **kw)
+    assert exc.value.reason is reason
+    assert str(exc.value).endswith(exc.value.message)
+
+
+def test_stop_reason_must_be_a_stop_reason():
+    with pytest.raises(ValueError, match="reason must be a StopReason"):
+        tt.SimulationError("x", 0.0, reason="loss of contact")
