@@ -80,3 +80,22 @@ def test_the_checker_sees_imports():
     assert {"model", "integrals", "potential"} <= _imports(PKG / "minimum.py")
     assert "plotting" in _imports(PKG / "widgets" / "minimum.py")
     assert "dynamics" in _imports(PKG / "atlas.py")
+
+
+def test_the_package_root_imports_only_the_computing_layers():
+    """``import tippetop`` star-imports the library up to the oscillation layer; the sweeps
+    (atlas), figures (plotting) and widgets are reached lazily or by their own import, so the
+    root never loads matplotlib or joblib."""
+    root = _imports(PKG / "__init__.py") - {"__init__"}
+    assert root, "the checker found no imports in tippetop/__init__.py"
+    eager = {u for u in root if u in LAYERS and LAYERS[u] >= LAYERS["atlas"]}
+    assert not eager, f"tippetop/__init__.py imports {sorted(eager)} eagerly; make them lazy (module __getattr__)"
+
+
+def test_import_tippetop_loads_neither_matplotlib_nor_joblib():
+    import subprocess
+    import sys
+
+    code = "import sys, tippetop; print(sorted(m for m in ('matplotlib', 'joblib') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr

@@ -6,7 +6,6 @@ model, motion -> integrator, integrals -> dynamics -> potential, vector_model, r
 -> plotting -> widgets (tests/test_layers.py checks it; symbolic stands apart, beside model).
 """
 
-from . import atlas  # noqa: F401  (sweeps; its generic names stay in tippetop.atlas)
 from .checks import *
 from .dynamics import *
 from .integrals import *
@@ -14,9 +13,24 @@ from .minimum import *
 from .model import *
 from .oscillation import *
 from .period import *
-from .plotting.oscillation import figure3  # noqa: F401
 from .potential import *
 from .rolling import *
 from .vector_model import *
 
 __version__ = "0.1.0"
+
+# loaded on first use, so that ``import tippetop`` loads neither matplotlib nor joblib
+_LAZY = {"atlas": ("tippetop.atlas", None), "figure3": ("tippetop.plotting.oscillation", "figure3")}
+
+
+def __getattr__(name: str):
+    """``tippetop.atlas`` (the sweeps module) and ``tippetop.figure3`` (Fig. 3), imported on first use."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'tippetop' has no attribute {name!r}")
+    import importlib
+
+    module, attr = _LAZY[name]
+    value = importlib.import_module(module)
+    value = value if attr is None else getattr(value, attr)
+    globals()[name] = value
+    return value
