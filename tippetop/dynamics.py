@@ -113,12 +113,8 @@ def rhs(top: TippeTop, mu: float, y: ArrayLike, friction: str = "viscous") -> tu
     against the SymPy derivation and the vector model)."""
     check_friction(friction)
     out = np.empty(_N_STATE)
-    gn = _PY_RHS[friction](check_friction(friction), _params(top, mu), np.array([float(v) for v in y]), out)
+    gn = rhs_nb.py_func(check_friction(friction), _params(top, mu), np.array([float(v) for v in y]), out)
     return tuple(float(v) for v in out), float(gn)
-
-
-#: the plain-Python right-hand side of each friction law
-_PY_RHS = {"viscous": rhs_nb.py_func}
 
 
 @dataclass(frozen=True)
