@@ -9,7 +9,6 @@ import pytest
 import tippetop as tt
 from tippetop.dynamics import StopReason
 from tippetop.motion import FRICTION_LAWS, check_friction
-from tippetop.oscillation import figure3_runs
 
 # theta at t = 0, 1, ..., 12 s of the two Fig. 3 runs, printed by the code before issue 18 (commit
 # fb99cf7, the monolithic compiled _integrate): the split integrator must reproduce them to 1e-13 rad
@@ -23,16 +22,16 @@ BEFORE = {
 }
 
 
-def test_fig3_runs_unchanged_by_the_split_integrator():
-    for run, key in zip(figure3_runs(), ("ex1", "coh"), strict=True):
+def test_fig3_runs_unchanged_by_the_split_integrator(fig3_runs):
+    for run, key in zip(fig3_runs, ("ex1", "coh"), strict=True):
         theta = run.theta[::1000]
         assert theta.shape == (13,)
         assert np.max(np.abs(theta - np.array(BEFORE[key]))) <= 1e-13, key
 
 
-def test_friction_law_is_chosen_by_name():
+def test_friction_law_is_chosen_by_name(ex1):
     assert check_friction("viscous") == FRICTION_LAWS["viscous"]
-    top = tt.TippeTop.example1()
+    top = ex1
     a = tt.simulate(top, 0.3, 0.1, 155.0, 0.2)
     b = tt.simulate(top, 0.3, 0.1, 155.0, 0.2, friction="viscous")
     np.testing.assert_array_equal(a.theta, b.theta)
@@ -47,9 +46,9 @@ def test_friction_law_is_chosen_by_name():
     ((0.3, 0.1, 0.0, 1.0), {"theta_dot0": -5.0}, StopReason.POLE),
     ((0.3, 2.5, 0.0, 1.0), {"theta_dot0": 100.0}, StopReason.NO_CONTACT),
 ])
-def test_stop_reason_is_an_enum(fn, args, kw, reason):
+def test_stop_reason_is_an_enum(fn, args, kw, reason, ex1):
     with pytest.raises(tt.SimulationError) as exc:
-        fn(tt.TippeTop.example1(), *args, **kw)
+        fn(ex1, *args, **kw)
     assert exc.value.reason is reason
     assert str(exc.value).endswith(exc.value.message)
 
