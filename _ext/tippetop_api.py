@@ -51,7 +51,10 @@ def _paper_labels() -> list[str]:
 
 # "(ddth3)": a label of the paper in parentheses, as the docstrings name the equations they implement;
 # the reader of the API page sees the printed number instead, through the {paper} role
-_PAPER_LABEL = re.compile(r"\(({})\)".format("|".join(map(re.escape, _paper_labels()))))
+_PAPER_LABEL = re.compile(r"\(({})\)|(?<![\w`])({})(?![\w`])".format(
+    "|".join(map(re.escape, _paper_labels())),
+    # bare labels that cannot be ordinary words or library names ("delta+1 with equality")
+    "|".join(re.escape(lab) for lab in _paper_labels() if re.search(r"[+\-]\d", lab))))
 
 
 def escape_prose(line: str) -> str:
@@ -59,7 +62,8 @@ def escape_prose(line: str) -> str:
     show a paper label in parentheses, ``(ddth3)``, as the paper's printed number (``:paper:`ddth3```)."""
     parts = _PROTECTED.split(line)
     for i in range(0, len(parts), 2):  # the even parts are outside the protected spans
-        pieces = _PAPER_LABEL.split(parts[i])  # [text, label, text, label, ...]
+        pieces = [p or "" for p in _PAPER_LABEL.split(parts[i])]  # [text, label, bare, text, label, bare, ...]
+        pieces = [pieces[0]] + [x for k in range(1, len(pieces), 3) for x in (pieces[k] or pieces[k + 1], pieces[k + 2])]
         for j in range(0, len(pieces), 2):
             text = pieces[j].replace("|", r"\|")
             pieces[j] = _TRAILING_UNDERSCORE.sub(lambda m: "\\" + m.group(1), text)

@@ -56,7 +56,7 @@ FloatArray = NDArray[np.float64]
 
 
 class StopReason(enum.Enum):
-    """Why a run stopped early (:attr:`SimulationError.reason`)."""
+    """Why a run stopped early (the ``reason`` of a :class:`SimulationError`)."""
 
     NO_CONTACT = "no contact at the initial state"  #: g_n <= 0 at t = 0
     CONTACT = "loss of contact"  #: g_n reached 0 from above
