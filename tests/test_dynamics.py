@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from independent import bisect
 
 import tippetop.dynamics as dyn
 from tippetop import TippeTop
@@ -225,17 +226,6 @@ def test_dense_output_between_samples_is_what_the_integrator_writes_at_finer_out
     assert np.max(np.abs(r.at(fine.t) - fine.state) / scale) < 1e-12
 
 
-def _bisect(f, lo, hi, n=200):
-    flo = f(lo)
-    for _ in range(n):
-        mid = 0.5 * (lo + hi)
-        if (f(mid) < 0) == (flo < 0):
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
 def test_located_extrema_agree_with_an_independent_bisection_and_with_scipy_events():
     from scipy.integrate import solve_ivp
 
@@ -244,7 +234,7 @@ def test_located_extrema_agree_with_an_independent_bisection_and_with_scipy_even
     tmin, thmin = r.extrema("min")
     assert tmax.size > 40 and abs(tmax.size - tmin.size) <= 1
     for t in np.concatenate([tmax[::7], tmin[::7]]):  # an independent bisection of theta_dot on the dense output
-        assert abs(_bisect(lambda s: r.at(s)[2], t - 1e-4, t + 1e-4) - t) < 1e-9
+        assert abs(bisect(lambda s: r.at(s)[2], t - 1e-4, t + 1e-4) - t) < 1e-9
     # a maximum is above, a minimum below every sample within 2 ms of it
     for t, th in zip(tmax, thmax, strict=True):
         near = np.abs(r.t - t) < 2e-3

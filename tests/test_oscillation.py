@@ -7,6 +7,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from independent import bisect
 
 import tippetop as tt
 from tippetop.plotting.oscillation import animate_sphere, figure3
@@ -113,18 +114,6 @@ def test_sign_changes_are_the_located_zeros_and_sampling_agrees_where_it_resolve
     assert np.max(np.abs(short_run.at(z)[2])) < 1e-6  # theta_dot vanishes there
 
 
-def _bisect(f, lo, hi, n=200):
-    """Plain bisection of a sign change of f on [lo, hi] (independent of the library's)."""
-    flo = f(lo)
-    for _ in range(n):
-        mid = 0.5 * (lo + hi)
-        if (f(mid) < 0) == (flo < 0):
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
 def test_inversion_times_of_figure3a(fig3):
     ex1, _ = fig3
     it = tt.inversion_times(ex1)
@@ -141,7 +130,7 @@ def test_inversion_times_of_figure3a(fig3):
     before = ex1.t <= it.t_half
     assert it.theta_min <= ex1.theta[before].min()
     # it is a minimum of the interpolant: an independent bisection of theta_dot finds the same time
-    t_b = _bisect(lambda t: ex1.at(t)[2], it.t_min - 2e-4, it.t_min + 2e-4)
+    t_b = bisect(lambda t: ex1.at(t)[2], it.t_min - 2e-4, it.t_min + 2e-4)
     assert abs(t_b - it.t_min) < 1e-9
     assert ex1.at(it.t_min - 1e-5)[0] > it.theta_min < ex1.at(it.t_min + 1e-5)[0]
     assert ex1.routh[0] > tt.boundary_values(EX1, ex1.jellett[0]).D0  # D starts above D0

@@ -23,8 +23,7 @@ from pathlib import Path
 
 import PIL.Image
 import pytest
-from playwright.sync_api import sync_playwright
-from site_helpers import REPO, chromium, serve, site_dir, toc_docnames, watch
+from site_helpers import REPO, site_dir, toc_docnames, watch
 
 import tippetop
 
@@ -42,19 +41,6 @@ LABEL_TEXT = re.compile(r"\((?:{})\)|\b(?:{})\b".format(
              if re.search(r"[_0-9]|[a-z][A-Z]", lab) and lab not in _LIBRARY_NAMES)))
 MIN_SCALE_DESKTOP = 0.9
 DOI = "doi.org/10.3842/SIGMA.2014.017"
-
-
-@pytest.fixture(scope="module")
-def base_url():
-    with serve(site_dir()) as url:
-        yield url
-
-
-@pytest.fixture(scope="module")
-def browser():
-    site_dir()
-    with sync_playwright() as p, chromium(p) as b:
-        yield b
 
 
 def _open(browser, url: str, width: int, scheme: str = "light"):

@@ -20,8 +20,7 @@ from pathlib import Path
 
 import jupytext
 import pytest
-from playwright.sync_api import sync_playwright
-from site_helpers import REPO, chromium, serve, site_dir, toc_docnames, watch
+from site_helpers import REPO, site_dir, toc_docnames, watch
 
 PAGES = toc_docnames()
 NOTEBOOK_PAGES = [d for d in PAGES if "kernelspec:" in (REPO / f"{d}.md").read_text(encoding="utf-8")[:800]]
@@ -39,19 +38,6 @@ ANIMATED_PAGES = {"book/oscillation"}  # chapters that show a matplotlib to_jsht
 
 RAW_TEX = re.compile(r"\\[A-Za-z]+|\$\$|\\\(|\\\)|\\\[|\\\]")
 TABLE_MARKUP = re.compile(r"\|\s*(?:-{3,}|—+)\s*\|")
-
-
-@pytest.fixture(scope="module")
-def base_url():
-    with serve(site_dir()) as url:
-        yield url
-
-
-@pytest.fixture(scope="module")
-def browser():
-    site_dir()  # fail first, and clearly, when the site is not built
-    with sync_playwright() as p, chromium(p) as b:
-        yield b
 
 
 @pytest.fixture()
