@@ -1,0 +1,154 @@
+"""One layer of argument checks for every public function and widget of the library.
+
+Each check takes the argument's name and value and returns the value in its working type (a float,
+a float array, an int, ...), or raises an :class:`ArgumentError` whose message names the argument,
+the value received and the valid range, in one house form::
+
+    omega3_0 must be a finite real number in (-1e+06, 1e+06); got omega3_0=inf
+
+:class:`ArgumentError` is both a ``TypeError`` and a ``ValueError``, so a wrong type (``None``, a
+string, a complex number, a list where a scalar is expected) and a wrong value are caught by either
+``except`` clause, and older callers that expected ``ValueError`` keep working.
+
+Sizes that a user controls (output samples, quadrature nodes, grid points) are bounded by
+:func:`size`, so that no call asks NumPy for more memory than a laptop has; the limit and how to
+get what was wanted are in the message.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["MAX_SAMPLES", "ArgumentError", "choice", "integer", "real", "reals", "size"]
+
+FloatArray = NDArray[np.float64]
+
+#: the most output samples, quadrature nodes or grid points one call may allocate (8 bytes each
+#: per row: 10**7 samples of a 7-state run are 560 MB)
+MAX_SAMPLES = 10_000_000
+
+
+class ArgumentError(TypeError, ValueError):
+    """A bad argument: the message names it, the value received and what is valid.
+
+    A subclass of both ``TypeError`` and ``ValueError``: a wrong type and a wrong value are one
+    kind of mistake for the caller, and either ``except`` clause catches it."""
+
+    def __init__(self, name: str, expected: str, value: object, message: str | None = None) -> None:
+        super().__init__(message or f"{name} must be {expected}; got {name}={_show(value)}")
+        self.name = name
+        self.expected = expected
+        self.value = value
+
+
+def _show(value: object) -> str:
+    """The value as the message shows it: its repr, shortened for long arrays and strings."""
+    if isinstance(value, np.ndarray) and value.size > 6:
+        return f"array of shape {value.shape}"
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _interval(lo: float, hi: float, lo_open: bool, hi_open: bool) -> str:
+    left = "(" if lo_open or lo == -math.inf else "["
+    right = ")" if hi_open or hi == math.inf else "]"
+    return f"{left}{lo:.6g}, {hi:.6g}{right}"
+
+
+def _inside(v: float | FloatArray, lo: float, hi: float, lo_open: bool, hi_open: bool):
+    above = (v > lo) if lo_open else (v >= lo)
+    below = (v < hi) if hi_open else (v <= hi)
+    return above & below
+
+
+def real(name: str, value: object, lo: float = -math.inf, hi: float = math.inf, *,
+         lo_open: bool = False, hi_open: bool = False) -> float:
+    """``value`` as a finite float in the interval from ``lo`` to ``hi`` (closed unless ``lo_open``
+    / ``hi_open``; an infinite end is always open).
+
+    Accepts Python and NumPy reals and 0-d or 1-element arrays of them; refuses ``bool``, ``None``,
+    strings, complex numbers and sequences (``ArgumentError``), NaN, infinities and values outside
+    the interval."""
+    expected = f"a finite real number in {_interval(lo, hi, lo_open, hi_open)}"
+    if isinstance(value, bool | np.bool_) or value is None or isinstance(value, str | bytes):
+        raise ArgumentError(name, expected, value)
+    if isinstance(value, np.ndarray):
+        if value.size != 1 or value.dtype.kind not in "iuf":
+            raise ArgumentError(name, expected, value)
+        value = value.reshape(()).item()
+    if not isinstance(value, numbers.Real):
+        raise ArgumentError(name, expected, value)
+    try:
+        v = float(value)
+    except (OverflowError, TypeError, ValueError):  # an int too large for a float
+        raise ArgumentError(name, expected, value) from None
+    if not (math.isfinite(v) and _inside(v, lo, hi, lo_open, hi_open)):
+        raise ArgumentError(name, expected, value)
+    return v
+
+
+def reals(name: str, value: ArrayLike, lo: float = -math.inf, hi: float = math.inf, *,
+          lo_open: bool = False, hi_open: bool = False, max_size: int = MAX_SAMPLES) -> FloatArray:
+    """``value`` as a float array (any shape, a scalar gives a 0-d array) whose every element is a
+    finite real in the interval (see :func:`real`); the first bad element is named in the message.
+
+    Refuses non-numeric and complex arrays, ragged sequences and more than ``max_size`` elements."""
+    expected = f"finite real number(s) in {_interval(lo, hi, lo_open, hi_open)}"
+    if value is None or isinstance(value, str | bytes | bool | np.bool_):
+        raise ArgumentError(name, expected, value)
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ArgumentError(name, expected, value) from None
+    if arr.dtype.kind not in "iuf" or arr.dtype == np.bool_:
+        raise ArgumentError(name, expected, value)
+    if arr.size > max_size:
+        raise ArgumentError(name, f"at most {max_size} values", arr)
+    try:
+        arr = arr.astype(np.float64)
+    except OverflowError:  # pragma: no cover - int arrays beyond float range do not exist in NumPy
+        raise ArgumentError(name, expected, value) from None
+    ok = np.isfinite(arr) & _inside(arr, lo, hi, lo_open, hi_open)
+    if not np.all(ok):
+        bad = arr[~ok] if arr.ndim else arr
+        raise ArgumentError(name, expected, float(np.ravel(bad)[0]))
+    return arr
+
+
+def integer(name: str, value: object, lo: int, hi: int) -> int:
+    """``value`` as a Python int in the closed range [lo, hi]; refuses bools, floats and the rest."""
+    expected = f"an integer in [{lo}, {hi}]"
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+        raise ArgumentError(name, expected, value)
+    v = int(value)
+    if not lo <= v <= hi:
+        raise ArgumentError(name, expected, value)
+    return v
+
+
+def choice(name: str, value: object, choices: Iterable[object]) -> object:
+    """``value`` if it is one of ``choices``, else an ``ArgumentError`` listing them."""
+    options = tuple(choices)
+    try:
+        ok = value in options
+    except TypeError:  # an unhashable value against a set-like container
+        ok = False
+    if not ok:
+        raise ArgumentError(name, "one of " + ", ".join(repr(c) for c in options), value)
+    return value
+
+
+def size(name: str, n: float, limit: int = MAX_SAMPLES, hint: str = "") -> int:
+    """The number of elements ``n`` that an argument asks for, as an int, if it is at most ``limit``;
+    else an ``ArgumentError`` that says the limit and, in ``hint``, how to get what was wanted
+    (for example "raise dt_out or split the run")."""
+    if not (math.isfinite(n) and 0 <= n <= limit):
+        extra = f"; {hint}" if hint else ""
+        raise ArgumentError(name, f"at most {limit} values", n,
+                            f"{name} asks for {n:.3g} values, more than the limit of {limit}{extra}")
+    return int(n)
