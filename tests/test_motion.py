@@ -36,8 +36,10 @@ def test_friction_law_is_chosen_by_name(ex1):
     b = tt.simulate(top, 0.3, 0.1, 155.0, 0.2, friction="viscous")
     np.testing.assert_array_equal(a.theta, b.theta)
     for fn in (tt.simulate, tt.simulate_reference):
-        with pytest.raises(ValueError, match=r"friction must be one of \['viscous'\]; got friction='coulomb'"):
-            fn(top, 0.3, 0.1, 155.0, 0.2, friction="coulomb")
+        with pytest.raises(ValueError, match=r"friction must be one of \['coulomb', 'viscous'\]; got friction='dry'"):
+            fn(top, 0.3, 0.1, 155.0, 0.2, friction="dry")
+    with pytest.raises(ValueError, match="simulate_reference integrates the paper's viscous law only"):
+        tt.simulate_reference(top, 0.3, 0.1, 155.0, 0.2, friction="coulomb")
 
 
 @pytest.mark.parametrize("fn", [tt.simulate, tt.simulate_reference])

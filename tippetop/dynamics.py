@@ -36,15 +36,30 @@ from . import integrator as _int
 from .integrals import energy, jellett, modified_energy, routh
 from .integrator import DOP853 as _dop
 from .model import TippeTop, check_finite, check_positive
-from .motion import EVENT_CONTACT, EVENT_POLE, check_friction, normal_force_many, normal_force_nb, rhs_nb
+from .motion import (
+    COULOMB,
+    EVENT_CONTACT,
+    EVENT_POLE,
+    EVENT_SLIP_STOP,
+    EVENT_STICK_LIMIT,
+    EVENT_THETA,
+    check_friction,
+    normal_force_many,
+    normal_force_nb,
+    rhs_nb,
+    rolling_force,
+)
 
 __all__ = [
+    "MAX_SWITCHES",
+    "SLIP_STOP",
     "STATE_NAMES",
     "DenseOutput",
     "SimulationError",
     "StopReason",
     "Trajectory",
     "normal_force",
+    "nu_at_rest",
     "rhs",
     "simulate",
     "simulate_reference",
@@ -91,17 +106,36 @@ def normal_force(
     phi_dot: ArrayLike,
     omega3: ArrayLike,
     nu_x: ArrayLike,
+    nu_y: ArrayLike = 0.0,
+    friction: str = "viscous",
 ) -> FloatArray:
     """The normal force g_n of (equ_for_g_n), vectorised over the state (broadcast arrays), for the
-    viscous law; the compiled :func:`tippetop.motion.normal_force_nb` at each state."""
-    th, thd, phd, w3, nx = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                                 (theta, theta_dot, phi_dot, omega3, nu_x)))
+    friction law ``friction`` (for the paper's viscous law it does not depend on ``nu_y``); the
+    compiled :func:`tippetop.motion.normal_force_nb` at each state."""
+    law = check_friction(friction)
+    th, thd, phd, w3, nx, ny = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                                     (theta, theta_dot, phi_dot, omega3, nu_x, nu_y)))
     Y = np.zeros((_N_STATE, th.size))
-    for row, v in zip((0, 2, 3, 4, 5), (th, thd, phd, w3, nx), strict=True):
+    for row, v in zip((0, 2, 3, 4, 5, 6), (th, thd, phd, w3, nx, ny), strict=True):
         Y[row] = v.ravel()
     out = np.empty(th.size)
-    normal_force_many(check_friction("viscous"), _params(top, mu), Y, out)
+    normal_force_many(law, _params(top, mu), Y, out)
     return out.reshape(th.shape) if th.ndim else out[0]
+
+
+def nu_at_rest(top: TippeTop, theta: float, omega3: float, theta_dot: float = 0.0,
+               phi_dot: float = 0.0) -> tuple[float, float]:
+    """(nu_x, nu_y) of the contact point when the centre of mass has no horizontal velocity (its
+    vertical velocity is fixed by theta_dot through the contact): v_A = horizontal part of
+    omega x a with a = R (alpha 3-hat - z-hat), i.e. nu_x = R theta_dot (alpha cos theta - 1) and
+    nu_y = R sin theta (omega3 + phi_dot (alpha - cos theta)). A top spun in place starts so; Fig. 3's
+    runs start instead with v_A = 0, the centre of mass moving."""
+    if not isinstance(top, TippeTop):
+        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule
+    th, w3, thd, phd = (check_finite(n, v) for n, v in (("theta", theta), ("omega3", omega3),
+                                                         ("theta_dot", theta_dot), ("phi_dot", phi_dot)))
+    s, c = math.sin(th), math.cos(th)
+    return top.R * thd * (top.alpha * c - 1.0), top.R * s * (w3 + phd * (top.alpha - c))
 
 
 def rhs(top: TippeTop, mu: float, y: ArrayLike, friction: str = "viscous") -> tuple[tuple[float, ...], float]:
@@ -122,7 +156,9 @@ class Trajectory:
     """A simulated run: equal-length arrays sampled at ``t``.
 
     ``energy`` is the full E (gliding included), ``modified_energy`` is E~ of (modified_energy3),
-    ``routh`` is D = I3 omega3 sqrt(d(cos theta)), ``jellett`` is lambda; ``normal_force`` is g_n."""
+    ``routh`` is D = I3 omega3 sqrt(d(cos theta)), ``jellett`` is lambda; ``normal_force`` is g_n
+    under the run's friction law ``friction``. A Coulomb run lists its stretches of gliding and
+    rolling in ``info["phases"]``, as (t_start, t_end, "gliding" or "rolling")."""
 
     top: TippeTop
     mu: float
@@ -141,13 +177,19 @@ class Trajectory:
     modified_energy: FloatArray = field(repr=False)
     info: dict = field(default_factory=dict, repr=False, compare=False)
     dense: DenseOutput | None = field(default=None, repr=False, compare=False)
+    friction: str = "viscous"
 
     @classmethod
     def from_states(cls, top: TippeTop, mu: float, t: FloatArray, Y: FloatArray, info: dict | None = None,
-                    dense: DenseOutput | None = None) -> Trajectory:
-        """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n), computing the integrals;
-        ``dense`` is the run's :class:`DenseOutput` (None for a run without one)."""
-        th, ph, thd, phd, w3, nx, ny = (np.ascontiguousarray(row, dtype=float) for row in Y)
+                    dense: DenseOutput | None = None, friction: str = "viscous") -> Trajectory:
+        """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n), computing the integrals
+        (g_n under the friction law ``friction``); ``dense`` is the run's :class:`DenseOutput` (None
+        for a run without one)."""
+        law = check_friction(friction)
+        Y = np.ascontiguousarray(Y, dtype=float)
+        th, ph, thd, phd, w3, nx, ny = (np.ascontiguousarray(row) for row in Y)
+        gn = np.empty(th.size)
+        normal_force_many(law, _params(top, mu), Y, gn)
         return cls(
             top=top,
             mu=mu,
@@ -159,13 +201,14 @@ class Trajectory:
             omega3=w3,
             nu_x=nx,
             nu_y=ny,
-            normal_force=normal_force(top, mu, th, thd, phd, w3, nx),
+            normal_force=gn,
             jellett=jellett(top, th, phd, w3),
             routh=routh(top, th, w3),
             energy=energy(top, th, thd, phd, w3, nx, ny),
             modified_energy=modified_energy(top, th, thd, phd, w3),
             info=dict(info or {}),
             dense=dense,
+            friction=friction,
         )
 
     def _dense(self) -> DenseOutput:
@@ -285,14 +328,32 @@ class DenseOutput:
 _N = 7
 _MAX_STEPS = 20_000_000  # a run needing more steps is reported as an integrator failure
 _RTOL_MIN = 100 * np.finfo(float).eps  # below this SciPy clips rtol with a warning; here it is an error
-#: the terminal events of a run, as data: (event code, direction) - g_n and sin(theta) reaching 0 from above
+#: a Coulomb run with more stick-slip switches than this is reported as an integrator failure
+MAX_SWITCHES = 10_000
+
+
+class _Switch(enum.Enum):
+    """What a Coulomb run does at a switching event (the run goes on, in the other mode)."""
+
+    ROLL = "the gliding stopped: the top rolls"  #: |v_A| fell to SLIP_STOP: v_A is set to 0
+    GLIDE = "rolling needs more friction than mu g_n: the top glides"  #: the rolling force left the cone
+    THETA = "theta reached the stop level"  #: the run ends there (simulate's stop_theta)
+
+
+#: the events of a run, as data: (event code, direction, what it means) - g_n and sin(theta)
+#: reaching 0 from above end the run; the Coulomb law adds its two switches
 _EVENTS = ((EVENT_CONTACT, -1, StopReason.CONTACT), (EVENT_POLE, -1, StopReason.POLE))
-_EVENT_CODES = np.array([e[0] for e in _EVENTS], dtype=np.int64)
-_EVENT_DIRECTIONS = np.array([e[1] for e in _EVENTS], dtype=np.int64)
+_COULOMB_EVENTS = ((EVENT_SLIP_STOP, -1, _Switch.ROLL), (EVENT_STICK_LIMIT, -1, _Switch.GLIDE))
+_THETA_EVENT = (EVENT_THETA, 1, _Switch.THETA)
 
 
-def _params(top: TippeTop, mu: float) -> FloatArray:
-    return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu], dtype=np.float64)
+#: Coulomb's law: the gliding stops (v_A is set to 0 and the top rolls) when |v_A| falls to this, in m/s
+SLIP_STOP = 1e-9
+
+
+def _params(top: TippeTop, mu: float, theta_stop: float = math.nan) -> FloatArray:
+    """p = (m, R, alpha, I1, I3, g, mu, theta level of the stop event, slip speed of the stick event)."""
+    return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, theta_stop, SLIP_STOP], dtype=np.float64)
 
 
 def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float]:
@@ -368,6 +429,7 @@ def simulate(
     atol: float = 1e-12,
     dense: bool = True,
     friction: str = "viscous",
+    stop_theta: float | None = None,
 ) -> Trajectory:
     """Integrate (ddth3)-(nu_y3) with g_n from (equ_for_g_n) from t = 0 to ``t_end``.
 
@@ -380,33 +442,107 @@ def simulate(
     compiled right-hand side; ``info`` records the method, the number of right-hand-side
     evaluations ``nfev`` and of steps ``nsteps``. With ``dense`` (default) the trajectory keeps
     the integrator's dense output (:class:`DenseOutput`, up to ``DENSE_MAX_STEPS`` steps), for
-    :meth:`Trajectory.at` and :meth:`Trajectory.locate`. ``friction`` names the friction law
-    (:data:`tippetop.motion.FRICTION_LAWS`; only ``"viscous"``, the paper's F = -mu g_n v_A, so far)."""
+    :meth:`Trajectory.at` and :meth:`Trajectory.locate`.
+
+    ``friction`` names the friction law (:data:`tippetop.motion.FRICTION_LAWS`): ``"viscous"``, the
+    paper's F = -mu g_n v_A, or ``"coulomb"``, |F| = mu g_n against v_A while the top glides and the
+    rolling top (v_A = 0) while the force rolling needs lies in the cone |F| <= mu g_n. A Coulomb run
+    switches at events: when |v_A| falls to :data:`SLIP_STOP` (1e-9 m/s) v_A is set to 0 and the top
+    rolls; when the rolling force reaches the cone it glides again. ``info["phases"]`` lists the
+    stretches as (t_start, t_end, "gliding" | "rolling"); at mu = 0 no switch exists and the run is
+    the viscous law's. With ``stop_theta`` the run ends where theta first rises through it (an event
+    located on the dense output; the last sample is that point, ``info["stopped"]`` says so)."""
     law = check_friction(friction)
     mu, theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = _check_inputs(
         top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol
     )
     y0 = np.array([theta0, 0.0, thd0, phd0, w30, nx0, ny0])
     t_eval = output_times(t_end, dt_out)
-    p = _params(top, mu)
+    if stop_theta is not None:
+        stop_theta = check_finite("stop_theta", stop_theta)
+        if not theta0 < stop_theta < math.pi:
+            raise ValueError(f"stop_theta must lie in (theta0, pi) = ({theta0!r}, pi); got stop_theta={stop_theta!r}")
+    p = _params(top, mu, math.nan if stop_theta is None else stop_theta)
     if normal_force_nb(law, p, y0) <= 0:
         raise _stop(StopReason.NO_CONTACT, 0.0)
-    Y, n, status, hit, t_stop, nfev, nsteps, (DT, DH, DY, DF), nd = _int.integrate(
-        law, p, y0, t_eval, t_end, rtol, atol, _MAX_STEPS, _EVENT_CODES, _EVENT_DIRECTIONS,
-        _dop.A, _dop.B, _dop.E3, _dop.E5, _dop.D, DENSE_MAX_STEPS if dense else 0)
-    info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": rtol, "atol": atol}
-    dense_out = None
-    if nd > 0:
-        t_last = float(t_stop) if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
-        dense_out = DenseOutput(DT[:nd], DH[:nd], DY[:nd], DF[:nd], t_last, p, law)  # views: at most 2x the used size
+    events = _EVENTS + (_COULOMB_EVENTS if law == COULOMB and mu > 0 else ())
+    if stop_theta is not None:
+        events += (_THETA_EVENT,)
+    Ys, n, status, hit, t_stop, info, dense_out = _run(law, p, y0, t_eval, t_end, rtol, atol, events,
+                                                      DENSE_MAX_STEPS if dense else 0)
+    steps_kept = info.pop("dense_steps")
     info["dense"] = ("kept" if dense_out is not None else "not requested" if not dense else
-                     f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps" if nd < 0 else "no step taken")
-    traj = Trajectory.from_states(top, mu, t_eval[:n], Y[:, :n], info, dense_out) if n else None
+                     "no step taken" if steps_kept == 0 else
+                     f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps")
+    t_out = t_eval[:n]
+    if status == _int.EVENT and events[hit][2] is _Switch.THETA:  # a requested stop: the run ends at it
+        info["stopped"] = f"theta reached stop_theta = {stop_theta!r} at t = {t_stop!r} s"
+        t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, info.pop("y_stop")[:, None]])
+        n, status = n + 1, _int.OK
+    info.pop("y_stop", None)
+    traj = Trajectory.from_states(top, mu, t_out, Ys, info, dense_out, friction) if n else None
     if status == _int.EVENT:
-        raise _stop(_EVENTS[int(hit)][2], float(t_stop), traj)
+        raise _stop(events[hit][2], t_stop, traj)
+    if status == _SWITCHES:
+        raise SimulationError(f"integrator failure: more than MAX_SWITCHES = {MAX_SWITCHES} stick-slip switches",
+                              t_stop, traj, reason=StopReason.FAILURE)
     if status != _int.OK:
-        raise SimulationError(_FAILURES[int(status)], float(t_stop), traj, reason=StopReason.FAILURE)
+        raise SimulationError(_FAILURES[int(status)], t_stop, traj, reason=StopReason.FAILURE)
     return traj
+
+
+_SWITCHES = -1  # status of _run: too many stick-slip switches
+
+
+def _mode(law: int, p: FloatArray, y: FloatArray) -> str:
+    """"rolling" for a Coulomb state with v_A = 0 whose rolling force lies in the cone, else "gliding"."""
+    if law == COULOMB and y[5] == 0.0 and y[6] == 0.0 and rolling_force(p, y)[3]:
+        return "rolling"
+    return "gliding"
+
+
+def _run(law, p, y0, t_eval, t_end, rtol, atol, events, dense_max):
+    """Integrate phase by phase: each switching event of ``events`` (a :class:`_Switch`) ends one
+    phase and the next starts from the state there (with v_A = 0 after the gliding stops); a stop
+    event or a failure ends the run. Returns (states at t_eval[:n], n, status, index of the event,
+    t_stop, info, dense output)."""
+    codes = np.array([e[0] for e in events], dtype=np.int64)
+    directions = np.array([e[1] for e in events], dtype=np.int64)
+    t0, y, k0 = 0.0, y0, 0
+    Ys, dense_parts, phases = [], [], []
+    nfev = nsteps = nd_total = 0
+    while True:
+        mode = _mode(law, p, y)
+        Y, n, status, hit, t_stop, y_stop, nf, ns, (DT, DH, DY, DF), nd = _int.integrate(
+            law, p, y, t0, t_eval[k0:], t_end, rtol, atol, _MAX_STEPS - nsteps, codes, directions,
+            _dop.A, _dop.B, _dop.E3, _dop.E5, _dop.D, max(dense_max - nd_total, 0) if nd_total >= 0 else 0)
+        nfev, nsteps = nfev + nf, nsteps + ns
+        t_stop = float(t_stop)
+        Ys.append(Y[:, :n])
+        k0 += n
+        if nd > 0 and nd_total >= 0:
+            t_last = t_stop if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
+            dense_parts.append(DenseOutput(DT[:nd], DH[:nd], DY[:nd], DF[:nd], t_last, p, law))  # views
+            nd_total += nd
+        elif nd < 0:
+            nd_total = -1
+        phases.append((t0, t_stop, mode))
+        switch = status == _int.EVENT and events[hit][2] in (_Switch.ROLL, _Switch.GLIDE)
+        if not switch:
+            break
+        if len(phases) > MAX_SWITCHES:
+            status = _SWITCHES
+            break
+        y = np.array(y_stop)
+        if events[hit][2] is _Switch.ROLL:
+            y[5] = y[6] = 0.0
+        t0 = t_stop
+    info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": rtol, "atol": atol,
+            "phases": tuple(phases), "dense_steps": nd_total, "y_stop": np.array(y_stop)}
+    dense_out = None
+    if dense_parts and nd_total > 0:
+        dense_out = dense_parts[0] if len(dense_parts) == 1 else DenseOutput.join(dense_parts)
+    return np.hstack(Ys), k0, int(status), int(hit), t_stop, info, dense_out
 
 
 def simulate_reference(
@@ -431,7 +567,9 @@ def simulate_reference(
 
     Same inputs, errors and events as :func:`simulate`; ``method`` is any explicit solve_ivp method
     (``"DOP853"``, ``"RK45"``, ...); ``friction`` as in :func:`simulate`."""
-    check_friction(friction)
+    if check_friction(friction) == COULOMB:
+        raise ValueError("simulate_reference integrates the paper's viscous law only (friction='viscous'); "
+                         "got friction='coulomb', which needs the switching of simulate")
     mu, theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = _check_inputs(
         top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol
     )

@@ -34,7 +34,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .motion import event_nb, normal_force_nb, rhs_nb
+from .motion import VISCOUS, event_nb, normal_force_nb, rhs_nb
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
 
@@ -359,19 +359,22 @@ the first-same-as-last and dense-output stages). The tableau :func:`tippetop.sim
 # on the top's equations of :mod:`tippetop.motion`, whose friction law is an integer code (so no
 # function is passed to compiled code and numba's on-disk cache holds in fresh processes).
 # Events are data: arrays of event codes (:func:`tippetop.motion.event_nb`), directions (-1, 0, 1,
-# as SciPy's ``find_active_events``) and terminal flags; only terminal events are supported.
+# as SciPy's ``find_active_events``); every event is terminal (a stick-slip switch is a restart).
 
 _N = 7
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -1.0 / 8.0
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
-_KERNEL = _JIT | {"inline": "always"}  # inlined into the loop at numba IR level
+# The kernels of every step are inlined into the loop at numba IR level (a compiled call costs about
+# 25 ns); the initial step and the event bisection, called once per run or per event, are ordinary
+# calls, which keeps the first compilation (two copies of the loop, see integrate) at about 36 s.
+_KERNEL = _JIT | {"inline": "always"}
 
 #: status codes of :func:`integrate` (an event stop is ``EVENT``, with the index of the event)
 OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE = 0, 1, 3, 4, 5
 _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
 
 
-@numba.njit(**_KERNEL)
+@numba.njit(**_JIT)
 def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compiled
     """SciPy's ``select_initial_step`` for order 8 (one extra right-hand side evaluation)."""
     scale = np.empty(_N)
@@ -529,7 +532,7 @@ def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma:
     eps4 = 4 * 2.220446049250313e-16
     for k in range(T0.shape[0]):
         h = H[k]
-        xend = min(1.0, (t_end - T0[k]) / h)
+        xend = min(1.0, ((T0[k + 1] if k + 1 < T0.shape[0] else t_end) - T0[k]) / h)
         dense_eval(F[k], Y0[k], 0.0, buf)
         fa = _quantity(kind, law, p, buf) - value
         xa = 0.0
@@ -572,13 +575,15 @@ def evaluate_events(codes, law, p, y, g):  # pragma: no cover - compiled
 
 @numba.njit(**_KERNEL)
 def is_active(g_old, g_new, direction):  # pragma: no cover - compiled
-    """Whether an event went from g_old to g_new across 0 in ``direction`` (SciPy's find_active_events)."""
-    up = g_old <= 0.0 and g_new >= 0.0
-    down = g_old >= 0.0 and g_new <= 0.0
+    """Whether an event went from g_old to g_new across 0 in ``direction`` (SciPy's find_active_events,
+    but strict at the old end: an event that is exactly 0 where a step starts, as at the restart after
+    a stick-slip switch, does not fire again)."""
+    up = g_old < 0.0 and g_new >= 0.0
+    down = g_old > 0.0 and g_new <= 0.0
     return (up and direction > 0) or (down and direction < 0) or ((up or down) and direction == 0)
 
 
-@numba.njit(**_KERNEL)
+@numba.njit(**_JIT)
 def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
     """Time in [t_old, t_old + h] where event ``code`` crosses 0 (downwards if ``down``), by
     bisection on the dense output to float resolution in t; the end of the bracket past the crossing."""
@@ -603,7 +608,7 @@ def first_event(codes, directions, g_old, g_new, law, p, F, y_old, t_old, h, ybu
     t_stop = t_old + h
     for i in range(codes.shape[0]):
         if is_active(g_old[i], g_new[i], directions[i]):
-            down = g_old[i] >= 0.0 and g_new[i] <= 0.0 and directions[i] <= 0
+            down = g_old[i] > 0.0 and g_new[i] <= 0.0 and directions[i] <= 0
             ti = bisect_event(codes[i], down, law, p, F, y_old, t_old, h, ybuf)
             if hit < 0 or ti < t_stop:
                 hit, t_stop = i, ti
@@ -659,13 +664,26 @@ def _finite(y):  # pragma: no cover - compiled
 
 
 @numba.njit(**_JIT)
-def integrate(law, p, y0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+def integrate(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
               A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
-    """DOP853 from t = 0 to ``t_end`` for friction law ``law`` with the terminal events ``codes``
-    crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop, nfev, nsteps,
-    (T0, H, Y0, F), n_dense).
+    """:func:`run` with the friction law ``law`` as a compile-time constant for the paper's law: a
+    branch on the law inside the stage loop would cost 40 % of a viscous run (measured on Fig. 3's run;
+    LLVM then no longer simplifies the loop), so the loop is compiled once per branch here."""
+    if law == VISCOUS:
+        return run(VISCOUS, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
+                   dense_max)
+    return run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D, dense_max)
 
-    Y[:, :n_out] are the states at t_eval[:n_out]; status is OK, EVENT (event ``codes[index]``
+
+@numba.njit(**_KERNEL)
+def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+        A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+    """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
+    events ``codes`` crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop,
+    y_stop, nfev, nsteps, (T0, H, Y0, F), n_dense).
+
+    Y[:, :n_out] are the states at t_eval[:n_out] (the times of ``t_eval`` <= t0 get y0); y_stop is
+    the state at t_stop, where the run ended; status is OK, EVENT (event ``codes[index]``
     at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
     dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
     when the run took more, 0 when dense_max = 0)."""
@@ -678,11 +696,11 @@ def integrate(law, p, y0, t_eval, t_end, rtol, atol, max_steps, codes, direction
     F = np.empty((7, _N))
     y, y_new, ytmp = y0.copy(), np.empty(_N), np.empty(_N)
     g_old, g_new = np.empty(codes.shape[0]), np.empty(codes.shape[0])
-    t = 0.0
+    t = t0
     rhs_nb(law, p, y, K[0])
-    h_abs = initial_step(law, p, y, K[0], t_end, rtol, atol)
+    h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
     nfev = 2
-    k = sample(F, y, y, t, 1.0, t, t, t_eval, 0, Y, ytmp)  # t_eval[0] = 0: y0 itself
+    k = sample(F, y, y, t, 1.0, t, t, t_eval, 0, Y, ytmp)  # the times <= t0: y0 itself
     nsteps = 0
     evaluate_events(codes, law, p, y, g_old)
     while t < t_end:
@@ -692,7 +710,7 @@ def integrate(law, p, y0, t_eval, t_end, rtol, atol, max_steps, codes, direction
         h, t_new = 0.0, t
         while not accepted:
             if h_abs < min_step:
-                return Y, k, TOO_SMALL, -1, t, nfev, nsteps, store, nd
+                return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, store, nd
             t_new = min(t + h_abs, t_end)
             h = t_new - t
             h_abs = abs(h)
@@ -703,7 +721,7 @@ def integrate(law, p, y0, t_eval, t_end, rtol, atol, max_steps, codes, direction
             rejected = rejected or not accepted
         nsteps += 1
         if not _finite(y_new):
-            return Y, k, NONFINITE, -1, t, nfev, nsteps, store, nd
+            return Y, k, NONFINITE, -1, t, y, nfev, nsteps, store, nd
         dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp)
         nfev += n_ext - n_st - 1
         store, nd = keep_dense(store, nd, dense_max, t, h, y, F)
@@ -711,15 +729,16 @@ def integrate(law, p, y0, t_eval, t_end, rtol, atol, max_steps, codes, direction
         hit, t_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
         k = sample(F, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
         if hit >= 0:
-            return Y, k, EVENT, hit, t_stop, nfev, nsteps, store, nd
+            dense_eval(F, y, (t_stop - t) / h, ytmp)
+            return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, store, nd
         if nsteps >= max_steps:
-            return Y, k, TOO_MANY, -1, t_new, nfev, nsteps, store, nd
+            return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, store, nd
         t = t_new
         for j in range(_N):
             y[j] = y_new[j]
             K[0, j] = K[n_st, j]
         for i in range(g_old.shape[0]):
             g_old[i] = g_new[i]
-    return Y, k, OK, -1, t, nfev, nsteps, store, nd
+    return Y, k, OK, -1, t, y, nfev, nsteps, store, nd
 
 assert (_N_STAGES, _N_EXT) == (DOP853.n_stages, DOP853.n_stages_extended)
