@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import os
 from fractions import Fraction
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -203,3 +205,25 @@ def test_exact_fractions_where_the_source_gives_them():
     for i, frac in [(5, Fraction(1, 3)), (6, Fraction(1, 4)), (7, Fraction(4, 13)), (9, Fraction(3, 5)),
                     (10, Fraction(6, 7)), (13, Fraction(1, 10)), (14, Fraction(1, 5)), (15, Fraction(7, 9))]:
         assert T.C[i] == float(frac), (i, T.C[i], frac)
+
+
+def test_a_changed_motion_module_drops_the_integrators_numba_cache(tmp_path):
+    """numba keys a cached function by its own file; the integrator inlines tippetop.motion, so its
+    cache files are deleted when motion.py's hash differs from the stamp written beside them."""
+    import subprocess
+    import sys
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    code = "import tippetop.integrator as I; print(I.integrate._cache._cache_path)"
+    where = Path(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                                check=True).stdout.strip())
+    stamp = where / "integrator.motion.sha256"
+    assert stamp.is_file()
+    fake = where / "integrator.integrate-1.py311.nbi"
+    fake.write_text("stale")
+    subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True)
+    assert fake.exists()  # same motion.py: kept
+    stamp.write_text("another motion.py")
+    subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True)
+    assert not fake.exists()
+    assert stamp.read_text() != "another motion.py"

@@ -341,9 +341,10 @@ class _Switch(enum.Enum):
 
 
 #: the events of a run, as data: (event code, direction, what it means) - g_n and sin(theta)
-#: reaching 0 from above end the run; the Coulomb law adds its two switches
+#: reaching 0 from above end the run; the Coulomb law adds one switch per phase: while gliding,
+#: |v_A| falling to SLIP_STOP; while rolling, the rolling force reaching the cone
 _EVENTS = ((EVENT_CONTACT, -1, StopReason.CONTACT), (EVENT_POLE, -1, StopReason.POLE))
-_COULOMB_EVENTS = ((EVENT_SLIP_STOP, -1, _Switch.ROLL), (EVENT_STICK_LIMIT, -1, _Switch.GLIDE))
+_SWITCH_EVENTS = {"gliding": ((EVENT_SLIP_STOP, -1, _Switch.ROLL),), "rolling": ((EVENT_STICK_LIMIT, -1, _Switch.GLIDE),)}
 _THETA_EVENT = (EVENT_THETA, 1, _Switch.THETA)
 
 
@@ -465,24 +466,22 @@ def simulate(
     p = _params(top, mu, math.nan if stop_theta is None else stop_theta)
     if normal_force_nb(law, p, y0) <= 0:
         raise _stop(StopReason.NO_CONTACT, 0.0)
-    events = _EVENTS + (_COULOMB_EVENTS if law == COULOMB and mu > 0 else ())
-    if stop_theta is not None:
-        events += (_THETA_EVENT,)
-    Ys, n, status, hit, t_stop, info, dense_out = _run(law, p, y0, t_eval, t_end, rtol, atol, events,
-                                                      DENSE_MAX_STEPS if dense else 0)
+    events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())
+    Ys, n, status, what, t_stop, info, dense_out = _run(law, p, y0, t_eval, t_end, rtol, atol, events,
+                                                       law == COULOMB and mu > 0, DENSE_MAX_STEPS if dense else 0)
     steps_kept = info.pop("dense_steps")
     info["dense"] = ("kept" if dense_out is not None else "not requested" if not dense else
                      "no step taken" if steps_kept == 0 else
                      f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps")
     t_out = t_eval[:n]
-    if status == _int.EVENT and events[hit][2] is _Switch.THETA:  # a requested stop: the run ends at it
+    if status == _int.EVENT and what is _Switch.THETA:  # a requested stop: the run ends at it
         info["stopped"] = f"theta reached stop_theta = {stop_theta!r} at t = {t_stop!r} s"
         t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, info.pop("y_stop")[:, None]])
         n, status = n + 1, _int.OK
     info.pop("y_stop", None)
     traj = Trajectory.from_states(top, mu, t_out, Ys, info, dense_out, friction) if n else None
     if status == _int.EVENT:
-        raise _stop(events[hit][2], t_stop, traj)
+        raise _stop(what, t_stop, traj)
     if status == _SWITCHES:
         raise SimulationError(f"integrator failure: more than MAX_SWITCHES = {MAX_SWITCHES} stick-slip switches",
                               t_stop, traj, reason=StopReason.FAILURE)
@@ -501,18 +500,18 @@ def _mode(law: int, p: FloatArray, y: FloatArray) -> str:
     return "gliding"
 
 
-def _run(law, p, y0, t_eval, t_end, rtol, atol, events, dense_max):
-    """Integrate phase by phase: each switching event of ``events`` (a :class:`_Switch`) ends one
-    phase and the next starts from the state there (with v_A = 0 after the gliding stops); a stop
-    event or a failure ends the run. Returns (states at t_eval[:n], n, status, index of the event,
-    t_stop, info, dense output)."""
-    codes = np.array([e[0] for e in events], dtype=np.int64)
-    directions = np.array([e[1] for e in events], dtype=np.int64)
-    t0, y, k0 = 0.0, y0, 0
+def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max):
+    """Integrate phase by phase: with ``switching`` (Coulomb, mu > 0) each phase adds its switching
+    event (:data:`_SWITCH_EVENTS`) to ``events``; a switch ends the phase and the next starts from
+    the state there (with v_A = 0 after the gliding stops); a stop event or a failure ends the run.
+    Returns (states at t_eval[:n], n, status, what the last event meant, t_stop, info, dense output)."""
+    t0, y, k0, mode = 0.0, y0, 0, _mode(law, p, y0)
     Ys, dense_parts, phases = [], [], []
-    nfev = nsteps = nd_total = 0
+    nfev = nsteps = nd_total = switches = 0
     while True:
-        mode = _mode(law, p, y)
+        phase_events = events + (_SWITCH_EVENTS[mode] if switching else ())
+        codes = np.array([e[0] for e in phase_events], dtype=np.int64)
+        directions = np.array([e[1] for e in phase_events], dtype=np.int64)
         Y, n, status, hit, t_stop, y_stop, nf, ns, (DT, DH, DY, DF), nd = _int.integrate(
             law, p, y, t0, t_eval[k0:], t_end, rtol, atol, _MAX_STEPS - nsteps, codes, directions,
             _dop.A, _dop.B, _dop.E3, _dop.E5, _dop.D, max(dense_max - nd_total, 0) if nd_total >= 0 else 0)
@@ -526,23 +525,30 @@ def _run(law, p, y0, t_eval, t_end, rtol, atol, events, dense_max):
             nd_total += nd
         elif nd < 0:
             nd_total = -1
-        phases.append((t0, t_stop, mode))
-        switch = status == _int.EVENT and events[hit][2] in (_Switch.ROLL, _Switch.GLIDE)
+        if phases and phases[-1][2] == mode:  # a stop of the gliding where the cone cannot hold the top
+            phases[-1] = (phases[-1][0], t_stop, mode)
+        else:
+            phases.append((t0, t_stop, mode))
+        what = phase_events[hit][2] if status == _int.EVENT else None
+        switch = what in (_Switch.ROLL, _Switch.GLIDE)
         if not switch:
             break
-        if len(phases) > MAX_SWITCHES:
+        switches += 1
+        if switches > MAX_SWITCHES:
             status = _SWITCHES
             break
         y = np.array(y_stop)
-        if events[hit][2] is _Switch.ROLL:
-            y[5] = y[6] = 0.0
+        y[5] = y[6] = 0.0  # v_A = 0 at a switch (the interpolant's is 1e-9 m/s or less)
+        # after the gliding stops, it rolls if the cone allows; past the cone, it glides (even where
+        # round-off puts the force at the restart just inside)
+        mode = _mode(law, p, y) if what is _Switch.ROLL else "gliding"
         t0 = t_stop
     info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": rtol, "atol": atol,
-            "phases": tuple(phases), "dense_steps": nd_total, "y_stop": np.array(y_stop)}
+            "phases": tuple(phases), "switch_events": switches, "dense_steps": nd_total, "y_stop": np.array(y_stop)}
     dense_out = None
     if dense_parts and nd_total > 0:
         dense_out = dense_parts[0] if len(dense_parts) == 1 else DenseOutput.join(dense_parts)
-    return np.hstack(Ys), k0, int(status), int(hit), t_stop, info, dense_out
+    return np.hstack(Ys), k0, int(status), what, t_stop, info, dense_out
 
 
 def simulate_reference(

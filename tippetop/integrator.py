@@ -27,13 +27,16 @@ private SciPy module.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from . import motion as _motion
 from .motion import VISCOUS, event_nb, normal_force_nb, rhs_nb
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
@@ -742,3 +745,25 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     return Y, k, OK, -1, t, y, nfev, nsteps, store, nd
 
 assert (_N_STAGES, _N_EXT) == (DOP853.n_stages, DOP853.n_stages_extended)
+
+
+def _drop_stale_cache() -> None:
+    """Delete this module's numba cache files when :mod:`tippetop.motion` has changed since they
+    were written. numba keys a cached function by the file it is defined in, but the integrator's
+    kernels inline the right-hand side from motion.py, so an edited motion.py would otherwise run
+    with the old equations from the cache (seen while adding the Coulomb law). A read-only cache is
+    left alone."""
+    try:
+        where = Path(integrate._cache._cache_path)
+        digest = hashlib.sha256(Path(_motion.__file__).read_bytes()).hexdigest()
+        stamp = where / "integrator.motion.sha256"
+        if stamp.is_file() and stamp.read_text() == digest:
+            return
+        for old in where.glob("integrator.*.nb[ic]"):
+            old.unlink(missing_ok=True)
+        stamp.write_text(digest)
+    except (AttributeError, OSError):  # pragma: no cover - numba internals moved, or no write access
+        return
+
+
+_drop_stale_cache()

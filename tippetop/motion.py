@@ -222,13 +222,11 @@ def event_nb(code, law, p, y):  # pragma: no cover - compiled
 
 @numba.njit(**_JIT)
 def _switch_event(code, p, y):  # pragma: no cover - compiled
-    """The Coulomb law's switches: |v_A| - p[P_SLIP_EPS] (:data:`EVENT_SLIP_STOP`), and while v_A = 0
-    the margin mu g_n - |F| of the rolling force in the cone (:data:`EVENT_STICK_LIMIT`; 1 while
-    gliding)."""
-    speed = math.hypot(y[5], y[6])
+    """The Coulomb law's switches: |v_A| - p[P_SLIP_EPS] (:data:`EVENT_SLIP_STOP`, watched while
+    the top glides), and the margin mu g_n - |F| of the rolling force in the cone
+    (:data:`EVENT_STICK_LIMIT`, watched while it rolls; it depends on theta, theta_dot, phi_dot and
+    omega3 only, so it is continuous where a step starts to glide)."""
     if code == EVENT_SLIP_STOP:
-        return speed - p[P_SLIP_EPS]
-    if speed > 0.0:
-        return 1.0
+        return math.hypot(y[5], y[6]) - p[P_SLIP_EPS]
     gn, fx, fy, _inside = rolling_force(p, y)
     return p[6] * gn - math.hypot(fx, fy)
