@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 from . import integrator as _int
 from .integrals import energy, jellett, modified_energy, routh
 from .integrator import DOP853 as _dop
-from .model import TippeTop, check_finite, check_positive
+from .model import TippeTop, check_finite
 from .motion import (
     COULOMB,
     EVENT_CONTACT,
@@ -49,6 +49,7 @@ from .motion import (
     rhs_nb,
     rolling_force,
 )
+from .validate import MAX_SAMPLES, ArgumentError, real, size
 
 __all__ = [
     "MAX_SWITCHES",
@@ -364,23 +365,25 @@ def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float
     return out, float(gn)
 
 
+#: bounds of simulate's arguments (also in the error messages). Spins and rates beyond 1e5 rad/s and
+#: gliding speeds beyond 1e3 m/s are no tippe top's, and there round-off, not physics, decides whether
+#: g_n reaches 0; tolerances looser than 1e-3 let the integrator report round-off as a loss of contact.
+RATE_MAX, SPEED_MAX, MU_MAX, T_END_MAX, TOL_MAX = 1e5, 1e3, 100.0, 1e6, 1e-3
+
+
 def _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol):
     if not isinstance(top, TippeTop):
-        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule: ValueError
-    mu = check_finite("mu", mu)
-    if mu < 0:
-        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
-    theta0 = check_finite("theta0", theta0)
-    if not 0.0 < theta0 < math.pi:
-        raise ValueError(f"theta0 must lie in the open interval (0, pi); got theta0={theta0!r}")
-    t_end = check_positive("t_end", t_end)
-    dt_out = check_positive("dt_out", dt_out)
-    rtol = check_positive("rtol", rtol)
-    if not _RTOL_MIN <= rtol < 1.0:
-        raise ValueError(f"rtol must lie in [{_RTOL_MIN:.3g}, 1) (100 machine epsilons up to 1); got rtol={rtol!r}")
-    atol = check_positive("atol", atol)
-    vals = [check_finite(n, v) for n, v in (("omega3_0", omega3_0), ("theta_dot0", theta_dot0),
-                                           ("phi_dot0", phi_dot0), ("nu_x0", nu_x0), ("nu_y0", nu_y0))]
+        raise ArgumentError("top", "a tippetop.TippeTop", top)
+    mu = real("mu", mu, 0.0, MU_MAX)
+    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
+    t_end = real("t_end", t_end, 0.0, T_END_MAX, lo_open=True)
+    dt_out = real("dt_out", dt_out, 0.0, t_end, lo_open=True)
+    size("dt_out", t_end / dt_out + 2, MAX_SAMPLES, f"t_end / dt_out output samples: raise dt_out or split the run (t_end={t_end!r})")
+    rtol = real("rtol", rtol, _RTOL_MIN, TOL_MAX)
+    atol = real("atol", atol, 0.0, TOL_MAX, lo_open=True)
+    vals = [real("omega3_0", omega3_0, -RATE_MAX, RATE_MAX), real("theta_dot0", theta_dot0, -RATE_MAX, RATE_MAX),
+            real("phi_dot0", phi_dot0, -RATE_MAX, RATE_MAX), real("nu_x0", nu_x0, -SPEED_MAX, SPEED_MAX),
+            real("nu_y0", nu_y0, -SPEED_MAX, SPEED_MAX)]
     return mu, theta0, t_end, dt_out, rtol, atol, vals
 
 
