@@ -99,12 +99,12 @@ def test_family_top_rational_curve():
     ("call", "match"),
     [
         (lambda: run_point("top", 0.3, 155.0), "top must be a TippeTop"),
-        (lambda: run_point(EX1, 0.3, math.nan), "omega3_0 must be a finite number"),
+        (lambda: run_point(EX1, 0.3, math.nan), "omega3_0 must be a finite (real )?number"),
         (lambda: run_point(EX1, 0.3, 155.0, t_max=0.0), "t_max must be finite and > 0"),
         (lambda: run_point(EX1, -1.0, 155.0), "mu must be >= 0"),
         (lambda: run_point(EX1, 0.3, 155.0, 3.5), "theta0 must lie in the open interval"),
         (lambda: run_point(EX1, 0.3, 155.0, margin=2.0), "margin must lie in the open interval"),
-        (lambda: family_top(1.2, 1.0), "alpha must lie in the open interval"),
+        (lambda: family_top(1.2, 1.0), "alpha must be a finite real number in"),
         (lambda: family_top(0.3, -1.0), "gamma must be finite and > 0"),
     ],
 )

@@ -160,9 +160,9 @@ def test_a_nonconvex_algebraic_top_is_found_and_matches_the_upright_criterion():
 
 
 def test_scan_bad_input():
-    with pytest.raises(ValueError, match="gamma_fractions must lie in"):
+    with pytest.raises(ValueError, match="gamma_fractions must be finite real number"):
         tt.convexity_sweep([0.3], [1.0], 2.5)
-    with pytest.raises(ValueError, match="sigma must be finite and > 0"):
+    with pytest.raises(ValueError, match="sigma must be a finite real number in"):
         tt.convexity_sweep([0.3], [0.5], 0.0)
     with pytest.raises(ValueError, match="a must be finite"):
         tt.convexity_q(float("nan"), 1.0, 0.0)

@@ -89,7 +89,7 @@ def test_boundary_values_are_the_spinning_states(lam, alpha, I3):
 
 @pytest.mark.parametrize("lam", [0.0, -1e-6, float("nan"), float("inf")])
 def test_boundary_values_bad_lambda(lam):
-    with pytest.raises(ValueError, match="lam must be finite and > 0"):
+    with pytest.raises(ValueError, match="lam must be (a )?finite real number"):
         tt.boundary_values(TOP, lam)
 
 
@@ -118,7 +118,7 @@ def test_comparison_table():
 
 @pytest.mark.parametrize("z", [1.0000001, -1.5, float("nan")])
 def test_d_of_z_outside_the_poles(z):
-    with pytest.raises(ValueError, match=r"z = cos\(theta\) must lie in \[-1, 1\]"):
+    with pytest.raises(ValueError, match=r"z must be finite real number\(s\) in \[-1, 1\]"):
         tt.d_of_z(TOP, z)
 
 
@@ -141,5 +141,5 @@ def test_d_of_z_at_the_poles_and_perfect_square_for_rational_top():
 def test_state_functions_refuse_non_finite_input(fun, args, bad, value):
     args = list(args)
     args[bad] = value
-    with pytest.raises(ValueError, match="must be finite; got"):
+    with pytest.raises(ValueError, match=r"must be finite real number\(s\) in \[-1e\+50, 1e\+50\]; got"):
         fun(TOP, *args)

@@ -228,15 +228,15 @@ def test_sharp_bounds_agree_with_bisection_on_z_min(top, C, sign):
 # ------------------------------------------------------------------ bad input
 @pytest.mark.parametrize("eps", [0.0, 1.0, -0.1, 1.5, float("nan")])
 def test_eps_outside_zero_one(eps):
-    with pytest.raises(ValueError, match=r"eps must lie in the open interval \(0, 1\).*got eps="):
+    with pytest.raises(ValueError, match=r"eps must be finite real number\(s\) in \[1e-15, 1\).*got eps="):
         tt.delta_minus(EX1, eps, LAM1)
-    with pytest.raises(ValueError, match=r"eps must lie"):
+    with pytest.raises(ValueError, match=r"eps must be finite real number"):
         tt.delta_plus(EX1, [0.1, eps], LAM1)
 
 
 @pytest.mark.parametrize("C", [1.0, 0.5, -1.0, float("nan"), float("inf")])
 def test_lambda_not_above_threshold(C):
-    with pytest.raises(ValueError, match=r"Proposition 2 assumes lambda > lambda_thres = .*got lam="):
+    with pytest.raises(ValueError, match=r"^lam must be .*got lam=.*Proposition 2 assumes lambda > lambda_thres = "):
         tt.delta_minus(EX1, 0.1, C * EX1.lambda_thres)
     with pytest.raises(ValueError, match=r"lambda > lambda_thres"):
         tt.window_D0(EX1, 0.1, C * EX1.lambda_thres)
@@ -251,9 +251,9 @@ def test_needs_a_rational_top(fn):
 def test_bad_sign_delta_pole():
     with pytest.raises(ValueError, match=r"sign must be \+1 .* or -1 .*got sign=0"):
         tt.delta_minus_sharp(EX1, 0.1, LAM1, 0)
-    with pytest.raises(ValueError, match=r"delta must be finite and >= 0.*got delta=-1"):
+    with pytest.raises(ValueError, match=r"delta must be finite real number\(s\) in \[0, .*got delta=-1"):
         tt.D_near_D1(EX1, LAM1, -1e-8)
-    with pytest.raises(ValueError, match=r"pole must be 'D1' or 'D0'"):
+    with pytest.raises(ValueError, match=r"pole must be one of 'D1', 'D0'"):
         tt.delta_by_bisection(EX1, 0.1, LAM1, "north")
 
 
@@ -314,7 +314,7 @@ def test_window_figure_and_explorer():
     assert static.info["Tippetop-Data"] == "axes=3 empty=0"  # the site's picture says it plots data
     with pytest.raises(ValueError, match=r"C = lambda/lambda_thres must be > 1.*got C=0.9"):
         ex.draw(eps=0.1, C=0.9)
-    with pytest.raises(ValueError, match=r"eps must lie in the open interval"):
+    with pytest.raises(ValueError, match=r"eps must be finite real number"):
         ex.draw(eps=1.2, C=2.0)
     with pytest.raises(ValueError, match="needs a rational top"):
         WindowExplorer(TippeTop.cohen())

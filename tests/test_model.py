@@ -51,13 +51,13 @@ def test_lambda_thres_against_the_printed_number_and_its_scaling():
 def test_bad_positive_parameters_name_the_parameter(name, value):
     kw = {"m": 0.02, "R": 0.02, "alpha": 0.3, "I1": 3e-6, "I3": 3.2e-6, "g": 9.81}
     kw[name] = value
-    with pytest.raises(ValueError, match=rf"{name} must be finite and > 0 .*got {name}="):
+    with pytest.raises(ValueError, match=rf"{name} must be a finite real number in \[1e-20, 1e\+20\]; got {name}="):
         TippeTop(**kw)
 
 
 @pytest.mark.parametrize("alpha", [0.0, 1.0, -0.2, 1.5, float("nan")])
 def test_bad_alpha(alpha):
-    with pytest.raises(ValueError, match=r"alpha must lie in the open interval \(0.0, 1.0\)"):
+    with pytest.raises(ValueError, match=r"alpha must be a finite real number in \(0, 1\)"):
         TippeTop(m=0.02, R=0.02, alpha=alpha, I1=3e-6, I3=3.2e-6)
 
 

@@ -55,14 +55,14 @@ def test_g_for_lambda_makes_lambda_C_times_the_threshold(C):
 
 @pytest.mark.parametrize("lam", [0.0, -1e-6, float("nan")])
 def test_g_for_lambda_bad_lambda(lam):
-    with pytest.raises(ValueError, match=r"^lam must be finite and > 0; got lam="):
+    with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number.*; got lam="):
         tt.g_for_lambda(EX1, lam)
-    with pytest.raises(ValueError, match=r"^lam must be finite and > 0"):
+    with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number"):
         tt.g_for_lambda(EX1, [1e-6, lam])
 
 
 def test_g_for_lambda_bad_C():
-    with pytest.raises(ValueError, match=r"^C must be finite and > 0"):
+    with pytest.raises(ValueError, match=r"^C must be a finite real number in"):
         tt.g_for_lambda(EX1, 1e-6, C=0.0)
 
 

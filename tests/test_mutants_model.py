@@ -6,6 +6,7 @@ integral, the constructor's own validation seen from outside) or pins configurat
 
 from fractions import Fraction
 
+import numpy as np
 import pytest
 import sympy as sp
 
@@ -67,7 +68,7 @@ def test_rational_keeps_g_and_defaults_to_9_81():
 def test_rational_names_a_bad_parameter(name, value):
     """Bad input to TippeTop.rational gets a ValueError naming that parameter and its value."""
     kw = dict(GOOD, **{name: value})
-    with pytest.raises(ValueError, match=rf"^{name} must be finite and > 0 .*got {name}="):
+    with pytest.raises(ValueError, match=rf"^{name} must be a finite real number in \[1e-20, 1e\+20\]; got {name}="):
         TippeTop.rational(**kw)
 
 
@@ -76,7 +77,7 @@ def test_rational_names_a_bad_alpha(alpha):
     """alpha outside (0, 1) is refused by name, also where the formula's I1 would come out negative
     (alpha^2 > 1 + I3/(m R^2) for alpha = 1.99 here), which would otherwise blame I1."""
     kw = dict(GOOD, alpha=alpha, I3=1e-7)
-    with pytest.raises(ValueError, match=r"^alpha must lie in the open interval \(0.0, 1.0\)"):
+    with pytest.raises(ValueError, match=r"^alpha must be a finite real number in \(0, 1\)"):
         TippeTop.rational(**kw)
 
 
@@ -91,14 +92,22 @@ def test_parameters_are_stored_as_floats():
 
 @pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf")])
 def test_check_finite_refuses_nan_and_inf(value):
-    with pytest.raises(ValueError, match=r"^mu must be a finite number; got mu="):
+    with pytest.raises(ValueError, match=r"^mu must be a finite (real )?number; got mu="):
         check_finite("mu", value)
 
 
-@pytest.mark.parametrize("value", [0, -3.5, 1e300, "2.5"])
+@pytest.mark.parametrize("value", [0, -3.5, 1e300, np.float32(2.5), np.array(2.5)])
 def test_check_finite_returns_a_float(value):
     out = check_finite("mu", value)
     assert type(out) is float and out == float(value)
+
+
+@pytest.mark.parametrize("value", ["2.5", None, 1 + 2j, [2.5], True])
+def test_check_finite_refuses_non_reals_naming_the_argument(value):
+    """A string (even a numeric one), None, a complex number, a list or a bool is not a real number
+    (issue 15): an ArgumentError, which is both a TypeError and a ValueError, names the argument."""
+    with pytest.raises(TypeError, match=r"^mu must be a finite real number; got mu="):
+        check_finite("mu", value)
 
 
 def test_require_invertible_refuses_outside_one_minus_alpha_one_plus_alpha():

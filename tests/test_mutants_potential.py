@@ -124,7 +124,7 @@ def test_convexity_sweep_scans_the_tops_it_names():
 
 
 @pytest.mark.parametrize("kw, msg", [({"sigma": 0.0}, "sigma must be"), ({"lam_over_thres": -1.0}, "lam_over_thres must"),
-                                     ({"gamma_fractions": [0.5, 1.0]}, r"gamma_fractions must lie in \(0, 1\); got 1.0")])
+                                     ({"gamma_fractions": [0.5, 1.0]}, r"gamma_fractions must be finite real number\(s\) in \(0, 1\); got gamma_fractions=1.0")])
 def test_convexity_sweep_bad_input(kw, msg):
     args = {"alphas": [0.3], "gamma_fractions": [0.5], "sigma": 2.0} | kw
     with pytest.raises(ValueError, match=msg):
@@ -239,18 +239,18 @@ def test_turning_points_refuse_E_at_or_below_the_minimum():
 
 def test_turning_points_bad_input_named():
     lam = 2.0 * EX1.lambda_thres
-    with pytest.raises(ValueError, match=r"^E_tilde must be finite; got E_tilde=nan$"):
+    with pytest.raises(ValueError, match=r"^E_tilde must be finite real number\(s\) in .*; got E_tilde=nan$"):
         tt.turning_points(EX1, np.array([1.0, float("nan")]), 1e-4, lam)
-    with pytest.raises(ValueError, match=r"^lam must be finite and > 0"):
+    with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number"):
         tt.turning_points(EX1, 1.0, 1e-4, -lam)
-    with pytest.raises(ValueError, match=r"^lam must be finite and > 0"):
+    with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number"):
         tt.count_minima(EX1, 1e-4, 0.0)
 
 
 def test_count_minima_smallest_grid_is_8():
     lam = 2.0 * tt.TippeTop.cohen().lambda_thres
     assert int(tt.count_minima(tt.TippeTop.cohen(), 1e-4, lam, n=8)) == 1
-    with pytest.raises(ValueError, match="n must be an integer >= 8; got n=7"):
+    with pytest.raises(ValueError, match=r"n must be an integer in \[8, 1000000\]; got n=7"):
         tt.count_minima(tt.TippeTop.cohen(), 1e-4, lam, n=7)
 
 

@@ -213,7 +213,7 @@ def test_omega3_for_lambda_round_trip():
     assert float(tt.jellett(EX1, 0.1, 0.0, w)) == pytest.approx(LAM, rel=1e-14)
     with pytest.raises(ValueError, match=r"cos\(theta0\) > alpha"):
         tt.omega3_for_lambda(EX1, LAM, 1.3)
-    with pytest.raises(ValueError, match="lam must be finite and > 0"):
+    with pytest.raises(ValueError, match="lam must be (a )?finite real number"):
         tt.omega3_for_lambda(EX1, -1.0, 0.1)
 
 

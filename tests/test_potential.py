@@ -102,25 +102,25 @@ def test_rational_only_functions_refuse_algebraic_top(fn):
 
 @pytest.mark.parametrize("z", [1.0, -1.0, 1.5, float("nan")])
 def test_bad_z(z):
-    with pytest.raises(ValueError, match=r"z = cos\(theta\) must lie in the open interval \(-1, 1\)"):
+    with pytest.raises(ValueError, match=r"z must be finite real number\(s\) in \(-1, 1\)"):
         tt.potential(EX1, z, 1e-4, 1e-5)
-    with pytest.raises(ValueError, match="open interval"):
+    with pytest.raises(ValueError, match=r"z must be finite real number\(s\) in \(-1, 1\)"):
         tt.potential_d2z(EX1, z, 1e-4, 1e-5)
 
 
 def test_g_of_z_allows_poles_but_not_beyond():
     assert np.isfinite(tt.g_of_z(EX1, [-1.0, 1.0])).all()
-    with pytest.raises(ValueError, match=r"closed interval \[-1, 1\]; got z=1.2"):
+    with pytest.raises(ValueError, match=r"in \[-1, 1\]; got z=1.2"):
         tt.g_of_z(EX1, 1.2)
 
 
 @pytest.mark.parametrize("lam", [0.0, -1e-5, float("nan"), float("inf")])
 def test_bad_lambda(lam):
-    with pytest.raises(ValueError, match="lam must be finite and > 0"):
+    with pytest.raises(ValueError, match="lam must be (a )?finite real number"):
         tt.potential(EX1, 0.1, 1e-4, lam)
-    with pytest.raises(ValueError, match="lam must be finite and > 0"):
+    with pytest.raises(ValueError, match="lam must be (a )?finite real number"):
         tt.z_min(EX1, 1e-4, lam)
-    with pytest.raises(ValueError, match="lam must be finite and > 0"):
+    with pytest.raises(ValueError, match="lam must be (a )?finite real number"):
         tt.potential(EX1, [0.1, 0.2], 1e-4, [1e-5, lam])
 
 
@@ -225,7 +225,7 @@ def test_count_minima_is_one_for_cohen():
     bv = tt.boundary_values(COHEN, lam)
     D = np.linspace(bv.D1, bv.D0, 51)[1:-1]
     assert np.all(tt.count_minima(COHEN, D, lam) == 1)
-    with pytest.raises(ValueError, match="n must be an integer >= 8"):
+    with pytest.raises(ValueError, match=r"n must be an integer in \[8, "):
         tt.count_minima(COHEN, D, lam, n=3)
 
 

@@ -113,7 +113,7 @@ def test_window_plot_draws_the_library_numbers():
 def test_bad_values_are_refused():
     with pytest.raises(ValueError, match=r"alpha must lie in the slider's range \[0\.05, 0\.95\]; got alpha=1\.2"):
         TopExplorer().update(alpha=1.2)  # the slider alone would clip it to 0.95
-    with pytest.raises(ValueError, match=r"alpha must lie in the open interval \(0\.0, 1\.0\); got alpha=1\.2"):
+    with pytest.raises(ValueError, match=r"alpha must be a finite real number in \(0, 1\); got alpha=1\.2"):
         TopExplorer().draw(theta=0.5, alpha=1.2)
     with pytest.raises(ValueError, match=r"theta must lie in the slider's range .*got theta=nan"):
         TopExplorer().update(theta=float("nan"))
@@ -128,7 +128,7 @@ def test_bad_values_are_refused():
         pe.draw(s=0.5, lam_ratio=0.5, eps=0.1)
     with pytest.raises(ValueError, match=r"eps must lie in the open interval \(0\.0, 1\.0\); got eps=1\.0"):
         pe.draw(s=0.5, lam_ratio=2.0, eps=1.0)
-    with pytest.raises(ValueError, match=r"a must be a finite number; got a=nan"):
+    with pytest.raises(ValueError, match=r"a must be a finite (real )?number; got a=nan"):
         QExplorer().draw(a=float("nan"), b=0.2)
 
 

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .model import TippeTop, check_positive
+from .model import TippeTop, check_top
+from .validate import MAX_MAGNITUDE, real, reals
 
 __all__ = [
     "BoundaryValues",
@@ -28,30 +29,24 @@ FloatArray = NDArray[np.float64]
 
 
 def _finite(**arrays: ArrayLike) -> list[FloatArray]:
-    """The named state arrays as float arrays; ``ValueError`` naming the first one with NaN or inf."""
-    out = []
-    for name, value in arrays.items():
-        v = np.asarray(value, dtype=float)
-        if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name} must be finite; got {name}={v[~np.isfinite(v)].flat[0]!r}")
-        out.append(v)
-    return out
+    """The named state arrays as float arrays; ``ArgumentError`` naming the first one that is not
+    real or not finite, or beyond MAX_MAGNITUDE = 1e50 in magnitude (squares of it must stay finite)."""
+    return [reals(name, value, -MAX_MAGNITUDE, MAX_MAGNITUDE) for name, value in arrays.items()]
 
 
 def d_of_z(top: TippeTop, z: ArrayLike) -> FloatArray:
     """d(z) = gamma + sigma (alpha - z)^2 + sigma gamma (1 - z^2), Routh's integral (Section 3).
 
     Defined for z = cos(theta) in [-1, 1] (the poles included: D0 and D1 use d(+-1)); other z,
-    or NaN, raise ``ValueError``."""
-    z = np.asarray(z, dtype=float)
-    bad = ~(np.abs(z) <= 1.0)
-    if np.any(bad):
-        raise ValueError(f"z = cos(theta) must lie in [-1, 1]; got z={z[bad].flat[0]!r}")
+    or NaN, raise ``ArgumentError``."""
+    check_top(top)
+    z = reals("z", z, -1.0, 1.0)
     return top.gamma + top.sigma * (top.alpha - z) ** 2 + top.sigma * top.gamma * (1.0 - z * z)
 
 
 def jellett(top: TippeTop, theta: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLike) -> FloatArray:
     """Jellett's integral lambda = -L.a = R I1 phi_dot sin^2(theta) - R I3 omega3 (alpha - cos theta)."""
+    check_top(top)
     theta, phi_dot, omega3 = _finite(theta=theta, phi_dot=phi_dot, omega3=omega3)
     s, c = np.sin(theta), np.cos(theta)
     return top.R * top.I1 * phi_dot * s * s - top.R * top.I3 * omega3 * (top.alpha - c)
@@ -59,6 +54,7 @@ def jellett(top: TippeTop, theta: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLi
 
 def routh(top: TippeTop, theta: ArrayLike, omega3: ArrayLike) -> FloatArray:
     """Routh's function D = I3 omega3 sqrt(d(cos theta)) (Section 3)."""
+    check_top(top)
     theta, omega3 = _finite(theta=theta, omega3=omega3)
     return top.I3 * omega3 * np.sqrt(d_of_z(top, np.cos(theta)))
 
@@ -77,6 +73,7 @@ def modified_energy(
     """The modified energy E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z, evaluated by the scalar
     formula the paper prints in (modified_energy3) (``tests/test_integrals.py`` compares it with the
     vector form built from omega, a and L; ``book/equations.md`` proves the two equal in SymPy)."""
+    check_top(top)
     theta, theta_dot, phi_dot, omega3 = _finite(theta=theta, theta_dot=theta_dot, phi_dot=phi_dot, omega3=omega3)
     s, c = np.sin(theta), np.cos(theta)
     rot = 0.5 * (top.I1 * phi_dot**2 * s**2 + top.I1 * theta_dot**2 + top.I3 * omega3**2)
@@ -102,6 +99,7 @@ def energy(
 ) -> FloatArray:
     """The total energy E = 1/2 m (v_A - omega x a)^2 + 1/2 omega.L + m g s.z (Section 3), gliding
     included; it equals (Energy3) when v_A = 0."""
+    check_top(top)
     theta, theta_dot, phi_dot, omega3, nu_x, nu_y = _finite(
         theta=theta, theta_dot=theta_dot, phi_dot=phi_dot, omega3=omega3, nu_x=nu_x, nu_y=nu_y
     )
@@ -127,8 +125,13 @@ class BoundaryValues:
 
 def boundary_values(top: TippeTop, lam: float) -> BoundaryValues:
     """D0 = lam sqrt(d(1))/(R(1-alpha)), D1 = -lam sqrt(d(-1))/(R(1+alpha)),
-    E~0 = lam^2/(2 R^2 I3 (1-alpha)^2) + m g R (1-alpha), E~1 = lam^2/(2 R^2 I3 (1+alpha)^2) + m g R (1+alpha)."""
-    lam = check_positive("lam", lam)
+    E~0 = lam^2/(2 R^2 I3 (1-alpha)^2) + m g R (1-alpha), E~1 = lam^2/(2 R^2 I3 (1+alpha)^2) + m g R (1+alpha).
+
+    0 < lam <= 1e50. A run with lambda < 0 (omega3(0) < 0) is the mirror image of one with -lambda:
+    its D0 and D1 are those of -lambda with the sign changed, E~0 and E~1 are the same."""
+    check_top(top)
+    lam = real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True,
+               hint="for lambda < 0 (a top spun the other way) use -lam and change the sign of D0, D1")
     a, R = top.alpha, top.R
     d1 = float(d_of_z(top, 1.0))
     dm1 = float(d_of_z(top, -1.0))

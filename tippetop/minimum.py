@@ -24,14 +24,16 @@ All functions need a rational top (``TippeTop.rational``), 0 < eps < 1 and lam >
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .integrals import boundary_values
-from .model import TippeTop, check_positive
+from .model import TippeTop, check_top
 from .potential import beta_param, z_min
+from .validate import MAX_MAGNITUDE, ArgumentError, choice, real, reals
 
 __all__ = [
     "D_near_D0",
@@ -55,44 +57,36 @@ FloatArray = NDArray[np.float64]
 
 
 # ----------------------------------------------------------------------------- validation
+#: the smallest eps accepted: 1/eps^2 enters the quadratics, and an eps-interval narrower than 1e-15
+#: is below the float spacing of z = cos(theta) near the poles (1.1e-16), so it cannot be resolved
+EPS_MIN = 1e-15
+
+
 def _check_top(top: TippeTop, what: str) -> None:
+    check_top(top)
     top.require_rational(what)
 
 
 def _check_eps(eps: ArrayLike) -> FloatArray:
-    e = np.asarray(eps, dtype=float)
-    bad = ~((e > 0.0) & (e < 1.0))
-    if np.any(bad):
-        raise ValueError(
-            f"eps must lie in the open interval (0, 1) (Proposition 2, 'small eps'); got eps={float(e[bad].flat[0])!r}"
-        )
-    return e
+    """eps in [EPS_MIN, 1) (Proposition 2, 'small eps')."""
+    return reals("eps", eps, EPS_MIN, 1.0, hi_open=True)
 
 
 def _check_lam(top: TippeTop, lam: ArrayLike) -> FloatArray:
-    lt = top.lambda_thres
-    x = np.asarray(lam, dtype=float)
-    bad = ~(np.isfinite(x) & (x > lt))
-    if np.any(bad):
-        raise ValueError(
-            f"Proposition 2 assumes lambda > lambda_thres = {lt!r} (valid range ({lt!r}, inf)); "
-            f"got lam={float(x[bad].flat[0])!r}"
-        )
-    return x
+    """lambda_thres < lambda <= 1e50 (the hypothesis of Proposition 2)."""
+    return reals("lam", lam, top.lambda_thres, MAX_MAGNITUDE, lo_open=True,
+                 hint=f"Proposition 2 assumes lambda > lambda_thres = {top.lambda_thres!r}; for lambda < 0 (a top spun the other way) "
+                      "use -lam and D -> -D (V(z, -D, -lam) = V(z, D, lam))")
 
 
 def _check_sign(sign: int) -> int:
-    if sign not in (1, -1):
-        raise ValueError(f"sign must be +1 (the paper's upper sign) or -1 (the lower sign); got sign={sign!r}")
+    if isinstance(sign, bool | np.bool_) or not isinstance(sign, numbers.Integral) or sign not in (1, -1):
+        raise ArgumentError("sign", "+1 (the paper's upper sign) or -1 (the lower sign)", sign)
     return int(sign)
 
 
 def _check_delta(delta: ArrayLike) -> FloatArray:
-    d = np.asarray(delta, dtype=float)
-    bad = ~(np.isfinite(d) & (d >= 0.0))
-    if np.any(bad):
-        raise ValueError(f"delta must be finite and >= 0 (valid range [0, inf)); got delta={float(d[bad].flat[0])!r}")
-    return d
+    return reals("delta", delta, 0.0, MAX_MAGNITUDE)
 
 
 def _out(x: FloatArray) -> FloatArray:
@@ -258,8 +252,7 @@ def delta_by_bisection(top: TippeTop, eps: ArrayLike, lam: float, pole: str = "D
 
     For sign=+1 the bracket is (0, the delta at which D reaches the other pole); for sign=-1 it is
     grown by doubling from gamma lambda. Resolution 2^-45 of the bracket. Vectorised over eps."""
-    if pole not in ("D1", "D0"):
-        raise ValueError(f"pole must be 'D1' or 'D0'; got pole={pole!r}")
+    choice("pole", pole, ("D1", "D0"))
     sign = _check_sign(sign)
     e, lam_ = _prepare(top, eps, lam, "delta_by_bisection (Proposition 2)")
     if lam_.ndim != 0:
@@ -310,10 +303,9 @@ def rho(top: TippeTop) -> float:
 def g_for_lambda(top: TippeTop, lam: ArrayLike, C: float = 2.0) -> FloatArray:
     """The gravity g for which C lambda_thres equals ``lam`` (lambda_thres is proportional to sqrt(g)),
     the other parameters of ``top`` fixed: g = top.g (lam / (C lambda_thres))^2."""
-    C = check_positive("C", C)
-    x = np.asarray(lam, dtype=float)
-    if np.any(~(np.isfinite(x) & (x > 0))):
-        raise ValueError(f"lam must be finite and > 0; got lam={lam!r}")
+    check_top(top)
+    C = real("C", C, 1e-6, 1e6)
+    x = reals("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True)
     return _out(top.g * (x / (C * top.lambda_thres)) ** 2)
 
 
@@ -342,6 +334,9 @@ class Proposition2Numbers:
 def proposition2_numbers(top: TippeTop, lam: float, eps: float = 0.1, eps_tight: float = 0.01) -> Proposition2Numbers:
     """Example 1's quantities (main_example): D1, D0, delta_-, the D1 window, delta_+, the D0 window
     at ``eps``, and the D1 window at ``eps_tight``."""
+    _check_top(top, "proposition2_numbers")
+    lam = float(_check_lam(top, lam))
+    eps, eps_tight = float(_check_eps(eps)), float(_check_eps(eps_tight))
     bv = boundary_values(top, lam)
     return Proposition2Numbers(
         lam=float(lam), C=float(lam) / top.lambda_thres, D1=bv.D1, D0=bv.D0, eps=float(eps),

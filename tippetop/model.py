@@ -9,31 +9,43 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["TippeTop", "check_finite", "check_open_interval", "check_positive"]
+from .validate import ArgumentError, real
+
+__all__ = ["PARAMETER_RANGE", "TippeTop", "check_finite", "check_open_interval", "check_positive", "check_top"]
+
+
+#: the range accepted for each dimensional parameter of a top (m, R, I1, I3, g, in SI units): wide
+#: enough for any top from a molecule to a planet, narrow enough that the products the formulas
+#: form (sigma lambda^2, m g R^3 I3, ...) stay inside float64 for |D|, |lambda| <= MAX_MAGNITUDE
+PARAMETER_RANGE = (1e-20, 1e20)
 
 
 def check_positive(name: str, value: float) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` unless it is finite and > 0."""
-    v = float(value)
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be finite and > 0 (valid range (0, inf)); got {name}={value!r}")
-    return v
+    """Return ``value`` as a float, or raise ``ArgumentError`` (a ``ValueError``) unless it is a real
+    number, finite and > 0 (:func:`tippetop.validate.real`)."""
+    return real(name, value, 0.0, math.inf, lo_open=True)
 
 
 def check_finite(name: str, value: float) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` if it is NaN or infinite."""
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be a finite number; got {name}={value!r}")
-    return v
+    """Return ``value`` as a float, or raise ``ArgumentError`` unless it is a finite real number."""
+    return real(name, value)
 
 
 def check_open_interval(name: str, value: float, lo: float, hi: float) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` unless lo < value < hi."""
-    v = float(value)
-    if not (math.isfinite(v) and lo < v < hi):
-        raise ValueError(f"{name} must lie in the open interval ({lo!r}, {hi!r}); got {name}={value!r}")
-    return v
+    """Return ``value`` as a float, or raise ``ArgumentError`` unless it is real and lo < value < hi."""
+    return real(name, value, lo, hi, lo_open=True, hi_open=True)
+
+
+def check_top(top: object, name: str = "top") -> TippeTop:
+    """``top`` if it is a :class:`TippeTop`, else an ``ArgumentError`` naming the argument."""
+    if not isinstance(top, TippeTop):
+        raise ArgumentError(name, "a TippeTop (e.g. TippeTop.example1())", top)
+    return top
+
+
+def _check_parameter(name: str, value: float) -> float:
+    lo, hi = PARAMETER_RANGE
+    return real(name, value, lo, hi)
 
 
 @dataclass(frozen=True)
@@ -42,7 +54,8 @@ class TippeTop:
     ``alpha`` (CM sits ``alpha*R`` from the geometric centre along the symmetry axis), principal
     moments ``I1 = I2`` and ``I3`` about the CM, gravity ``g``. SI units.
 
-    All values are checked on construction: ``m, R, I1, I3, g > 0`` and ``0 < alpha < 1``.
+    All values are checked on construction: ``m, R, I1, I3, g`` in ``PARAMETER_RANGE`` = [1e-20, 1e20]
+    (SI units) and ``0 < alpha < 1``; anything else is an ``ArgumentError`` naming the parameter.
     A top outside ``1 - alpha < gamma < 1 + alpha`` is a valid object but cannot fully invert;
     :attr:`can_invert` says which, and functions that need inversion raise.
     """
@@ -56,7 +69,7 @@ class TippeTop:
 
     def __post_init__(self) -> None:
         for name in ("m", "R", "I1", "I3", "g"):
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+            object.__setattr__(self, name, _check_parameter(name, getattr(self, name)))
         object.__setattr__(self, "alpha", check_open_interval("alpha", self.alpha, 0.0, 1.0))
 
     # ----------------------------------------------------------------- presets
@@ -65,9 +78,9 @@ class TippeTop:
         """The top whose I1 makes the effective potential rational (Section 3.1):
         ``I1 = (I3**2 + m R**2 I3 (1 - alpha**2)) / (I3 + m R**2)``, i.e.
         ``sigma = (1 - gamma)/(gamma + alpha**2 - 1)``."""
-        m = check_positive("m", m)
-        R = check_positive("R", R)
-        I3 = check_positive("I3", I3)
+        m = _check_parameter("m", m)
+        R = _check_parameter("R", R)
+        I3 = _check_parameter("I3", I3)
         alpha = check_open_interval("alpha", alpha, 0.0, 1.0)
         mR2 = m * R * R
         I1 = (I3 * I3 + mR2 * I3 * (1.0 - alpha * alpha)) / (I3 + mR2)

@@ -17,7 +17,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import Trajectory, rhs
 from .integrals import boundary_values, d_of_z
-from .model import TippeTop, check_positive
+from .model import TippeTop, check_top
+from .validate import MAX_MAGNITUDE, integer, real, reals
+from .validate import size as bounded_size
 
 __all__ = [
     "ConvexityScan",
@@ -52,46 +54,40 @@ FloatArray = NDArray[np.float64]
 _BISECT_STEPS = 70
 
 
+#: appended to a refused lambda: the potential's mirror symmetry covers a top spun the other way
+MIRROR_HINT = "for a top spun the other way (lambda < 0) pass (-D, -lam): V(z, -D, -lam) = V(z, D, lam)"
+
+
 def _check_z(z: ArrayLike, name: str = "z") -> FloatArray:
-    z = np.asarray(z, dtype=float)
-    bad = ~(np.abs(z) < 1.0)
-    if np.any(bad):
-        raise ValueError(
-            f"{name} = cos(theta) must lie in the open interval (-1, 1); got {name}={float(z[bad].flat[0])!r}"
-        )
-    return z
+    """z = cos(theta) in the open interval (-1, 1)."""
+    return reals(name, z, -1.0, 1.0, lo_open=True, hi_open=True)
 
 
-def _check_z_closed(z: ArrayLike) -> FloatArray:
-    z = np.asarray(z, dtype=float)
-    bad = ~(np.abs(z) <= 1.0)
-    if np.any(bad):
-        raise ValueError(f"z = cos(theta) must lie in the closed interval [-1, 1]; got z={float(z[bad].flat[0])!r}")
-    return z
+def _check_z_closed(z: ArrayLike, name: str = "z") -> FloatArray:
+    """z = cos(theta) in the closed interval [-1, 1]."""
+    return reals(name, z, -1.0, 1.0)
 
 
 def _check_lam(lam: ArrayLike) -> FloatArray:
-    """lambda > 0 and finite, as an array (a scalar gives a 0-d array)."""
-    arr = np.asarray(lam, dtype=float)
-    if arr.ndim == 0:
-        return np.asarray(check_positive("lam", float(arr)))
-    bad = ~(np.isfinite(arr) & (arr > 0))
-    if np.any(bad):
-        raise ValueError(f"lam must be finite and > 0 (valid range (0, inf)); got lam={float(arr[bad].flat[0])!r}")
-    return arr
+    """0 < lambda <= MAX_MAGNITUDE, as an array (a scalar gives a 0-d array)."""
+    return reals("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True, hint=MIRROR_HINT)
 
 
-def _check_D(D: ArrayLike) -> FloatArray:
-    D = np.asarray(D, dtype=float)
-    if not np.all(np.isfinite(D)):
-        raise ValueError(f"D must be finite; got D={float(D[~np.isfinite(D)].flat[0])!r}")
-    return D
+def _check_lam1(lam: object) -> float:
+    """One lambda, 0 < lambda <= MAX_MAGNITUDE."""
+    return real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True, hint=MIRROR_HINT)
+
+
+def _check_D(D: ArrayLike, name: str = "D") -> FloatArray:
+    """|D| <= MAX_MAGNITUDE (or another quantity of the same kind, named ``name``)."""
+    return reals(name, D, -MAX_MAGNITUDE, MAX_MAGNITUDE)
 
 
 def g_of_z(top: TippeTop, z: ArrayLike) -> FloatArray:
     """g(z) = 1/2 I3 (sigma ((alpha - z)^2 + 1 - z^2) + gamma), the coefficient of theta_dot^2 in (MErTT3).
 
     A polynomial, so the poles z = +-1 are allowed: z must lie in [-1, 1]."""
+    check_top(top)
     z = _check_z_closed(z)
     return 0.5 * top.I3 * (top.sigma * ((top.alpha - z) ** 2 + 1.0 - z * z) + top.gamma)
 
@@ -137,8 +133,14 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
     m g R (1 - alpha z) + (lam sqrt(d) + R D (alpha - z))^2 / (2 I3 R^2 gamma^2 (1 - z^2))
     + (R^2 D^2 - sigma lam^2) / (2 R^2 I1).
 
-    z in (-1, 1), D finite, lam > 0; all three broadcast. The numerator is evaluated in a form
-    that is exact at the poles (see ``_N``), so V keeps its digits close to z = +-1."""
+    z in (-1, 1), |D| <= 1e50, 0 < lam <= 1e50; all three broadcast. The numerator is evaluated in a form
+    that is exact at the poles (see ``_N``), so V keeps its digits close to z = +-1.
+
+    Mirror symmetry: N = lam sqrt(d) + R D (alpha - z) is linear in (D, lam) jointly and the last
+    term has D^2 and lam^2, so V(z, -D, -lam) = V(z, D, lam) (and so are z_min, turning points and
+    periods): a top spun the other way (lambda < 0, from omega3(0) < 0) is handled by passing
+    (-D, -lam); ``tests/test_validate.py`` checks it symbolically."""
+    check_top(top)
     z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
     N = _N(top, z, D, lam)
     return (
@@ -150,6 +152,7 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
 
 def potential_dz(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
     """dV/dz of (MErTT3): -m g R alpha + (2 N N' (1 - z^2) + 2 z N^2) / (2 I3 R^2 gamma^2 (1 - z^2)^2)."""
+    check_top(top)
     z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
     N, Np = _N(top, z, D, lam), _N_dz(top, z, D, lam)
     w = (1 - z) * (1 + z)
@@ -181,7 +184,8 @@ def u_d2z_scaled(top: TippeTop, z: ArrayLike, t: ArrayLike) -> FloatArray:
     V'' = lambda^2 u_t''(z) / (2 I3 R^2 gamma^2) (the gravity term of V is linear in z), so the
     convexity of V(z, D, lambda) depends on the top only through (alpha, gamma, sigma) and on
     D and lambda only through t = R D / lambda. Vectorised over z in (-1, 1) and finite t."""
-    z, t = _check_z(z), _check_D(t)
+    check_top(top)
+    z, t = _check_z(z), _check_D(t, "t")
     num, _ = _u_d2z_terms(top, z, t)
     return num / ((1 - z) * (1 + z)) ** 3
 
@@ -189,6 +193,7 @@ def u_d2z_scaled(top: TippeTop, z: ArrayLike, t: ArrayLike) -> FloatArray:
 def potential_d2z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
     """d^2V/dz^2 of (MErTT3) for the algebraic potential (for a rational top it is the second
     derivative of (rational_pot)): lam^2 u_t''(z) / (2 I3 R^2 gamma^2) with t = R D / lam."""
+    check_top(top)
     z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
     t = top.R * D / lam
     num, _ = _u_d2z_terms(top, z, t)
@@ -197,6 +202,7 @@ def potential_d2z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> 
 
 def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
     """V(z, D, lambda) in the rational form (rational_pot); needs a rational top (Section 3.1)."""
+    check_top(top)
     top.require_rational("rational_potential")
     z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
     k, g_, R = top.kappa, top.gamma, top.R
@@ -210,20 +216,23 @@ def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike
 
 def a_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """a = -(1 - gamma) lam - R D sqrt(gamma + alpha^2 - 1), eq. (a_def); needs a rational top."""
+    check_top(top)
     top.require_rational("a (a_def)")
-    D, lam = _check_D(D), _check_lam(lam)
+    D, lam = _check_D(D), _check_lam1(lam)
     return -(1 - top.gamma) * lam - top.R * D * np.sqrt(top.kappa)
 
 
 def b_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """b = alpha lam + alpha R D sqrt(gamma + alpha^2 - 1), eq. (b_def); needs a rational top."""
+    check_top(top)
     top.require_rational("b (b_def)")
-    D, lam = _check_D(D), _check_lam(lam)
+    D, lam = _check_D(D), _check_lam1(lam)
     return top.alpha * lam + top.alpha * top.R * D * np.sqrt(top.kappa)
 
 
 def beta_param(top: TippeTop) -> float:
     """beta = 2 m g R^3 alpha I3 gamma^2 (gamma + alpha^2 - 1), eq. (beta_def); needs a rational top."""
+    check_top(top)
     top.require_rational("beta (beta_def)")
     return 2 * top.m * top.g * top.R**3 * top.alpha * top.I3 * top.gamma**2 * top.kappa
 
@@ -264,7 +273,8 @@ def z_min(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     sits on the pole itself. Uniqueness is Proposition 1 for a rational top; for an algebraic
     top, where the paper proves nothing, the sign changes of dV/dz are first counted on a grid
     (:func:`count_minima`) and a ``ValueError`` is raised if V has more than one local minimum."""
-    D, lam = _check_D(D), check_positive("lam", lam)
+    check_top(top)
+    D, lam = _check_D(D), _check_lam1(lam)
     bv = boundary_values(top, lam)
     at_pole = (D == bv.D0) | (D == bv.D1)
     if np.any(at_pole):
@@ -290,10 +300,9 @@ def turning_points(
 ) -> tuple[FloatArray, FloatArray]:
     """The turning points z1 < z2 with V(z_{1,2}, D, lambda) = E~ (Sections 5 and 5.1),
     vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lambda)."""
-    D, lam = _check_D(D), check_positive("lam", lam)
-    E = np.asarray(E_tilde, dtype=float)
-    if not np.all(np.isfinite(E)):
-        raise ValueError(f"E_tilde must be finite; got E_tilde={float(E[~np.isfinite(E)].flat[0])!r}")
+    check_top(top)
+    D, lam = _check_D(D), _check_lam1(lam)
+    E = _check_D(E_tilde, "E_tilde")
     E, D = np.broadcast_arrays(E, D)
     zm = z_min(top, D, lam)
     vmin = potential(top, zm, D, lam)
@@ -322,12 +331,7 @@ def turning_points(
 def convexity_q(a: ArrayLike, b: ArrayLike, z: ArrayLike) -> FloatArray:
     """q(z) = 2ab z^3 + 3(a^2 + b^2) z^2 + 6ab z + a^2 + b^2 of the proof of Proposition 1
     (rational_convex): d^2/dz^2 (az + b)^2/(1 - z^2) = 2 q(z)/(1 - z^2)^3. z in [-1, 1]; a, b finite."""
-    z = _check_z_closed(z)
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    for name, v in (("a", a), ("b", b)):
-        if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name} must be finite; got {name}={float(v[~np.isfinite(v)].flat[0])!r}")
+    z, a, b = _check_z_closed(z), _check_D(a, "a"), _check_D(b, "b")
     return 2 * a * b * z**3 + 3 * (a * a + b * b) * z**2 + 6 * a * b * z + a * a + b * b
 
 
@@ -339,11 +343,13 @@ def _theta_grid(n: int) -> FloatArray:
 def count_minima(top: TippeTop, D: ArrayLike, lam: float, n: int = 1024) -> NDArray[np.int_]:
     """The number of local minima of V(., D, lambda) on (-1, 1): sign changes from - to + of
     (1 - z^2)^2 dV/dz on ``n`` points z = cos(theta), theta uniform in (0, pi), with the pole
-    values -2 N(-1)^2 and 2 N(1)^2 added at the ends. Vectorised over D (one lambda)."""
-    D, lam = _check_D(D), check_positive("lam", lam)
-    if int(n) < 8:
-        raise ValueError(f"n must be an integer >= 8; got n={n!r}")
-    z = np.concatenate([[-1.0], _theta_grid(int(n)), [1.0]])
+    values -2 N(-1)^2 and 2 N(1)^2 added at the ends. Vectorised over D (one lambda);
+    n in [8, 10**6] and n times the number of D values at most MAX_SAMPLES = 10**7."""
+    check_top(top)
+    D, lam = _check_D(D), _check_lam1(lam)
+    n = integer("n", n, 8, 10**6)
+    bounded_size("n", n * max(D.size, 1), hint="lower n or pass fewer D values at once")
+    z = np.concatenate([[-1.0], _theta_grid(n), [1.0]])
     h = _h(top, z, D[..., None], lam)
     up = (h[..., :-1] < 0) & (h[..., 1:] >= 0)
     return np.sum(up, axis=-1)
@@ -381,11 +387,12 @@ def convexity_scan(top: TippeTop, lam: float, n_D: int = 81, n_z: int = 1024) ->
     it only for the rational form, Proposition 1): u_t''(z) on ``n_D`` values of D from D1 to D0
     (the inversion range) times ``n_z`` values z = cos(theta), and the number of local minima of V.
 
-    A grid scan, not a proof: it can miss a non-convex spot between grid points."""
-    lam = check_positive("lam", lam)
-    n_D, n_z = int(n_D), int(n_z)
-    if n_D < 2 or n_z < 8:
-        raise ValueError(f"need n_D >= 2 and n_z >= 8; got n_D={n_D!r}, n_z={n_z!r}")
+    A grid scan, not a proof: it can miss a non-convex spot between grid points.
+    n_D in [2, 10**5], n_z in [8, 10**6], n_D n_z <= MAX_SAMPLES = 10**7."""
+    check_top(top)
+    lam = _check_lam1(lam)
+    n_D, n_z = integer("n_D", n_D, 2, 10**5), integer("n_z", n_z, 8, 10**6)
+    bounded_size("n_D", n_D * n_z, hint="n_D * n_z is the grid size: lower n_D or n_z")
     bv = boundary_values(top, lam)
     frac = np.linspace(0.0, 1.0, n_D)
     D = bv.D0 - frac * (bv.D0 - bv.D1)
@@ -415,15 +422,17 @@ def convexity_sweep(
     gamma = 1 - alpha + 2 alpha s for s in ``gamma_fractions`` (in (0, 1), so 1 - alpha < gamma <
     1 + alpha), the given sigma = m R^2 / I3, and lambda = ``lam_over_thres`` * lambda_thres.
     The tops have Example 1's m and R (convexity depends only on alpha, gamma, sigma, R D/lambda)."""
-    sigma = check_positive("sigma", sigma)
-    c = check_positive("lam_over_thres", lam_over_thres)
-    fr = np.asarray(gamma_fractions, dtype=float)
-    if not np.all((fr > 0) & (fr < 1)):
-        raise ValueError(f"gamma_fractions must lie in (0, 1); got {float(fr[~((fr > 0) & (fr < 1))].flat[0])!r}")
+    n_D, n_z = integer("n_D", n_D, 2, 10**5), integer("n_z", n_z, 8, 10**6)
+    sigma = real("sigma", sigma, 1e-6, 1e6)
+    c = real("lam_over_thres", lam_over_thres, 0.0, 1e6, lo_open=True)
+    fr = reals("gamma_fractions", gamma_fractions, 0.0, 1.0, lo_open=True, hi_open=True, max_size=10_000)
+    al = reals("alphas", alphas, 0.0, 1.0, lo_open=True, hi_open=True, max_size=10_000)
+    bounded_size("alphas", al.size * fr.size * n_D * n_z, hint="the sweep scans len(alphas) * len(gamma_fractions) "
+         "grids of n_D * n_z points: pass fewer values or smaller grids")
     m, R = 0.02, 0.02
     I3 = m * R * R / sigma
     out = []
-    for alpha in np.asarray(alphas, dtype=float).ravel():
+    for alpha in al.ravel():
         for s in fr.ravel():
             gamma = 1 - alpha + 2 * alpha * s
             top = TippeTop(m=m, R=R, alpha=float(alpha), I1=gamma * I3, I3=I3)
@@ -436,6 +445,7 @@ def upright_curvature_D0(top: TippeTop) -> float:
     curvature of the algebraic V at the upright pole up to the factor lambda^2/(2 I3 R^2 gamma^2).
     Zero N'' for a rational top makes it N'(1)^2/2 > 0; where it is negative, V is not convex
     near z = 1 for D close to D0 (Proposition 1 chapter, beyond the paper)."""
+    check_top(top)
     a, s, gam = top.alpha, top.sigma, top.gamma
     d1 = float(d_of_z(top, 1.0))
     dp = -2 * s * (a - 1) - 2 * s * gam
@@ -448,10 +458,13 @@ def upright_curvature_D0(top: TippeTop) -> float:
 
 def mett_residual(traj: Trajectory) -> FloatArray:
     """E~(t) - g(cos theta) theta_dot^2 - V(cos theta, D(t), lambda(t)) along a run (the METT of Section 3),
-    each sample with its own D(t) = routh and lambda(t) = jellett."""
+    each sample with its own D(t) = routh and lambda(t) = jellett. A run with lambda < 0 (omega3(0) < 0)
+    is evaluated through the mirror symmetry V(z, -D, -lambda) = V(z, D, lambda) (see :func:`potential`)."""
     z = np.cos(traj.theta)
     top = traj.top
-    return traj.modified_energy - g_of_z(top, z) * traj.theta_dot**2 - potential(top, z, traj.routh, traj.jellett)
+    s = np.where(traj.jellett < 0, -1.0, 1.0)
+    V = potential(top, z, s * traj.routh, s * traj.jellett)
+    return traj.modified_energy - g_of_z(top, z) * traj.theta_dot**2 - V
 
 
 def printed_rates(traj: Trajectory) -> tuple[FloatArray, FloatArray]:

@@ -24,13 +24,19 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["MAX_SAMPLES", "ArgumentError", "choice", "integer", "real", "reals", "size"]
+__all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "ArgumentError", "choice", "integer", "real", "reals", "representable", "size"]
 
 FloatArray = NDArray[np.float64]
 
 #: the most output samples, quadrature nodes or grid points one call may allocate (8 bytes each
 #: per row: 10**7 samples of a 7-state run are 560 MB)
 MAX_SAMPLES = 10_000_000
+
+#: the largest magnitude accepted for a dimensional quantity that enters squared or multiplied by
+#: the top's parameters (D, lambda, E~, velocities, ...): a tippe top has |D|, |lambda| ~ 1e-4 in SI
+#: units, and 1e50 keeps every square and product with parameters in [1e-20, 1e20] inside float64
+#: (max 1.8e308), so no finite input overflows to inf
+MAX_MAGNITUDE = 1e50
 
 
 class ArgumentError(TypeError, ValueError):
@@ -39,8 +45,9 @@ class ArgumentError(TypeError, ValueError):
     A subclass of both ``TypeError`` and ``ValueError``: a wrong type and a wrong value are one
     kind of mistake for the caller, and either ``except`` clause catches it."""
 
-    def __init__(self, name: str, expected: str, value: object, message: str | None = None) -> None:
-        super().__init__(message or f"{name} must be {expected}; got {name}={_show(value)}")
+    def __init__(self, name: str, expected: str, value: object, message: str | None = None, hint: str = "") -> None:
+        text = message or f"{name} must be {expected}; got {name}={_show(value)}"
+        super().__init__(f"{text}; {hint}" if hint else text)
         self.name = name
         self.expected = expected
         self.value = value
@@ -67,56 +74,58 @@ def _inside(v: float | FloatArray, lo: float, hi: float, lo_open: bool, hi_open:
 
 
 def real(name: str, value: object, lo: float = -math.inf, hi: float = math.inf, *,
-         lo_open: bool = False, hi_open: bool = False) -> float:
+         lo_open: bool = False, hi_open: bool = False, hint: str = "") -> float:
     """``value`` as a finite float in the interval from ``lo`` to ``hi`` (closed unless ``lo_open``
     / ``hi_open``; an infinite end is always open).
 
     Accepts Python and NumPy reals and 0-d or 1-element arrays of them; refuses ``bool``, ``None``,
     strings, complex numbers and sequences (``ArgumentError``), NaN, infinities and values outside
-    the interval."""
-    expected = f"a finite real number in {_interval(lo, hi, lo_open, hi_open)}"
+    the interval. ``hint`` is appended to the message (e.g. how to get what was wanted)."""
+    expected = "a finite real number"
+    if lo > -math.inf or hi < math.inf:
+        expected += f" in {_interval(lo, hi, lo_open, hi_open)}"
     if isinstance(value, bool | np.bool_) or value is None or isinstance(value, str | bytes):
-        raise ArgumentError(name, expected, value)
+        raise ArgumentError(name, expected, value, hint=hint)
     if isinstance(value, np.ndarray):
         if value.size != 1 or value.dtype.kind not in "iuf":
-            raise ArgumentError(name, expected, value)
+            raise ArgumentError(name, expected, value, hint=hint)
         value = value.reshape(()).item()
     if not isinstance(value, numbers.Real):
-        raise ArgumentError(name, expected, value)
+        raise ArgumentError(name, expected, value, hint=hint)
     try:
         v = float(value)
     except (OverflowError, TypeError, ValueError):  # an int too large for a float
-        raise ArgumentError(name, expected, value) from None
+        raise ArgumentError(name, expected, value, hint=hint) from None
     if not (math.isfinite(v) and _inside(v, lo, hi, lo_open, hi_open)):
-        raise ArgumentError(name, expected, value)
+        raise ArgumentError(name, expected, value, hint=hint)
     return v
 
 
 def reals(name: str, value: ArrayLike, lo: float = -math.inf, hi: float = math.inf, *,
-          lo_open: bool = False, hi_open: bool = False, max_size: int = MAX_SAMPLES) -> FloatArray:
+          lo_open: bool = False, hi_open: bool = False, max_size: int = MAX_SAMPLES, hint: str = "") -> FloatArray:
     """``value`` as a float array (any shape, a scalar gives a 0-d array) whose every element is a
     finite real in the interval (see :func:`real`); the first bad element is named in the message.
 
     Refuses non-numeric and complex arrays, ragged sequences and more than ``max_size`` elements."""
     expected = f"finite real number(s) in {_interval(lo, hi, lo_open, hi_open)}"
     if value is None or isinstance(value, str | bytes | bool | np.bool_):
-        raise ArgumentError(name, expected, value)
+        raise ArgumentError(name, expected, value, hint=hint)
     try:
         arr = np.asarray(value)
     except (TypeError, ValueError, OverflowError):
-        raise ArgumentError(name, expected, value) from None
+        raise ArgumentError(name, expected, value, hint=hint) from None
     if arr.dtype.kind not in "iuf" or arr.dtype == np.bool_:
-        raise ArgumentError(name, expected, value)
+        raise ArgumentError(name, expected, value, hint=hint)
     if arr.size > max_size:
         raise ArgumentError(name, f"at most {max_size} values", arr)
     try:
         arr = arr.astype(np.float64)
     except OverflowError:  # pragma: no cover - int arrays beyond float range do not exist in NumPy
-        raise ArgumentError(name, expected, value) from None
+        raise ArgumentError(name, expected, value, hint=hint) from None
     ok = np.isfinite(arr) & _inside(arr, lo, hi, lo_open, hi_open)
     if not np.all(ok):
         bad = arr[~ok] if arr.ndim else arr
-        raise ArgumentError(name, expected, float(np.ravel(bad)[0]))
+        raise ArgumentError(name, expected, float(np.ravel(bad)[0]), hint=hint)
     return arr
 
 
@@ -136,7 +145,7 @@ def choice(name: str, value: object, choices: Iterable[object]) -> object:
     options = tuple(choices)
     try:
         ok = value in options
-    except TypeError:  # an unhashable value against a set-like container
+    except (TypeError, ValueError):  # unhashable, or an array whose comparison has no truth value
         ok = False
     if not ok:
         raise ArgumentError(name, "one of " + ", ".join(repr(c) for c in options), value)
@@ -147,8 +156,25 @@ def size(name: str, n: float, limit: int = MAX_SAMPLES, hint: str = "") -> int:
     """The number of elements ``n`` that an argument asks for, as an int, if it is at most ``limit``;
     else an ``ArgumentError`` that says the limit and, in ``hint``, how to get what was wanted
     (for example "raise dt_out or split the run")."""
+    if not isinstance(n, numbers.Real) or isinstance(n, bool):
+        raise ArgumentError(name, f"a number of values <= {limit}", n)
     if not (math.isfinite(n) and 0 <= n <= limit):
         extra = f"; {hint}" if hint else ""
         raise ArgumentError(name, f"at most {limit} values", n,
                             f"{name} asks for {n:.3g} values, more than the limit of {limit}{extra}")
     return int(n)
+
+
+def representable(what: str, result: object, **arguments: object) -> None:
+    """Raise ``ArgumentError`` if a float in ``result`` (a number, an array, or a tuple of them) is
+    NaN or infinite although the ``arguments`` were finite: the result of ``what`` is not
+    representable in float64 for them. The message names every argument and its value."""
+    parts = result if isinstance(result, tuple) else (result,)
+    for part in parts:
+        arr = np.asarray(part)
+        if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
+            names = ", ".join(arguments) or "the arguments"
+            shown = ", ".join(f"{k}={_show(v)}" for k, v in arguments.items())
+            raise ArgumentError(next(iter(arguments), "arguments"), "", result,
+                                f"{what} is not representable in float64 (it overflows) for {shown}; "
+                                f"make {names} smaller in magnitude")
