@@ -79,7 +79,7 @@ def test_closed_orbit_below_minimum_raises():
 
 @pytest.mark.parametrize("theta", [0.0, math.pi, -0.1, 4.0, float("nan")])
 def test_dyn_sys_theta_rejects_bad_theta(theta):
-    with pytest.raises(ValueError, match=r"theta must lie in the open interval \(0, pi\)"):
+    with pytest.raises(ValueError, match=r"theta must be finite real number\(s\) in \(0, 3.14159\)"):
         tt.dyn_sys_theta(EX1, theta, 0.0, 0.0, LAM)
 
 
@@ -213,8 +213,11 @@ def test_omega3_for_lambda_round_trip():
     assert float(tt.jellett(EX1, 0.1, 0.0, w)) == pytest.approx(LAM, rel=1e-14)
     with pytest.raises(ValueError, match=r"cos\(theta0\) > alpha"):
         tt.omega3_for_lambda(EX1, LAM, 1.3)
-    with pytest.raises(ValueError, match="lam must be (a )?finite real number"):
-        tt.omega3_for_lambda(EX1, -1.0, 0.1)
+    # a negative lambda is a top spun the other way: omega3(0) < 0, the same Jellett integral's sign
+    w_neg = tt.omega3_for_lambda(EX1, -LAM, 0.1)
+    assert w_neg < 0 and float(tt.jellett(EX1, 0.1, 0.0, w_neg)) == pytest.approx(-LAM, rel=1e-14)
+    with pytest.raises(ValueError, match="lam must be a finite real number"):
+        tt.omega3_for_lambda(EX1, float("nan"), 0.1)
 
 
 # ------------------------------------------------------------------ figures and widget

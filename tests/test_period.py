@@ -83,11 +83,11 @@ def test_sqrtz2z3_expansion():
 def test_h_functions_reject_bad_arguments():
     with pytest.raises(ValueError, match="w = a/b"):
         tt.h1(0.0, 1.0)
-    with pytest.raises(ValueError, match="z1 must lie"):
+    with pytest.raises(ValueError, match=r"z1 must be finite real number\(s\) in \[-1, 1\]"):
         tt.h2(1.5, 0.0)
     with pytest.raises(ValueError, match="eps"):
         tt.h3(0.0, 0.0, 0.0)
-    with pytest.raises(ValueError, match="z1 must lie in the open"):
+    with pytest.raises(ValueError, match=r"z1 must be finite real number\(s\) in \(-1, 1\)"):
         tt.z2z3_roots(1.0, 0.0, 0.1)
 
 

@@ -35,8 +35,9 @@ from scipy.integrate import solve_ivp
 
 from .dynamics import DenseOutput, SimulationError, Trajectory, simulate
 from .integrals import boundary_values, routh
-from .model import TippeTop, check_finite, check_positive
+from .model import TippeTop, check_top
 from .potential import g_of_z, potential, potential_dz, turning_points, z_min
+from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 
 __all__ = [
     "BAND_ROUNDOFF",
@@ -77,15 +78,21 @@ FIG3_THETA0 = 0.1
 FIG3_T_END = 12.0
 #: omega3(0) of Fig. 3: Example 1's top (plots a, b) and Cohen's (plots c, d), in rad/s.
 FIG3_OMEGA3 = {"example1": 155.0, "cohen": 100.0}
+#: the longest run (s) that simulate_until_inverted, inversion_scan and figure3_runs accept
+T_MAX_LIMIT = 1e4
+#: the most runs one inversion_scan may ask for
+MAX_RUNS = 10_000
 
 
 # --------------------------------------------------------------------------- frozen D, E~
-def _check_theta(theta: ArrayLike) -> FloatArray:
-    theta = np.asarray(theta, dtype=float)
-    bad = ~((theta > 0.0) & (theta < math.pi))
-    if np.any(bad):
-        raise ValueError(f"theta must lie in the open interval (0, pi); got theta={theta[bad].flat[0]!r}")
-    return theta
+def _check_theta(theta: ArrayLike, name: str = "theta") -> FloatArray:
+    return reals(name, theta, 0.0, math.pi, lo_open=True, hi_open=True)
+
+
+def _check_traj(traj: object, name: str = "traj") -> Trajectory:
+    if not isinstance(traj, Trajectory):
+        raise ArgumentError(name, "a Trajectory (a run of tippetop.simulate)", traj)
+    return traj
 
 
 def g_dz(top: TippeTop) -> float:
@@ -95,7 +102,9 @@ def g_dz(top: TippeTop) -> float:
 
 def mett_energy(top: TippeTop, theta: ArrayLike, y: ArrayLike, D: ArrayLike, lam: float) -> FloatArray:
     """E~ = g(cos theta) y^2 + V(cos theta, D, lambda), the integral (METTsection5) of (dyn_sys_theta)."""
+    check_top(top)
     theta = _check_theta(theta)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     z = np.cos(theta)
     return g_of_z(top, z) * np.asarray(y, dtype=float) ** 2 + potential(top, z, D, lam)
 
@@ -105,7 +114,9 @@ def dyn_sys_theta(
 ) -> tuple[FloatArray, FloatArray]:
     """(theta_dot, y_dot) of (dyn_sys_theta) for frozen D and lambda, vectorised:
     theta_dot = y, y_dot = sin(theta) (g'(z) y^2 + V_z(z, D, lambda)) / (2 g(z)), z = cos(theta)."""
+    check_top(top)
     theta = _check_theta(theta)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     y = np.asarray(y, dtype=float)
     z = np.cos(theta)
     ydot = np.sin(theta) * (g_dz(top) * y * y + potential_dz(top, z, D, lam)) / (2.0 * g_of_z(top, z))
@@ -136,10 +147,11 @@ def closed_orbit(
     Starts at the turning angle theta_- = arccos z2 (y = 0), integrates (DOP853) to the second zero
     of y, i.e. one full period, and resamples it at ``n`` equal steps. Raises ``ValueError`` when
     E~ <= V(z_min, D, lambda) (no orbit) or for bad input."""
-    D = check_finite("D", D)
-    E_tilde = check_finite("E_tilde", E_tilde)
-    if not (isinstance(n, int) and n >= 3):
-        raise ValueError(f"n must be an integer >= 3; got n={n!r}")
+    check_top(top)
+    D = real("D", D, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+    E_tilde = real("E_tilde", E_tilde, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+    n = integer("n", n, 3, 10**6)
+    rtol = real("rtol", rtol, 1e-14, 1e-3)
     z1, z2 = turning_points(top, E_tilde, D, lam)
     th_m, th_p = float(np.arccos(z2)), float(np.arccos(z1))
 
@@ -217,7 +229,18 @@ def g_rational_symbolic():
 
 # --------------------------------------------------------------------------- along a run
 def _lam(traj: Trajectory) -> float:
-    return float(traj.jellett[0])
+    """Jellett's lambda of the run at t = 0, with its sign."""
+    return float(_check_traj(traj).jellett[0])
+
+
+def _mirror(traj: Trajectory) -> float:
+    """-1 for a run with lambda < 0 (omega3(0) < 0: a top spun the other way), else +1.
+
+    Such a run is the mirror image of one with lambda > 0: (phi_dot, omega3, nu_y) -> -(phi_dot, omega3,
+    nu_y) takes the equations of motion into themselves and (D, lambda) into (-D, -lambda), and
+    V(z, -D, -lambda) = V(z, D, lambda). The functions of this module evaluate V, z_min and the
+    turning points at (sign D, sign lambda), so they take either sign."""
+    return -1.0 if _lam(traj) < 0 else 1.0
 
 
 #: Round-off allowance for E~ - V(z_min) (relative to the size of V's terms, over sin^2 theta_min):
@@ -229,10 +252,10 @@ def _potential_per_sample(top: TippeTop, z: FloatArray, traj: Trajectory) -> Flo
     """V(z_i, D_i, lambda_i) with the run's own lambda_i at each sample: V - m g R (1 - alpha z) is
     homogeneous of degree 2 in (D, lambda), so it is m g R (1 - alpha z) + s^2 (V(z, D/s, lambda_0)
     - m g R (1 - alpha z)) with s = lambda_i / lambda_0."""
-    lam0 = _lam(traj)
+    lam0, sg = _lam(traj), _mirror(traj)
     s = traj.jellett / lam0
     grav = top.m * top.g * top.R * (1.0 - top.alpha * z)
-    return grav + s * s * (potential(top, z, traj.routh / s, lam0) - grav)
+    return grav + s * s * (potential(top, z, sg * traj.routh / s, sg * lam0) - grav)
 
 
 def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
@@ -243,9 +266,11 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     E~(t) <= V(z_min, D(t), lambda) (the state sits at the bottom of the potential, and round-off or
     the integrator's drift of lambda puts E~ a hair below) both are arccos z_min. Raises
     ``ValueError`` if E~(t) lies below V(z_min, D(t), lambda(t)), with lambda(t) the sample's own,
-    by more than round-off: ``BAND_ROUNDOFF`` times the size of V's terms over sin^2 theta_min."""
-    top, lam = traj.top, _lam(traj)
-    E, D = traj.modified_energy, traj.routh
+    by more than round-off: ``BAND_ROUNDOFF`` times the size of V's terms over sin^2 theta_min.
+    A run with lambda < 0 is evaluated at (-D, -lambda) (the mirror symmetry, see ``_mirror``)."""
+    sg = _mirror(traj)
+    top, lam = traj.top, sg * _lam(traj)
+    E, D = traj.modified_energy, sg * traj.routh
     zm = z_min(top, D, lam)
     # Round-off in E~ - V: relative to the size of the terms of V, and amplified by 1/(1 - z^2) near
     # the poles (1 - z^2 is computed from z = cos theta).
@@ -271,6 +296,7 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
 def band_violation(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None = None) -> float:
     """The largest distance (rad) by which theta(t) leaves the band [theta_-(t), theta_+(t)]
     (<= 0 when theta(t) is inside at every sample)."""
+    _check_traj(traj)
     th_m, th_p = nutational_band(traj) if band is None else band
     return float(np.max(np.maximum(th_m - traj.theta, traj.theta - th_p)))
 
@@ -285,9 +311,11 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
     m g R (1 - alpha z) + s_i^2 (V(z, D_i / s_i, lambda_0) - m g R (1 - alpha z)), s_i = lambda_i/lambda_0.
     With ``lam_per_sample=False`` lambda is its value at t = 0, and the residual also carries the
     integrator's drift of lambda (it is conserved only by the exact flow)."""
+    sg = _mirror(traj)
     top = traj.top
     z = np.cos(_check_theta(traj.theta))
-    V = _potential_per_sample(top, z, traj) if lam_per_sample else potential(top, z, traj.routh, _lam(traj))
+    V = _potential_per_sample(top, z, traj) if lam_per_sample else potential(top, z, sg * traj.routh,
+                                                                              sg * _lam(traj))
     E = g_of_z(top, z) * traj.theta_dot**2 + V
     return (E - traj.modified_energy) / traj.modified_energy
 
@@ -302,13 +330,20 @@ def theta_dot_sign_changes(traj: Trajectory, t_span: tuple[float, float] | None 
 def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None) -> FloatArray:
     """The times of the sign changes of theta_dot (the turning times of theta: maxima and minima),
     located on the run's dense output; consecutive differences are the passing times of Section 5."""
+    _check_traj(traj)
+    if t_span is not None:
+        span = reals("t_span", t_span, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+        if span.shape != (2,) or not span[0] <= span[1]:
+            raise ArgumentError("t_span", "a pair (t0, t1) with t0 <= t1", t_span)
+        t_span = (float(span[0]), float(span[1]))
     return traj.locate("theta_dot", 0.0, 0, t_span)
 
 
 def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
     """A :class:`Trajectory` of the run's states at the times ``t`` (from its dense output), with
     their integrals: for quantities at located times (the band at the turning times, say)."""
-    t = np.atleast_1d(np.asarray(t, dtype=float))
+    _check_traj(traj)
+    t = np.atleast_1d(reals("t", t, float(traj.t[0]), float(traj.t[-1]), hint="t must lie in the run"))
     return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info)
 
 
@@ -329,7 +364,8 @@ def band_crossing(
     located on the dense output (``band``, the sampled band, is not used and may be None).
     1 means the run crosses its instantaneous band exactly, as a frozen orbit would; a window
     without a half-nutation gives (None, None, None, 0)."""
-    edges = np.asarray(edges, dtype=float)
+    _check_traj(traj)
+    edges = reals("edges", edges, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
         raise ValueError(f"edges must be an increasing 1-d array of >= 2 times; got edges={edges!r}")
     z = theta_dot_zeros(traj)
@@ -377,12 +413,13 @@ def _first_up(traj: Trajectory, quantity: str, value: float) -> float | None:
     return float(t[0]) if t.size else None
 
 
-def _first_routh_below(traj: Trajectory, D0: float) -> float:
-    """The first time D(t) <= D0 (t[0] if D(0) <= D0), D = I3 omega3 sqrt(d(cos theta)) evaluated on
-    the dense output: the first sample bracket is scanned at 64 sub-points, then Brent's method."""
+def _first_routh_below(traj: Trajectory, D0: float, sign: float = 1.0) -> float:
+    """The first time sign D(t) <= D0 (t[0] if it holds at t = 0), D = I3 omega3 sqrt(d(cos theta))
+    evaluated on the dense output: the first sample bracket is scanned at 64 sub-points, then Brent's
+    method. ``sign`` = -1 measures a run with lambda < 0 through its mirror image."""
     from scipy.optimize import brentq
 
-    D = traj.routh
+    D = sign * traj.routh
     if D[0] <= D0:
         return float(traj.t[0])
     idx = np.flatnonzero(D <= D0)
@@ -392,27 +429,30 @@ def _first_routh_below(traj: Trajectory, D0: float) -> float:
 
     def f(t):
         y = traj.at(t)
-        return float(routh(top, y[0], y[4])) - D0
+        return sign * float(routh(top, y[0], y[4])) - D0
 
     t_lo, t_hi = float(traj.t[idx[0] - 1]), float(traj.t[idx[0]])
     grid = np.linspace(t_lo, t_hi, 65)
     y = traj.at(grid)
-    g = routh(top, y[0], y[4]) - D0
+    g = sign * routh(top, y[0], y[4]) - D0
     j = int(np.flatnonzero(g <= 0)[0])
     return float(brentq(f, grid[j - 1], grid[j], xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
 
 def _check_margin(margin: float) -> float:
-    margin = check_finite("margin", margin)
-    if not 0.0 < margin < 0.5 * math.pi:
-        raise ValueError(f"margin must lie in the open interval (0, pi/2); got margin={margin!r}")
-    return margin
+    return real("margin", margin, 0.0, 0.5 * math.pi, lo_open=True, hi_open=True, hint="margin is in radians, < pi/2")
 
 
 def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
     """The inversion times of a run (module docstring): t_min, t_D0, t_half, t_inverted.
 
-    Raises ``ValueError`` when the run does not invert, i.e. theta never reaches pi - margin."""
+    Raises ``ValueError`` when the run does not invert, i.e. theta never reaches pi - margin.
+
+    Both signs of lambda: a run with omega3(0) < 0 (lambda < 0) is the mirror image of the run with
+    omega3(0) > 0 and the same theta(t), so t_D0 is the first time -D(t) <= -D0 with D0 that of the
+    mirror's -lambda, and every time equals the mirror run's (``tests/test_validate.py`` checks it
+    to 1e-9 s)."""
+    _check_traj(traj)
     margin = _check_margin(margin)
     t, th = traj.t, traj.theta
     t_inv = _first_up(traj, "theta", math.pi - margin)
@@ -426,8 +466,9 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
     cand_t = np.concatenate([[float(t[0])], t_lows])
     cand_th = np.concatenate([[float(th[0])], th_lows])
     i = int(np.argmin(cand_th))
-    D0 = boundary_values(traj.top, _lam(traj)).D0
-    t_D0 = _first_routh_below(traj, D0)
+    sg = _mirror(traj)
+    D0 = boundary_values(traj.top, sg * _lam(traj)).D0
+    t_D0 = _first_routh_below(traj, D0, sg)
     return InversionTimes(t_min=float(cand_t[i]), theta_min=float(cand_th[i]), t_D0=float(t_D0), t_half=float(t_half),
                           t_inverted=float(t_inv), margin=margin)
 
@@ -457,6 +498,10 @@ def _concat(parts: Sequence[Trajectory]) -> Trajectory:
     return Trajectory.from_states(top, mu, np.concatenate(ts), np.hstack(Ys), info, dense)
 
 
+class NotInverted(ValueError):
+    """The run has not inverted by ``t_max`` (a ``ValueError``, as before)."""
+
+
 def simulate_until_inverted(
     top: TippeTop,
     mu: float,
@@ -475,9 +520,11 @@ def simulate_until_inverted(
 
     Raises ``ValueError`` if it has not inverted by ``t_max``, and :class:`SimulationError` (with
     the run so far joined up) if the top loses contact or the integrator fails."""
+    check_top(top)
     margin = _check_margin(margin)
-    chunk = check_positive("chunk", chunk)
-    t_max = check_positive("t_max", t_max)
+    t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True, hint=f"runs longer than {T_MAX_LIMIT:g} s are not needed: "
+                 "a tippe top inverts within seconds")
+    chunk = real("chunk", chunk, 1e-3, t_max)
     parts: list[Trajectory] = []
     state = {"theta0": theta0, "omega3_0": omega3_0}
     extra = {}
@@ -503,7 +550,7 @@ def simulate_until_inverted(
                      "nu_x0": float(p.nu_x[-1]), "nu_y0": float(p.nu_y[-1])}
     whole = _concat(parts)
     if done_at is None:
-        raise ValueError(
+        raise NotInverted(
             f"the run does not invert by t_max={t_max!r} s: theta reaches at most {float(whole.theta.max())!r} "
             f"< pi - margin = {math.pi - margin!r}"
         )
@@ -512,8 +559,10 @@ def simulate_until_inverted(
 
 def omega3_for_lambda(top: TippeTop, lam: float, theta0: float) -> float:
     """omega3(0) giving Jellett's integral ``lam`` at theta(0) = ``theta0`` with phi_dot(0) = 0:
-    lam = R I3 omega3 (cos theta0 - alpha). Needs cos theta0 > alpha (else lambda <= 0)."""
-    lam = check_positive("lam", lam)
+    lam = R I3 omega3 (cos theta0 - alpha). Needs cos theta0 > alpha (else lambda and omega3 have
+    opposite signs). Either sign of lambda: a negative one gives omega3(0) < 0, a top spun the other way."""
+    check_top(top)
+    lam = real("lam", lam, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     theta0 = float(_check_theta(theta0))
     c = math.cos(theta0) - top.alpha
     if not c > 0:
@@ -527,7 +576,9 @@ def omega3_for_lambda(top: TippeTop, lam: float, theta0: float) -> float:
 @dataclass(frozen=True)
 class InversionRow:
     """One run of a scan: ``mu``, ``omega3_0``, ``lam_ratio`` = lambda/lambda_thres, and either
-    ``times`` (an inverting run) or ``lost_contact_at`` / ``theta_at_loss`` (g_n reached 0 first)."""
+    ``times`` (an inverting run) or ``lost_contact_at`` / ``theta_at_loss`` (the run stopped first:
+    g_n reached 0, or another :class:`SimulationError`). ``outcome`` says which: "inverted",
+    "not inverted by t_max", or the stop reason of the SimulationError (e.g. "contact")."""
 
     mu: float
     omega3_0: float
@@ -535,6 +586,7 @@ class InversionRow:
     times: InversionTimes | None
     lost_contact_at: float | None = None
     theta_at_loss: float | None = None
+    outcome: str = "inverted"
 
 
 def inversion_scan(
@@ -551,8 +603,24 @@ def inversion_scan(
 ) -> list[InversionRow]:
     """Inversion times for each pair (mu, omega3_0) of the broadcast arrays ``mus``, ``omega3_0s``
     (runs by :func:`simulate_until_inverted`). A run whose normal force reaches 0 before it inverts
-    is recorded with the time and theta of the loss of contact instead of times."""
-    mus_b, w_b = np.broadcast_arrays(np.asarray(mus, dtype=float), np.asarray(omega3_0s, dtype=float))
+    is recorded with the time and theta of the loss of contact instead of times (``outcome`` the
+    stop reason); a run that has not inverted by ``t_max`` is recorded with ``outcome`` "not inverted
+    by t_max", and the scan goes on. At most ``MAX_RUNS`` = 10**4 runs; the arguments are checked
+    before the first run. omega3_0 of either sign (see :func:`inversion_times`)."""
+    check_top(top)
+    mus_a = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
+    w_a = reals("omega3_0s", omega3_0s, -1e6, 1e6, max_size=MAX_RUNS)
+    try:
+        mus_b, w_b = np.broadcast_arrays(mus_a, w_a)
+    except ValueError:
+        raise ArgumentError("omega3_0s", f"an array that broadcasts with mus (shape {mus_a.shape})", w_a) from None
+    if mus_b.size > MAX_RUNS:
+        raise ArgumentError("mus", f"at most {MAX_RUNS} runs with omega3_0s", mus_b.size,
+                            f"mus and omega3_0s ask for {mus_b.size} runs, more than MAX_RUNS = {MAX_RUNS}; "
+                            "split the scan")
+    theta0 = float(_check_theta(theta0, "theta0"))
+    margin = _check_margin(margin)
+    t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
     rows = []
     for mu, w in zip(mus_b.ravel(), w_b.ravel(), strict=True):
         lam = top.R * top.I3 * w * (math.cos(theta0) - top.alpha)
@@ -562,7 +630,11 @@ def inversion_scan(
                                          rtol=rtol, atol=atol, dt_out=dt_out)
         except SimulationError as exc:
             th = float(exc.trajectory.theta[-1]) if exc.trajectory is not None else float("nan")
-            rows.append(InversionRow(float(mu), float(w), ratio, None, exc.t, th))
+            reason = getattr(exc.reason, "value", exc.reason)
+            rows.append(InversionRow(float(mu), float(w), ratio, None, exc.t, th, outcome=str(reason)))
+            continue
+        except NotInverted:
+            rows.append(InversionRow(float(mu), float(w), ratio, None, outcome="not inverted by t_max"))
             continue
         rows.append(InversionRow(float(mu), float(w), ratio, inversion_times(tr, margin)))
     return rows
@@ -578,7 +650,7 @@ def figure3_runs(t_end: float = FIG3_T_END) -> tuple[Trajectory, Trajectory]:
     """The two runs of Fig. 3 (quadplot), computed once per ``t_end`` and cached: Example 1's top
     with omega3(0) = 155 rad/s (plots a, b) and Cohen's with omega3(0) = 100 rad/s (plots c, d),
     both with mu = 0.3, theta(0) = 0.1 rad and theta_dot = phi_dot = nu_x = nu_y = 0 at t = 0."""
-    t_end = check_positive("t_end", t_end)
+    t_end = real("t_end", t_end, 0.0, T_MAX_LIMIT, lo_open=True)
     ex1 = simulate(TippeTop.example1(), FIG3_MU, FIG3_THETA0, FIG3_OMEGA3["example1"], t_end)
     coh = simulate(TippeTop.cohen(), FIG3_MU, FIG3_THETA0, FIG3_OMEGA3["cohen"], t_end)
     return ex1, coh

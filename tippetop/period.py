@@ -22,8 +22,9 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.special import elliprf, elliprj
 
 from .integrals import boundary_values, modified_energy, routh
-from .model import TippeTop, check_positive
+from .model import TippeTop, check_top
 from .potential import (
+    MIRROR_HINT,
     a_param,
     b_param,
     beta_param,
@@ -34,6 +35,8 @@ from .potential import (
     turning_points,
     z_min,
 )
+from .validate import MAX_MAGNITUDE, ArgumentError, choice, integer, real, reals
+from .validate import size as bounded_size
 
 __all__ = [
     "DELTA_PROP4",
@@ -79,17 +82,17 @@ def _first(x: FloatArray, mask: FloatArray) -> float:
     return float(np.asarray(x)[mask].flat[0])
 
 
+def _check_lam(lam: object) -> float:
+    """One lambda, 0 < lambda <= 1e50; a negative one is refused with the mirror symmetry as the way out."""
+    return real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True, hint=MIRROR_HINT)
+
+
 def _check_D_window(top: TippeTop, D: ArrayLike, lam: float, what: str) -> FloatArray:
     """D as an array, or ValueError unless D1 < D < D0 everywhere (the hypothesis of Prop. 3)."""
-    D = np.asarray(D, dtype=float)
     bv = boundary_values(top, lam)
-    bad = ~((D > bv.D1) & (D < bv.D0))
-    if np.any(bad):
-        raise ValueError(
-            f"{what} needs D in the open interval (D1, D0) = ({bv.D1!r}, {bv.D0!r}) for lam={lam!r} "
-            f"(Proposition 3); got D={_first(D, bad)!r}"
-        )
-    return D
+    return reals("D", D, bv.D1, bv.D0, lo_open=True, hi_open=True,
+                 hint=f"{what} needs D in the open interval (D1, D0) = ({bv.D1!r}, {bv.D0!r}) for lam={lam!r} "
+                      "(Proposition 3)")
 
 
 def _check_b_positive(top: TippeTop, D: ArrayLike, lam: float, what: str) -> FloatArray:
@@ -105,40 +108,29 @@ def _check_b_positive(top: TippeTop, D: ArrayLike, lam: float, what: str) -> Flo
 
 
 def _check_w(w: ArrayLike) -> FloatArray:
-    w = np.asarray(w, dtype=float)
-    bad = ~(np.abs(w) < 1.0)
-    if np.any(bad):
-        raise ValueError(f"w = a/b must lie in the open interval (-1, 1) (i.e. D1 < D < D0); got w={_first(w, bad)!r}")
-    return w
+    return reals("w", w, -1.0, 1.0, lo_open=True, hi_open=True, hint="w = a/b lies in (-1, 1) exactly when D1 < D < D0")
 
 
 def _check_z1_closed(z1: ArrayLike) -> FloatArray:
-    z1 = np.asarray(z1, dtype=float)
-    bad = ~(np.abs(z1) <= 1.0)
-    if np.any(bad):
-        raise ValueError(f"z1 must lie in the closed interval [-1, 1]; got z1={_first(z1, bad)!r}")
-    return z1
+    return reals("z1", z1, -1.0, 1.0)
 
 
 def _check_z1_open(z1: ArrayLike) -> FloatArray:
-    z1 = np.asarray(z1, dtype=float)
-    bad = ~(np.abs(z1) < 1.0)
-    if np.any(bad):
-        raise ValueError(f"z1 must lie in the open interval (-1, 1); got z1={_first(z1, bad)!r}")
-    return z1
+    return reals("z1", z1, -1.0, 1.0, lo_open=True, hi_open=True)
+
+
+#: the range accepted for eps = 2 beta / b^2 in the functions of (z1, w, eps): 1/eps and eps^2 enter them
+EPS_RANGE = (1e-100, 1e100)
 
 
 def _check_eps(eps: ArrayLike) -> FloatArray:
-    eps = np.asarray(eps, dtype=float)
-    bad = ~((eps > 0) & np.isfinite(eps))
-    if np.any(bad):
-        raise ValueError(f"eps = 2 beta / b^2 must be finite and > 0 (valid range (0, inf)); got eps={_first(eps, bad)!r}")
-    return eps
+    return reals("eps", eps, *EPS_RANGE, hint="eps = 2 beta / b^2 > 0")
 
 
 # --------------------------------------------------------------------------- epsilon and w
 def eps_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """epsilon = 2 beta / b^2, the small parameter of Section 5.1 (epsilon_estimate); needs b > 0."""
+    check_top(top)
     top.require_rational("eps = 2 beta/b^2")
     b = _check_b_positive(top, D, lam, "eps = 2 beta/b^2")
     return 2.0 * beta_param(top) / (b * b)
@@ -146,6 +138,7 @@ def eps_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
 
 def w_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """w = a / b (k2_est3); w in (-1, 1) exactly when D1 < D < D0 (Fig. 2); needs b > 0."""
+    check_top(top)
     top.require_rational("w = a/b")
     b = _check_b_positive(top, D, lam, "w = a/b")
     return a_param(top, D, lam) / b
@@ -240,6 +233,7 @@ def _factor(top: TippeTop) -> float:
 
 def T_max_factor(top: TippeTop) -> float:
     """R I3 gamma (alpha + 1 - gamma), so that T_max = 2 pi T_max_factor / b (Proposition 3, Example 2)."""
+    check_top(top)
     top.require_rational("T_max")
     return _factor(top)
 
@@ -251,6 +245,7 @@ def period_roots(
 
     z1 is the left turning point of :func:`tippetop.turning_points`; z2 and z3 solve (z2z3_equ)
     for that z1. Needs a rational top, b > 0 and w = a/b in (-1, 1) (D1 < D < D0)."""
+    check_top(top)
     top.require_rational("period_roots (z2z3_equ)")
     z1, _ = turning_points(top, E_tilde, D, lam)
     D = np.broadcast_to(np.asarray(D, float), z1.shape)
@@ -313,10 +308,15 @@ def nutation_period(
     + n/3 R_J(0, 1-k^2, 1+n, 1)], n = G1 (z2 - z1)/g(z2); for n = 0 the bracket is K(k^2).
     Needs a rational top and D1 < D < D0.
 
-    Vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lam)."""
-    if method not in ("quadrature", "elliptic"):
-        raise ValueError(f"method must be 'quadrature' or 'elliptic'; got method={method!r}")
-    lam = check_positive("lam", lam)
+    Vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lam). ``nodes`` in
+    [4, 10**5]; the quadrature doubles it up to 9 times, so nodes * 512 * (number of (E~, D) pairs)
+    is bounded by MAX_SAMPLES = 10**7.
+
+    lam > 0: a run with lambda < 0 has the period of its mirror (E~, -D, -lam), since V(z, -D, -lam)
+    = V(z, D, lam) (see :func:`tippetop.potential`)."""
+    check_top(top)
+    choice("method", method, ("quadrature", "elliptic"))
+    lam = _check_lam(lam)
     if method == "elliptic":
         z1, z2, z3 = period_roots(top, E_tilde, D, lam)
         G1 = 0.5 * float(g_of_z(top, -1.0) - g_of_z(top, 1.0))
@@ -326,8 +326,11 @@ def nutation_period(
         bracket = elliprf(0.0, 1.0 - k2, 1.0 + n) + n / 3.0 * elliprj(0.0, 1.0 - k2, 1.0 + n, 1.0)
         mgRa = top.m * top.g * top.R * top.alpha
         return 4.0 * np.sqrt(gz2 / (mgRa * (z2 - z3))) * bracket
-    if int(nodes) < 4:
-        raise ValueError(f"nodes must be an integer >= 4; got nodes={nodes!r}")
+    nodes = integer("nodes", nodes, 4, 10**5)
+    n_pairs = np.broadcast_shapes(np.shape(E_tilde), np.shape(D))
+    bounded_size("nodes", nodes * 512 * max(math.prod(n_pairs), 1),
+                 hint="the quadrature doubles nodes up to 9 times for each (E_tilde, D) pair: lower nodes "
+                      "(8 converges for smooth orbits) or pass fewer pairs at once")
     z1, z2 = turning_points(top, E_tilde, D, lam)
     E, D = np.broadcast_arrays(np.asarray(E_tilde, float), np.asarray(D, float))
     z1, z2 = _polish(top, E, D, lam, z1), _polish(top, E, D, lam, z2)
@@ -373,8 +376,9 @@ def T_max(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     leading factor of the period, vectorised over D.
 
     Raises ``ValueError`` for a non-rational top, lam <= 0, or D outside (D1, D0)."""
+    check_top(top)
     top.require_rational("T_max (Proposition 3)")
-    lam = check_positive("lam", lam)
+    lam = _check_lam(lam)
     D = _check_D_window(top, D, lam, "T_max (Proposition 3)")
     return 2.0 * np.pi * _factor(top) / b_param(top, D, lam)
 
@@ -385,9 +389,10 @@ def T_upp(top: TippeTop, D: ArrayLike, lam: float, *, constant: float = T_UPP_CO
 
     Raises ``ValueError`` for a non-rational top, lam <= 0, D outside (D1, D0), or where the
     hypotheses of Proposition 4 fail: w = a/b outside [-1 + 1e-4, 1 - 1e-4] or eps = 2 beta/b^2 >= 0.9."""
+    check_top(top)
     top.require_rational("T_upp (Proposition 4)")
-    lam = check_positive("lam", lam)
-    constant = check_positive("constant", constant)
+    lam = _check_lam(lam)
+    constant = real("constant", constant, 0.0, 1e6, lo_open=True)
     D = _check_D_window(top, D, lam, "T_upp (Proposition 4)")
     b = b_param(top, D, lam)
     w = a_param(top, D, lam) / b
@@ -462,8 +467,9 @@ def prop4_extrema(
     grid steps around the result to measure ``local_gap``."""
     from scipy.optimize import minimize
 
-    delta = check_positive("delta", delta)
-    eps_max = check_positive("eps_max", eps_max)
+    delta = real("delta", delta, 0.0, 0.5, lo_open=True, hi_open=True)
+    eps_max = real("eps_max", eps_max, 0.0, 1.0, lo_open=True)
+    n = integer("n", n, 2, 900)  # the grid has (n + 80)^2 x 10 points: 9.7e6 at most
     wlo, whi = -1.0 + delta, 1.0 - delta
     tail = 1.0 - delta * np.logspace(0.0, np.log10(0.5 / delta), 40)
     wg = np.unique(np.concatenate([np.linspace(wlo, whi, n), tail, -tail]))
@@ -526,9 +532,10 @@ def smooth_plane_integrals(
     horizontal motion of the centre of mass and without the constant 1/2 I3 omega3^2
     (:func:`tippetop.symbolic.period.smooth_plane_reduction` certifies these along (ddth3)-(dot_om3)
     at mu = 0)."""
-    th = np.asarray(theta, dtype=float)
+    check_top(top)
+    th, thd, phd, w3 = (reals(k, v, -MAX_MAGNITUDE, MAX_MAGNITUDE) for k, v in
+                        (("theta", theta), ("theta_dot", theta_dot), ("phi_dot", phi_dot), ("omega3", omega3)))
     s, c = np.sin(th), np.cos(th)
-    thd, phd, w3 = (np.asarray(v, dtype=float) for v in (theta_dot, phi_dot, omega3))
     E = (0.5 * top.I1 * (thd**2 + phd**2 * s * s) + 0.5 * top.m * top.R**2 * top.alpha**2 * s * s * thd**2
          + top.m * top.g * top.R * (1.0 - top.alpha * c))
     return E, top.I1 * phd * s * s + top.I3 * w3 * c, top.I3 * w3 * np.ones_like(E)
@@ -547,7 +554,9 @@ def smooth_plane_roots(top: TippeTop, E_s: ArrayLike, L_z: ArrayLike, L_3: Array
     the smooth-plane top's analogue of (equz1z2z3): theta nutates between arccos z2 and arccos z1.
 
     Raises ``ValueError`` where P has no two roots in [-1, 1] with P > 0 between them (no nutation)."""
-    E, Lz, L3 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (E_s, L_z, L_3)))
+    check_top(top)
+    E, Lz, L3 = np.broadcast_arrays(*(reals(k, v, -MAX_MAGNITUDE, MAX_MAGNITUDE) for k, v in
+                                      (("E_s", E_s), ("L_z", L_z), ("L_3", L_3))))
     C = _smooth_cubic(top, E, Lz, L3)
     comp = np.zeros(E.shape + (3, 3))
     comp[..., 0, :] = -np.moveaxis(C[1:], 0, -1) / C[0][..., None]
@@ -604,10 +613,13 @@ def gliding_relaxation_rates(top: TippeTop, mu: float, theta: ArrayLike, normal_
     """(gamma_x, gamma_y) in 1/s: the rates at which friction damps the gliding velocity, the
     coefficients of -nu_x in (nu_x3) and of -nu_y in (nu_y3):
     gamma_x = mu g_n (I1 + m R^2 (1 - alpha cos theta)^2) / (m I1),
-    gamma_y = mu g_n (I1 I3 + m R^2 I3 (alpha - cos theta)^2 + m R^2 I1 sin^2 theta) / (m I1 I3)."""
-    th = np.asarray(theta, dtype=float)
+    gamma_y = mu g_n (I1 I3 + m R^2 I3 (alpha - cos theta)^2 + m R^2 I1 sin^2 theta) / (m I1 I3).
+    mu in [0, 1e6], |theta| and normal_force (>= 0) up to 1e50."""
+    check_top(top)
+    mu = real("mu", mu, 0.0, 1e6)
+    th = reals("theta", theta, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     s, c = np.sin(th), np.cos(th)
-    mg = mu * np.asarray(normal_force, dtype=float)
+    mg = mu * reals("normal_force", normal_force, 0.0, MAX_MAGNITUDE)
     m, R, a, I1, I3 = top.m, top.R, top.alpha, top.I1, top.I3
     gx = mg / (m * I1) * (I1 + m * R * R * (1 - a * c) ** 2)
     gy = mg / (m * I1 * I3) * (I1 * I3 + m * R * R * I3 * (a - c) ** 2 + m * R * R * I1 * s * s)
@@ -664,7 +676,10 @@ def theta_maxima(t: ArrayLike, theta_dot: ArrayLike) -> FloatArray:
     """Times of the maxima of theta from samples: theta_dot changes sign from + to -, linearly
     interpolated (for sampled signals without dense output; runs of :func:`tippetop.simulate` use
     :meth:`tippetop.dynamics.Trajectory.extrema`)."""
-    t, v = np.asarray(t, float), np.asarray(theta_dot, float)
+    t = reals("t", t, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+    v = reals("theta_dot", theta_dot, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+    if t.ndim != 1 or t.shape != v.shape:
+        raise ArgumentError("theta_dot", f"a 1-d array of the shape of t, {t.shape}", v)
     i = np.flatnonzero((v[:-1] > 0) & (v[1:] <= 0))
     return t[i] + v[i] * (t[i + 1] - t[i]) / (v[i] - v[i + 1])
 
@@ -704,7 +719,13 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     The maxima of theta are located on the run's dense output when it has one (else interpolated
     between samples); the means of D, E~ (and E_s, L_z, L_3) over each nutation are Gauss-Legendre
     means with ``nodes`` points of the dense output (or of the linearly interpolated samples).
-    ``swing=False`` skips ``E_tilde_swing`` (None then), which needs z_min at every nutation."""
+    ``swing=False`` skips ``E_tilde_swing`` (None then), which needs z_min at every nutation.
+    ``nodes`` in [2, 200].
+
+    A run with lambda < 0 (omega3(0) < 0) is measured through its mirror image: the frozen period and
+    the swing use (-D, -lambda), since V(z, -D, -lambda) = V(z, D, lambda); ``D`` and ``lam`` of the
+    result keep the run's own signs."""
+    nodes = integer("nodes", nodes, 2, 200)
     located = getattr(traj, "dense", None) is not None
     tm = traj.extrema("max")[0] if located else theta_maxima(traj.t, traj.theta_dot)
     if tm.size < 2:
@@ -734,9 +755,11 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
 
     lam = float(np.mean(traj.jellett))
     Dm, Em = mean(D), mean(Et)
+    sign = -1.0 if lam < 0 else 1.0  # the mirror symmetry (D, lam) -> (-D, -lam)
+    Dp, lp = sign * Dm, sign * lam
     swing_v = None
     if swing:
-        swing_v = np.ptp(Et, axis=-1) / (Em - potential(top, z_min(top, Dm, lam), Dm, lam))
-    return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dm, lam),
+        swing_v = np.ptp(Et, axis=-1) / (Em - potential(top, z_min(top, Dp, lp), Dp, lp))
+    return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dp, lp),
                       smooth=_smooth_or_nan(top, mean(Es), mean(Lz), mean(L3)), D=Dm, E_tilde=Em, lam=lam,
                       located=located, E_tilde_swing=swing_v)
