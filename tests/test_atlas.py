@@ -100,12 +100,12 @@ def test_family_top_rational_curve():
     [
         (lambda: run_point("top", 0.3, 155.0), "top must be a TippeTop"),
         (lambda: run_point(EX1, 0.3, math.nan), "omega3_0 must be a finite (real )?number"),
-        (lambda: run_point(EX1, 0.3, 155.0, t_max=0.0), "t_max must be finite and > 0"),
+        (lambda: run_point(EX1, 0.3, 155.0, t_max=0.0), r"t_max must be a finite real number in \(0, 10000\]"),
         (lambda: run_point(EX1, -1.0, 155.0), "mu must be >= 0"),
         (lambda: run_point(EX1, 0.3, 155.0, 3.5), "theta0 must lie in the open interval"),
-        (lambda: run_point(EX1, 0.3, 155.0, margin=2.0), "margin must lie in the open interval"),
+        (lambda: run_point(EX1, 0.3, 155.0, margin=2.0), r"margin must be a finite real number in \(0, 1.5708\)"),
         (lambda: family_top(1.2, 1.0), "alpha must be a finite real number in"),
-        (lambda: family_top(0.3, -1.0), "gamma must be finite and > 0"),
+        (lambda: family_top(0.3, -1.0), r"gamma must be a finite real number in \(0, 2\]"),
     ],
 )
 def test_bad_input(call, match):

@@ -178,7 +178,7 @@ def test_inversion_times_rejects_a_run_that_has_not_inverted(short_run):
 
 @pytest.mark.parametrize("margin", [0.0, -0.1, math.pi / 2, float("nan")])
 def test_bad_margin(short_run, margin):
-    with pytest.raises(ValueError, match="margin must"):
+    with pytest.raises(ValueError, match="margin must be a finite real number"):
         tt.inversion_times(short_run, margin)
 
 

@@ -52,9 +52,10 @@ from tqdm import tqdm
 from .checks import Table
 from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
-from .model import TippeTop, check_finite, check_open_interval, check_positive
-from .oscillation import inversion_times, simulate_until_inverted, theta_dot_zeros
+from .model import TippeTop, check_finite, check_open_interval, check_positive, check_top
+from .oscillation import MAX_RUNS, T_MAX_LIMIT, NotInverted, inversion_times, simulate_until_inverted, theta_dot_zeros
 from .period import DELTA_PROP4, EPS_MAX_PROP4, T_upp, eps_param, w_param
+from .validate import ArgumentError, real, reals
 
 __all__ = [
     "ATLAS_PATH",
@@ -62,6 +63,7 @@ __all__ = [
     "FIELDS",
     "STATUS",
     "Atlas",
+    "check_spec",
     "code_version",
     "compute_atlas",
     "family_top",
@@ -117,7 +119,7 @@ def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_
     I1 = gamma I3. It is rational (Section 3.1) exactly on gamma = (1 + sigma (1 - alpha^2)) / (1 + sigma),
     sigma = 1/``I3_over_mR2`` (gamma = 1 - 5 alpha^2 / 7 for the default, Example 1 at alpha = 0.3)."""
     check_open_interval("alpha", alpha, 0.0, 1.0)
-    gamma = check_positive("gamma", gamma)
+    gamma = real("gamma", gamma, 0.0, 2.0, lo_open=True)
     m, R = check_positive("m", m), check_positive("R", R)
     I3 = check_positive("I3_over_mR2", I3_over_mR2) * m * R * R
     return TippeTop(m=m, R=R, alpha=float(alpha), I1=gamma * I3, I3=I3)
@@ -135,12 +137,16 @@ def _omega3_for(top: TippeTop, lam_ratio: float, theta0: float) -> float:
 
 # --------------------------------------------------------------------------- one run
 def _t_upp_along(traj, lam: float, t0: float, t1: float) -> tuple[float, float]:
-    """(max T_upp over the samples of [t0, t1] where Prop. 4's hypotheses hold, their fraction)."""
+    """(max T_upp over the samples of [t0, t1] where Prop. 4's hypotheses hold, their fraction).
+
+    A run with lambda < 0 is measured as its mirror image, (D, lambda) -> (-D, -lambda)."""
     top = traj.top
     if not top.is_rational:
         return math.nan, 0.0
+    sign = -1.0 if lam < 0 else 1.0
+    lam = sign * lam
     sel = (traj.t >= t0) & (traj.t <= t1)
-    D = traj.routh[sel]
+    D = sign * traj.routh[sel]
     if D.size == 0:
         return math.nan, 0.0
     bv = boundary_values(top, lam)
@@ -170,11 +176,12 @@ def run_point(
     """The measures ``FIELDS`` (module docstring) of one run from theta(0) = ``theta0``,
     omega3(0) = ``omega3_0`` (other velocities 0), as a float array.
 
-    Bad input raises ``ValueError`` (from :func:`tippetop.simulate` and the checks here)."""
-    if not isinstance(top, TippeTop):
-        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule: ValueError
+    Bad input raises ``ValueError`` (from :func:`tippetop.simulate` and the checks here). omega3_0 of
+    either sign: a run with omega3(0) < 0 (lambda < 0) is measured as its mirror image (``lam_ratio``
+    keeps its sign; the times are those of the mirror run, see :func:`tippetop.inversion_times`)."""
+    check_top(top)
     omega3_0 = check_finite("omega3_0", omega3_0)
-    t_max = check_positive("t_max", t_max)
+    t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
     out = np.full(len(FIELDS), np.nan)
     out[_F["lam_ratio"]] = top.R * top.I3 * omega3_0 * (math.cos(theta0) - top.alpha) / top.lambda_thres
     out[_F["upp_coverage"]] = 0.0
@@ -195,9 +202,7 @@ def run_point(
         _measure(traj, margin, out)
         out[_F["status"]] = 5
         return out
-    except ValueError as exc:
-        if "does not invert" not in str(exc):
-            raise
+    except NotInverted:
         traj = simulate(top, mu, theta0, omega3_0, t_max, **kw)  # the whole non-inverting run
         out[_F["status"]] = 1
         out[_F["t_stop"]] = traj.t[-1]
@@ -218,7 +223,7 @@ def _measure(traj, margin: float, out: FloatArray) -> None:
     times = inversion_times(traj, margin)
     zeros = theta_dot_zeros(traj, (times.t_min, times.t_inverted))
     lam = float(traj.jellett[0])
-    t_upp, cover = _t_upp_along(traj, lam, times.t_min, times.t_inverted) if lam > 0 else (math.nan, 0.0)
+    t_upp, cover = _t_upp_along(traj, lam, times.t_min, times.t_inverted) if lam != 0 else (math.nan, 0.0)
     out[_F["t_min"]] = times.t_min
     out[_F["t_inverted"]] = times.t_inverted
     out[_F["T_inv"]] = times.duration
@@ -243,16 +248,28 @@ def sweep(
     array of shape broadcast_shape + (len(FIELDS),), computed in parallel by joblib (``n_jobs`` as in
     joblib; the active ``joblib.parallel_config`` backend is used, e.g. ``backend="dask"`` with a
     ``distributed.Client`` for a Dask cluster, where ``n_jobs=-1`` means every worker thread) with a
-    tqdm progress bar. The runs are independent and deterministic, so every backend gives the same array."""
-    mus = np.asarray(mus, dtype=float)
-    omega3_0s = np.asarray(omega3_0s, dtype=float)
+    tqdm progress bar. The runs are independent and deterministic, so every backend gives the same array.
+    At most ``MAX_RUNS`` = 10**4 runs; every argument is checked before the first run."""
+    mus = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
+    omega3_0s = reals("omega3_0s", omega3_0s, -1e6, 1e6, max_size=MAX_RUNS)
     if isinstance(tops, TippeTop):
         top_arr = np.empty((), dtype=object)
         top_arr[()] = tops
     else:
+        if not isinstance(tops, Sequence) or len(tops) > MAX_RUNS:
+            raise ArgumentError("tops", f"a TippeTop or a sequence of at most {MAX_RUNS} of them", tops)
+        for i, t in enumerate(tops):
+            check_top(t, f"tops[{i}]")
         top_arr = np.empty(len(tops), dtype=object)
         top_arr[:] = list(tops)
-    top_b, mu_b, w_b = np.broadcast_arrays(top_arr, mus, omega3_0s)
+    try:
+        top_b, mu_b, w_b = np.broadcast_arrays(top_arr, mus, omega3_0s)
+    except ValueError:
+        raise ArgumentError("omega3_0s", f"an array broadcasting with tops {top_arr.shape} and mus {mus.shape}",
+                            omega3_0s) from None
+    if mu_b.size > MAX_RUNS:
+        raise ArgumentError("mus", "", mu_b.size, f"tops, mus and omega3_0s ask for {mu_b.size} runs, more than "
+                            f"MAX_RUNS = {MAX_RUNS}; split the sweep")
     shape = mu_b.shape
     jobs = [delayed(run_point)(t, float(m), float(w), theta0, **run_kw)
             for t, m, w in zip(top_b.ravel(), mu_b.ravel(), w_b.ravel(), strict=True)]
@@ -317,9 +334,59 @@ class Atlas:
         return np.where(np.isfinite(t_inv) & np.isfinite(t_upp), (t_inv > 10.0 * t_upp).astype(float), np.nan)
 
 
+def _grid_spec(where: str, value: object, lo: float, hi: float, log: bool) -> None:
+    if not (isinstance(value, Sequence) and len(value) == 3):
+        raise ArgumentError(where, "a list [first, last, count]", value)
+    real(f"{where}[0]", value[0], lo, hi, lo_open=log)
+    real(f"{where}[1]", value[1], lo, hi, lo_open=log)
+    n = value[2]
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 200:
+        raise ArgumentError(f"{where}[2]", "an integer count in [1, 200]", n)
+
+
+def check_spec(spec: object) -> dict:
+    """``spec`` as a plain dict if it has every key of ``DEFAULT_SPEC`` with a valid value, else an
+    ``ArgumentError`` naming the missing keys or the bad entry ("spec['mu_omega']['mu'][0]" ...).
+
+    Ranges: theta0 in (0, 0.5] rad (cos theta0 > 0.6 >= alpha, so lambda > 0 on every grid); t_max in (0, 1e4] s; margin in (0, pi/2); dt_out in [1e-5, 1] s; rtol in
+    [1e-14, 1e-3]; atol in [1e-16, 1e-3]; grids [first, last, count] with count in [1, 200];
+    mu in (0, 1e6]; omega3_0 in (0, 1e6] rad/s; alpha in (0, 1); s in (-1, 1); lam_ratio in (0, 100];
+    family m, R, I3_over_mR2 > 0."""
+    if not isinstance(spec, dict):
+        raise ArgumentError("spec", "a dict like DEFAULT_SPEC", spec)
+    missing = sorted(set(DEFAULT_SPEC) - set(spec))
+    if missing:
+        raise ArgumentError("spec", f"a dict with the keys of DEFAULT_SPEC ({sorted(DEFAULT_SPEC)})", spec,
+                            f"spec is missing the key(s) {missing}; start from DEFAULT_SPEC (copy.deepcopy) and change it")
+    for key, grids in (("mu_omega", ("mu", "omega3_0")), ("alpha_gamma", ("alpha", "s", "mu", "lam_ratio")),
+                       ("rational", ("alpha", "mu", "lam_ratio")), ("family", ("m", "R", "I3_over_mR2"))):
+        sub = spec[key]
+        if not isinstance(sub, dict) or set(grids) - set(sub):
+            raise ArgumentError(f"spec[{key!r}]", f"a dict with the keys {list(grids)}", sub)
+    real("spec['theta0']", spec["theta0"], 0.0, 0.5, lo_open=True)
+    real("spec['t_max']", spec["t_max"], 0.0, T_MAX_LIMIT, lo_open=True)
+    real("spec['margin']", spec["margin"], 0.0, 0.5 * math.pi, lo_open=True, hi_open=True)
+    real("spec['dt_out']", spec["dt_out"], 1e-5, 1.0)
+    real("spec['rtol']", spec["rtol"], 1e-14, 1e-3)
+    real("spec['atol']", spec["atol"], 1e-16, 1e-3)
+    _grid_spec("spec['mu_omega']['mu']", spec["mu_omega"]["mu"], 0.0, 1e6, True)
+    _grid_spec("spec['mu_omega']['omega3_0']", spec["mu_omega"]["omega3_0"], 0.0, 1e6, True)
+    _grid_spec("spec['alpha_gamma']['alpha']", spec["alpha_gamma"]["alpha"], 0.0, 0.6, True)
+    _grid_spec("spec['alpha_gamma']['s']", spec["alpha_gamma"]["s"], -0.999, 0.999, False)
+    _grid_spec("spec['rational']['alpha']", spec["rational"]["alpha"], 0.0, 0.6, True)
+    for key in ("alpha_gamma", "rational"):
+        real(f"spec[{key!r}]['mu']", spec[key]["mu"], 0.0, 1e6)
+        real(f"spec[{key!r}]['lam_ratio']", spec[key]["lam_ratio"], 0.0, 100.0, lo_open=True,
+             hint="lambda = lam_ratio lambda_thres > 0; a top spun the other way is the mirror image of this one")
+    for key in ("m", "R", "I3_over_mR2"):
+        real(f"spec['family'][{key!r}]", spec["family"][key], 1e-6, 1e6)
+    return json.loads(json.dumps(spec))
+
+
 def compute_atlas(spec: dict | None = None, *, n_jobs: int = -1, progress: bool = True) -> Atlas:
-    """Run the three sweeps of ``spec`` (``DEFAULT_SPEC`` if None) and return the :class:`Atlas`."""
-    spec = json.loads(json.dumps(DEFAULT_SPEC if spec is None else spec))
+    """Run the three sweeps of ``spec`` (``DEFAULT_SPEC`` if None, checked by :func:`check_spec`
+    before any run) and return the :class:`Atlas`."""
+    spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     run_kw = {k: spec[k] for k in ("t_max", "margin", "dt_out", "rtol", "atol")}
     theta0 = float(spec["theta0"])
     fam = spec["family"]
@@ -372,13 +439,33 @@ def _load(path: Path) -> Atlas:
                      n_runs=int(z["n_runs"]), source=f"cached in {path.name}", **{k: z[k] for k in _ARRAYS})
 
 
+def _check_path(path: object) -> Path:
+    import os
+
+    if not isinstance(path, str | os.PathLike) or not str(path):
+        raise ArgumentError("path", "a path (str or pathlib.Path) to a .npz file", path)
+    p = Path(path)
+    if p.is_dir() or p.suffix != ".npz":
+        raise ArgumentError("path", "the path of a .npz file (not a directory)", str(path),
+                            hint="e.g. path=Path(dir) / 'atlas.npz'")
+    parent = p.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not (parent.is_dir() and os.access(parent, os.W_OK)):
+        raise ArgumentError("path", "a .npz file in a writable directory", str(path))
+    return p
+
+
 def load_or_compute(path: str | Path | None = None, spec: dict | None = None, *, force: bool = False,
                     n_jobs: int = -1, progress: bool = True) -> Atlas:
     """The atlas of ``spec`` (``DEFAULT_SPEC`` if None): read from ``path`` (``ATLAS_PATH`` if None) when
     that file was made with the same spec, fields and :func:`code_version`, else computed by
-    :func:`compute_atlas` and saved there. ``force=True`` always recomputes."""
-    path = ATLAS_PATH if path is None else Path(path)
-    spec = json.loads(json.dumps(DEFAULT_SPEC if spec is None else spec))
+    :func:`compute_atlas` and saved there. ``force=True`` always recomputes.
+
+    ``path`` (a ``.npz`` file, not a directory, in a writable directory) and ``spec`` are checked
+    before anything is computed."""
+    path = _check_path(ATLAS_PATH if path is None else path)
+    spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     if not force and path.exists():
         try:
             with np.load(path, allow_pickle=False) as z:
