@@ -111,24 +111,24 @@ def test_window_plot_draws_the_library_numbers():
 
 
 def test_bad_values_are_refused():
-    with pytest.raises(ValueError, match=r"alpha must lie in the slider's range \[0\.05, 0\.95\]; got alpha=1\.2"):
+    with pytest.raises(ValueError, match=r"alpha must be a real number in the slider's range \[0\.05, 0\.95\]; got alpha=1\.2"):
         TopExplorer().update(alpha=1.2)  # the slider alone would clip it to 0.95
     with pytest.raises(ValueError, match=r"alpha must be a finite real number in \(0, 1\); got alpha=1\.2"):
         TopExplorer().draw(theta=0.5, alpha=1.2)
-    with pytest.raises(ValueError, match=r"theta must lie in the slider's range .*got theta=nan"):
+    with pytest.raises(ValueError, match=r"theta must be a real number in the slider's range .*got theta=nan"):
         TopExplorer().update(theta=float("nan"))
     low, high = WindowExplorer().slider_range("eps")
     assert low == pytest.approx(1e-3) and high == pytest.approx(10**-0.05)
-    with pytest.raises(ValueError, match=r"eps must lie in the slider's range .*got eps=0\.95"):
+    with pytest.raises(ValueError, match=r"eps must be a real number in the slider's range .*got eps=0\.95"):
         WindowExplorer().update(eps=0.95)
     pe = PotentialExplorer()
-    with pytest.raises(ValueError, match=r"s = \(D0 - D\)/\(D0 - D1\) must lie in \[0, 1\]; got s=1\.5"):
+    with pytest.raises(ValueError, match=r"s must be a finite real number in \[0, 1\]; got s=1\.5; s = \(D0 - D\)/\(D0 - D1\)"):
         pe.draw(s=1.5, lam_ratio=2.0, eps=0.1)
-    with pytest.raises(ValueError, match=r"lam_ratio = lambda/lambda_thres must be >= 1; got lam_ratio=0\.5"):
+    with pytest.raises(ValueError, match=r"lam_ratio must be a finite real number in \[1, 1e\+06\]; got lam_ratio=0\.5; lam_ratio = lambda/lambda_thres"):
         pe.draw(s=0.5, lam_ratio=0.5, eps=0.1)
-    with pytest.raises(ValueError, match=r"eps must lie in the open interval \(0\.0, 1\.0\); got eps=1\.0"):
+    with pytest.raises(ValueError, match=r"eps must be a finite real number in \(0, 1\); got eps=1\.0"):
         pe.draw(s=0.5, lam_ratio=2.0, eps=1.0)
-    with pytest.raises(ValueError, match=r"a must be a finite (real )?number; got a=nan"):
+    with pytest.raises(ValueError, match=r"a must be a finite real number in \[-1e\+50, 1e\+50\]; got a=nan"):
         QExplorer().draw(a=float("nan"), b=0.2)
 
 
@@ -142,9 +142,9 @@ def test_gliding_explorer_compares_with_the_rolling_top():
     ex.update(mu=1000.0)  # strong friction stops the gliding
     assert abs(ex.ratios["gliding"] - 1) < 1e-3
     assert ex.ratios["smooth"] < 0.9  # and the smooth-plane model no longer applies
-    with pytest.raises(ValueError, match=r"mu must be >= 0 \(valid range \[0, inf\)\); got mu=-0\.1"):
+    with pytest.raises(ValueError, match=r"mu must be a finite real number in \[0, 1e\+06\]; got mu=-0\.1"):
         ex.draw(mu=-0.1, theta0=0.1, omega3_0=155.0)
-    with pytest.raises(ValueError, match=r"theta0 must lie in the open interval \(0\.0, 3\.14159"):
+    with pytest.raises(ValueError, match=r"theta0 must be a finite real number in \(0, 3\.14159\)"):
         ex.draw(mu=0.3, theta0=3.2, omega3_0=155.0)
     with pytest.raises(ValueError, match=r"omega3_0 must be"):
         ex.draw(mu=0.3, theta0=0.1, omega3_0=0.0)

@@ -24,9 +24,25 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 
+from ..model import TippeTop, check_top
 from ..plotting import data_summary as _data_summary
+from ..validate import ArgumentError, real, size
 
-__all__ = ["Explorer"]
+__all__ = ["MAX_RUN_SAMPLES", "Explorer", "run_length"]
+
+#: the most output samples one simulating explorer's run may have (t_end / dt_out)
+MAX_RUN_SAMPLES = 100_000
+
+
+def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, float]:
+    """(t_end, dt_out) of a simulating explorer, checked: 0 < t_end <= ``t_end_max`` s,
+    1e-5 <= dt_out <= t_end, and at most ``MAX_RUN_SAMPLES`` = 10**5 samples per run (every slider
+    value is one cached run: ``OscillationExplorer(t_end=1e7)`` asked for 15 GB)."""
+    t_end = real("t_end", t_end, 0.0, t_end_max, lo_open=True)
+    dt_out = real("dt_out", dt_out, 1e-5, t_end)
+    size("t_end", t_end / dt_out, MAX_RUN_SAMPLES, hint="an explorer caches every run it draws: raise dt_out or "
+         "lower t_end, or call tippetop.simulate for one long run")
+    return t_end, dt_out
 
 
 class Explorer:
@@ -39,8 +55,15 @@ class Explorer:
     caption: str = ""
 
     def __init__(self, controls: Mapping[str, ipywidgets.ValueWidget], figsize: tuple[float, float] = (7.0, 4.0),
-                 dpi: int = 100) -> None:
+                 dpi: int = 100, values: Mapping[str, Any] | None = None) -> None:
+        """``values``: the initial control values the caller asked for, checked exactly as
+        :meth:`update` checks them (a slider would clip an out-of-range value and draw another one),
+        before anything is drawn, and then set."""
         self.controls: dict[str, ipywidgets.ValueWidget] = dict(controls)
+        if values:
+            self.check_values(values)
+            for name, value in values.items():
+                self.controls[name].value = value
         self.figure = Figure(figsize=figsize, dpi=dpi, layout="constrained")
         FigureCanvasAgg(self.figure)
         self._image = ipywidgets.Image(format="png", layout=ipywidgets.Layout(max_width="100%"))
@@ -96,14 +119,7 @@ class Explorer:
 
         Unknown names and values outside a slider's range (which the slider would clip without a word)
         raise ``ValueError``; the subclass's :meth:`draw` checks the hypotheses on the values."""
-        unknown = set(values) - set(self.controls)
-        if unknown:
-            raise ValueError(f"unknown control(s) {sorted(unknown)}; valid names are {sorted(self.controls)}")
-        for name, value in values.items():
-            lo, hi = self.slider_range(name)
-            if lo is not None and not (isinstance(value, (int, float)) and lo <= value <= hi):
-                # an ipywidgets slider would clip it silently and draw another value
-                raise ValueError(f"{name} must lie in the slider's range [{lo!r}, {hi!r}]; got {name}={value!r}")
+        self.check_values(values)
         for name, value in values.items():
             control = self.controls[name]
             control.unobserve(self._on_change, names="value")
@@ -114,6 +130,26 @@ class Explorer:
         self.draw(**self.values())
         self._image.value = self.png()
         return self.figure
+
+    def check_values(self, values: Mapping[str, Any]) -> None:
+        """Raise ``ArgumentError`` (a ``ValueError``) for an unknown control name or a value that is
+        not a finite real number in the slider's range (which the slider would clip without a word)."""
+        unknown = set(values) - set(self.controls)
+        if unknown:
+            raise ArgumentError(min(unknown), f"one of the controls {sorted(self.controls)}", values,
+                                f"unknown control(s) {sorted(unknown)}; valid names are {sorted(self.controls)}")
+        for name, value in values.items():
+            lo, hi = self.slider_range(name)
+            if lo is not None:
+                try:
+                    real(name, value, lo, hi)
+                except ArgumentError:
+                    raise ArgumentError(name, f"a real number in the slider's range [{lo!r}, {hi!r}]", value) from None
+
+    @staticmethod
+    def top_or_example1(top: object) -> TippeTop:
+        """``top``, checked to be a :class:`~tippetop.TippeTop`, or Example 1's top for None."""
+        return TippeTop.example1() if top is None else check_top(top)
 
     def slider_range(self, name: str) -> tuple[float | None, float | None]:
         """The (min, max) values of control ``name`` (for a log slider, ``base**min``, ``base**max``),

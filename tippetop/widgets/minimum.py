@@ -12,9 +12,10 @@ import PIL.Image
 import PIL.PngImagePlugin
 from matplotlib.ticker import MaxNLocator
 
-from ..model import TippeTop, check_finite
+from ..model import TippeTop
 from ..plotting import data_summary
 from ..plotting.minimum import WindowsPlot, window_axes
+from ..validate import real
 from . import Explorer
 
 __all__ = ["WindowExplorer"]
@@ -30,15 +31,16 @@ class WindowExplorer(Explorer):
            "to z = +1 at D0, with the eps-intervals near the poles and the D windows of Proposition 2.")
 
     def __init__(self, top: TippeTop | None = None, eps: float = 0.1, C: float = 2.0) -> None:
-        self.top = TippeTop.example1() if top is None else top
+        self.top = self.top_or_example1(top)
         self.top.require_rational("WindowExplorer")
         controls = {
-            "eps": ipywidgets.FloatLogSlider(value=eps, base=10, min=-3, max=-0.05, step=0.05,
+            "eps": ipywidgets.FloatLogSlider(value=0.1, base=10, min=-3, max=-0.05, step=0.05,
                                              description="ε", readout_format=".3f"),
-            "C": ipywidgets.FloatSlider(value=C, min=1.05, max=6.0, step=0.05, description="C = λ/λ_thres"),
+            "C": ipywidgets.FloatSlider(value=2.0, min=1.05, max=6.0, step=0.05, description="C = λ/λ_thres"),
         }
         self._plot: WindowsPlot | None = None
-        super().__init__(controls, figsize=(7.2, 5.0), dpi=90)  # text near body size in the picture
+        # text near body size in the picture
+        super().__init__(controls, figsize=(7.2, 5.0), dpi=90, values={"eps": eps, "C": C})
 
     def draw(self, eps: float, C: float) -> None:
         """Redraw for 0 < ``eps`` < 1 and ``C`` > 1 (the hypotheses of Proposition 2).
@@ -46,9 +48,8 @@ class WindowExplorer(Explorer):
         The figure's artists are made on the first call and moved afterwards
         (:class:`~tippetop.plotting.minimum.WindowsPlot`): at three axes, making them anew on every
         slider move measured about 20 ms of a 75 ms update."""
-        C = check_finite("C", C)
-        if not C > 1.0:
-            raise ValueError(f"C = lambda/lambda_thres must be > 1 (Proposition 2 assumes lambda > lambda_thres); got C={C!r}")
+        C = real("C", C, 1.0, 1e6, lo_open=True,
+                 hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
         if self._plot is None:
             # fixed margins instead of constrained layout: the layout solver was most of the redraw time
             self.figure.set_layout_engine("none")

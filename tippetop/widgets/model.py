@@ -17,12 +17,12 @@ class TopExplorer(Explorer):
     alt = "The tippe top of Fig. 1 drawn at the chosen inclination theta and centre-of-mass offset alpha."
 
     def __init__(self, top: TippeTop | None = None, theta: float = 0.6) -> None:
-        self.top = TippeTop.example1() if top is None else top
+        self.top = self.top_or_example1(top)
         controls = {
-            "theta": ipywidgets.FloatSlider(value=theta, min=0.0, max=3.14159, step=0.01, description="θ (rad)"),
-            "alpha": ipywidgets.FloatSlider(value=self.top.alpha, min=0.05, max=0.95, step=0.01, description="α"),
+            "theta": ipywidgets.FloatSlider(value=0.6, min=0.0, max=3.14159, step=0.01, description="θ (rad)"),
+            "alpha": ipywidgets.FloatSlider(value=0.3, min=0.05, max=0.95, step=0.01, description="α"),
         }
-        super().__init__(controls, figsize=(6.4, 4.6), dpi=100)
+        super().__init__(controls, figsize=(6.4, 4.6), dpi=100, values={"theta": theta, "alpha": self.top.alpha})
 
     def draw(self, theta: float, alpha: float) -> None:
         """Redraw Fig. 1 for inclination ``theta`` in [0, pi] and offset ``alpha`` in (0, 1)."""

@@ -8,10 +8,11 @@ import math
 import ipywidgets
 
 from ..dynamics import SimulationError, Trajectory, simulate
-from ..model import TippeTop, check_finite, check_positive
+from ..model import TippeTop
 from ..oscillation import inversion_times, nutational_band, run_lambda
 from ..plotting.oscillation import draw_band
-from . import Explorer
+from ..validate import ArgumentError, real
+from . import Explorer, run_length
 
 __all__ = ["OscillationExplorer"]
 
@@ -31,38 +32,33 @@ class OscillationExplorer(Explorer):
     def __init__(self, top: TippeTop | None = None, *, mu: float = 0.3, omega3_0: float = 155.0,
                  theta0: float = 0.1, t_end: float = 12.0, dt_out: float = 5e-3,
                  seed: Trajectory | None = None) -> None:
-        self.top = TippeTop.example1() if top is None else top
-        self.t_end = check_positive("t_end", t_end)
-        self.dt_out = check_positive("dt_out", dt_out)
+        self.top = self.top_or_example1(top)
+        self.t_end, self.dt_out = run_length(t_end, dt_out, t_end_max=120.0)
         self._cache: dict[tuple[float, float, float], tuple[Trajectory | None, str]] = {}
         self._bands: dict = {}
         self.last: Trajectory | None = None
         self.message = ""
         if seed is not None:
+            if not isinstance(seed, Trajectory):
+                raise ArgumentError("seed", "None or a Trajectory (a run of tippetop.simulate)", seed)
             if seed.top != self.top:
                 raise ValueError("seed must be a run of the explorer's top")
             key = (round(seed.mu, 12), round(float(seed.omega3[0]), 12), round(float(seed.theta[0]), 12))
             self._cache[key] = (seed, "")
         controls = {
-            "mu": ipywidgets.FloatSlider(value=mu, min=0.05, max=0.6, step=0.05, description="μ"),
-            "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=60.0, max=300.0, step=5.0,
+            "mu": ipywidgets.FloatSlider(value=0.3, min=0.05, max=0.6, step=0.05, description="μ"),
+            "omega3_0": ipywidgets.FloatSlider(value=155.0, min=60.0, max=300.0, step=5.0,
                                                description="ω3(0) rad/s"),
-            "theta0": ipywidgets.FloatSlider(value=theta0, min=0.05, max=1.2, step=0.05, description="θ(0) rad"),
+            "theta0": ipywidgets.FloatSlider(value=0.1, min=0.05, max=1.2, step=0.05, description="θ(0) rad"),
         }
-        super().__init__(controls, figsize=(7.0, 3.6), dpi=90)
+        super().__init__(controls, figsize=(7.0, 3.6), dpi=90, values={"mu": mu, "omega3_0": omega3_0, "theta0": theta0})
 
     def run(self, mu: float, omega3_0: float, theta0: float) -> tuple[Trajectory | None, str]:
         """The (cached) run for these values and a message ('' or why it stopped early)."""
-        mu = check_finite("mu", mu)
-        if mu < 0:
-            raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
-        omega3_0 = check_positive("omega3_0", omega3_0)
-        theta0 = check_finite("theta0", theta0)
-        cmax = math.acos(self.top.alpha)
-        if not 0.0 < theta0 < cmax:
-            raise ValueError(
-                f"theta0 must lie in (0, arccos(alpha)) = (0, {cmax!r}) so that lambda > 0; got theta0={theta0!r}"
-            )
+        mu = real("mu", mu, 0.0, 1e6)
+        omega3_0 = real("omega3_0", omega3_0, 0.0, 1e6, lo_open=True)
+        theta0 = real("theta0", theta0, 0.0, math.acos(self.top.alpha), lo_open=True, hi_open=True,
+                      hint="theta0 < arccos(alpha) so that lambda > 0")
         key = (round(mu, 12), round(omega3_0, 12), round(theta0, 12))
         if key not in self._cache:
             try:

@@ -8,11 +8,12 @@ import ipywidgets
 import numpy as np
 
 from ..dynamics import SimulationError, Trajectory, simulate
-from ..model import TippeTop, check_finite, check_open_interval, check_positive
+from ..model import TippeTop, check_open_interval
 from ..period import run_periods
 from ..plotting.period import draw_gliding_vs_rolling, draw_h_functions
 from ..rolling import RollingTrajectory, simulate_rolling
-from . import Explorer
+from ..validate import real
+from . import Explorer, run_length
 
 __all__ = ["GlidingExplorer", "PeriodExplorer"]
 
@@ -61,11 +62,11 @@ class PeriodExplorer(Explorer):
 
     def __init__(self, eps: float = 0.5, w: float = 0.5) -> None:
         controls = {
-            "eps": ipywidgets.FloatSlider(value=eps, min=0.01, max=0.99, step=0.01, description="ε"),
-            "w": ipywidgets.FloatSlider(value=w, min=-0.9999, max=0.9999, step=0.0001, description="w",
+            "eps": ipywidgets.FloatSlider(value=0.5, min=0.01, max=0.99, step=0.01, description="ε"),
+            "w": ipywidgets.FloatSlider(value=0.5, min=-0.9999, max=0.9999, step=0.0001, description="w",
                                         readout_format=".4f"),
         }
-        super().__init__(controls, figsize=(6.8, 4.2), dpi=80)
+        super().__init__(controls, figsize=(6.8, 4.2), dpi=80, values={"eps": eps, "w": w})
 
     def draw(self, eps: float, w: float) -> None:
         """Redraw for eps in (0, 1) and w in (-1, 1)."""
@@ -94,29 +95,26 @@ class GlidingExplorer(Explorer):
 
     def __init__(self, top: TippeTop | None = None, *, mu: float = 0.3, theta0: float = 0.1, omega3_0: float = 155.0,
                  t_end: float = 0.2, dt_out: float = 2e-4) -> None:
-        self.top = TippeTop.example1() if top is None else top
-        self.t_end = check_positive("t_end", t_end)
-        self.dt_out = check_positive("dt_out", dt_out)
+        self.top = self.top_or_example1(top)
+        self.t_end, self.dt_out = run_length(t_end, dt_out, t_end_max=10.0)
         self._glide: dict[tuple[float, float, float], Trajectory | None] = {}
         self._roll: dict[tuple[float, float], RollingTrajectory | None] = {}
         self.ratios: dict[str, float] = {}
         self._ratios: dict[tuple[int, int], dict[str, float]] = {}
         controls = {
-            "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=-3, max=3, step=0.25, description="μ",
+            "mu": ipywidgets.FloatLogSlider(value=0.3, base=10, min=-3, max=3, step=0.25, description="μ",
                                             readout_format=".3g"),
-            "theta0": ipywidgets.FloatSlider(value=theta0, min=0.05, max=1.2, step=0.05, description="θ(0) rad"),
-            "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=60.0, max=300.0, step=5.0,
+            "theta0": ipywidgets.FloatSlider(value=0.1, min=0.05, max=1.2, step=0.05, description="θ(0) rad"),
+            "omega3_0": ipywidgets.FloatSlider(value=155.0, min=60.0, max=300.0, step=5.0,
                                                description="ω3(0) rad/s"),
         }
-        super().__init__(controls, figsize=(7.0, 3.6), dpi=90)
+        super().__init__(controls, figsize=(7.0, 3.6), dpi=90, values={"mu": mu, "theta0": theta0, "omega3_0": omega3_0})
 
     def runs(self, mu: float, theta0: float, omega3_0: float) -> tuple[Trajectory | None, RollingTrajectory | None]:
         """The (cached) gliding and rolling runs for these values; None for a run that stops at once."""
-        mu = check_finite("mu", mu)
-        if mu < 0:
-            raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
+        mu = real("mu", mu, 0.0, 1e6)
         theta0 = check_open_interval("theta0", theta0, 0.0, math.pi)
-        omega3_0 = check_positive("omega3_0", omega3_0)
+        omega3_0 = real("omega3_0", omega3_0, 0.0, 1e6, lo_open=True)
         key = (round(theta0, 12), round(omega3_0, 12))
         if key not in self._roll:
             try:

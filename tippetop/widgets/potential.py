@@ -6,8 +6,9 @@ from __future__ import annotations
 import ipywidgets
 
 from ..integrals import boundary_values
-from ..model import TippeTop, check_finite, check_open_interval
+from ..model import TippeTop, check_open_interval
 from ..plotting.potential import draw_potential, draw_q
+from ..validate import MAX_MAGNITUDE, real
 from . import Explorer
 
 __all__ = ["PotentialExplorer", "QExplorer"]
@@ -21,25 +22,21 @@ class PotentialExplorer(Explorer):
            "the levels E~0 and E~1 and the eps-neighbourhoods of the poles, for the chosen D and lambda.")
 
     def __init__(self, top: TippeTop | None = None, s: float = 0.5, lam_ratio: float = 2.0, eps: float = 0.1) -> None:
-        self.top = TippeTop.example1() if top is None else top
+        self.top = self.top_or_example1(top)
         controls = {
-            "s": ipywidgets.FloatSlider(value=s, min=0.0, max=1.0, step=0.005, readout_format=".3f",
+            "s": ipywidgets.FloatSlider(value=0.5, min=0.0, max=1.0, step=0.005, readout_format=".3f",
                                         description="(D0−D)/(D0−D1)", style={"description_width": "initial"}),
-            "lam_ratio": ipywidgets.FloatSlider(value=lam_ratio, min=1.0, max=5.0, step=0.05,
+            "lam_ratio": ipywidgets.FloatSlider(value=2.0, min=1.0, max=5.0, step=0.05,
                                                 description="λ/λ_thres", style={"description_width": "initial"}),
-            "eps": ipywidgets.FloatSlider(value=eps, min=0.01, max=0.5, step=0.01, description="ε"),
+            "eps": ipywidgets.FloatSlider(value=0.1, min=0.01, max=0.5, step=0.01, description="ε"),
         }
         self.z_min: float = float("nan")
-        super().__init__(controls, figsize=(6.8, 4.2), dpi=80)
+        super().__init__(controls, figsize=(6.8, 4.2), dpi=80, values={"s": s, "lam_ratio": lam_ratio, "eps": eps})
 
     def draw(self, s: float, lam_ratio: float, eps: float) -> None:
         """Redraw for s in [0, 1], lambda / lambda_thres >= 1 and eps in (0, 1)."""
-        s = check_finite("s", s)
-        if not 0.0 <= s <= 1.0:
-            raise ValueError(f"s = (D0 - D)/(D0 - D1) must lie in [0, 1]; got s={s!r}")
-        lam_ratio = check_finite("lam_ratio", lam_ratio)
-        if lam_ratio < 1.0:
-            raise ValueError(f"lam_ratio = lambda/lambda_thres must be >= 1; got lam_ratio={lam_ratio!r}")
+        s = real("s", s, 0.0, 1.0, hint="s = (D0 - D)/(D0 - D1)")
+        lam_ratio = real("lam_ratio", lam_ratio, 1.0, 1e6, hint="lam_ratio = lambda/lambda_thres")
         eps = check_open_interval("eps", eps, 0.0, 1.0)
         lam = lam_ratio * self.top.lambda_thres
         bv = boundary_values(self.top, lam)
@@ -59,15 +56,15 @@ class QExplorer(Explorer):
 
     def __init__(self, a: float = 0.6, b: float = -0.8) -> None:
         controls = {
-            "a": ipywidgets.FloatSlider(value=a, min=-1.0, max=1.0, step=0.01, description="a"),
-            "b": ipywidgets.FloatSlider(value=b, min=-1.0, max=1.0, step=0.01, description="b"),
+            "a": ipywidgets.FloatSlider(value=0.0, min=-1.0, max=1.0, step=0.01, description="a"),
+            "b": ipywidgets.FloatSlider(value=0.0, min=-1.0, max=1.0, step=0.01, description="b"),
         }
         self.q_min: float = float("nan")
-        super().__init__(controls, figsize=(6.0, 3.6), dpi=80)
+        super().__init__(controls, figsize=(6.0, 3.6), dpi=80, values={"a": a, "b": b})
 
     def draw(self, a: float, b: float) -> None:
         """Redraw q(z) for finite a, b."""
-        a, b = check_finite("a", a), check_finite("b", b)
+        a, b = real("a", a, -MAX_MAGNITUDE, MAX_MAGNITUDE), real("b", b, -MAX_MAGNITUDE, MAX_MAGNITUDE)
         (ax,) = self.fresh_axes()
         self.q_min = draw_q(ax, a, b)
         case = (r"$a = b = 0$: $q \equiv 0$" if a == 0 and b == 0 else r"$a = \pm b$: $q = 2a^2(1 \pm z)^3$"
