@@ -68,9 +68,9 @@ def test_rhs_shapes_and_batch():
 
 
 def test_bad_input():
-    with pytest.raises(ValueError, match=r"theta0 must lie in the open interval \(0, pi\); got theta0=0\.0"):
+    with pytest.raises(ValueError, match=r"theta0 must be a finite real number in \(0, 3\.14159\); got theta0=0\.0"):
         simulate_rolling(TOP, 0.0, 155.0, 1.0)
-    with pytest.raises(ValueError, match=r"omega3_0 must be a finite (real )?number; got omega3_0=nan"):
+    with pytest.raises(ValueError, match=r"omega3_0 must be a finite real number in \[-1e\+06, 1e\+06\]; got omega3_0=nan"):
         simulate_rolling(TOP, 0.1, float("nan"), 1.0)
     with pytest.raises(ValueError, match=r"t_end must be"):
         simulate_rolling(TOP, 0.1, 155.0, -1.0)

@@ -119,13 +119,16 @@ def test_loss_of_contact_raises():
 @pytest.mark.parametrize(
     "kwargs,match",
     [
-        ({"mu": -0.1}, "mu must be >= 0"),
+        ({"mu": -0.1}, r"mu must be a finite real number in \[0, 1e\+06\]"),
         ({"mu": math.nan}, "mu must be a finite"),
-        ({"theta0": 0.0}, "theta0 must lie in the open interval"),
-        ({"theta0": 4.0}, "theta0 must lie in the open interval"),
-        ({"t_end": 0.0}, "t_end must be finite and > 0"),
+        ({"theta0": 0.0}, r"theta0 must be a finite real number in \(0, 3.14159\)"),
+        ({"theta0": 4.0}, r"theta0 must be a finite real number in \(0, 3.14159\)"),
+        ({"t_end": 0.0}, r"t_end must be a finite real number in \(0, 10000\]"),
         ({"omega3_0": math.inf}, "omega3_0 must be a finite"),
-        ({"rtol": -1.0}, "rtol must be finite and > 0"),
+        ({"rtol": -1.0}, r"rtol must be a finite real number in \[1e-14, 0.001\]"),
+        ({"rtol": 0.5}, r"rtol must be a finite real number in \[1e-14, 0.001\]"),
+        ({"dt_out": 1e-7}, r"dt_out must be a finite real number in \[1e-06, 0.1\]"),
+        ({"t_end": 1e4, "dt_out": 1e-3}, r"dt_out asks for 1e\+07 values, more than the limit of 1000000; raise dt_out"),
         ({"top": "example1"}, "top must be a TippeTop"),
     ],
 )

@@ -12,10 +12,14 @@ import html
 from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
 
+from .validate import ArgumentError, real
+
 __all__ = ["Comparison", "Table", "agrees", "printed_tolerance"]
 
 
 def _decimal(printed: str) -> Decimal:
+    if not isinstance(printed, str):
+        raise ArgumentError("printed", "a string with the digits the paper prints, such as '6.88e-6'", printed)
     try:
         d = Decimal(printed.strip().replace("·10^", "e").replace("*10^", "e"))
     except InvalidOperation as exc:
@@ -32,6 +36,7 @@ def printed_tolerance(printed: str) -> float:
 
 def agrees(value: float, printed: str) -> bool:
     """True when ``value`` lies within half a unit in the last place of the number ``printed``."""
+    value = real("value", value)
     return abs(float(value) - float(_decimal(printed))) <= printed_tolerance(printed) * (1 + 1e-12)
 
 

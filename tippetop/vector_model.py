@@ -32,7 +32,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from .dynamics import SimulationError, StopReason, output_times
-from .model import TippeTop, check_finite, check_positive
+from .model import TippeTop, check_top
+from .validate import real, size
 
 __all__ = [
     "VECTOR_STATE_NAMES",
@@ -241,9 +242,7 @@ def simulate_vector(
     runs can be compared sample by sample. Raises :class:`tippetop.SimulationError` if the top loses
     contact (g_n <= 0) or the integrator fails, ``ValueError`` for bad input. The vector form has no
     singularity at theta = 0 or pi."""
-    mu = check_finite("mu", mu)
-    if mu < 0:
-        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
+    mu = real("mu", mu, 0.0, 1e6)
     theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = check_start(
         top, theta0, t_end, dt_out, rtol, atol, omega3_0=omega3_0, theta_dot0=theta_dot0, phi_dot0=phi_dot0,
         nu_x0=nu_x0, nu_y0=nu_y0)
@@ -253,21 +252,25 @@ def simulate_vector(
         lambda t, y, info: VectorTrajectory.from_states(top, mu, t, y, info))
 
 
+#: the most output samples of one vector-form or rolling run (10 floats each)
+MAX_RUN_SAMPLES = 1_000_000
+
+
 def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol: float, atol: float,
                 **rates: float) -> tuple[float, float, float, float, float, list[float]]:
     """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run: ``top`` a
-    TippeTop, 0 < theta0 < pi, t_end, dt_out, rtol, atol > 0, and every named initial rate finite;
-    ``ValueError`` naming the parameter otherwise."""
-    if not isinstance(top, TippeTop):
-        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 (house: bad input -> ValueError)
-    theta0 = check_finite("theta0", theta0)
-    if not 0.0 < theta0 < math.pi:
-        raise ValueError(f"theta0 must lie in the open interval (0, pi); got theta0={theta0!r}")
-    t_end = check_positive("t_end", t_end)
-    dt_out = check_positive("dt_out", dt_out)
-    rtol = check_positive("rtol", rtol)
-    atol = check_positive("atol", atol)
-    return theta0, t_end, dt_out, rtol, atol, [check_finite(n, v) for n, v in rates.items()]
+    TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s, 1e-6 s <= dt_out <= t_end with at most
+    ``MAX_RUN_SAMPLES`` = 10**6 output samples, 1e-14 <= rtol <= 1e-3, 1e-20 <= atol <= 1e-3 (looser
+    tolerances turn round-off into "physics", such as a false loss of contact), and every named
+    initial rate in [-1e6, 1e6]; ``ArgumentError`` (a ``ValueError``) naming the parameter otherwise."""
+    check_top(top)
+    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
+    t_end = real("t_end", t_end, 0.0, 1e4, lo_open=True)
+    dt_out = real("dt_out", dt_out, 1e-6, t_end)
+    size("dt_out", t_end / dt_out, MAX_RUN_SAMPLES, hint="raise dt_out or lower t_end")
+    rtol = real("rtol", rtol, 1e-14, 1e-3)
+    atol = real("atol", atol, 1e-20, 1e-3)
+    return theta0, t_end, dt_out, rtol, atol, [real(n, v, -1e6, 1e6) for n, v in rates.items()]
 
 
 def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray, t_end: float, dt_out: float,
