@@ -1,0 +1,259 @@
+"""The shared argument checks (tippetop.validate) and the concrete defects of issue 15, one plain test
+each (the regression tests): wrong types named, sizes bounded before allocating, widget constructors
+refusing what update() refuses, work validated before it starts, and runs with omega3(0) < 0 (Jellett's
+lambda < 0) handled through the mirror symmetry, which is derived here in SymPy and checked on runs."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import tippetop as tt
+from tippetop import atlas, validate
+from tippetop.validate import ArgumentError
+
+EX1 = tt.TippeTop.example1()
+COHEN = tt.TippeTop.cohen()
+LAM = 2.0 * EX1.lambda_thres
+
+
+# ----------------------------------------------------------------------------- the layer itself
+def test_argument_error_is_both_type_and_value_error():
+    assert issubclass(ArgumentError, TypeError) and issubclass(ArgumentError, ValueError)
+    err = ArgumentError("x", "a finite real number", None)
+    assert str(err) == "x must be a finite real number; got x=None" and err.name == "x"
+
+
+@pytest.mark.parametrize("bad", [None, "1.0", b"1", 1 + 0j, [1.0], (1.0,), np.array([1.0, 2.0]), True, np.bool_(False),
+                                 math.nan, math.inf, -math.inf, 10**400, object()])
+def test_real_refuses_every_non_real_naming_the_argument(bad):
+    with pytest.raises(ArgumentError, match=r"^omega must be a finite real number in \[0, 1\]; got omega="):
+        validate.real("omega", bad, 0.0, 1.0)
+
+
+def test_real_accepts_reals_and_returns_floats():
+    for good, want in [(0, 0.0), (np.float32(0.5), 0.5), (np.array(0.25), 0.25), (np.array([1.0]), 1.0), (1, 1.0)]:
+        out = validate.real("x", good, 0.0, 1.0)
+        assert type(out) is float and out == want
+    with pytest.raises(ArgumentError, match=r"in \(0, 1\); got x=0"):
+        validate.real("x", 0, 0.0, 1.0, lo_open=True, hi_open=True)
+    with pytest.raises(ArgumentError, match=r"; got x=2; use a smaller x$"):
+        validate.real("x", 2, 0.0, 1.0, hint="use a smaller x")
+
+
+def test_reals_names_the_first_bad_element_and_bounds_the_size():
+    with pytest.raises(ArgumentError, match=r"^z must be finite real number\(s\) in \(-1, 1\); got z=1.5$"):
+        validate.reals("z", [0.0, 1.5, 2.0], -1.0, 1.0, lo_open=True, hi_open=True)
+    for bad in (["a"], [1 + 1j], [[1.0], [1.0, 2.0]], None, "0.5"):
+        with pytest.raises(ArgumentError, match=r"^z must be finite real number\(s\)"):
+            validate.reals("z", bad)
+    with pytest.raises(ArgumentError, match=r"^z must be at most 3 values"):
+        validate.reals("z", np.zeros(4), max_size=3)
+    assert validate.reals("z", 0.5).shape == ()
+
+
+def test_integer_choice_size():
+    assert validate.integer("n", np.int64(5), 1, 9) == 5
+    for bad in (5.0, True, "5", None, 0, 10):
+        with pytest.raises(ArgumentError, match=r"^n must be an integer in \[1, 9\]; got n="):
+            validate.integer("n", bad, 1, 9)
+    assert validate.choice("m", "a", ("a", "b")) == "a"
+    for bad in ("c", ["a"], np.array(["a", "b"]), None):
+        with pytest.raises(ArgumentError, match=r"^m must be one of 'a', 'b'; got m="):
+            validate.choice("m", bad, ("a", "b"))
+    assert validate.size("n", 10.0, 10) == 10
+    with pytest.raises(ArgumentError, match=r"^n asks for 11 values, more than the limit of 10; lower n$"):
+        validate.size("n", 11, 10, "lower n")
+    for bad in (math.inf, math.nan, -1, "3"):
+        with pytest.raises(ArgumentError):
+            validate.size("n", bad, 10)
+
+
+def test_representable_names_the_arguments():
+    validate.representable("f", (np.ones(3), 2.0), x=1.0)
+    with pytest.raises(ArgumentError, match=r"^f is not representable in float64 \(it overflows\) for x=1e\+200, y=2; "
+                                            r"make x, y smaller in magnitude$"):
+        validate.representable("f", np.array([1.0, np.inf]), x=1e200, y=2)
+
+
+# ----------------------------------------------------------------------------- issue 15's defects
+def test_wrong_top_is_named_not_an_attribute_error():
+    for call in (lambda: tt.potential("top", 0.1, 1e-4, LAM), lambda: tt.jellett(None, 0.1, 0.0, 155.0),
+                 lambda: tt.delta_minus(1.0, 0.1, LAM), lambda: tt.nutation_period([], 1.0, 1e-4, LAM),
+                 lambda: tt.simulate_vector("x", 0.3, 0.1, 155.0, 0.1), lambda: atlas.run_point(2, 0.3, 155.0)):
+        with pytest.raises(ArgumentError, match=r"^top must be a TippeTop"):
+            call()
+
+
+@pytest.mark.parametrize("bad", [None, "abc", 1 + 2j, [0.1, 0.2j]])
+def test_non_numbers_name_the_argument_not_float_s_message(bad):
+    with pytest.raises(ArgumentError, match=r"^D must be finite real number\(s\)"):
+        tt.potential(EX1, 0.1, bad, LAM)
+    with pytest.raises(ArgumentError, match=r"^m must be a finite real number in \[1e-20, 1e\+20\]"):
+        tt.TippeTop(m=bad, R=0.02, alpha=0.3, I1=1e-6, I3=1e-6)
+
+
+def test_finite_input_that_would_overflow_is_refused():
+    """potential(D=1e200) returned inf and delta_minus(lam=1e300) NaN with only a RuntimeWarning; the
+    magnitudes are bounded by MAX_MAGNITUDE = 1e50 (with the top's parameters in [1e-20, 1e20]) instead."""
+    with pytest.raises(ArgumentError, match=r"^D must be finite real number\(s\) in \[-1e\+50, 1e\+50\]; got D=1e\+200"):
+        tt.potential(EX1, 0.1, 1e200, LAM)
+    with pytest.raises(ArgumentError, match=r"^lam must be finite real number\(s\) in \(.*, 1e\+50\]; got lam=1e\+300"):
+        tt.delta_minus(EX1, 0.1, 1e300)
+    with pytest.raises(ArgumentError, match=r"^eps must be finite real number\(s\) in \[1e-15, 1\)"):
+        tt.delta_minus(EX1, 1e-300, LAM)
+    # the largest accepted values give finite results
+    top = tt.TippeTop(m=1e20, R=1e-20, alpha=0.5, I1=1e-20, I3=1e20, g=1e20)
+    assert np.isfinite(tt.potential(top, 0.999, 1e50, 1e50))
+    assert np.isfinite(tt.delta_minus(EX1, 1e-15, 1e50))
+
+
+def test_sizes_are_bounded_before_allocating():
+    with pytest.raises(ArgumentError, match=r"^nodes must be an integer in \[4, 100000\]; got nodes=1000000000"):
+        tt.nutation_period(EX1, 1.0, 1e-4, LAM, nodes=10**9)
+    with pytest.raises(ArgumentError, match=r"^nodes asks for .* values, more than the limit of 10000000; the quadrature"):
+        tt.nutation_period(EX1, np.ones(1000), 1e-4, LAM, nodes=1000)
+    with pytest.raises(ArgumentError, match=r"^n_D asks for .* more than the limit of 10000000; n_D \* n_z"):
+        tt.convexity_scan(EX1, LAM, n_D=100_000, n_z=1000)
+    with pytest.raises(ArgumentError, match=r"^n asks for .*; lower n or pass fewer D values"):
+        tt.count_minima(EX1, np.zeros(100_000), LAM, n=1000)
+    from tippetop.widgets.oscillation import OscillationExplorer
+
+    with pytest.raises(ArgumentError, match=r"^t_end must be a finite real number in \(0, 120\]; got t_end=10000000\.0"):
+        OscillationExplorer(t_end=1e7)
+    with pytest.raises(ArgumentError, match=r"^t_end asks for 1\.2e\+06 values, more than the limit of 100000; an explorer"):
+        OscillationExplorer(t_end=12.0, dt_out=1e-5)
+
+
+def _explorers():
+    from tippetop.widgets.minimum import WindowExplorer
+    from tippetop.widgets.model import TopExplorer
+    from tippetop.widgets.oscillation import OscillationExplorer
+    from tippetop.widgets.period import GlidingExplorer, PeriodExplorer
+    from tippetop.widgets.potential import PotentialExplorer, QExplorer
+
+    return {PotentialExplorer: {"s": 2.0, "lam_ratio": 0.5, "eps": 0.6}, QExplorer: {"a": 1.5, "b": -2.0},
+            WindowExplorer: {"eps": 0.95, "C": 7.0}, TopExplorer: {"theta": 3.5},
+            PeriodExplorer: {"eps": 0.0, "w": 1.0},
+            OscillationExplorer: {"mu": -1.0, "omega3_0": 400.0, "theta0": 0.0},
+            GlidingExplorer: {"mu": 1e4, "theta0": 2.0, "omega3_0": 10.0}}
+
+
+@pytest.mark.parametrize("name", ["PotentialExplorer", "QExplorer", "WindowExplorer", "TopExplorer", "PeriodExplorer",
+                                  "OscillationExplorer", "GlidingExplorer"])
+def test_widget_constructors_refuse_exactly_as_update_does(name):
+    """Every explorer: each out-of-range constructor value gives the error update() gives for it
+    (PotentialExplorer(s=2.0) drew s = 1, OscillationExplorer(mu=-1.0) drew mu = 0.05, and ten more);
+    NaN and a string too."""
+    cls, bad = next((c, b) for c, b in _explorers().items() if c.__name__ == name)
+    ex = cls()
+    for arg, value in [*bad.items(), *((a, math.nan) for a in bad), *((a, "0.5") for a in bad)]:
+        with pytest.raises(ArgumentError) as from_update:
+            ex.update(**{arg: value})
+        with pytest.raises(ArgumentError) as from_init:
+            cls(**{arg: value})
+        assert str(from_init.value) == str(from_update.value)
+        assert str(from_init.value).startswith(f"{arg} must be a real number in the slider's range")
+
+
+def test_load_or_compute_checks_the_path_before_any_work(monkeypatch, tmp_path):
+    def no_work(*_a, **_k):  # pragma: no cover - reached only if the check is missing
+        raise AssertionError("computed before checking the path")
+
+    monkeypatch.setattr(atlas, "compute_atlas", no_work)
+    for bad in ("/tmp", tmp_path, tmp_path / "atlas.txt", 3, b"atlas.npz", ""):
+        with pytest.raises(ArgumentError, match=r"^path must be"):
+            atlas.load_or_compute(bad)
+    (tmp_path / "file").write_text("not a directory")
+    with pytest.raises(ArgumentError, match=r"^path must be a \.npz file in a writable directory"):
+        atlas.load_or_compute(Path(tmp_path / "file" / "atlas.npz"))
+
+
+def test_compute_atlas_names_missing_keys_and_bad_entries(monkeypatch):
+    monkeypatch.setattr(atlas, "sweep", lambda *a, **k: (_ for _ in ()).throw(AssertionError("ran a sweep")))
+    with pytest.raises(ArgumentError, match=r"spec is missing the key\(s\) \['alpha_gamma', .*'t_max', 'theta0'\]"):
+        atlas.compute_atlas({})
+    spec = atlas.check_spec(atlas.DEFAULT_SPEC)
+    spec["rational"]["lam_ratio"] = -2.0
+    with pytest.raises(ArgumentError, match=r"^spec\['rational'\]\['lam_ratio'\] must be a finite real number in \(0, 100\]"):
+        atlas.compute_atlas(spec)
+    spec = atlas.check_spec(atlas.DEFAULT_SPEC)
+    spec["mu_omega"]["mu"] = [0.05, 1.0, 10**6]
+    with pytest.raises(ArgumentError, match=r"^spec\['mu_omega'\]\['mu'\]\[2\] must be an integer count in \[1, 200\]"):
+        atlas.compute_atlas(spec)
+
+
+def test_inversion_scan_records_a_run_that_does_not_invert_and_goes_on():
+    """omega3(0) = 20 rad/s is below the threshold (lambda < lambda_thres): that run does not invert in
+    2 s; the scan records it and measures the next (it stopped the whole scan before)."""
+    rows = tt.inversion_scan(EX1, 0.3, [20.0, 155.0], t_max=8.0)
+    assert [r.outcome for r in rows] == ["not inverted by t_max", "inverted"]
+    assert rows[0].times is None and rows[1].times.t_inverted > 0
+    with pytest.raises(ArgumentError, match=r"^omega3_0s must be finite real number\(s\)"):
+        tt.inversion_scan(EX1, 0.3, [155.0, math.nan])
+    with pytest.raises(ArgumentError, match=r"^mus must be at most 10000 values"):
+        tt.inversion_scan(EX1, np.full(20_000, 0.3), 155.0)
+
+
+# ----------------------------------------------------------------------------- lambda < 0: the mirror
+def test_potential_is_even_in_D_and_lambda_jointly():
+    """V(z, D, lambda) of (MErTT3), typed from the paper: m g R (1 - alpha z) + (lambda sqrt(d) + R D (alpha - z))^2
+    / (2 I3 R^2 gamma^2 (1 - z^2)) + (R^2 D^2 - sigma lambda^2)/(2 R^2 I1); V(z, -D, -lambda) - V(z, D, lambda)
+    simplifies to 0. So a run with lambda < 0 is the mirror of one with (-D, -lambda): the library's
+    refusal of lam <= 0 (with the hint to pass -D, -lam) loses nothing."""
+    z, D, lam, m, g, R, al, I1, I3 = sp.symbols("z D lambda m g R alpha I_1 I_3", real=True)
+    gam, sig = I1 / I3, m * R**2 / I3
+    d = gam + sig * (al - z) ** 2 + sig * gam * (1 - z**2)
+
+    def V(D_, lam_):
+        return (m * g * R * (1 - al * z) + (lam_ * sp.sqrt(d) + R * D_ * (al - z)) ** 2 / (2 * I3 * R**2 * gam**2 * (1 - z**2))
+                + (R**2 * D_**2 - sig * lam_**2) / (2 * R**2 * I1))
+
+    assert sp.simplify(V(-D, -lam) - V(D, lam)) == 0
+    # and the library's V is the paper's at a point (an independent evaluation, not the same code path)
+    vals = {m: EX1.m, g: EX1.g, R: EX1.R, al: EX1.alpha, I1: EX1.I1, I3: EX1.I3, z: 0.3, D: 1e-4, lam: LAM}
+    assert float(tt.potential(EX1, 0.3, 1e-4, LAM)) == pytest.approx(float(V(D, lam).subs(vals)), rel=1e-13)
+    with pytest.raises(ArgumentError, match=r"pass \(-D, -lam\): V\(z, -D, -lam\) = V\(z, D, lam\)"):
+        tt.potential(EX1, 0.3, -1e-4, -LAM)
+
+
+@pytest.fixture(scope="module")
+def mirrored_runs():
+    """Example 1 at omega3(0) = +155 and -155 rad/s (a top spun the other way), mu = 0.3, theta(0) = 0.1."""
+    return (tt.simulate_until_inverted(EX1, 0.3, 0.1, 155.0), tt.simulate_until_inverted(EX1, 0.3, 0.1, -155.0))
+
+
+def test_a_run_with_negative_lambda_is_the_mirror_image(mirrored_runs):
+    a, b = mirrored_runs
+    assert float(b.jellett[0]) < 0 < float(a.jellett[0])
+    assert np.max(np.abs(a.theta - b.theta)) <= 1e-9
+    assert np.max(np.abs(a.omega3 + b.omega3)) <= 1e-9 * np.max(np.abs(a.omega3))
+    assert np.max(np.abs(a.routh + b.routh)) <= 1e-9 * np.max(np.abs(a.routh))
+
+
+def test_every_tool_measures_both_signs_alike(mirrored_runs):
+    """inversion_times, atlas.run_point, nutational_band, the METT residuals and run_periods refused the
+    mirror run (lam must be > 0, about an argument never passed); now they give the mirror's values."""
+    a, b = mirrored_runs
+    ia, ib = tt.inversion_times(a), tt.inversion_times(b)
+    for f in ("t_min", "t_D0", "t_half", "t_inverted"):
+        assert abs(getattr(ia, f) - getattr(ib, f)) <= 1e-9, f
+    ra, rb = atlas.run_point(EX1, 0.3, 155.0), atlas.run_point(EX1, 0.3, -155.0)
+    lam_ratio = atlas.FIELDS.index("lam_ratio")
+    assert rb[lam_ratio] == pytest.approx(-ra[lam_ratio], rel=1e-12) and ra[lam_ratio] > 1
+    others = [i for i in range(len(atlas.FIELDS)) if i != lam_ratio]
+    np.testing.assert_allclose(rb[others], ra[others], rtol=0, atol=1e-9)
+    assert ra[atlas.FIELDS.index("status")] == 0  # the mirror inverted too (status 0 for both, compared above)
+    for x, y in zip(tt.nutational_band(a), tt.nutational_band(b), strict=True):
+        assert np.max(np.abs(x - y)) <= 1e-9
+    assert np.max(np.abs(tt.relative_mett_residual(b))) < 1e-10
+    assert np.max(np.abs(tt.relative_mett_residual(a) - tt.relative_mett_residual(b))) <= 1e-12
+    assert np.max(np.abs(tt.mett_residual(a) - tt.mett_residual(b))) <= 1e-12 * float(np.max(a.modified_energy))
+    pa, pb = tt.run_periods(a), tt.run_periods(b)
+    np.testing.assert_allclose(pb.frozen, pa.frozen, rtol=1e-9, equal_nan=True)
+    assert pb.lam == pytest.approx(-pa.lam, rel=1e-12)
+    assert tt.run_lambda(b) == pytest.approx(-tt.run_lambda(a), rel=1e-12)
