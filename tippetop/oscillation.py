@@ -363,7 +363,8 @@ def band_crossing(
     |theta(t_{j+1}) - theta(t_j)| / (theta_+(t_j) - theta_-(t_j)), t_j the zeros of theta_dot, all
     located on the dense output (``band``, the sampled band, is not used and may be None).
     1 means the run crosses its instantaneous band exactly, as a frozen orbit would; a window
-    without a half-nutation gives (None, None, None, 0)."""
+    without a half-nutation gives (None, None, None, 0). Half-nutations starting where the band has
+    zero width (theta at the potential's minimum, e.g. after the inversion) are not counted."""
     _check_traj(traj)
     edges = reals("edges", edges, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
@@ -371,10 +372,12 @@ def band_crossing(
     z = theta_dot_zeros(traj)
     at = states_at(traj, z)
     lo, hi = nutational_band(at) if band is None else band_at(traj, band, z)
-    frac = np.abs(np.diff(at.theta)) / (hi - lo)[:-1]
+    width = (hi - lo)[:-1]
+    has_band = width > 0  # the band has no width where the state sits at the potential's minimum
+    frac = np.abs(np.diff(at.theta)) / np.where(has_band, width, 1.0)
     out = []
     for a, b in pairwise(edges):
-        sel = (z[:-1] >= a) & (z[:-1] < b)
+        sel = (z[:-1] >= a) & (z[:-1] < b) & has_band
         f = frac[sel]
         out.append((float(np.median(f)), float(f.min()), float(f.max()), int(f.size)) if f.size else
                    (None, None, None, 0))
@@ -524,7 +527,7 @@ def simulate_until_inverted(
     margin = _check_margin(margin)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True, hint=f"runs longer than {T_MAX_LIMIT:g} s are not needed: "
                  "a tippe top inverts within seconds")
-    chunk = real("chunk", chunk, 1e-3, t_max)
+    chunk = real("chunk", chunk, 1e-3, T_MAX_LIMIT)
     parts: list[Trajectory] = []
     state = {"theta0": theta0, "omega3_0": omega3_0}
     extra = {}
