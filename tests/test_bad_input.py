@@ -113,6 +113,11 @@ def _widget_classes():
             OscillationExplorer]
 
 
+#: the checks themselves: their message names the caller's argument ``name``, not their own parameters;
+#: tests/test_validate.py and tests/test_mutants_model.py test them
+CHECKERS = {"check_finite", "check_open_interval", "check_positive", "check_top"}
+
+
 def public_callables() -> dict[str, object]:
     """name -> callable: the functions of the modules' ``__all__`` that take arguments, TippeTop, the
     widget classes, and :func:`tippetop.simulate` (whose checks are another engineer's, see below)."""
@@ -120,7 +125,8 @@ def public_callables() -> dict[str, object]:
     for mod in MODULES:
         for name in mod.__all__:
             obj = getattr(mod, name)
-            if inspect.isfunction(obj) and getattr(obj, "__module__", "").startswith("tippetop") and _params(obj):
+            if (inspect.isfunction(obj) and getattr(obj, "__module__", "").startswith("tippetop") and _params(obj)
+                    and name not in CHECKERS):
                 out.setdefault(name, obj)
     out["TippeTop"] = tt.TippeTop
     for cls in _widget_classes():
@@ -235,10 +241,21 @@ def run_case(name: str, kwargs: dict, bad_names: list[str], timeout: float = 20.
     return verdict
 
 
+class Arg(tuple):
+    """(kind, value) of a drawn argument, shown short in Hypothesis' report (a run's repr is pages)."""
+
+    def __repr__(self) -> str:
+        kind, value = self
+        text = repr(value)
+        return f"{kind}:{text if len(text) < 60 else type(value).__name__}"
+
+
 def _strategy(name: str, p: inspect.Parameter):
     valid = _valid(name, p)
     bad = BAD_OBJECTS if p.name in OBJECTS or name in ("compare_runs",) and p.name in ("a", "b") else BAD_NUMBERS
-    return st.one_of(st.just(("valid", valid)), st.sampled_from(bad).map(lambda v: ("bad", v)))
+    if p.default is None:  # None means the default there, a valid value
+        bad = [b for b in bad if b is not None]
+    return st.one_of(st.just(Arg(("valid", valid))), st.sampled_from(bad).map(lambda v: Arg(("bad", v))))
 
 
 def _is_same(a, b) -> bool:

@@ -67,9 +67,9 @@ def _check_top(top: TippeTop, what: str) -> None:
     top.require_rational(what)
 
 
-def _check_eps(eps: ArrayLike) -> FloatArray:
+def _check_eps(eps: ArrayLike, name: str = "eps") -> FloatArray:
     """eps in [EPS_MIN, 1) (Proposition 2, 'small eps')."""
-    return reals("eps", eps, EPS_MIN, 1.0, hi_open=True)
+    return reals(name, eps, EPS_MIN, 1.0, hi_open=True)
 
 
 def _check_lam(top: TippeTop, lam: ArrayLike) -> FloatArray:
@@ -335,8 +335,8 @@ def proposition2_numbers(top: TippeTop, lam: float, eps: float = 0.1, eps_tight:
     """Example 1's quantities (main_example): D1, D0, delta_-, the D1 window, delta_+, the D0 window
     at ``eps``, and the D1 window at ``eps_tight``."""
     _check_top(top, "proposition2_numbers")
-    lam = float(_check_lam(top, lam))
-    eps, eps_tight = float(_check_eps(eps)), float(_check_eps(eps_tight))
+    lam = float(_check_lam(top, real("lam", lam)))
+    eps, eps_tight = float(_check_eps(real("eps", eps))), float(_check_eps(real("eps_tight", eps_tight), "eps_tight"))
     bv = boundary_values(top, lam)
     return Proposition2Numbers(
         lam=float(lam), C=float(lam) / top.lambda_thres, D1=bv.D1, D0=bv.D0, eps=float(eps),

@@ -97,6 +97,7 @@ def _check_traj(traj: object, name: str = "traj") -> Trajectory:
 
 def g_dz(top: TippeTop) -> float:
     """g'(z) = -I3 sigma alpha, the (constant) derivative of g(z) of (MErTT3) used in (dyn_sys_theta)."""
+    check_top(top)
     return -top.I3 * top.sigma * top.alpha
 
 
@@ -297,6 +298,10 @@ def band_violation(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None 
     """The largest distance (rad) by which theta(t) leaves the band [theta_-(t), theta_+(t)]
     (<= 0 when theta(t) is inside at every sample)."""
     _check_traj(traj)
+    if band is not None:
+        if not (isinstance(band, tuple | list) and len(band) == 2):
+            raise ArgumentError("band", "None or the pair (theta_minus, theta_plus) of nutational_band", band)
+        band = tuple(reals("band", b_, -MAX_MAGNITUDE, MAX_MAGNITUDE) for b_ in band)
     th_m, th_p = nutational_band(traj) if band is None else band
     return float(np.max(np.maximum(th_m - traj.theta, traj.theta - th_p)))
 
@@ -566,7 +571,7 @@ def omega3_for_lambda(top: TippeTop, lam: float, theta0: float) -> float:
     opposite signs). Either sign of lambda: a negative one gives omega3(0) < 0, a top spun the other way."""
     check_top(top)
     lam = real("lam", lam, -MAX_MAGNITUDE, MAX_MAGNITUDE)
-    theta0 = float(_check_theta(theta0))
+    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
     c = math.cos(theta0) - top.alpha
     if not c > 0:
         raise ValueError(
@@ -621,7 +626,7 @@ def inversion_scan(
         raise ArgumentError("mus", f"at most {MAX_RUNS} runs with omega3_0s", mus_b.size,
                             f"mus and omega3_0s ask for {mus_b.size} runs, more than MAX_RUNS = {MAX_RUNS}; "
                             "split the scan")
-    theta0 = float(_check_theta(theta0, "theta0"))
+    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
     margin = _check_margin(margin)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
     rows = []

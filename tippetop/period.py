@@ -726,6 +726,8 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     the swing use (-D, -lambda), since V(z, -D, -lambda) = V(z, D, lambda); ``D`` and ``lam`` of the
     result keep the run's own signs."""
     nodes = integer("nodes", nodes, 2, 200)
+    if not all(hasattr(traj, k) for k in ("t", "theta", "theta_dot", "phi_dot", "omega3", "routh", "jellett", "top")):
+        raise ArgumentError("traj", "a run (a Trajectory or RollingTrajectory)", traj)
     located = getattr(traj, "dense", None) is not None
     tm = traj.extrema("max")[0] if located else theta_maxima(traj.t, traj.theta_dot)
     if tm.size < 2:

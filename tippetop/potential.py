@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from .dynamics import Trajectory, rhs
 from .integrals import boundary_values, d_of_z
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, integer, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 from .validate import size as bounded_size
 
 __all__ = [
@@ -456,10 +456,16 @@ def upright_curvature_D0(top: TippeTop) -> float:
     return float(N1 * (N1 / 2 - N2))
 
 
+def _check_run(traj: object) -> None:
+    if not isinstance(traj, Trajectory):
+        raise ArgumentError("traj", "a Trajectory (a run of tippetop.simulate)", traj)
+
+
 def mett_residual(traj: Trajectory) -> FloatArray:
     """E~(t) - g(cos theta) theta_dot^2 - V(cos theta, D(t), lambda(t)) along a run (the METT of Section 3),
     each sample with its own D(t) = routh and lambda(t) = jellett. A run with lambda < 0 (omega3(0) < 0)
     is evaluated through the mirror symmetry V(z, -D, -lambda) = V(z, D, lambda) (see :func:`potential`)."""
+    _check_run(traj)
     z = np.cos(traj.theta)
     top = traj.top
     s = np.where(traj.jellett < 0, -1.0, 1.0)
@@ -471,6 +477,7 @@ def printed_rates(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     """The right-hand sides the paper prints for d/dt D and d/dt E~ (Section 3), along a run:
     gamma m R sin(theta)/sqrt(d(cos theta)) (phi_dot nu_x + nu_y') and m v_A'.(omega x a), with nu_x',
     nu_y' from (nu_x3), (nu_y3) and v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat."""
+    _check_run(traj)
     top = traj.top
     Y = traj.state
     rates = np.array([rhs(top, traj.mu, Y[:, i])[0] for i in range(Y.shape[1])]).T
@@ -506,6 +513,7 @@ def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = N
     rates or for the given ``rates`` (dD/dt, dE~/dt) arrays (e.g. a deliberately wrong formula)."""
     from scipy.integrate import cumulative_simpson
 
+    _check_run(traj)
     t = traj.t
     if t.size < 9:
         raise ValueError(f"rate_check needs at least 9 samples; got {t.size}")

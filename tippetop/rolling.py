@@ -27,7 +27,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .integrals import modified_energy, routh
-from .model import TippeTop
+from .model import TippeTop, check_top
+from .validate import MAX_MAGNITUDE, reals
 from .vector_model import check_start, euler_from_vector_state, integrate_until_contact_lost, vector_state_from_euler
 
 __all__ = ["RollingTrajectory", "rolling_rhs", "simulate_rolling"]
@@ -68,7 +69,8 @@ def _rhs(top: TippeTop, y):
 def rolling_rhs(top: TippeTop, y: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """d/dt (3-hat, omega) of the rolling top (module docstring) and its normal force g_n, for a state
     ``y`` of shape (6,) or (6, n) (3-hat, then omega). Returns shapes (6, ...) and (...)."""
-    y = np.asarray(y, dtype=float)
+    check_top(top)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (6,) or y.ndim > 2:
         raise ValueError(f"y must have shape (6,) or (6, n) (3-hat, then omega); got y.shape={y.shape}")
     dy, g_n = _rhs(top, tuple(y))

@@ -33,7 +33,7 @@ from scipy.integrate import solve_ivp
 
 from .dynamics import SimulationError, StopReason, output_times
 from .model import TippeTop, check_top
-from .validate import real, size
+from .validate import MAX_MAGNITUDE, ArgumentError, real, reals, size
 
 __all__ = [
     "VECTOR_STATE_NAMES",
@@ -88,7 +88,9 @@ def vector_rhs(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, Floa
     condition, for a state ``y`` of shape (10,) or (10, n) ordered as ``VECTOR_STATE_NAMES``.
 
     Returns ``(dy/dt, g_n)`` with shapes (10, ...) and (...)."""
-    y = np.asarray(y, dtype=float)
+    check_top(top)
+    mu = real("mu", mu, 0.0, 1e6)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (10,):
         raise ValueError(f"y must have shape (10,) or (10, n) (the order of VECTOR_STATE_NAMES); got y.shape={y.shape}")
     dy, gn = _rhs(top, float(mu), tuple(y))
@@ -109,8 +111,15 @@ def vector_state_from_euler(
 
     Uses omega = -phi_dot sin(theta) 1 + theta_dot 2 + omega3 3 and v_A = nu_x x-hat + nu_y y-hat
     (Section 2), r_dot = v_A - (omega x a) horizontal; the planar position r is set to 0."""
-    th, ph, thd, phd, w3, nx, ny = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                                         (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y)))
+    check_top(top)
+    names = ("theta", "phi", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y")
+    values = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y)
+    arrays = [reals(k, v, -MAX_MAGNITUDE, MAX_MAGNITUDE) for k, v in zip(names, values, strict=True)]
+    try:
+        th, ph, thd, phd, w3, nx, ny = np.broadcast_arrays(*arrays)
+    except ValueError:
+        raise ArgumentError("theta", "arrays that broadcast against each other (theta, phi, ..., nu_y)",
+                            [a.shape for a in arrays]) from None
     st, ct, sp_, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
     xh = np.array([cp, sp_, np.zeros_like(th)])
     yh = np.array([-sp_, cp, np.zeros_like(th)])
@@ -132,7 +141,8 @@ def euler_from_vector_state(top: TippeTop, y: ArrayLike) -> dict[str, FloatArray
     + m g s_z, and ``axis_norm_error`` = |3-hat| - 1.
 
     phi and phi_dot are undefined where sin(theta) = 0; such a state raises ``ValueError``."""
-    y = np.asarray(y, dtype=float)
+    check_top(top)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (10,):
         raise ValueError(f"y must have shape (10,) or (10, n); got y.shape={y.shape}")
     e3, w, r_dot = y[0:3], y[3:6], y[8:10]
@@ -332,6 +342,9 @@ def compare_runs(a, b) -> RunComparison:
     :class:`VectorTrajectory` each) sampled at the same times: a :class:`RunComparison`.
 
     Raises ``ValueError`` if the sample times differ."""
+    for name, run in (("a", a), ("b", b)):
+        if not all(hasattr(run, k) for k in ("t", "theta", "omega3", "jellett", "top")):
+            raise ArgumentError(name, "a run (a Trajectory or VectorTrajectory)", run)
     if a.t.shape != b.t.shape or not np.allclose(a.t, b.t, rtol=0, atol=1e-12):
         raise ValueError(f"runs a and b must be sampled at the same times; got {a.t.size} and {b.t.size} samples "
                          f"ending at {a.t[-1]!r} and {b.t[-1]!r}")
