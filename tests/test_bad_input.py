@@ -154,9 +154,26 @@ def _valid(name: str, p: inspect.Parameter):
 
 CALLABLES = public_callables()
 
-#: known failures that come from tippetop.dynamics (simulate), for the engineer rewriting it:
-#: (callable, argument) -> what happens
-KNOWN_DYNAMICS = {}
+#: callables whose property test has known failures from tippetop.dynamics (none at these examples;
+#: the concrete cases are in test_simulate_known_defects)
+KNOWN_DYNAMICS: dict[str, str] = {}
+
+#: what tippetop.simulate (tippetop/dynamics.py, being rewritten by another engineer) does with these
+#: arguments today: (argument, value, what happens); each is an xfail until dynamics wires in validate
+SIMULATE_DEFECTS = [
+    ("t_end", 1e9, "MemoryError: asks NumPy for 7.3 TiB of sample indices"),
+    ("t_end", 1e300, "ValueError 'Maximum allowed size exceeded', not naming t_end"),
+    ("dt_out", 1e-15, "MemoryError: asks for 7.1 PiB"),
+    ("dt_out", 1e-300, "ValueError 'Maximum allowed size exceeded', not naming dt_out"),
+    ("atol", 1e10, "ArgumentError naming phi_dot (from integrals, |phi_dot| = 2.9e80 > 1e50), not atol"),
+    ("omega3_0", 1e300, "ArgumentError naming omega3 (from integrals), not omega3_0"),
+    ("theta_dot0", 1e300, "ArgumentError naming theta_dot (from integrals), not theta_dot0"),
+    ("phi_dot0", 1e300, "ArgumentError naming phi_dot (from integrals), not phi_dot0"),
+    ("nu_y0", 1e300, "ArgumentError naming nu_y (from integrals), not nu_y0"),
+]
+#: runs that report physics for round-off (issue 15): a SimulationError 'loss of contact' at once
+SIMULATE_FALSE_PHYSICS = [({"rtol": 0.5, "atol": 1.0}, "loss of contact at t = 0.052 s"),
+                          ({"omega3_0": 1e16}, "loss of contact at t = 2.5e-13 s")]
 
 
 # ----------------------------------------------------------------------------- running one case
@@ -324,3 +341,24 @@ def test_memory_limit_and_timeout_are_enforced():
         assert verdict == "fail" and "timeout" in detail
     finally:
         del CALLABLES["_alloc"], CALLABLES["_sleep"]
+
+
+@pytest.mark.parametrize(("arg", "value", "what"), SIMULATE_DEFECTS)
+def test_simulate_known_defects(arg, value, what):
+    """The bad-input cases of tippetop.simulate that fail today (listed for the dynamics rewrite)."""
+    kwargs = {"top": EX1, "mu": 0.3, "theta0": 0.1, "omega3_0": 155.0, "t_end": 1.0, arg: value}
+    verdict, detail = run_case("simulate", kwargs, [arg])
+    if verdict != "ok":
+        pytest.xfail(f"dynamics.py: simulate({arg}={value!r}): {what} [{detail[:120]}]")
+
+
+@pytest.mark.parametrize(("kwargs", "what"), SIMULATE_FALSE_PHYSICS)
+def test_simulate_does_not_report_round_off_as_physics(kwargs, what):
+    """rtol = 0.5 or omega3(0) = 1e16 should be refused, not reported as a loss of contact."""
+    args = {"top": EX1, "mu": 0.3, "theta0": 0.1, "omega3_0": 155.0, "t_end": 1.0} | kwargs
+    try:
+        simulate(**args)
+    except SimulationError as exc:
+        pytest.xfail(f"dynamics.py: simulate({kwargs}) reports {what}: {exc}")
+    except (TypeError, ValueError) as exc:
+        assert any(k in str(exc) for k in kwargs)

@@ -250,9 +250,9 @@ def test_explorer_reruns_and_validates(short_run):
     assert e.last is not None and e.last.t[-1] == pytest.approx(1.0)
     e.update(mu=0.5)
     assert e.last.mu == 0.5
-    with pytest.raises(ValueError, match="theta0 must lie in"):
+    with pytest.raises(ValueError, match=r"theta0 must be a finite real number in \(0, 1.2661\); got theta0=1.3; theta0 < arccos\(alpha\)"):
         e.draw(mu=0.3, omega3_0=155.0, theta0=1.3)
-    with pytest.raises(ValueError, match="mu must be >= 0"):
+    with pytest.raises(ValueError, match=r"mu must be a finite real number in \[0, 1e\+06\]"):
         e.draw(mu=-0.1, omega3_0=155.0, theta0=0.1)
     with pytest.raises(ValueError, match="unknown control"):
         e.update(lam=1.0)

@@ -52,8 +52,17 @@ from tqdm import tqdm
 from .checks import Table
 from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
-from .model import TippeTop, check_finite, check_open_interval, check_positive, check_top
-from .oscillation import MAX_RUNS, T_MAX_LIMIT, NotInverted, inversion_times, simulate_until_inverted, theta_dot_zeros
+from .model import TippeTop, check_open_interval, check_positive, check_top
+from .oscillation import (
+    MAX_RUNS,
+    T_MAX_LIMIT,
+    NotInverted,
+    check_run_settings,
+    check_start_values,
+    inversion_times,
+    simulate_until_inverted,
+    theta_dot_zeros,
+)
 from .period import DELTA_PROP4, EPS_MAX_PROP4, T_upp, eps_param, w_param
 from .validate import ArgumentError, real, reals
 
@@ -180,8 +189,9 @@ def run_point(
     either sign: a run with omega3(0) < 0 (lambda < 0) is measured as its mirror image (``lam_ratio``
     keeps its sign; the times are those of the mirror run, see :func:`tippetop.inversion_times`)."""
     check_top(top)
-    omega3_0 = check_finite("omega3_0", omega3_0)
+    mu, theta0, omega3_0 = check_start_values(mu, theta0, omega3_0)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
+    dt_out, rtol, atol = check_run_settings(t_max, dt_out, rtol, atol)  # a non-inverting run is rerun whole
     out = np.full(len(FIELDS), np.nan)
     out[_F["lam_ratio"]] = top.R * top.I3 * omega3_0 * (math.cos(theta0) - top.alpha) / top.lambda_thres
     out[_F["upp_coverage"]] = 0.0

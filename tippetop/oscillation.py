@@ -37,7 +37,7 @@ from .dynamics import DenseOutput, SimulationError, Trajectory, simulate
 from .integrals import boundary_values, routh
 from .model import TippeTop, check_top
 from .potential import g_of_z, potential, potential_dz, turning_points, z_min
-from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals, size
 
 __all__ = [
     "BAND_ROUNDOFF",
@@ -506,6 +506,28 @@ def _concat(parts: Sequence[Trajectory]) -> Trajectory:
     return Trajectory.from_states(top, mu, np.concatenate(ts), np.hstack(Ys), info, dense)
 
 
+#: the ranges of the integrator settings that the run functions of this module and of the atlas accept
+#: (as :func:`tippetop.simulate_vector`): looser tolerances turn round-off into "physics" (a false loss of
+#: contact at rtol = 0.5), and dt_out bounds the output to MAX_RUN_SAMPLES samples
+RTOL_RANGE, ATOL_RANGE, DT_OUT_RANGE = (100 * np.finfo(float).eps, 1e-3), (1e-20, 1e-3), (1e-6, 1.0)
+MAX_RUN_SAMPLES = 1_000_000
+
+
+def check_run_settings(t_end: float, dt_out: object, rtol: object, atol: object) -> tuple[float, float, float]:
+    """(dt_out, rtol, atol) checked for a run of ``t_end`` seconds: dt_out in [1e-6, 1] s with at most
+    ``MAX_RUN_SAMPLES`` = 10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine epsilons, as simulate), atol in [1e-20, 1e-3]."""
+    dt_out = real("dt_out", dt_out, *DT_OUT_RANGE)
+    size("dt_out", t_end / dt_out, MAX_RUN_SAMPLES, hint="raise dt_out or shorten the run")
+    return dt_out, real("rtol", rtol, *RTOL_RANGE), real("atol", atol, *ATOL_RANGE)
+
+
+def check_start_values(mu: object, theta0: object, omega3_0: object) -> tuple[float, float, float]:
+    """(mu, theta0, omega3_0) checked: mu in [0, 1e6], theta0 in (0, pi), |omega3_0| <= 1e6 rad/s (either
+    sign; beyond 1e6 rad/s the integrator's round-off is reported as a loss of contact)."""
+    return (real("mu", mu, 0.0, 1e6), real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True),
+            real("omega3_0", omega3_0, -1e6, 1e6))
+
+
 class NotInverted(ValueError):
     """The run has not inverted by ``t_max`` (a ``ValueError``, as before)."""
 
@@ -533,6 +555,8 @@ def simulate_until_inverted(
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True, hint=f"runs longer than {T_MAX_LIMIT:g} s are not needed: "
                  "a tippe top inverts within seconds")
     chunk = real("chunk", chunk, 1e-3, T_MAX_LIMIT)
+    mu, theta0, omega3_0 = check_start_values(mu, theta0, omega3_0)
+    dt_out, rtol, atol = check_run_settings(min(chunk, t_max), dt_out, rtol, atol)
     parts: list[Trajectory] = []
     state = {"theta0": theta0, "omega3_0": omega3_0}
     extra = {}
@@ -629,6 +653,7 @@ def inversion_scan(
     theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
     margin = _check_margin(margin)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
+    dt_out, rtol, atol = check_run_settings(min(2.0, t_max), dt_out, rtol, atol)
     rows = []
     for mu, w in zip(mus_b.ravel(), w_b.ravel(), strict=True):
         lam = top.R * top.I3 * w * (math.cos(theta0) - top.alpha)
