@@ -311,7 +311,7 @@ def _property(name: str):
     params = _params(fn)
     strategies = st.fixed_dictionaries({p.name: _strategy(name, p) for p in params})
 
-    @settings(max_examples=3 if name in SLOW else 6, deadline=None, derandomize=True, database=None,
+    @settings(max_examples=4 if name in SLOW else 16, deadline=None, derandomize=True, database=None,
               phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
     @given(drawn=strategies)
     def check(drawn):

@@ -52,7 +52,7 @@ from tqdm import tqdm
 from .checks import Table
 from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
-from .model import TippeTop, check_open_interval, check_positive, check_top
+from .model import TippeTop, check_open_interval, check_top
 from .oscillation import (
     MAX_RUNS,
     T_MAX_LIMIT,
@@ -126,11 +126,13 @@ def code_version() -> str:
 def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_over_mR2: float = 0.4) -> TippeTop:
     """The top of the (alpha, gamma) atlas: mass ``m``, radius ``R``, I3 = ``I3_over_mR2`` m R^2,
     I1 = gamma I3. It is rational (Section 3.1) exactly on gamma = (1 + sigma (1 - alpha^2)) / (1 + sigma),
-    sigma = 1/``I3_over_mR2`` (gamma = 1 - 5 alpha^2 / 7 for the default, Example 1 at alpha = 0.3)."""
-    check_open_interval("alpha", alpha, 0.0, 1.0)
-    gamma = real("gamma", gamma, 0.0, 2.0, lo_open=True)
-    m, R = check_positive("m", m), check_positive("R", R)
-    I3 = check_positive("I3_over_mR2", I3_over_mR2) * m * R * R
+    sigma = 1/``I3_over_mR2`` (gamma = 1 - 5 alpha^2 / 7 for the default, Example 1 at alpha = 0.3).
+    Ranges: alpha in (0, 1), gamma in [1e-3, 2], m in [1e-4, 1e4] kg, R in [1e-4, 100] m,
+    I3_over_mR2 in [0.01, 1]."""
+    alpha = check_open_interval("alpha", alpha, 0.0, 1.0)
+    gamma = real("gamma", gamma, 1e-3, 2.0)
+    m, R = real("m", m, 1e-4, 1e4), real("R", R, 1e-4, 1e2)
+    I3 = real("I3_over_mR2", I3_over_mR2, 1e-2, 1.0) * m * R * R
     return TippeTop(m=m, R=R, alpha=float(alpha), I1=gamma * I3, I3=I3)
 
 

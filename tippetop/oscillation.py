@@ -89,6 +89,17 @@ def _check_theta(theta: ArrayLike, name: str = "theta") -> FloatArray:
     return reals(name, theta, 0.0, math.pi, lo_open=True, hi_open=True)
 
 
+def _z_of_theta(theta: FloatArray) -> FloatArray:
+    """z = cos(theta), refusing a theta so close to a pole that cos(theta) rounds to +-1 (within ~1.1e-8
+    rad of 0 or pi), where V(z, D, lambda) is not defined."""
+    z = np.cos(theta)
+    if np.any(np.abs(z) >= 1.0):
+        bad = np.ravel(theta)[np.ravel(np.abs(z) >= 1.0)][0]
+        raise ArgumentError("theta", "in (0, pi) and at least ~1.1e-8 rad from the poles (cos(theta) = +-1 "
+                            "in float64 there)", float(bad))
+    return z
+
+
 def _check_traj(traj: object, name: str = "traj") -> Trajectory:
     if not isinstance(traj, Trajectory):
         raise ArgumentError(name, "a Trajectory (a run of tippetop.simulate)", traj)
@@ -106,7 +117,7 @@ def mett_energy(top: TippeTop, theta: ArrayLike, y: ArrayLike, D: ArrayLike, lam
     check_top(top)
     theta = _check_theta(theta)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
-    z = np.cos(theta)
+    z = _z_of_theta(theta)
     return g_of_z(top, z) * np.asarray(y, dtype=float) ** 2 + potential(top, z, D, lam)
 
 
@@ -119,7 +130,7 @@ def dyn_sys_theta(
     theta = _check_theta(theta)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     y = np.asarray(y, dtype=float)
-    z = np.cos(theta)
+    z = _z_of_theta(theta)
     ydot = np.sin(theta) * (g_dz(top) * y * y + potential_dz(top, z, D, lam)) / (2.0 * g_of_z(top, z))
     return np.broadcast_to(y, ydot.shape).copy(), ydot
 

@@ -521,6 +521,12 @@ def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = N
     if not np.allclose(h, h[0], rtol=1e-9, atol=0):
         raise ValueError("rate_check needs uniformly sampled times (simulate with t_end a multiple of dt_out)")
     h0 = float(h[0])
+    if rates is not None:
+        if not (isinstance(rates, tuple | list) and len(rates) == 2):
+            raise ArgumentError("rates", "None or a pair (dD/dt, dE~/dt) of arrays of the run's length", rates)
+        rates = tuple(reals("rates", r, -MAX_MAGNITUDE, MAX_MAGNITUDE) for r in rates)
+        if any(r.shape != t.shape for r in rates):
+            raise ArgumentError("rates", f"a pair of arrays of shape {t.shape}", [r.shape for r in rates])
     dD, dE = printed_rates(traj) if rates is None else rates
 
     def d5(y):
