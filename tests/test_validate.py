@@ -257,3 +257,19 @@ def test_every_tool_measures_both_signs_alike(mirrored_runs):
     np.testing.assert_allclose(pb.frozen, pa.frozen, rtol=1e-9, equal_nan=True)
     assert pb.lam == pytest.approx(-pa.lam, rel=1e-12)
     assert tt.run_lambda(b) == pytest.approx(-tt.run_lambda(a), rel=1e-12)
+
+
+# ----------------------------------------------------------------------------- the table
+def test_accepts_table_covers_every_public_callable_and_matches_the_code():
+    """CONTRIBUTING.md's "What each function accepts" lists every public callable and each of its
+    arguments, and is what the checks say today (regenerate with ``python tests/accepts_table.py``)."""
+    import accepts_table
+
+    shown = accepts_table.current()
+    assert shown, "CONTRIBUTING.md has no generated accepts-table"
+    for name, fn in accepts_table.tbi.CALLABLES.items():
+        row = next((line for line in shown.splitlines() if line.startswith(f"| `{name}` |")), None)
+        assert row is not None, f"{name} is missing from the table"
+        for p in accepts_table.tbi._params(fn):
+            assert f"`{p.name}`:" in row, f"{name}: argument {p.name} is missing from the table"
+    assert shown == accepts_table.table(), "the table differs from the checks: run python tests/accepts_table.py"

@@ -64,7 +64,7 @@ from .oscillation import (
     theta_dot_zeros,
 )
 from .period import DELTA_PROP4, EPS_MAX_PROP4, T_upp, eps_param, w_param
-from .validate import ArgumentError, real, reals
+from .validate import ArgumentError, integer, real, reals
 
 __all__ = [
     "ATLAS_PATH",
@@ -262,6 +262,7 @@ def sweep(
     ``distributed.Client`` for a Dask cluster, where ``n_jobs=-1`` means every worker thread) with a
     tqdm progress bar. The runs are independent and deterministic, so every backend gives the same array.
     At most ``MAX_RUNS`` = 10**4 runs; every argument is checked before the first run."""
+    _check_n_jobs(n_jobs)
     mus = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
     omega3_0s = reals("omega3_0s", omega3_0s, -1e6, 1e6, max_size=MAX_RUNS)
     if isinstance(tops, TippeTop):
@@ -346,6 +347,14 @@ class Atlas:
         return np.where(np.isfinite(t_inv) & np.isfinite(t_upp), (t_inv > 10.0 * t_upp).astype(float), np.nan)
 
 
+def _check_n_jobs(n_jobs: object) -> int:
+    """joblib's n_jobs: a nonzero integer in [-1024, 1024] (-1: every core)."""
+    n = integer("n_jobs", n_jobs, -1024, 1024)
+    if n == 0:
+        raise ArgumentError("n_jobs", "a nonzero integer in [-1024, 1024] (-1: every core)", n_jobs)
+    return n
+
+
 def _grid_spec(where: str, value: object, lo: float, hi: float, log: bool) -> None:
     if not (isinstance(value, Sequence) and len(value) == 3):
         raise ArgumentError(where, "a list [first, last, count]", value)
@@ -399,6 +408,7 @@ def compute_atlas(spec: dict | None = None, *, n_jobs: int = -1, progress: bool 
     """Run the three sweeps of ``spec`` (``DEFAULT_SPEC`` if None, checked by :func:`check_spec`
     before any run) and return the :class:`Atlas`."""
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
+    _check_n_jobs(n_jobs)
     run_kw = {k: spec[k] for k in ("t_max", "margin", "dt_out", "rtol", "atol")}
     theta0 = float(spec["theta0"])
     fam = spec["family"]
@@ -478,6 +488,7 @@ def load_or_compute(path: str | Path | None = None, spec: dict | None = None, *,
     before anything is computed."""
     path = _check_path(ATLAS_PATH if path is None else path)
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
+    _check_n_jobs(n_jobs)
     if not force and path.exists():
         try:
             with np.load(path, allow_pickle=False) as z:
