@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 import multiprocessing as mp
 import re
-import resource
 import sys
 from pathlib import Path
 
@@ -44,8 +43,7 @@ SIZE_LIMITS = {
 
 
 def _probe_child(conn, fn, kwargs):
-    limit = tbi._vm_bytes() + 3 * 1024**3
-    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    tbi._sandbox()
     try:
         fn(**kwargs)
     except BaseException as exc:  # noqa: BLE001 - the message is the datum

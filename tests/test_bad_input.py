@@ -74,6 +74,7 @@ VALID = {
     "name": "x", "lo": 0.0, "hi": 1.0,
     "path": Path(tempfile.mkdtemp(prefix="tippetop-bad-input-")) / "atlas.npz", "seed": None, "s": 0.5, "lam_ratio": 2.0, "dense": True, "friction": "viscous",
 }
+SANDBOX_ATLAS = Path(tempfile.mkdtemp(prefix="tippetop-bad-input-")) / "default-atlas.npz"
 #: per-callable valid values where a name means something else there
 OVERRIDES = {
     "vector_rhs": {"y": Y10}, "euler_from_vector_state": {"y": Y10}, "rolling_rhs": {"y": Y10[:6]},
@@ -203,9 +204,18 @@ def _names(message: str, names: list[str]) -> bool:
     return any(re.search(rf"(?<![A-Za-z0-9_]){re.escape(n)}(?![A-Za-z0-9_])", message) for n in names)
 
 
-def _child(conn, fn, kwargs, bad_names, name):
+def _sandbox() -> None:
+    """In the child: the memory limit, and the atlas's default path pointed away from the book's
+    ``book/_data/atlas.npz`` (a call with ``path=None`` and a tiny spec would overwrite it)."""
     limit = _vm_bytes() + 3 * 1024**3
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    import tippetop.atlas as atlas_module
+
+    atlas_module.ATLAS_PATH = SANDBOX_ATLAS
+
+
+def _child(conn, fn, kwargs, bad_names, name):
+    _sandbox()
     warnings.simplefilter("error", RuntimeWarning)
     try:
         result = fn(**kwargs)
@@ -362,3 +372,12 @@ def test_simulate_does_not_report_round_off_as_physics(kwargs, what):
         pytest.xfail(f"dynamics.py: simulate({kwargs}) reports {what}: {exc}")
     except (TypeError, ValueError) as exc:
         assert any(k in str(exc) for k in kwargs)
+
+
+ATLAS_FILE = Path(tt.atlas.ATLAS_PATH)
+ATLAS_BYTES = ATLAS_FILE.read_bytes() if ATLAS_FILE.exists() else None
+
+
+def test_the_books_atlas_is_untouched():
+    """No case of this file wrote the book's cached atlas (last in the file, so it runs after them)."""
+    assert (ATLAS_FILE.read_bytes() if ATLAS_FILE.exists() else None) == ATLAS_BYTES
