@@ -119,8 +119,13 @@ def test_sizes_are_bounded_before_allocating():
         tt.nutation_period(EX1, np.ones(1000), 1e-4, LAM, nodes=1000)
     with pytest.raises(ArgumentError, match=r"^n_D asks for .* more than the limit of 10000000; n_D \* n_z"):
         tt.convexity_scan(EX1, LAM, n_D=100_000, n_z=1000)
-    with pytest.raises(ArgumentError, match=r"^n asks for .*; lower n or pass fewer D values"):
-        tt.count_minima(EX1, np.zeros(100_000), LAM, n=1000)
+    # count_minima works in blocks of D instead (the oscillation chapter passes a whole run's D(t)):
+    # 3000 D values x 1026 grid points are three blocks, and each value is counted as on its own
+    bv = tt.boundary_values(EX1, LAM)
+    D = np.linspace(bv.D1, bv.D0, 3002)[1:-1]
+    blocks = tt.count_minima(EX1, D, LAM, n=1024)
+    assert blocks.shape == D.shape and np.all(blocks == 1)  # Proposition 1: one minimum for a rational top
+    assert [int(tt.count_minima(EX1, d, LAM, n=1024)) for d in D[::97]] == list(blocks[::97])
     from tippetop.widgets.oscillation import OscillationExplorer
 
     with pytest.raises(ArgumentError, match=r"^t_end must be a finite real number in \(0, 120\]; got t_end=10000000\.0"):

@@ -343,16 +343,20 @@ def _theta_grid(n: int) -> FloatArray:
 def count_minima(top: TippeTop, D: ArrayLike, lam: float, n: int = 1024) -> NDArray[np.int_]:
     """The number of local minima of V(., D, lambda) on (-1, 1): sign changes from - to + of
     (1 - z^2)^2 dV/dz on ``n`` points z = cos(theta), theta uniform in (0, pi), with the pole
-    values -2 N(-1)^2 and 2 N(1)^2 added at the ends. Vectorised over D (one lambda);
-    n in [8, 10**6] and n times the number of D values at most MAX_SAMPLES = 10**7."""
+    values -2 N(-1)^2 and 2 N(1)^2 added at the ends. Vectorised over D (one lambda), in blocks of
+    D of at most 2**20 grid values each, so memory stays bounded (about 50 MB) for any number of D
+    values (at most MAX_SAMPLES = 10**7); n in [8, 10**6]."""
     check_top(top)
     D, lam = _check_D(D), _check_lam1(lam)
     n = integer("n", n, 8, 10**6)
-    bounded_size("n", n * max(D.size, 1), hint="lower n or pass fewer D values at once")
     z = np.concatenate([[-1.0], _theta_grid(n), [1.0]])
-    h = _h(top, z, D[..., None], lam)
-    up = (h[..., :-1] < 0) & (h[..., 1:] >= 0)
-    return np.sum(up, axis=-1)
+    flat = D.reshape(-1)
+    out = np.empty(flat.shape, dtype=np.int_)
+    block = max(1, 2**20 // (n + 2))
+    for i in range(0, flat.size, block):
+        h = _h(top, z, flat[i:i + block, None], lam)
+        out[i:i + block] = np.sum((h[:, :-1] < 0) & (h[:, 1:] >= 0), axis=-1)
+    return out.reshape(D.shape)
 
 
 @dataclass(frozen=True)
@@ -456,8 +460,13 @@ def upright_curvature_D0(top: TippeTop) -> float:
     return float(N1 * (N1 / 2 - N2))
 
 
-def _check_run(traj: object) -> None:
-    if not isinstance(traj, Trajectory):
+_RUN_FIELDS = ("top", "mu", "t", "theta", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y", "state", "routh",
+               "jellett", "modified_energy")
+
+
+def _check_run(traj: object, needs: tuple[str, ...] = _RUN_FIELDS) -> None:
+    """A run: a :class:`Trajectory`, or any object with the fields ``needs`` (tests pass stand-ins)."""
+    if not all(hasattr(traj, k) for k in needs):
         raise ArgumentError("traj", "a Trajectory (a run of tippetop.simulate)", traj)
 
 
@@ -513,7 +522,7 @@ def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = N
     rates or for the given ``rates`` (dD/dt, dE~/dt) arrays (e.g. a deliberately wrong formula)."""
     from scipy.integrate import cumulative_simpson
 
-    _check_run(traj)
+    _check_run(traj, ("t", "routh", "modified_energy") if rates is not None else _RUN_FIELDS)
     t = traj.t
     if t.size < 9:
         raise ValueError(f"rate_check needs at least 9 samples; got {t.size}")
