@@ -36,6 +36,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
+from matplotlib.figure import Figure
 
 import tippetop as tt
 from tippetop.dynamics import SimulationError, simulate
@@ -57,6 +58,7 @@ TINY_SPEC = {"theta0": 0.1, "t_max": 0.5, "margin": 0.1, "dt_out": 2e-3, "rtol":
              "rational": {"alpha": [0.3, 0.3, 1], "mu": 0.3, "lam_ratio": 2.0},
              "family": {"m": 0.02, "R": 0.02, "I3_over_mR2": 0.4}}
 
+AXES = Figure().add_subplot()
 #: a valid value for each argument name (the all-valid call succeeds)
 VALID = {
     "top": EX1, "z": 0.3, "D": D_MID, "lam": LAM, "E_tilde": E_MID, "eps": 0.1, "sign": 1, "delta": 1e-7,
@@ -72,6 +74,7 @@ VALID = {
     "tops": EX1, "n_jobs": 1, "progress": False, "desc": "atlas", "spec": TINY_SPEC, "force": False,
     # never the book's atlas (None): an all-valid call would overwrite it with TINY_SPEC's
     "name": "x", "lo": 0.0, "hi": 1.0,
+    "ax": AXES, "fractions": [0.2, 0.5], "eps_marks": (0.1,), "title": "a run",
     "path": Path(tempfile.mkdtemp(prefix="tippetop-bad-input-")) / "atlas.npz", "seed": None, "s": 0.5, "lam_ratio": 2.0, "dense": True, "friction": "viscous",
 }
 SANDBOX_ATLAS = Path(tempfile.mkdtemp(prefix="tippetop-bad-input-")) / "default-atlas.npz"
@@ -84,7 +87,8 @@ OVERRIDES = {
     "states_at": {"t": 0.5}, "band_at": {"t": 0.5}, "sweep": {"t_max": 8.0},
     "TopExplorer": {"theta": 0.6}, "WindowExplorer": {"eps": 0.1}, "PeriodExplorer": {"eps": 0.5, "w": 0.5},
     "GlidingExplorer": {"t_end": 0.1, "dt_out": 2e-4}, "OscillationExplorer": {"t_end": 2.0, "dt_out": 5e-3},
-    "rate_check": {"traj": SHORT},
+    "rate_check": {"traj": SHORT}, "figure_run": {"traj": SHORT}, "draw_top": {"theta": 0.6},
+    "figure_sharpness": {"eps": [0.05, 0.1]}, "window_geometry": {"n": 40},
 }
 #: callables documented to return NaN (a measure that does not apply) or +inf (no root) for some valid input
 NAN_OK = {"run_point", "sweep", "compute_atlas", "load_or_compute", "run_periods", "inversion_scan", "band_crossing"}
@@ -92,9 +96,9 @@ INF_OK = {"delta_plus_sharp", "delta_by_bisection", "delta_minus_sharp"}
 #: the slow callables get fewer examples (each runs a simulation or a sweep)
 SLOW = {"run_point", "sweep", "compute_atlas", "load_or_compute", "inversion_scan", "simulate_until_inverted",
         "prop4_extrema", "OscillationExplorer", "GlidingExplorer", "figure3_runs", "run_periods", "printed_rates",
-        "rate_check", "convexity_sweep"}
+        "rate_check", "convexity_sweep", "figure_sharpness", "figure_windows", "figure_run"}
 
-OBJECTS = {"top", "traj", "band", "spec", "path", "seed", "tops", "rates", "a_run", "edges", "t_span"}
+OBJECTS = {"ax", "top", "traj", "band", "spec", "path", "seed", "tops", "rates", "a_run", "edges", "t_span"}
 BAD_NUMBERS = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1.0, 0.0, None, "x", [1.0, 2.0], 1 + 1j, True]
 BAD_OBJECTS = [None, "x", 1.0, [1.0]]
 
@@ -114,6 +118,16 @@ def _widget_classes():
             OscillationExplorer]
 
 
+#: the figure functions with plain arguments (the others take results of the library, axes grids or an
+#: Atlas: ``convexity_map(s)``, ``draw_windows``, ``window_axes``, ``WindowsPlot``, ``draw_band``,
+#: ``figure3``, ``figure_band``, ``figure_boundary_values``, ``figure_inversion_times``, ``figure_orbits``,
+#: ``figure_sphere``, ``animate_sphere``, ``draw_gliding_vs_rolling``, ``periods_figure``, ``plot_map``,
+#: ``plot_rational_curve``; not covered here)
+PLOTTING = {"model": ["draw_top", "figure1", "figure_run"],
+            "potential": ["draw_potential", "draw_q", "figure2", "potential_family", "zmin_track"],
+            "minimum": ["figure_sharpness", "figure_windows", "window_geometry"],
+            "period": ["draw_h_functions"]}
+
 #: the checks themselves: their message names the caller's argument ``name``, not their own parameters;
 #: tests/test_validate.py and tests/test_mutants_model.py test them
 CHECKERS = {"check_finite", "check_open_interval", "check_positive", "check_top"}
@@ -129,6 +143,10 @@ def public_callables() -> dict[str, object]:
             if (inspect.isfunction(obj) and getattr(obj, "__module__", "").startswith("tippetop") and _params(obj)
                     and name not in CHECKERS):
                 out.setdefault(name, obj)
+    for mod_name, names in PLOTTING.items():
+        mod = importlib.import_module(f"tippetop.plotting.{mod_name}")
+        for name in names:
+            out[name] = getattr(mod, name)
     out["TippeTop"] = tt.TippeTop
     for cls in _widget_classes():
         out[cls.__name__] = cls
@@ -297,7 +315,7 @@ def test_the_callables_cover_the_public_api():
     """Every function of the modules' __all__ and every explorer is enumerated, and each of its arguments
     has a valid value (the all-valid call is the first case of each property test)."""
     n_functions = sum(1 for v in CALLABLES.values() if inspect.isfunction(v))
-    assert n_functions >= 90 and len(CALLABLES) >= 100, len(CALLABLES)
+    assert n_functions >= 100 and len(CALLABLES) >= 110, len(CALLABLES)
     for name, fn in CALLABLES.items():
         for p in _params(fn):
             _valid(name, p)

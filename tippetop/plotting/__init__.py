@@ -20,6 +20,18 @@ import matplotlib as mpl
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+
+def _check_axes(ax: object, name: str = "ax"):
+    """``ax`` if it is a matplotlib Axes, else an ``ArgumentError`` naming the argument."""
+    from matplotlib.axes import Axes
+
+    from ..validate import ArgumentError
+
+    if not isinstance(ax, Axes):
+        raise ArgumentError(name, "a matplotlib Axes (e.g. Figure().add_subplot())", ax)
+    return ax
+
+
 __all__ = ["STYLE", "axes_has_data", "data_summary", "figure_png"]
 
 #: the book's figure style, applied on import

@@ -22,8 +22,9 @@ from ..minimum import (
     delta_plus,
     delta_plus_sharp,
 )
-from ..model import TippeTop
+from ..model import TippeTop, check_top
 from ..potential import z_min
+from ..validate import integer, real, reals
 
 __all__ = ["WindowGeometry", "WindowsPlot", "draw_windows", "figure_sharpness", "figure_windows", "window_axes",
            "window_geometry"]
@@ -62,6 +63,7 @@ def window_geometry(top: TippeTop, eps: float, lam: float, n: int = 240) -> Wind
     """The numbers behind the windows figure: delta_-+ (:func:`tippetop.delta_minus`,
     :func:`tippetop.delta_plus`), their sharp versions, the D windows and z_min (:func:`tippetop.z_min`)
     on ``n`` points over the whole range and over each zoom (a few window widths around each pole)."""
+    n = integer("n", n, 2, 100_000)
     bv = boundary_values(top, lam)
     dm, dp = float(delta_minus(top, eps, lam)), float(delta_plus(top, eps, lam))
     sharp_l = [float(delta_minus_sharp(top, eps, lam, s)) for s in (1, -1)]
@@ -176,7 +178,8 @@ def draw_windows(axes: Sequence[Axes], top: TippeTop, eps: float, lam: float, n:
 def figure_windows(top: TippeTop | None = None, eps: float = 0.1, C: float = 2.0) -> Figure:
     """z_min(D) with the eps-intervals and the windows of Proposition 2 as a new Figure, for ``top``
     (Example 1 by default) and lambda = C lambda_thres."""
-    top = TippeTop.example1() if top is None else top
+    top = TippeTop.example1() if top is None else check_top(top)
+    C = real("C", C, 1.0, 1e6, lo_open=True, hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
     fig = Figure(figsize=(8.0, 6.0), layout="constrained")
     draw_windows(window_axes(fig), top, eps, C * top.lambda_thres)
     return fig
@@ -187,10 +190,11 @@ def figure_sharpness(top: TippeTop | None = None, C: float = 2.0, eps: ArrayLike
     """delta_- and delta_+ of Proposition 2 (lines) against eps, beside the largest delta keeping
     z_min in the eps-interval measured from z_min by bisection (markers), for both signs; lambda =
     C lambda_thres, ``top`` Example 1 by default."""
-    top = TippeTop.example1() if top is None else top
+    top = TippeTop.example1() if top is None else check_top(top)
+    C = real("C", C, 1.0, 1e6, lo_open=True, hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
     lam = C * top.lambda_thres
-    e = np.geomspace(1e-3, 0.95, 120) if eps is None else np.asarray(eps, float)
-    em = np.asarray(eps_marks, float)
+    e = np.geomspace(1e-3, 0.95, 120) if eps is None else reals("eps", eps, 1e-15, 1.0, hi_open=True, max_size=10_000)
+    em = reals("eps_marks", eps_marks, 1e-15, 1.0, hi_open=True, max_size=100)
     fig = Figure(figsize=(8.0, 4.6), layout="constrained")
     axl, axr = fig.subplots(1, 2, sharey=False)
     for a, pole, paper, sharp in ((axl, "D1", delta_minus, delta_minus_sharp), (axr, "D0", delta_plus, delta_plus_sharp)):

@@ -14,7 +14,9 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Arc, Circle, FancyArrowPatch
 
-from ..model import TippeTop, check_finite
+from ..model import TippeTop, check_open_interval, check_top
+from ..validate import ArgumentError, real
+from . import _check_axes
 
 __all__ = ["draw_top", "drawn_geometry", "figure1", "figure_run"]
 
@@ -32,7 +34,7 @@ def _arrow(ax, start, vec, color, label=None, label_at=1.12, gid=None, **kw):
 
 def figure1(top: TippeTop | None = None, theta: float = 0.6) -> Figure:
     """Fig. 1 (TT_diagram_3) as a new Figure: the top ``top`` (Example 1 by default) at inclination ``theta``."""
-    top = TippeTop.example1() if top is None else top
+    top = TippeTop.example1() if top is None else check_top(top)
     fig = Figure(figsize=(6.4, 4.6), layout="constrained")
     draw_top(fig.add_subplot(), top.alpha, theta)
     return fig
@@ -42,10 +44,9 @@ def draw_top(ax, alpha: float, theta: float) -> None:
     """Draw Fig. 1 on ``ax``: the sphere of radius R resting at A, centre O, CM offset alpha R from O along
     the symmetry axis 3-hat (inclined by ``theta`` from z-hat), a = R(alpha 3-hat - z-hat), and the
     frames (X, Z), (x, z) and (1, 3); 2-hat points into the page."""
-    theta = check_finite("theta", theta)
-    if not 0.0 <= theta <= math.pi:
-        raise ValueError(f"theta must lie in [0, pi]; got theta={theta!r}")
-    R, a = 1.0, float(alpha)  # drawn in units of R
+    _check_axes(ax)
+    theta = real("theta", theta, 0.0, math.pi)
+    R, a = 1.0, check_open_interval("alpha", alpha, 0.0, 1.0)  # drawn in units of R
     e3 = np.array([math.sin(theta), math.cos(theta)])
     e1 = np.array([math.cos(theta), -math.sin(theta)])
     A = np.array([0.6, 0.0])
@@ -124,6 +125,8 @@ def drawn_geometry(ax) -> dict[str, np.ndarray]:
 def figure_run(traj, title: str = "") -> Figure:
     """Four panels of one simulated run: theta(t); the relative drift of Jellett's lambda; the
     energy E(t) beside the modified energy E~(t) (modified_energy3); the normal force g_n(t) (equ_for_g_n)."""
+    if not all(hasattr(traj, k) for k in ("t", "theta", "jellett", "energy", "modified_energy", "normal_force")):
+        raise ArgumentError("traj", "a run of tippetop.simulate (a Trajectory)", traj)
     t = traj.t
     fig = Figure(figsize=(9.0, 5.6), layout="constrained")
     axs = fig.subplots(2, 2, sharex=True)

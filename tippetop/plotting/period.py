@@ -8,6 +8,7 @@ from matplotlib.figure import Figure
 
 from ..integrals import boundary_values
 from ..period import DELTA_PROP4, RunPeriods, T_max, T_upp, h1, h3, k_squared, w_param, z_min_normalised
+from . import _check_axes
 
 __all__ = ["draw_gliding_vs_rolling", "draw_h_functions", "periods_figure"]
 
@@ -48,6 +49,7 @@ def periods_figure(top, rp: RunPeriods, marks: dict[str, float] | None = None) -
 def draw_h_functions(ax: Axes, eps: float, w: float) -> dict[str, float]:
     """Plot h1(z1, w), h3(z1, w, eps) and k^2(z1, w, eps) over admissible z1 < z_min(w, eps);
     returns the largest h3, k^2 and 1/sqrt((z2 - z3) eps) K(k^2) on that curve."""
+    _check_axes(ax)
     from scipy.special import ellipk
 
     zm = float(z_min_normalised(w, eps))

@@ -13,6 +13,8 @@ from matplotlib.figure import Figure
 from ..integrals import boundary_values
 from ..model import TippeTop, check_open_interval, check_positive
 from ..potential import ConvexityScan, a_param, b_param, convexity_q, potential, z_min
+from ..validate import MAX_MAGNITUDE, real, reals
+from . import _check_axes
 
 __all__ = [
     "convexity_map",
@@ -62,6 +64,7 @@ def figure2(top: TippeTop, lam: float) -> Figure:
 def draw_potential(ax: Axes, top: TippeTop, D: float, lam: float, eps: float = 0.1) -> float:
     """Draw V(z, D, lambda) over (-1, 1) with z_min, the levels E~0 and E~1 and the eps-neighbourhoods
     [-1, -1 + eps], [1 - eps, 1] of the poles; return z_min (+-1 when D is D0 or D1 itself)."""
+    _check_axes(ax)
     eps = check_open_interval("eps", eps, 0.0, 1.0)
     bv = boundary_values(top, lam)
     V = potential(top, _Z, D, lam)
@@ -99,9 +102,7 @@ def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.
     lam = check_positive("lam", lam)
     eps = check_open_interval("eps", eps, 0.0, 1.0)
     bv = boundary_values(top, lam)
-    fr = np.asarray(fractions, dtype=float)
-    if not np.all((fr > 0) & (fr < 1)):
-        raise ValueError(f"fractions must lie in (0, 1); got {fractions!r}")
+    fr = reals("fractions", fractions, 0.0, 1.0, lo_open=True, hi_open=True, max_size=100)
     D = bv.D0 - fr * (bv.D0 - bv.D1)
     V = potential(top, _Z, D[:, None], lam)
     zm = z_min(top, D, lam)
@@ -147,6 +148,8 @@ def zmin_track(top: TippeTop, lam: float, eps: float = 0.1) -> Figure:
 
 def draw_q(ax: Axes, a: float, b: float) -> float:
     """Draw q(z) of Proposition 1 on [-1, 1] with its minimum; return min q on the plotted grid."""
+    _check_axes(ax)
+    a, b = real("a", a, -MAX_MAGNITUDE, MAX_MAGNITUDE), real("b", b, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     z = np.linspace(-1, 1, 401)
     q = convexity_q(a, b, z)
     i = int(np.argmin(q))
