@@ -73,11 +73,22 @@ def test_integer_choice_size():
             validate.size("n", bad, 10)
 
 
-def test_representable_names_the_arguments():
-    validate.representable("f", (np.ones(3), 2.0), x=1.0)
-    with pytest.raises(ArgumentError, match=r"^f is not representable in float64 \(it overflows\) for x=1e\+200, y=2; "
-                                            r"make x, y smaller in magnitude$"):
-        validate.representable("f", np.array([1.0, np.inf]), x=1e200, y=2)
+def test_no_finite_input_in_range_overflows():
+    """The claim behind MAX_MAGNITUDE and PARAMETER_RANGE: at every corner of the parameter box
+    (m, g, R, I1, I3 each 1e-20 or 1e20), |D| and lambda at 1e-50 or 1e50 and z one float step from the
+    poles, V, dV/dz, d^2V/dz^2 and u_t'' are finite (RuntimeWarnings are errors here)."""
+    import itertools
+    import warnings
+
+    z = np.array([np.nextafter(-1.0, 0.0), 0.0, np.nextafter(1.0, 0.0)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for m, g, R, I1, I3 in itertools.product((1e-20, 1e20), repeat=5):
+            top = tt.TippeTop(m=m, R=R, alpha=0.5, I1=I1, I3=I3, g=g)
+            for D, lam in itertools.product((1e-50, 1e50, -1e50), (1e-50, 1e50)):
+                for f in (tt.potential, tt.potential_dz, tt.potential_d2z):
+                    assert np.all(np.isfinite(f(top, z, D, lam))), (f.__name__, m, g, R, I1, I3, D, lam)
+                assert np.all(np.isfinite(tt.u_d2z_scaled(top, z, D)))
 
 
 # ----------------------------------------------------------------------------- issue 15's defects

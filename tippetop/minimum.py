@@ -18,8 +18,11 @@ and it is the sign for which the paper prints ab. ``sign=-1`` moves D beyond D1 
 * :func:`delta_by_bisection` finds that largest delta from :func:`tippetop.z_min` alone, without
   the polynomial p(z), as an independent check.
 
-All functions need a rational top (``TippeTop.rational``), 0 < eps < 1 and lam > lambda_thres
-(the hypotheses of Proposition 2); they broadcast over NumPy arrays of eps and lam.
+All functions need a rational top (``TippeTop.rational``), 1e-15 <= eps < 1 and
+lambda_thres < lam <= 1e50 (the hypotheses of Proposition 2); they broadcast over NumPy arrays of eps
+and lam. A top spun the other way (lambda < 0) is the mirror image (D, lambda) -> (-D, -lambda) of one
+with lambda > 0, since V(z, -D, -lambda) = V(z, D, lambda) (see :func:`tippetop.potential`): its
+delta windows are those of -lambda around -D1 and -D0.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "ArgumentError", "choice", "integer", "real", "reals", "representable", "size"]
+__all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "ArgumentError", "choice", "integer", "real", "reals", "size"]
 
 FloatArray = NDArray[np.float64]
 
@@ -164,17 +164,3 @@ def size(name: str, n: float, limit: int = MAX_SAMPLES, hint: str = "") -> int:
                             f"{name} asks for {n:.3g} values, more than the limit of {limit}{extra}")
     return int(n)
 
-
-def representable(what: str, result: object, **arguments: object) -> None:
-    """Raise ``ArgumentError`` if a float in ``result`` (a number, an array, or a tuple of them) is
-    NaN or infinite although the ``arguments`` were finite: the result of ``what`` is not
-    representable in float64 for them. The message names every argument and its value."""
-    parts = result if isinstance(result, tuple) else (result,)
-    for part in parts:
-        arr = np.asarray(part)
-        if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
-            names = ", ".join(arguments) or "the arguments"
-            shown = ", ".join(f"{k}={_show(v)}" for k, v in arguments.items())
-            raise ArgumentError(next(iter(arguments), "arguments"), "", result,
-                                f"{what} is not representable in float64 (it overflows) for {shown}; "
-                                f"make {names} smaller in magnitude")
