@@ -312,7 +312,7 @@ def test_window_figure_and_explorer():
 
     static = PIL.Image.open(io.BytesIO(base64.b64decode(ex._repr_mimebundle_()["image/png"])))
     assert static.info["Tippetop-Data"] == "axes=3 empty=0"  # the site's picture says it plots data
-    with pytest.raises(ValueError, match=r"C = lambda/lambda_thres must be > 1.*got C=0.9"):
+    with pytest.raises(ValueError, match=r"C must be a finite real number in \(1, 1e\+06\]; got C=0.9; C = lambda/lambda_thres"):
         ex.draw(eps=0.1, C=0.9)
     with pytest.raises(ValueError, match=r"eps must be finite real number"):
         ex.draw(eps=1.2, C=2.0)

@@ -100,8 +100,10 @@ def _z_of_theta(theta: FloatArray) -> FloatArray:
     return z
 
 
-def _check_traj(traj: object, name: str = "traj") -> Trajectory:
-    if not isinstance(traj, Trajectory):
+def _check_traj(traj: object, name: str = "traj", needs: tuple[str, ...] = ("top", "jellett")) -> Trajectory:
+    """A run: a :class:`Trajectory`, or an object with the fields ``needs`` (the fields the function
+    reads; tests pass stand-ins); an ``ArgumentError`` naming ``traj`` otherwise."""
+    if not isinstance(traj, Trajectory) and not all(hasattr(traj, k) for k in needs):
         raise ArgumentError(name, "a Trajectory (a run of tippetop.simulate)", traj)
     return traj
 
@@ -346,7 +348,7 @@ def theta_dot_sign_changes(traj: Trajectory, t_span: tuple[float, float] | None 
 def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None) -> FloatArray:
     """The times of the sign changes of theta_dot (the turning times of theta: maxima and minima),
     located on the run's dense output; consecutive differences are the passing times of Section 5."""
-    _check_traj(traj)
+    _check_traj(traj, needs=("top", "jellett", "locate"))
     if t_span is not None:
         span = reals("t_span", t_span, -MAX_MAGNITUDE, MAX_MAGNITUDE)
         if span.shape != (2,) or not span[0] <= span[1]:
@@ -358,7 +360,7 @@ def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None)
 def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
     """A :class:`Trajectory` of the run's states at the times ``t`` (from its dense output), with
     their integrals: for quantities at located times (the band at the turning times, say)."""
-    _check_traj(traj)
+    _check_traj(traj, needs=("top", "jellett", "at", "t", "mu", "info"))
     t = np.atleast_1d(reals("t", t, float(traj.t[0]), float(traj.t[-1]), hint="t must lie in the run"))
     return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info)
 
@@ -381,7 +383,7 @@ def band_crossing(
     1 means the run crosses its instantaneous band exactly, as a frozen orbit would; a window
     without a half-nutation gives (None, None, None, 0). Half-nutations starting where the band has
     zero width (theta at the potential's minimum, e.g. after the inversion) are not counted."""
-    _check_traj(traj)
+    _check_traj(traj, needs=("top", "jellett", "locate", "at"))
     edges = reals("edges", edges, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
         raise ValueError(f"edges must be an increasing 1-d array of >= 2 times; got edges={edges!r}")
@@ -471,7 +473,7 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
     omega3(0) > 0 and the same theta(t), so t_D0 is the first time -D(t) <= -D0 with D0 that of the
     mirror's -lambda, and every time equals the mirror run's (``tests/test_validate.py`` checks it
     to 1e-9 s)."""
-    _check_traj(traj)
+    _check_traj(traj, needs=("top", "jellett", "t", "theta", "routh", "extrema", "locate", "at"))
     margin = _check_margin(margin)
     t, th = traj.t, traj.theta
     t_inv = _first_up(traj, "theta", math.pi - margin)

@@ -343,7 +343,7 @@ def compare_runs(a, b) -> RunComparison:
 
     Raises ``ValueError`` if the sample times differ."""
     for name, run in (("a", a), ("b", b)):
-        if not all(hasattr(run, k) for k in ("t", "theta", "omega3", "jellett", "top")):
+        if not all(hasattr(run, k) for k in ("t", "theta", "omega3", "nu_x", "nu_y", "jellett")):
             raise ArgumentError(name, "a run (a Trajectory or VectorTrajectory)", run)
     if a.t.shape != b.t.shape or not np.allclose(a.t, b.t, rtol=0, atol=1e-12):
         raise ValueError(f"runs a and b must be sampled at the same times; got {a.t.size} and {b.t.size} samples "
