@@ -85,7 +85,8 @@ class GlidingExplorer(Explorer):
     (:func:`tippetop.simulate_rolling`) from the same start, with three periods side by side: the
     gliding run's measured nutation period, the smooth-plane (mu = 0) period of its integrals and the
     frozen-potential (rolling) period. Runs are cached by slider values; a change of mu re-runs only the gliding
-    top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s)."""
+    top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s). ``t_end`` is at
+    most 10 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples."""
 
     caption = ("Black: the gliding top; orange, dashed: the rolling top. T: the gliding run's measured nutation "
                "period | the smooth-plane period of its integrals | the rolling (frozen-potential) period.")
