@@ -79,7 +79,7 @@ def test_closed_orbit_below_minimum_raises():
 
 @pytest.mark.parametrize("theta", [0.0, math.pi, -0.1, 4.0, float("nan")])
 def test_dyn_sys_theta_rejects_bad_theta(theta):
-    with pytest.raises(ValueError, match=r"theta must lie in the open interval \(0, pi\)"):
+    with pytest.raises(ValueError, match=r"theta must be finite real number\(s\) in \(0, 3.14159\)"):
         tt.dyn_sys_theta(EX1, theta, 0.0, 0.0, LAM)
 
 
@@ -178,7 +178,7 @@ def test_inversion_times_rejects_a_run_that_has_not_inverted(short_run):
 
 @pytest.mark.parametrize("margin", [0.0, -0.1, math.pi / 2, float("nan")])
 def test_bad_margin(short_run, margin):
-    with pytest.raises(ValueError, match="margin must"):
+    with pytest.raises(ValueError, match="margin must be a finite real number"):
         tt.inversion_times(short_run, margin)
 
 
@@ -213,8 +213,11 @@ def test_omega3_for_lambda_round_trip():
     assert float(tt.jellett(EX1, 0.1, 0.0, w)) == pytest.approx(LAM, rel=1e-14)
     with pytest.raises(ValueError, match=r"cos\(theta0\) > alpha"):
         tt.omega3_for_lambda(EX1, LAM, 1.3)
-    with pytest.raises(ValueError, match="lam must be finite and > 0"):
-        tt.omega3_for_lambda(EX1, -1.0, 0.1)
+    # a negative lambda is a top spun the other way: omega3(0) < 0, the same Jellett integral's sign
+    w_neg = tt.omega3_for_lambda(EX1, -LAM, 0.1)
+    assert w_neg < 0 and float(tt.jellett(EX1, 0.1, 0.0, w_neg)) == pytest.approx(-LAM, rel=1e-14)
+    with pytest.raises(ValueError, match="lam must be a finite real number"):
+        tt.omega3_for_lambda(EX1, float("nan"), 0.1)
 
 
 # ------------------------------------------------------------------ figures and widget
@@ -247,9 +250,9 @@ def test_explorer_reruns_and_validates(short_run):
     assert e.last is not None and e.last.t[-1] == pytest.approx(1.0)
     e.update(mu=0.5)
     assert e.last.mu == 0.5
-    with pytest.raises(ValueError, match="theta0 must lie in"):
+    with pytest.raises(ValueError, match=r"theta0 must be a finite real number in \(0, 1.2661\); got theta0=1.3; theta0 < arccos\(alpha\)"):
         e.draw(mu=0.3, omega3_0=155.0, theta0=1.3)
-    with pytest.raises(ValueError, match="mu must be >= 0"):
+    with pytest.raises(ValueError, match=r"mu must be a finite real number in \[0, 1e\+06\]"):
         e.draw(mu=-0.1, omega3_0=155.0, theta0=0.1)
     with pytest.raises(ValueError, match="unknown control"):
         e.update(lam=1.0)

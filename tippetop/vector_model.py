@@ -32,7 +32,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from .dynamics import SimulationError, StopReason, output_times
-from .model import TippeTop, check_finite, check_positive
+from .model import TippeTop, check_top
+from .validate import MAX_MAGNITUDE, ArgumentError, real, reals, size
 
 __all__ = [
     "VECTOR_STATE_NAMES",
@@ -87,7 +88,9 @@ def vector_rhs(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, Floa
     condition, for a state ``y`` of shape (10,) or (10, n) ordered as ``VECTOR_STATE_NAMES``.
 
     Returns ``(dy/dt, g_n)`` with shapes (10, ...) and (...)."""
-    y = np.asarray(y, dtype=float)
+    check_top(top)
+    mu = real("mu", mu, 0.0, 1e6)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (10,):
         raise ValueError(f"y must have shape (10,) or (10, n) (the order of VECTOR_STATE_NAMES); got y.shape={y.shape}")
     dy, gn = _rhs(top, float(mu), tuple(y))
@@ -108,8 +111,15 @@ def vector_state_from_euler(
 
     Uses omega = -phi_dot sin(theta) 1 + theta_dot 2 + omega3 3 and v_A = nu_x x-hat + nu_y y-hat
     (Section 2), r_dot = v_A - (omega x a) horizontal; the planar position r is set to 0."""
-    th, ph, thd, phd, w3, nx, ny = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                                         (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y)))
+    check_top(top)
+    names = ("theta", "phi", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y")
+    values = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y)
+    arrays = [reals(k, v, -MAX_MAGNITUDE, MAX_MAGNITUDE) for k, v in zip(names, values, strict=True)]
+    try:
+        th, ph, thd, phd, w3, nx, ny = np.broadcast_arrays(*arrays)
+    except ValueError:
+        raise ArgumentError("theta", "arrays that broadcast against each other (theta, phi, ..., nu_y)",
+                            [a.shape for a in arrays]) from None
     st, ct, sp_, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
     xh = np.array([cp, sp_, np.zeros_like(th)])
     yh = np.array([-sp_, cp, np.zeros_like(th)])
@@ -131,7 +141,8 @@ def euler_from_vector_state(top: TippeTop, y: ArrayLike) -> dict[str, FloatArray
     + m g s_z, and ``axis_norm_error`` = |3-hat| - 1.
 
     phi and phi_dot are undefined where sin(theta) = 0; such a state raises ``ValueError``."""
-    y = np.asarray(y, dtype=float)
+    check_top(top)
+    y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (10,):
         raise ValueError(f"y must have shape (10,) or (10, n); got y.shape={y.shape}")
     e3, w, r_dot = y[0:3], y[3:6], y[8:10]
@@ -241,9 +252,7 @@ def simulate_vector(
     runs can be compared sample by sample. Raises :class:`tippetop.SimulationError` if the top loses
     contact (g_n <= 0) or the integrator fails, ``ValueError`` for bad input. The vector form has no
     singularity at theta = 0 or pi."""
-    mu = check_finite("mu", mu)
-    if mu < 0:
-        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
+    mu = real("mu", mu, 0.0, 1e6)
     theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = check_start(
         top, theta0, t_end, dt_out, rtol, atol, omega3_0=omega3_0, theta_dot0=theta_dot0, phi_dot0=phi_dot0,
         nu_x0=nu_x0, nu_y0=nu_y0)
@@ -253,21 +262,25 @@ def simulate_vector(
         lambda t, y, info: VectorTrajectory.from_states(top, mu, t, y, info))
 
 
+#: the most output samples of one vector-form or rolling run (10 floats each)
+MAX_RUN_SAMPLES = 1_000_000
+
+
 def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol: float, atol: float,
                 **rates: float) -> tuple[float, float, float, float, float, list[float]]:
     """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run: ``top`` a
-    TippeTop, 0 < theta0 < pi, t_end, dt_out, rtol, atol > 0, and every named initial rate finite;
-    ``ValueError`` naming the parameter otherwise."""
-    if not isinstance(top, TippeTop):
-        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 (house: bad input -> ValueError)
-    theta0 = check_finite("theta0", theta0)
-    if not 0.0 < theta0 < math.pi:
-        raise ValueError(f"theta0 must lie in the open interval (0, pi); got theta0={theta0!r}")
-    t_end = check_positive("t_end", t_end)
-    dt_out = check_positive("dt_out", dt_out)
-    rtol = check_positive("rtol", rtol)
-    atol = check_positive("atol", atol)
-    return theta0, t_end, dt_out, rtol, atol, [check_finite(n, v) for n, v in rates.items()]
+    TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s, 1e-6 s <= dt_out <= t_end with at most
+    ``MAX_RUN_SAMPLES`` = 10**6 output samples, 1e-14 <= rtol <= 1e-3, 1e-20 <= atol <= 1e-3 (looser
+    tolerances turn round-off into "physics", such as a false loss of contact), and every named
+    initial rate in [-1e6, 1e6]; ``ArgumentError`` (a ``ValueError``) naming the parameter otherwise."""
+    check_top(top)
+    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
+    t_end = real("t_end", t_end, 0.0, 1e4, lo_open=True)
+    dt_out = real("dt_out", dt_out, 1e-6, t_end)
+    size("dt_out", t_end / dt_out, MAX_RUN_SAMPLES, hint="raise dt_out or lower t_end")
+    rtol = real("rtol", rtol, 1e-14, 1e-3)
+    atol = real("atol", atol, 1e-20, 1e-3)
+    return theta0, t_end, dt_out, rtol, atol, [real(n, v, -1e6, 1e6) for n, v in rates.items()]
 
 
 def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray, t_end: float, dt_out: float,
@@ -329,6 +342,9 @@ def compare_runs(a, b) -> RunComparison:
     :class:`VectorTrajectory` each) sampled at the same times: a :class:`RunComparison`.
 
     Raises ``ValueError`` if the sample times differ."""
+    for name, run in (("a", a), ("b", b)):
+        if not all(hasattr(run, k) for k in ("t", "theta", "omega3", "nu_x", "nu_y", "jellett")):
+            raise ArgumentError(name, "a run (a Trajectory or VectorTrajectory)", run)
     if a.t.shape != b.t.shape or not np.allclose(a.t, b.t, rtol=0, atol=1e-12):
         raise ValueError(f"runs a and b must be sampled at the same times; got {a.t.size} and {b.t.size} samples "
                          f"ending at {a.t[-1]!r} and {b.t[-1]!r}")
