@@ -177,8 +177,8 @@ CALLABLES = public_callables()
 #: the concrete cases are in test_simulate_known_defects)
 KNOWN_DYNAMICS: dict[str, str] = {}
 
-#: what tippetop.simulate (tippetop/dynamics.py, being rewritten by another engineer) does with these
-#: arguments today: (argument, value, what happens); each is an xfail until dynamics wires in validate
+#: what tippetop.simulate did with these arguments before it checked them through validate:
+#: (argument, value, what happened); each is now an ArgumentError naming the argument
 SIMULATE_DEFECTS = [
     ("t_end", 1e9, "MemoryError: asks NumPy for 7.3 TiB of sample indices"),
     ("t_end", 1e300, "ValueError 'Maximum allowed size exceeded', not naming t_end"),
@@ -190,7 +190,7 @@ SIMULATE_DEFECTS = [
     ("phi_dot0", 1e300, "ArgumentError naming phi_dot (from integrals), not phi_dot0"),
     ("nu_y0", 1e300, "ArgumentError naming nu_y (from integrals), not nu_y0"),
 ]
-#: runs that report physics for round-off (issue 15): a SimulationError 'loss of contact' at once
+#: runs that reported physics for round-off (issue 15): a SimulationError 'loss of contact' at once
 SIMULATE_FALSE_PHYSICS = [({"rtol": 0.5, "atol": 1.0}, "loss of contact at t = 0.052 s"),
                           ({"omega3_0": 1e16}, "loss of contact at t = 2.5e-13 s")]
 
@@ -373,23 +373,22 @@ def test_memory_limit_and_timeout_are_enforced():
 
 @pytest.mark.parametrize(("arg", "value", "what"), SIMULATE_DEFECTS)
 def test_simulate_known_defects(arg, value, what):
-    """The bad-input cases of tippetop.simulate that fail today (listed for the dynamics rewrite)."""
+    """The bad-input cases of tippetop.simulate found by this test: each is refused by name, within
+    the memory and time limits (they were: ``what``)."""
     kwargs = {"top": EX1, "mu": 0.3, "theta0": 0.1, "omega3_0": 155.0, "t_end": 1.0, arg: value}
     verdict, detail = run_case("simulate", kwargs, [arg])
-    if verdict != "ok":
-        pytest.xfail(f"dynamics.py: simulate({arg}={value!r}): {what} [{detail[:120]}]")
+    assert verdict == "ok", f"simulate({arg}={value!r}): {detail} (it was: {what})"
 
 
 @pytest.mark.parametrize(("kwargs", "what"), SIMULATE_FALSE_PHYSICS)
 def test_simulate_does_not_report_round_off_as_physics(kwargs, what):
-    """rtol = 0.5 or omega3(0) = 1e16 should be refused, not reported as a loss of contact."""
+    """rtol = 0.5 or omega3(0) = 1e16 are refused by name, not reported as a loss of contact (they
+    were: ``what``)."""
     args = {"top": EX1, "mu": 0.3, "theta0": 0.1, "omega3_0": 155.0, "t_end": 1.0} | kwargs
-    try:
+    with pytest.raises(ValueError) as exc:
         simulate(**args)
-    except SimulationError as exc:
-        pytest.xfail(f"dynamics.py: simulate({kwargs}) reports {what}: {exc}")
-    except (TypeError, ValueError) as exc:
-        assert any(k in str(exc) for k in kwargs)
+    assert not isinstance(exc.value, SimulationError)
+    assert str(exc.value).split()[0] in kwargs
 
 
 ATLAS_FILE = Path(tt.atlas.ATLAS_PATH)

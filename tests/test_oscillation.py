@@ -183,17 +183,18 @@ def test_bad_margin(short_run, margin):
 
 
 def test_simulate_until_inverted_matches_one_long_run(fig3):
+    """The crossing of pi - margin is a terminal event; the run returned is one integration from 0 to
+    the end of the next whole chunk after it, so it is the 12 s Fig. 3 run itself up to there."""
     ex1, _ = fig3
     tr = tt.simulate_until_inverted(EX1, 0.3, 0.1, 155.0, chunk=2.0)
-    assert tr.info["chunks"] >= 2
-    n = min(tr.t.size, ex1.t.size)
-    assert np.allclose(tr.t[:n], ex1.t[:n], atol=1e-9)
-    assert np.max(np.abs(tr.theta[:n] - ex1.theta[:n])) < 1e-6
-    assert np.max(np.abs(np.diff(tr.t))) < 1.5e-3  # no gap or repeat at the joins
-    assert np.max(np.abs(tr.phi[:n] - ex1.phi[:n])) < 1e-4  # phi continues across the joins
-    assert tt.inversion_times(tr).t_inverted == pytest.approx(tt.inversion_times(ex1).t_inverted, abs=1e-6)
-    assert tr.dense is not None and tr.dense.t_end == pytest.approx(tr.t[-1], abs=1e-12)  # joined dense output
-    assert tt.inversion_times(tr).t_min == pytest.approx(tt.inversion_times(ex1).t_min, abs=1e-6)
+    t_cross = ex1.locate("theta", math.pi - 0.1, 1)[0]
+    assert tr.t[-1] == (math.ceil(t_cross / 2.0) + 1) * 2.0
+    n = tr.t.size - 1  # the last sample ends a step that the 12 s run did not end there
+    np.testing.assert_array_equal(tr.t[:n], ex1.t[:n])
+    assert np.max(np.abs(tr.state[:, :n] - ex1.state[:, :n])) <= 1e-12
+    assert tt.inversion_times(tr).t_inverted == pytest.approx(tt.inversion_times(ex1).t_inverted, abs=1e-9)
+    assert tr.dense is not None and tr.dense.t_end == tr.t[-1]
+    assert tt.inversion_times(tr).t_min == pytest.approx(tt.inversion_times(ex1).t_min, abs=1e-9)
 
 
 def test_simulate_until_inverted_raises_when_not_inverted():

@@ -353,7 +353,7 @@ _THETA_EVENT = (EVENT_THETA, 1, _Switch.THETA)
 SLIP_STOP = 1e-9
 
 
-def _params(top: TippeTop, mu: float, theta_stop: float = math.nan) -> FloatArray:
+def _params(top: TippeTop, mu: float, theta_stop: float = math.pi) -> FloatArray:
     """p = (m, R, alpha, I1, I3, g, mu, theta level of the stop event, slip speed of the stick event)."""
     return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, theta_stop, SLIP_STOP], dtype=np.float64)
 
@@ -466,7 +466,7 @@ def simulate(
         stop_theta = check_finite("stop_theta", stop_theta)
         if not theta0 < stop_theta < math.pi:
             raise ValueError(f"stop_theta must lie in (theta0, pi) = ({theta0!r}, pi); got stop_theta={stop_theta!r}")
-    p = _params(top, mu, math.nan if stop_theta is None else stop_theta)
+    p = _params(top, mu, math.pi if stop_theta is None else stop_theta)  # pi: a level theta never reaches
     if normal_force_nb(law, p, y0) <= 0:
         raise _stop(StopReason.NO_CONTACT, 0.0)
     events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())

@@ -24,7 +24,6 @@ and to the integrator's accuracy against the exact solution; sampled output is f
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from itertools import pairwise
@@ -33,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from .dynamics import DenseOutput, SimulationError, Trajectory, simulate
+from .dynamics import SimulationError, Trajectory, simulate
 from .integrals import boundary_values, routh
 from .model import TippeTop, check_top
 from .potential import g_of_z, potential, potential_dz, turning_points, z_min
@@ -495,28 +494,6 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
 
 
 # --------------------------------------------------------------------------- runs
-def _concat(parts: Sequence[Trajectory]) -> Trajectory:
-    top, mu = parts[0].top, parts[0].mu
-    ts, Ys, t0, phi0 = [], [], 0.0, 0.0
-    for k, p in enumerate(parts):
-        sl = slice(0, None) if k == 0 else slice(1, None)  # drop the repeated restart sample
-        Y = p.state[:, sl].copy()
-        Y[1] += phi0
-        ts.append(p.t[sl] + t0)
-        Ys.append(Y)
-        t0 += float(p.t[-1])
-        phi0 += float(p.phi[-1])
-    info = dict(parts[0].info)
-    info["chunks"] = len(parts)
-    dense = None
-    if all(p.dense is not None for p in parts):
-        pieces, t0, phi0 = [], 0.0, 0.0
-        for p in parts:
-            pieces.append(p.dense.shifted(t0, phi0))
-            t0 += float(p.t[-1])
-            phi0 += float(p.phi[-1])
-        dense = DenseOutput.join(pieces)
-    return Trajectory.from_states(top, mu, np.concatenate(ts), np.hstack(Ys), info, dense)
 
 
 #: the ranges of the integrator settings that the run functions of this module and of the atlas accept
@@ -558,11 +535,15 @@ def simulate_until_inverted(
     rtol: float = 1e-10,
     atol: float = 1e-12,
 ) -> Trajectory:
-    """A run of :func:`simulate` continued in pieces of ``chunk`` seconds until theta >= pi - margin
-    (then one more piece) or ``t_max``; each piece starts from the last state of the previous one.
+    """A run of :func:`simulate` until theta >= pi - margin and then on to the end of the next whole
+    ``chunk`` of seconds (the run ends at (ceil(t / chunk) + 1) chunk, t the first time theta reaches
+    pi - margin, or at ``t_max``).
 
-    Raises ``ValueError`` if it has not inverted by ``t_max``, and :class:`SimulationError` (with
-    the run so far joined up) if the top loses contact or the integrator fails."""
+    The crossing is a terminal event of :func:`simulate` (``stop_theta``), located on the dense
+    output; the run returned is then one integration from t = 0 (so it is exactly the
+    :func:`simulate` run to that end time, with its dense output). Raises :class:`NotInverted` if theta
+    has not reached pi - margin by ``t_max``, and :class:`SimulationError` (with the run so far) if
+    the top loses contact or the integrator fails."""
     check_top(top)
     margin = _check_margin(margin)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True, hint=f"runs longer than {T_MAX_LIMIT:g} s are not needed: "
@@ -570,36 +551,20 @@ def simulate_until_inverted(
     chunk = real("chunk", chunk, 1e-3, T_MAX_LIMIT)
     mu, theta0, omega3_0 = check_start_values(mu, theta0, omega3_0)
     dt_out, rtol, atol = check_run_settings(min(chunk, t_max), dt_out, rtol, atol)
-    parts: list[Trajectory] = []
-    state = {"theta0": theta0, "omega3_0": omega3_0}
-    extra = {}
-    done_at = None
-    t_sofar = 0.0
-    while t_sofar < t_max * (1 - 1e-12):
-        step = min(chunk, t_max - t_sofar)
-        try:
-            p = simulate(top, mu, state["theta0"], state["omega3_0"], step, **extra, dt_out=dt_out, rtol=rtol, atol=atol)
-        except SimulationError as exc:
-            if exc.trajectory is not None and exc.trajectory.t.size > 1:
-                parts.append(exc.trajectory)
-            whole = _concat(parts) if parts else None
-            raise SimulationError(exc.message, t_sofar + exc.t, whole, reason=exc.reason) from exc
-        parts.append(p)
-        t_sofar += float(p.t[-1])
-        if done_at is not None:
-            break
-        if float(p.theta.max()) >= math.pi - margin:
-            done_at = t_sofar
-        state = {"theta0": float(p.theta[-1]), "omega3_0": float(p.omega3[-1])}
-        extra = {"theta_dot0": float(p.theta_dot[-1]), "phi_dot0": float(p.phi_dot[-1]),
-                     "nu_x0": float(p.nu_x[-1]), "nu_y0": float(p.nu_y[-1])}
-    whole = _concat(parts)
-    if done_at is None:
-        raise NotInverted(
-            f"the run does not invert by t_max={t_max!r} s: theta reaches at most {float(whole.theta.max())!r} "
-            f"< pi - margin = {math.pi - margin!r}"
-        )
-    return whole
+    level = math.pi - margin
+    kw = {"dt_out": dt_out, "rtol": rtol, "atol": atol}
+    if theta0 >= level:
+        t_cross = 0.0
+    else:
+        first = simulate(top, mu, theta0, omega3_0, t_max, stop_theta=level, dense=False, **kw)
+        if "stopped" not in first.info:
+            raise NotInverted(
+                f"the run does not invert by t_max={t_max!r} s: theta reaches at most {float(first.theta.max())!r} "
+                f"< pi - margin = {level!r}"
+            )
+        t_cross = float(first.t[-1])
+    t_end = min(t_max, (math.ceil(t_cross / chunk) + 1) * chunk) if t_cross > 0 else min(t_max, chunk)
+    return simulate(top, mu, theta0, omega3_0, t_end, **kw)
 
 
 def omega3_for_lambda(top: TippeTop, lam: float, theta0: float) -> float:
