@@ -110,7 +110,7 @@ DEFAULT_SPEC: dict[str, Any] = {
 }
 
 # the modules whose code determines the atlas; their source is hashed into the cache key
-_CODE_MODULES = ("model", "integrals", "dynamics", "potential", "period", "oscillation", "atlas")
+_CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "potential", "period", "oscillation", "atlas")
 
 
 def code_version() -> str:

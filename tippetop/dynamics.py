@@ -365,10 +365,10 @@ def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float
     return out, float(gn)
 
 
-#: bounds of simulate's arguments (also in the error messages). Spins and rates beyond 1e5 rad/s and
+#: bounds of simulate's arguments (also in the error messages; mu as in the other run functions). Spins and rates beyond 1e6 rad/s and
 #: gliding speeds beyond 1e3 m/s are no tippe top's, and there round-off, not physics, decides whether
 #: g_n reaches 0; tolerances looser than 1e-3 let the integrator report round-off as a loss of contact.
-RATE_MAX, SPEED_MAX, MU_MAX, T_END_MAX, TOL_MAX = 1e5, 1e3, 100.0, 1e6, 1e-3
+RATE_MAX, SPEED_MAX, MU_MAX, T_END_MAX, TOL_MAX = 1e6, 1e3, 1e6, 1e6, 1e-3
 
 
 def _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol):
