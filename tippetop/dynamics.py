@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 from . import integrator as _int
 from .integrals import energy, jellett, modified_energy, routh
 from .integrator import DOP853 as _dop
-from .model import TippeTop, check_finite
+from .model import TippeTop, check_finite, check_top
 from .motion import (
     COULOMB,
     EVENT_CONTACT,
@@ -49,16 +49,19 @@ from .motion import (
     rhs_nb,
     rolling_force,
 )
-from .validate import MAX_SAMPLES, ArgumentError, real, size
+from .validate import MAX_SAMPLES, real, size
 
 __all__ = [
     "MAX_SWITCHES",
     "SLIP_STOP",
     "STATE_NAMES",
     "DenseOutput",
+    "RunSettings",
     "SimulationError",
+    "Start",
     "StopReason",
     "Trajectory",
+    "check_mu",
     "normal_force",
     "nu_at_rest",
     "rhs",
@@ -131,10 +134,10 @@ def nu_at_rest(top: TippeTop, theta: float, omega3: float, theta_dot: float = 0.
     omega x a with a = R (alpha 3-hat - z-hat), i.e. nu_x = R theta_dot (alpha cos theta - 1) and
     nu_y = R sin theta (omega3 + phi_dot (alpha - cos theta)). A top spun in place starts so; Fig. 3's
     runs start instead with v_A = 0, the centre of mass moving."""
-    if not isinstance(top, TippeTop):
-        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule
-    th, w3, thd, phd = (check_finite(n, v) for n, v in (("theta", theta), ("omega3", omega3),
-                                                         ("theta_dot", theta_dot), ("phi_dot", phi_dot)))
+    check_top(top)
+    th = real("theta", theta, 0.0, math.pi)
+    w3, thd, phd = (real(n, v, -RATE_MAX, RATE_MAX) for n, v in (("omega3", omega3), ("theta_dot", theta_dot),
+                                                                 ("phi_dot", phi_dot)))
     s, c = math.sin(th), math.cos(th)
     return top.R * thd * (top.alpha * c - 1.0), top.R * s * (w3 + phd * (top.alpha - c))
 
@@ -365,26 +368,88 @@ def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float
     return out, float(gn)
 
 
-#: bounds of simulate's arguments (also in the error messages; mu as in the other run functions). Spins and rates beyond 1e6 rad/s and
-#: gliding speeds beyond 1e3 m/s are no tippe top's, and there round-off, not physics, decides whether
-#: g_n reaches 0; tolerances looser than 1e-3 let the integrator report round-off as a loss of contact.
+#: bounds of a run's arguments (also in the error messages), shared by every simulator of the library
+#: (:class:`Start`, :class:`RunSettings`). Spins and rates beyond 1e6 rad/s and gliding speeds beyond
+#: 1e3 m/s are no tippe top's, and there round-off, not physics, decides whether g_n reaches 0;
+#: tolerances looser than 1e-3 let the integrator report round-off as a loss of contact.
 RATE_MAX, SPEED_MAX, MU_MAX, T_END_MAX, TOL_MAX = 1e6, 1e3, 1e6, 1e6, 1e-3
 
 
+@dataclass(frozen=True)
+class Start:
+    """A validated initial state of the top (phi(0) = 0), the one set of checks of every simulator:
+    ``theta0`` in (0, pi); ``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s;
+    ``nu_x0``, ``nu_y0`` (the contact point's gliding velocity) in [-1e3, 1e3] m/s. A bad value is an
+    :class:`~tippetop.validate.ArgumentError` naming it. ``simulate(top, mu, **start.kwargs(), t_end=...)``
+    runs from it; :meth:`spun_in_place` is the start of a top spun with its centre of mass at rest."""
+
+    theta0: float
+    omega3_0: float
+    theta_dot0: float = 0.0
+    phi_dot0: float = 0.0
+    nu_x0: float = 0.0
+    nu_y0: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "theta0", real("theta0", self.theta0, 0.0, math.pi, lo_open=True, hi_open=True))
+        for name in ("omega3_0", "theta_dot0", "phi_dot0"):
+            object.__setattr__(self, name, real(name, getattr(self, name), -RATE_MAX, RATE_MAX))
+        for name in ("nu_x0", "nu_y0"):
+            object.__setattr__(self, name, real(name, getattr(self, name), -SPEED_MAX, SPEED_MAX))
+
+    @classmethod
+    def spun_in_place(cls, top: TippeTop, theta0: float, omega3_0: float, theta_dot0: float = 0.0,
+                      phi_dot0: float = 0.0) -> Start:
+        """The start whose centre of mass has no horizontal velocity (:func:`nu_at_rest`)."""
+        nx, ny = nu_at_rest(top, theta0, omega3_0, theta_dot0, phi_dot0)
+        return cls(theta0, omega3_0, theta_dot0, phi_dot0, nx, ny)
+
+    def kwargs(self) -> dict[str, float]:
+        """The start as keyword arguments of :func:`simulate` and the other simulators."""
+        return {"theta0": self.theta0, "omega3_0": self.omega3_0, "theta_dot0": self.theta_dot0,
+                "phi_dot0": self.phi_dot0, "nu_x0": self.nu_x0, "nu_y0": self.nu_y0}
+
+    def state(self) -> FloatArray:
+        """The state vector y(0) = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y) with phi = 0."""
+        return np.array([self.theta0, 0.0, self.theta_dot0, self.phi_dot0, self.omega3_0, self.nu_x0, self.nu_y0])
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Validated settings of a run, the one set of checks of every simulator: ``t_end`` in
+    (0, ``max_t_end``] s (default 1e6); ``dt_out`` in (0, t_end] with at most ``max_samples`` output
+    samples (default :data:`~tippetop.validate.MAX_SAMPLES`; a simulator whose samples cost more
+    lowers it); ``rtol`` in [100 machine epsilons, 1e-3]; ``atol`` in (0, 1e-3]."""
+
+    t_end: float
+    dt_out: float = 1e-3
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    max_samples: int = MAX_SAMPLES
+    max_t_end: float = T_END_MAX
+
+    def __post_init__(self) -> None:
+        t_end = real("t_end", self.t_end, 0.0, self.max_t_end, lo_open=True)
+        dt_out = real("dt_out", self.dt_out, 0.0, t_end, lo_open=True)
+        size("dt_out", t_end / dt_out + 2, self.max_samples,
+             f"t_end / dt_out output samples: raise dt_out or split the run (t_end={t_end!r})")
+        object.__setattr__(self, "t_end", t_end)
+        object.__setattr__(self, "dt_out", dt_out)
+        object.__setattr__(self, "rtol", real("rtol", self.rtol, _RTOL_MIN, TOL_MAX))
+        object.__setattr__(self, "atol", real("atol", self.atol, 0.0, TOL_MAX, lo_open=True))
+
+
+def check_mu(mu: object) -> float:
+    """The friction coefficient mu in [0, 1e6] (units of the law: s/m for the paper's viscous law,
+    none for Coulomb's)."""
+    return real("mu", mu, 0.0, MU_MAX)
+
+
 def _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol):
-    if not isinstance(top, TippeTop):
-        raise ArgumentError("top", "a tippetop.TippeTop", top)
-    mu = real("mu", mu, 0.0, MU_MAX)
-    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
-    t_end = real("t_end", t_end, 0.0, T_END_MAX, lo_open=True)
-    dt_out = real("dt_out", dt_out, 0.0, t_end, lo_open=True)
-    size("dt_out", t_end / dt_out + 2, MAX_SAMPLES, f"t_end / dt_out output samples: raise dt_out or split the run (t_end={t_end!r})")
-    rtol = real("rtol", rtol, _RTOL_MIN, TOL_MAX)
-    atol = real("atol", atol, 0.0, TOL_MAX, lo_open=True)
-    vals = [real("omega3_0", omega3_0, -RATE_MAX, RATE_MAX), real("theta_dot0", theta_dot0, -RATE_MAX, RATE_MAX),
-            real("phi_dot0", phi_dot0, -RATE_MAX, RATE_MAX), real("nu_x0", nu_x0, -SPEED_MAX, SPEED_MAX),
-            real("nu_y0", nu_y0, -SPEED_MAX, SPEED_MAX)]
-    return mu, theta0, t_end, dt_out, rtol, atol, vals
+    check_top(top)
+    mu = check_mu(mu)
+    start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
+    return mu, start, RunSettings(t_end, dt_out, rtol, atol)
 
 
 def output_times(t_end: float, dt_out: float) -> FloatArray:
@@ -457,11 +522,10 @@ def simulate(
     the viscous law's. With ``stop_theta`` the run ends where theta first rises through it (an event
     located on the dense output; the last sample is that point, ``info["stopped"]`` says so)."""
     law = check_friction(friction)
-    mu, theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = _check_inputs(
-        top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol
-    )
-    y0 = np.array([theta0, 0.0, thd0, phd0, w30, nx0, ny0])
-    t_eval = output_times(t_end, dt_out)
+    mu, start, run = _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol)
+    theta0, t_end, rtol, atol = start.theta0, run.t_end, run.rtol, run.atol
+    y0 = start.state()
+    t_eval = output_times(t_end, run.dt_out)
     if stop_theta is not None:
         stop_theta = check_finite("stop_theta", stop_theta)
         if not theta0 < stop_theta < math.pi:
@@ -579,11 +643,10 @@ def simulate_reference(
     if check_friction(friction) == COULOMB:
         raise ValueError("simulate_reference integrates the paper's viscous law only (friction='viscous'); "
                          "got friction='coulomb', which needs the switching of simulate")
-    mu, theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = _check_inputs(
-        top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol
-    )
-    y0 = np.array([theta0, 0.0, thd0, phd0, w30, nx0, ny0])
-    t_eval = output_times(t_end, dt_out)
+    mu, start, run = _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol)
+    t_end, rtol, atol = run.t_end, run.rtol, run.atol
+    y0 = start.state()
+    t_eval = output_times(t_end, run.dt_out)
 
     def f(_t, y):
         return rhs(top, mu, y, friction)[0]

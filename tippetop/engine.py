@@ -112,8 +112,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from .dynamics import SimulationError, output_times
-from .model import TippeTop, check_finite, check_positive
+from .dynamics import RunSettings, SimulationError, Start, check_mu, output_times
+from .model import TippeTop, check_positive, check_top
 
 __all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
@@ -145,15 +145,11 @@ def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> str:
 
 
 def _check_top(top: TippeTop) -> None:
-    if not isinstance(top, TippeTop):
-        raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule: ValueError
+    check_top(top)
 
 
 def _check_mu(mu: float) -> float:
-    mu = check_finite("mu", mu)
-    if mu < 0:
-        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
-    return mu
+    return check_mu(mu)
 
 
 def _check_solref(name: str, solref, timestep: float) -> tuple[float, float]:
@@ -283,11 +279,9 @@ def initial_state(
     phi = psi = 0, A on the plane, body angular velocity (-phi_dot sin theta, theta_dot, omega3) and
     CM velocity v_A - omega x a with v_A = (nu_x, nu_y, 0)."""
     _check_top(top)
-    theta0 = check_finite("theta0", theta0)
-    if not 0.0 < theta0 < math.pi:
-        raise ValueError(f"theta0 must lie in the open interval (0, pi); got theta0={theta0!r}")
-    w3, thd, phd, nx, ny = (check_finite(n, v) for n, v in (("omega3_0", omega3_0), ("theta_dot0", theta_dot0),
-                                                           ("phi_dot0", phi_dot0), ("nu_x0", nu_x0), ("nu_y0", nu_y0)))
+    start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)  # the simulators' one set of checks
+    theta0, w3, thd, phd, nx, ny = (start.theta0, start.omega3_0, start.theta_dot0, start.phi_dot0, start.nu_x0,
+                                    start.nu_y0)
     s, c = math.sin(theta0), math.cos(theta0)
     rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])  # Ry(theta): columns 1-hat, 2-hat, 3-hat
     w_body = np.array([-phd * s, thd, w3])
@@ -446,8 +440,8 @@ def simulate_mujoco(
                                  tolerance, iterations, solreffriction)
     xml = _write_mjcf(top, mu, settings)
     qpos0, qvel0 = initial_state(top, theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
-    t_end = check_positive("t_end", t_end)
-    dt_out = check_positive("dt_out", dt_out)
+    run = RunSettings(t_end, dt_out)  # the simulators' bounds on t_end and the number of samples
+    t_end, dt_out = run.t_end, run.dt_out
     per = round(dt_out / timestep)
     if per < 1 or abs(per * timestep - dt_out) > 1e-9 * dt_out:
         raise ValueError(

@@ -32,11 +32,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from .dynamics import SimulationError, Trajectory, simulate
+from .dynamics import RunSettings, SimulationError, Start, Trajectory, check_mu, simulate
 from .integrals import boundary_values, routh
 from .model import TippeTop, check_top
 from .potential import g_of_z, potential, potential_dz, turning_points, z_min
-from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals, size
+from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 
 __all__ = [
     "BAND_ROUNDOFF",
@@ -496,26 +496,24 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
 # --------------------------------------------------------------------------- runs
 
 
-#: the ranges of the integrator settings that the run functions of this module and of the atlas accept
-#: (as :func:`tippetop.simulate_vector`): looser tolerances turn round-off into "physics" (a false loss of
-#: contact at rtol = 0.5), and dt_out bounds the output to MAX_RUN_SAMPLES samples
-RTOL_RANGE, ATOL_RANGE, DT_OUT_RANGE = (100 * np.finfo(float).eps, 1e-3), (1e-20, 1e-3), (1e-6, 1.0)
+#: the most output samples of one run of this module and of the atlas
 MAX_RUN_SAMPLES = 1_000_000
 
 
 def check_run_settings(t_end: float, dt_out: object, rtol: object, atol: object) -> tuple[float, float, float]:
-    """(dt_out, rtol, atol) checked for a run of ``t_end`` seconds: dt_out in [1e-6, 1] s with at most
-    ``MAX_RUN_SAMPLES`` = 10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine epsilons, as simulate), atol in [1e-20, 1e-3]."""
-    dt_out = real("dt_out", dt_out, *DT_OUT_RANGE)
-    size("dt_out", t_end / dt_out, MAX_RUN_SAMPLES, hint="raise dt_out or shorten the run")
-    return dt_out, real("rtol", rtol, *RTOL_RANGE), real("atol", atol, *ATOL_RANGE)
+    """(dt_out, rtol, atol) checked for a run of ``t_end`` seconds by the simulators' one set of checks
+    (:class:`tippetop.dynamics.RunSettings`): dt_out in (0, t_end] with at most ``MAX_RUN_SAMPLES`` =
+    10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine epsilons), atol in (0, 1e-3]."""
+    run = RunSettings(t_end, dt_out, rtol, atol, max_samples=MAX_RUN_SAMPLES)
+    return run.dt_out, run.rtol, run.atol
 
 
 def check_start_values(mu: object, theta0: object, omega3_0: object) -> tuple[float, float, float]:
-    """(mu, theta0, omega3_0) checked: mu in [0, 1e6], theta0 in (0, pi), |omega3_0| <= 1e6 rad/s (either
+    """(mu, theta0, omega3_0) checked by the simulators' one set of checks (:func:`tippetop.dynamics.check_mu`,
+    :class:`tippetop.dynamics.Start`): mu in [0, 1e6], theta0 in (0, pi), |omega3_0| <= 1e6 rad/s (either
     sign; beyond 1e6 rad/s the integrator's round-off is reported as a loss of contact)."""
-    return (real("mu", mu, 0.0, 1e6), real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True),
-            real("omega3_0", omega3_0, -1e6, 1e6))
+    start = Start(theta0, omega3_0)
+    return check_mu(mu), start.theta0, start.omega3_0
 
 
 class NotInverted(ValueError):

@@ -31,9 +31,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from .dynamics import SimulationError, StopReason, output_times
+from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, ArgumentError, real, reals, size
+from .validate import MAX_MAGNITUDE, ArgumentError, real, reals
 
 __all__ = [
     "VECTOR_STATE_NAMES",
@@ -252,7 +252,7 @@ def simulate_vector(
     runs can be compared sample by sample. Raises :class:`tippetop.SimulationError` if the top loses
     contact (g_n <= 0) or the integrator fails, ``ValueError`` for bad input. The vector form has no
     singularity at theta = 0 or pi."""
-    mu = real("mu", mu, 0.0, 1e6)
+    mu = check_mu(mu)
     theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = check_start(
         top, theta0, t_end, dt_out, rtol, atol, omega3_0=omega3_0, theta_dot0=theta_dot0, phi_dot0=phi_dot0,
         nu_x0=nu_x0, nu_y0=nu_y0)
@@ -268,19 +268,16 @@ MAX_RUN_SAMPLES = 1_000_000
 
 def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol: float, atol: float,
                 **rates: float) -> tuple[float, float, float, float, float, list[float]]:
-    """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run: ``top`` a
-    TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s, 1e-6 s <= dt_out <= t_end with at most
-    ``MAX_RUN_SAMPLES`` = 10**6 output samples, 1e-14 <= rtol <= 1e-3, 1e-20 <= atol <= 1e-3 (looser
-    tolerances turn round-off into "physics", such as a false loss of contact), and every named
-    initial rate in [-1e6, 1e6]; ``ArgumentError`` (a ``ValueError``) naming the parameter otherwise."""
+    """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run, by the one
+    set of checks of every simulator (:class:`tippetop.dynamics.Start`, :class:`~tippetop.dynamics.RunSettings`):
+    ``top`` a TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s (the SciPy path is slow), dt_out in
+    (0, t_end] with at most ``MAX_RUN_SAMPLES`` = 10**6 output samples, 100 eps <= rtol <= 1e-3,
+    0 < atol <= 1e-3, the named rates (``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s,
+    ``nu_x0``, ``nu_y0`` in [-1e3, 1e3] m/s); ``ArgumentError`` (a ``ValueError``) naming the parameter."""
     check_top(top)
-    theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
-    t_end = real("t_end", t_end, 0.0, 1e4, lo_open=True)
-    dt_out = real("dt_out", dt_out, 1e-6, t_end)
-    size("dt_out", t_end / dt_out, MAX_RUN_SAMPLES, hint="raise dt_out or lower t_end")
-    rtol = real("rtol", rtol, 1e-14, 1e-3)
-    atol = real("atol", atol, 1e-20, 1e-3)
-    return theta0, t_end, dt_out, rtol, atol, [real(n, v, -1e6, 1e6) for n, v in rates.items()]
+    start = Start(theta0, **rates)
+    run = RunSettings(t_end, dt_out, rtol, atol, max_samples=MAX_RUN_SAMPLES, max_t_end=1e4)
+    return start.theta0, run.t_end, run.dt_out, run.rtol, run.atol, [getattr(start, n) for n in rates]
 
 
 def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray, t_end: float, dt_out: float,
