@@ -89,12 +89,15 @@ OVERRIDES = {
     "GlidingExplorer": {"t_end": 0.1, "dt_out": 2e-4}, "OscillationExplorer": {"t_end": 2.0, "dt_out": 5e-3},
     "rate_check": {"traj": SHORT}, "figure_run": {"traj": SHORT}, "draw_top": {"theta": 0.6},
     "figure_sharpness": {"eps": [0.05, 0.1]}, "window_geometry": {"n": 40},
+    "rhs": {"y": [0.1, 0.0, 0.0, 0.0, 155.0, 0.0, 0.0]}, "simulate_mujoco": {"t_end": 0.02},
+    "RunSettings": {"t_end": 1.0}, "simulate_reference": {"method": "DOP853"},
+    "paper_state": {"qpos": [[0.0, 0.0, 0.014, 0.99875, 0.0, 0.04998, 0.0]], "qvel": [[0.0, 0.0, 0.0, 0.0, 0.0, 155.0]]},
 }
 #: callables documented to return NaN (a measure that does not apply) or +inf (no root) for some valid input
 NAN_OK = {"run_point", "sweep", "compute_atlas", "load_or_compute", "run_periods", "inversion_scan", "band_crossing"}
 INF_OK = {"delta_plus_sharp", "delta_by_bisection", "delta_minus_sharp"}
 #: the slow callables get fewer examples (each runs a simulation or a sweep)
-SLOW = {"run_point", "sweep", "compute_atlas", "load_or_compute", "inversion_scan", "simulate_until_inverted",
+SLOW = {"simulate_mujoco", "simulate_reference", "run_point", "sweep", "compute_atlas", "load_or_compute", "inversion_scan", "simulate_until_inverted",
         "prop4_extrema", "OscillationExplorer", "GlidingExplorer", "figure3_runs", "run_periods", "printed_rates",
         "rate_check", "convexity_sweep", "figure_sharpness", "figure_windows", "figure_run"}
 
@@ -104,7 +107,8 @@ BAD_OBJECTS = [None, "x", 1.0, [1.0]]
 
 # by import_module: ``tippetop.potential`` is the function, the module is shadowed by the star import
 MODULES = tuple(importlib.import_module(f"tippetop.{m}") for m in (
-    "model", "integrals", "potential", "minimum", "period", "oscillation", "atlas", "vector_model", "rolling", "checks"))
+    "model", "integrals", "dynamics", "potential", "minimum", "period", "oscillation", "atlas", "vector_model",
+    "rolling", "checks", "engine"))
 
 
 def _widget_classes():
@@ -148,6 +152,8 @@ def public_callables() -> dict[str, object]:
         for name in names:
             out[name] = getattr(mod, name)
     out["TippeTop"] = tt.TippeTop
+    out["Start"] = tt.Start
+    out["RunSettings"] = tt.RunSettings
     for cls in _widget_classes():
         out[cls.__name__] = cls
     out["simulate"] = simulate

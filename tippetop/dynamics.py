@@ -49,7 +49,7 @@ from .motion import (
     rhs_nb,
     rolling_force,
 )
-from .validate import MAX_SAMPLES, real, size
+from .validate import MAX_SAMPLES, ArgumentError, choice, integer, real, reals, size
 
 __all__ = [
     "MAX_SWITCHES",
@@ -117,8 +117,16 @@ def normal_force(
     friction law ``friction`` (for the paper's viscous law it does not depend on ``nu_y``); the
     compiled :func:`tippetop.motion.normal_force_nb` at each state."""
     law = check_friction(friction)
-    th, thd, phd, w3, nx, ny = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                                     (theta, theta_dot, phi_dot, omega3, nu_x, nu_y)))
+    check_top(top)
+    mu = check_mu(mu)
+    values = [reals(n, v, -RATE_MAX, RATE_MAX) for n, v in (("theta", theta), ("theta_dot", theta_dot),
+                                                               ("phi_dot", phi_dot), ("omega3", omega3))]
+    values += [reals(n, v, -SPEED_MAX, SPEED_MAX) for n, v in (("nu_x", nu_x), ("nu_y", nu_y))]
+    try:
+        th, thd, phd, w3, nx, ny = np.broadcast_arrays(*values)
+    except ValueError:
+        raise ArgumentError("theta", "arrays of one broadcastable shape with the other state arguments",
+                            tuple(np.shape(v) for v in values)) from None
     Y = np.zeros((_N_STATE, th.size))
     for row, v in zip((0, 2, 3, 4, 5, 6), (th, thd, phd, w3, nx, ny), strict=True):
         Y[row] = v.ravel()
@@ -149,9 +157,13 @@ def rhs(top: TippeTop, mu: float, y: ArrayLike, friction: str = "viscous") -> tu
     (``.py_func``) of the compiled right-hand side of :mod:`tippetop.motion`: the reference path
     that :func:`simulate_reference` integrates with SciPy (the algebra is checked independently
     against the SymPy derivation and the vector model)."""
-    check_friction(friction)
+    law = check_friction(friction)
+    check_top(top)
+    y = reals("y", y, -RATE_MAX, RATE_MAX)
+    if y.shape != (_N_STATE,):
+        raise ArgumentError("y", f"a state of {_N_STATE} numbers {STATE_NAMES}", y)
     out = np.empty(_N_STATE)
-    gn = rhs_nb.py_func(check_friction(friction), _params(top, mu), np.array([float(v) for v in y]), out)
+    gn = rhs_nb.py_func(law, _params(top, check_mu(mu)), y, out)
     return tuple(float(v) for v in out), float(gn)
 
 
@@ -429,6 +441,8 @@ class RunSettings:
     max_t_end: float = T_END_MAX
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "max_samples", integer("max_samples", self.max_samples, 1, MAX_SAMPLES))
+        object.__setattr__(self, "max_t_end", real("max_t_end", self.max_t_end, 0.0, T_END_MAX, lo_open=True))
         t_end = real("t_end", self.t_end, 0.0, self.max_t_end, lo_open=True)
         dt_out = real("dt_out", self.dt_out, 0.0, t_end, lo_open=True)
         size("dt_out", t_end / dt_out + 2, self.max_samples,
@@ -638,8 +652,9 @@ def simulate_reference(
     """The same run as :func:`simulate`, integrated by SciPy's ``solve_ivp(method=method)`` with the
     plain-Python :func:`rhs`: the slow reference the compiled path is checked and timed against.
 
-    Same inputs, errors and events as :func:`simulate`; ``method`` is any explicit solve_ivp method
-    (``"DOP853"``, ``"RK45"``, ...); ``friction`` as in :func:`simulate`."""
+    Same inputs, errors and events as :func:`simulate`; ``method`` is an explicit solve_ivp method
+    (``"DOP853"``, ``"RK45"``, ``"RK23"``); ``friction`` as in :func:`simulate`."""
+    choice("method", method, ("DOP853", "RK45", "RK23"))
     if check_friction(friction) == COULOMB:
         raise ValueError("simulate_reference integrates the paper's viscous law only (friction='viscous'); "
                          "got friction='coulomb', which needs the switching of simulate")

@@ -114,6 +114,7 @@ from numpy.typing import NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, check_mu, output_times
 from .model import TippeTop, check_positive, check_top
+from .validate import ArgumentError, reals
 
 __all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
@@ -311,8 +312,13 @@ def paper_state(top: TippeTop, qpos: FloatArray, qvel: FloatArray) -> dict[str, 
     theta, phi (unwrapped), theta_dot, phi_dot, omega3, nu_x, nu_y (v_A = s' + omega x a at the
     lowest point A = O - R z-hat, in the x-hat, y-hat frame), the gliding speed |v_A| and
     Jellett's lambda = -L.a, computed from the vectors (no Euler angles)."""
-    qpos = np.atleast_2d(np.asarray(qpos, dtype=float))
-    qvel = np.atleast_2d(np.asarray(qvel, dtype=float))
+    check_top(top)
+    qpos = np.atleast_2d(reals("qpos", qpos, -1e6, 1e6))
+    qvel = np.atleast_2d(reals("qvel", qvel, -1e6, 1e6))
+    if qpos.ndim != 2 or qpos.shape[1] != 7 or np.any(np.linalg.norm(qpos[:, 3:7], axis=1) < 1e-9):
+        raise ArgumentError("qpos", "MuJoCo free-joint positions of shape (n, 7) with nonzero quaternions", qpos)
+    if qvel.shape != (qpos.shape[0], 6):
+        raise ArgumentError("qvel", f"free-joint velocities of shape ({qpos.shape[0]}, 6)", qvel)
     M = _quat_to_mat(qpos[:, 3:7])
     e3 = M[:, :, 2]
     theta = np.arccos(np.clip(e3[:, 2], -1.0, 1.0))
