@@ -66,3 +66,21 @@ def test_bad_input_is_a_value_error_naming_the_parameter(name, kw, match, ex1):
 def test_negative_mu_is_a_value_error(name, ex1):
     with pytest.raises(ValueError, match="mu"):
         SIMULATORS[name](ex1, -0.1, 0.1, 155.0, 0.1)
+
+
+def test_one_start_for_every_simulator(ex1):
+    """A Start is the simulators' one set of checks and runs each of them from its state."""
+    start = tt.Start.spun_in_place(ex1, 0.1, 155.0)
+    from tippetop.engine import initial_state
+
+    _, qvel = initial_state(ex1, **start.kwargs())
+    assert np.max(np.abs(qvel[:2])) < 1e-15  # spun in place: no horizontal velocity of the centre of mass
+    a = tt.simulate(ex1, 0.3, **start.kwargs(), t_end=0.05)
+    np.testing.assert_array_equal(a.state[:, 0], start.state())
+    b = tt.simulate_vector(ex1, 0.3, **start.kwargs(), t_end=0.05)
+    assert np.max(np.abs(a.theta - b.theta)) < 1e-8
+    for bad, match in (({"theta0": 0.0}, "theta0"), ({"omega3_0": 2e6}, "omega3_0"), ({"nu_y0": "x"}, "nu_y0")):
+        with pytest.raises(ValueError, match=rf"^{match} must be"):
+            tt.Start(**({"theta0": 0.1, "omega3_0": 155.0} | bad))
+    with pytest.raises(ValueError, match=r"^dt_out asks for"):
+        tt.RunSettings(10.0, dt_out=1e-7, max_samples=10**6)
