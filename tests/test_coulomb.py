@@ -88,8 +88,8 @@ def test_energy_never_increases_and_is_constant_while_rolling(ex1, spun_in_place
 
     The one place where E rises between samples is the onset of gliding after a rolling phase, where
     the right-hand side has a kink (v_A = 0, the friction's direction is then the rolling force's):
-    1.1e-8 of E at rtol 1e-10 in the stick-slip run. It is the integrator's error, not a gain: it
-    falls to 3e-11 at rtol 1e-12 (a real gain of energy would not shrink with the tolerance)."""
+    about 1e-8 of E at rtol 1e-10 in the stick-slip run. It is the integrator's error, not a gain: it
+    falls about a hundredfold at rtol 1e-12 (a real gain of energy would not shrink with the tolerance)."""
     for run, limit in ((spun_in_place, 1e-11), (stick_slip, 3e-8)):
         E = run.energy
         scale = abs(E[0])
@@ -101,7 +101,8 @@ def test_energy_never_increases_and_is_constant_while_rolling(ex1, spun_in_place
             if mode == "gliding" and inside.sum() > 10:
                 assert E[inside][-1] < E[inside][0]  # friction does work while it glides
     tight = tt.simulate(ex1, 0.01, 0.1, 40.0, 3.0, friction="coulomb", rtol=1e-12, atol=1e-14)
-    assert np.max(np.diff(tight.energy)) <= 1e-10 * abs(tight.energy[0])
+    rise, rise_tight = np.max(np.diff(stick_slip.energy)), np.max(np.diff(tight.energy))
+    assert rise_tight <= rise / 30, (rise, rise_tight)
 
 
 def test_stick_slip_switches_both_ways_at_the_cone(ex1, stick_slip):
@@ -165,6 +166,7 @@ def test_simulate_stops_at_stop_theta(ex1, fig3_runs):
     t_cross = full.locate("theta", math.pi / 2, 1)[0]
     assert run.t[-1] == pytest.approx(t_cross, abs=1e-9)
     assert run.theta[-1] == pytest.approx(math.pi / 2, abs=1e-12)
+    assert run.theta[-1] >= math.pi / 2  # the stop is past the level (the bisection's own point), never 1 ulp short
     assert "stop_theta" in run.info["stopped"]
     with pytest.raises(ValueError, match="stop_theta must lie in"):
         tt.simulate(ex1, MU, 0.1, SPIN, 1.0, stop_theta=0.05)

@@ -588,8 +588,9 @@ def is_active(g_old, g_new, direction):  # pragma: no cover - compiled
 
 @numba.njit(**_JIT)
 def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
-    """Time in [t_old, t_old + h] where event ``code`` crosses 0 (downwards if ``down``), by
-    bisection on the dense output to float resolution in t; the end of the bracket past the crossing."""
+    """Fraction of the step [t_old, t_old + h] where event ``code`` crosses 0 (downwards if
+    ``down``), by bisection on the dense output to float resolution in t: the end of the bracket past
+    the crossing (where the event has crossed, so a restart or a stop there is past it)."""
     lo, hi = 0.0, 1.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
@@ -601,21 +602,22 @@ def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no co
             lo = mid
         else:
             hi = mid
-    return t_old + hi * h
+    return hi
 
 
 @numba.njit(**_KERNEL)
 def first_event(codes, directions, g_old, g_new, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
-    """(index, time) of the first event crossing in the step, or (-1, t_old + h) if none."""
+    """(index, time, fraction of the step) of the first event crossing in the step, or
+    (-1, t_old + h, 1) if none."""
     hit = -1
-    t_stop = t_old + h
+    x_stop = 1.0
     for i in range(codes.shape[0]):
         if is_active(g_old[i], g_new[i], directions[i]):
             down = g_old[i] > 0.0 and g_new[i] <= 0.0 and directions[i] <= 0
-            ti = bisect_event(codes[i], down, law, p, F, y_old, t_old, h, ybuf)
-            if hit < 0 or ti < t_stop:
-                hit, t_stop = i, ti
-    return hit, t_stop
+            xi = bisect_event(codes[i], down, law, p, F, y_old, t_old, h, ybuf)
+            if hit < 0 or xi < x_stop:
+                hit, x_stop = i, xi
+    return hit, t_old + x_stop * h, x_stop
 
 
 @numba.njit(**_KERNEL)
@@ -729,10 +731,10 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
         nfev += n_ext - n_st - 1
         store, nd = keep_dense(store, nd, dense_max, t, h, y, F)
         evaluate_events(codes, law, p, y_new, g_new)
-        hit, t_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
+        hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
         k = sample(F, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
         if hit >= 0:
-            dense_eval(F, y, (t_stop - t) / h, ytmp)
+            dense_eval(F, y, x_stop, ytmp)  # at the bisection's own point: the event has crossed there
             return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, store, nd
         if nsteps >= max_steps:
             return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, store, nd

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -140,7 +139,7 @@ def integer(name: str, value: object, lo: int, hi: int) -> int:
     return v
 
 
-def choice(name: str, value: object, choices: Iterable[object]) -> object:
+def choice(name: str, value: object, choices: tuple | list) -> object:
     """``value`` if it is one of ``choices``, else an ``ArgumentError`` listing them."""
     options = tuple(choices)
     try:
