@@ -1,0 +1,223 @@
+"""Figures of the chapter "Beyond the paper: another friction law, another engine" (issue 17),
+and the few runs and scans they draw.
+
+The runs are those of :func:`tippetop.simulate` with ``friction="viscous"`` (the paper's law
+F = -mu g_n v_A of (nu_x3), (nu_y3)) or ``"coulomb"`` (|F| = mu g_n against v_A while the top glides,
+the rolling top while the rolling force lies in the cone), from Fig. 3's (quadplot) state or from a
+top spun in place (:func:`tippetop.nu_at_rest`). The library has no scan over (mu, omega3(0)) for
+the Coulomb law (the atlas is the viscous law's), so :func:`law_scan` lives here, beside its figure.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
+
+from ..atlas import _t_upp_along
+from ..dynamics import SimulationError, Trajectory, nu_at_rest, simulate
+from ..model import TippeTop, check_finite, check_positive
+from ..motion import FRICTION_LAWS
+from ..oscillation import inversion_times, theta_dot_sign_changes
+
+__all__ = ["STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map", "figure_three_models", "law_run",
+           "law_scan", "start_velocity"]
+
+#: the two starts: Fig. 3's (v_A = 0, "rolling") and a top spun in place ("in place", the centre of mass at rest)
+STARTS = ("rolling", "in place")
+#: inverted means theta >= pi - MARGIN (as in the oscillation chapter)
+MARGIN = 0.1
+#: outcome codes of :class:`LawScan`
+INVERTED, NOT_INVERTED, LOST_CONTACT = 0, 1, 2
+OUTCOMES = ("inverted", "not inverted", "lost contact")
+_PHASE_COLOURS = {"gliding": "#fde2c8", "rolling": "#cfe3f5"}
+
+
+def _check_start(start: str) -> str:
+    if start not in STARTS:
+        raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
+    return start
+
+
+def _check_law(friction: str) -> str:
+    if friction not in FRICTION_LAWS:
+        raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
+    return friction
+
+
+def start_velocity(top: TippeTop, theta0: float, omega3_0: float, start: str) -> tuple[float, float]:
+    """(nu_x(0), nu_y(0)) of a start: (0, 0) for Fig. 3's "rolling" start, :func:`tippetop.nu_at_rest`
+    for a top spun "in place" (theta_dot = phi_dot = 0)."""
+    if _check_start(start) == "rolling":
+        return 0.0, 0.0
+    return nu_at_rest(top, theta0, omega3_0)
+
+
+@dataclass(frozen=True)
+class LawRun:
+    """One run and what it did: ``outcome`` (one of :data:`OUTCOMES`), ``t_inverted`` (theta first
+    >= pi - MARGIN, located on the dense output; NaN if not), ``t_end`` (where the run ended),
+    ``t_roll`` (end of the first gliding phase, when the top starts to roll; NaN if it never rolls)
+    and the run ``traj`` (up to a loss of contact)."""
+
+    friction: str
+    mu: float
+    omega3_0: float
+    start: str
+    outcome: str
+    t_inverted: float
+    t_end: float
+    t_roll: float
+    traj: Trajectory | None
+
+    @property
+    def phases(self) -> tuple[tuple[float, float, str], ...]:
+        """(t0, t1, "gliding" | "rolling") stretches (a viscous run glides throughout)."""
+        if self.traj is None:
+            return ()
+        return tuple(self.traj.info.get("phases", ((0.0, self.t_end, "gliding"),)))
+
+    def rolling_time(self) -> float:
+        """Total time spent rolling (s)."""
+        return float(sum(b - a for a, b, m in self.phases if m == "rolling"))
+
+
+def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str = "rolling", *,
+            t_end: float = 12.0, theta0: float = 0.1, dt_out: float = 0.01, rtol: float = 1e-8,
+            atol: float = 1e-10) -> LawRun:
+    """Run :func:`tippetop.simulate` with ``friction`` from theta(0) = ``theta0``, omega3(0), the
+    ``start`` velocity (:func:`start_velocity`) until theta rises through pi - MARGIN (the event
+    ``stop_theta``) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact"."""
+    friction = _check_law(friction)
+    mu = check_finite("mu", mu)
+    if mu < 0:
+        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
+    omega3_0 = check_positive("omega3_0", omega3_0)
+    nx, ny = start_velocity(top, theta0, omega3_0, start)
+    try:
+        tr = simulate(top, mu, theta0, omega3_0, t_end, 0.0, 0.0, nx, ny, friction=friction,
+                      stop_theta=math.pi - MARGIN, dt_out=dt_out, rtol=rtol, atol=atol)
+        outcome = "inverted" if "stopped" in tr.info else "not inverted"
+    except SimulationError as exc:
+        if exc.reason.name not in ("CONTACT", "NO_CONTACT"):
+            raise
+        tr, outcome = exc.trajectory, "lost contact"
+    t_stop = float(tr.t[-1]) if tr is not None else 0.0
+    t_inv = t_stop if outcome == "inverted" else math.nan
+    phases = tr.info.get("phases", ()) if tr is not None else ()
+    t_roll = next((a for a, _b, m in phases if m == "rolling"), math.nan)
+    return LawRun(friction, mu, omega3_0, start, outcome, t_inv, t_stop, float(t_roll), tr)
+
+
+@dataclass(frozen=True)
+class LawScan:
+    """A scan over ``mu`` (rows) and ``omega3_0`` (columns) of one law and start: ``outcome``
+    (codes INVERTED, NOT_INVERTED, LOST_CONTACT), ``t_inverted``, ``t_end`` (where each run
+    ended), ``t_roll`` (first rolling, NaN if never), ``rolling_time`` and, for runs that invert,
+    ``T_inv`` (t_inverted - t_min), ``n_osc`` (sign changes of theta_dot in [t_min, t_inverted])
+    and ``T_upp`` (largest T_upp(D(t)) of Proposition 4 over that window, NaN where undefined)."""
+
+    friction: str
+    start: str
+    t_max: float
+    mu: np.ndarray
+    omega3_0: np.ndarray
+    outcome: np.ndarray
+    t_inverted: np.ndarray
+    t_end: np.ndarray
+    t_roll: np.ndarray
+    rolling_time: np.ndarray
+    T_inv: np.ndarray
+    n_osc: np.ndarray
+    T_upp: np.ndarray
+
+    def count(self, outcome: str) -> int:
+        """How many runs had ``outcome``."""
+        return int(np.count_nonzero(self.outcome == OUTCOMES.index(outcome)))
+
+
+def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", *, t_max: float = 200.0,
+             theta0: float = 0.1) -> LawScan:
+    """:func:`law_run` over every (mu, omega3(0)) pair, to ``t_max`` s (light settings: rtol 1e-8, 10 ms output)."""
+    mus = np.asarray(mus, dtype=float)
+    omegas = np.asarray(omegas, dtype=float)
+    t_max = check_positive("t_max", t_max)
+    shape = (mus.size, omegas.size)
+    outcome = np.zeros(shape, dtype=int)
+    f = {k: np.full(shape, np.nan) for k in ("t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc",
+                                           "T_upp")}
+    for i, mu in enumerate(mus):
+        for j, w in enumerate(omegas):
+            r = law_run(top, friction, float(mu), float(w), start, t_end=t_max, theta0=theta0)
+            outcome[i, j] = OUTCOMES.index(r.outcome)
+            f["t_inverted"][i, j], f["t_end"][i, j], f["t_roll"][i, j] = r.t_inverted, r.t_end, r.t_roll
+            f["rolling_time"][i, j] = r.rolling_time()
+            if r.outcome == "inverted":
+                it = inversion_times(r.traj, MARGIN)
+                f["T_inv"][i, j] = it.duration
+                f["n_osc"][i, j] = theta_dot_sign_changes(r.traj, (it.t_min, it.t_inverted))
+                lam = float(r.traj.jellett[0])
+                f["T_upp"][i, j] = _t_upp_along(r.traj, lam, it.t_min, it.t_inverted)[0]
+    return LawScan(friction, start, t_max, mus, omegas, outcome, **f)
+
+
+# --------------------------------------------------------------------------- drawing
+def draw_phases(ax: Axes, phases, *, label: bool = True) -> None:
+    """Shade the rolling stretches of ``phases`` ((t0, t1, mode), ...) light blue (gliding is left white)."""
+    first = True
+    for a, b, mode in phases:
+        if mode == "rolling" and b > a:
+            ax.axvspan(a, b, color=_PHASE_COLOURS["rolling"], lw=0, zorder=0,
+                       label="Coulomb: rolling" if (label and first) else None)
+            first = False
+
+
+def figure_three_models(runs) -> Figure:
+    """theta(t) under the three models, one panel per top: ``runs`` is a sequence of
+    (title, viscous LawRun, Coulomb LawRun, MuJoCo run or None); the Coulomb run's rolling phases are shaded."""
+    runs = list(runs)
+    fig = Figure(figsize=(8.0, 3.4 * len(runs)), layout="constrained")
+    axes = fig.subplots(len(runs), 1, squeeze=False)[:, 0]
+    for ax, (title, vis, cou, muj) in zip(axes, runs):
+        draw_phases(ax, cou.phases)
+        ax.plot(vis.traj.t, vis.traj.theta, color="black", lw=1.2, label="paper's law (viscous)")
+        ax.plot(cou.traj.t, cou.traj.theta, color="tab:orange", lw=1.6, label="Coulomb stick–slip")
+        if muj is not None:
+            ax.plot(muj.t, muj.theta, color="tab:blue", lw=1.0, ls="--", label="MuJoCo (Coulomb)")
+        ax.set_xlim(0, max(vis.traj.t[-1], cou.traj.t[-1]))
+        ax.set_ylim(0, 3.3)
+        ax.set_ylabel("θ (rad)")
+        ax.set_title(title, loc="left")
+        ax.legend(loc="center right", fontsize=10)
+    axes[-1].set_xlabel("t (s)")
+    return fig
+
+
+def figure_coulomb_map(scans) -> Figure:
+    """The outcome (colour) and the inversion time (numbers, s) of each run of each :class:`LawScan`
+    over (omega3(0), mu), one panel per scan; the dotted line marks where Fig. 3's spin is."""
+    scans = list(scans)
+    fig = Figure(figsize=(8.0, 3.6 * len(scans)), layout="constrained")
+    axes = fig.subplots(len(scans), 1, squeeze=False)[:, 0]
+    cmap = ListedColormap(["#74c476", "#d9d9d9", "#fb6a4a"])
+    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5], cmap.N)
+    for ax, s in zip(axes, scans):
+        ny, nx = s.outcome.shape
+        ax.pcolormesh(np.arange(nx + 1) - 0.5, np.arange(ny + 1) - 0.5, s.outcome, cmap=cmap, norm=norm,
+                      edgecolors="white", linewidth=0.5)
+        for i in range(ny):
+            for j in range(nx):
+                if s.outcome[i, j] == INVERTED:
+                    ax.text(j, i, f"{s.t_inverted[i, j]:.0f}", ha="center", va="center", fontsize=8)
+                elif s.outcome[i, j] == NOT_INVERTED and s.rolling_time[i, j] > 0:
+                    ax.text(j, i, "R", ha="center", va="center", fontsize=8, color="#2b5d8a")
+        ax.set_xticks(range(nx), [f"{w:.0f}" for w in s.omega3_0], fontsize=9)
+        ax.set_yticks(range(ny), [f"{m:.3g}" for m in s.mu], fontsize=9)
+        ax.set_xlabel("ω3(0) (rad/s)")
+        ax.set_ylabel("μ")
+        ax.set_title(f"{s.friction}, {s.start} start, t ≤ {s.t_max:g} s", loc="left")
+    return fig

@@ -1,0 +1,95 @@
+"""The "Beyond the paper" chapter's explorer: switch the friction law (the paper's viscous law or
+Coulomb stick-slip), mu, omega3(0), the start (Fig. 3's rolling start or spun in place) and the
+length of the run, and see theta(t) with the Coulomb run's rolling phases shaded."""
+
+from __future__ import annotations
+
+import math
+
+import ipywidgets
+
+from ..model import TippeTop
+from ..motion import FRICTION_LAWS
+from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run
+from . import Explorer
+
+__all__ = ["FrictionLawExplorer"]
+
+#: the slider ranges: (min, max) of each numeric control
+RANGES = {"mu": (0.002, 0.5), "omega3_0": (80.0, 250.0), "t_end": (12.0, 200.0)}
+
+
+class FrictionLawExplorer(Explorer):
+    """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
+    :func:`tippetop.plotting.beyond.law_run` (theta(0) = 0.1 rad, rtol 1e-8, output every 20 ms,
+    until theta >= pi - 0.1 or t_end) and redraws theta(t). Runs are cached by control values.
+    The constructor refuses values outside the controls' ranges with the same ``ValueError`` as
+    :meth:`update` (a slider would clip them silently)."""
+
+    alt = ("theta(t) of a simulated tippe top under the chosen friction law (viscous or Coulomb), "
+           "with the stretches where the Coulomb top rolls shaded blue.")
+    caption = "Blue band: the Coulomb top rolls (v_A = 0); elsewhere it glides. Dotted line: θ = π − 0.1."
+
+    def __init__(self, top: TippeTop | None = None, *, friction: str = "coulomb", mu: float = 0.3,
+                 omega3_0: float = 155.0, start: str = "rolling", t_end: float = 12.0) -> None:
+        self.top = TippeTop.example1() if top is None else top
+        if not isinstance(self.top, TippeTop):
+            raise ValueError(f"top must be a TippeTop; got top={top!r}")
+        if friction not in FRICTION_LAWS:
+            raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
+        if start not in STARTS:
+            raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
+        for name, value in (("mu", mu), ("omega3_0", omega3_0), ("t_end", t_end)):
+            lo, hi = RANGES[name]
+            if not (isinstance(value, (int, float)) and lo <= value <= hi):  # the message of Explorer.update
+                raise ValueError(f"{name} must lie in the slider's range [{lo!r}, {hi!r}]; got {name}={value!r}")
+        self._cache: dict[tuple, LawRun] = {}
+        self.last: LawRun | None = None
+        controls = {
+            "friction": ipywidgets.ToggleButtons(options=list(FRICTION_LAWS), value=friction, description="law"),
+            "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=math.log10(RANGES["mu"][0]),
+                                            max=math.log10(RANGES["mu"][1]), step=0.05, description="μ"),
+            "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=RANGES["omega3_0"][0], max=RANGES["omega3_0"][1],
+                                               step=5.0, description="ω3(0) rad/s"),
+            "start": ipywidgets.ToggleButtons(options=list(STARTS), value=start, description="start"),
+            "t_end": ipywidgets.FloatSlider(value=t_end, min=RANGES["t_end"][0], max=RANGES["t_end"][1], step=4.0,
+                                            description="t_end s"),
+        }
+        super().__init__(controls, figsize=(7.0, 3.4), dpi=90)
+
+    def update(self, **values):
+        """As :meth:`Explorer.update`, and the two choices must be among their options."""
+        for name, options in (("friction", tuple(FRICTION_LAWS)), ("start", STARTS)):
+            if name in values and values[name] not in options:
+                raise ValueError(f"{name} must be one of {options}; got {name}={values[name]!r}")
+        return super().update(**values)
+
+    def run(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> LawRun:
+        """The (cached) run for these control values."""
+        key = (friction, round(mu, 12), round(omega3_0, 9), start, round(t_end, 9))
+        if key not in self._cache:
+            self._cache[key] = law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02)
+        return self._cache[key]
+
+    def draw(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> None:
+        """Run (or fetch) and draw theta(t), shading the rolling phases."""
+        r = self.run(friction, mu, omega3_0, start, t_end)
+        self.last = r
+        (ax,) = self.fresh_axes()
+        draw_phases(ax, r.phases, label=False)
+        if r.traj is not None and r.traj.t.size >= 2:
+            ax.plot(r.traj.t, r.traj.theta, color="black" if friction == "viscous" else "tab:orange", lw=1.3)
+        ax.axhline(math.pi - 0.1, color="grey", lw=0.8, ls=":")
+        ax.set_xlim(0, t_end)
+        ax.set_ylim(0, 3.3)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("θ (rad)")
+        if r.outcome == "inverted":
+            status = f"inverted at {r.t_inverted:.2f} s"
+        elif r.outcome == "lost contact":
+            status = f"lost contact at {r.t_end:.2f} s"
+        else:
+            status = f"not inverted by {r.t_end:.0f} s"
+        rolled = r.rolling_time()
+        ax.set_title(f"{friction}, μ = {mu:.3g}, ω3(0) = {omega3_0:g} rad/s, {start} start: {status}; "
+                     f"rolls {rolled:.1f} s", loc="left", fontsize=9)
