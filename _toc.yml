@@ -15,6 +15,7 @@ parts:
   - caption: Beyond the paper
     chapters:
       - file: book/atlas
+      - file: book/beyond
   - caption: Checking the paper
     chapters:
       - file: book/ledger

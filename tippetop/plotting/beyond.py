@@ -10,8 +10,11 @@ the Coulomb law (the atlas is the viscous law's), so :func:`law_scan` lives here
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -24,8 +27,8 @@ from ..model import TippeTop, check_finite, check_positive
 from ..motion import FRICTION_LAWS
 from ..oscillation import inversion_times, theta_dot_sign_changes
 
-__all__ = ["STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map", "figure_three_models", "law_run",
-           "law_scan", "start_velocity"]
+__all__ = ["SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map",
+           "figure_three_models", "law_run", "law_scan", "load_or_compute_scans", "scan_code_version", "start_velocity"]
 
 #: the two starts: Fig. 3's (v_A = 0, "rolling") and a top spun in place ("in place", the centre of mass at rest)
 STARTS = ("rolling", "in place")
@@ -141,8 +144,9 @@ class LawScan:
 
 
 def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", *, t_max: float = 200.0,
-             theta0: float = 0.1) -> LawScan:
-    """:func:`law_run` over every (mu, omega3(0)) pair, to ``t_max`` s (light settings: rtol 1e-8, 10 ms output)."""
+             theta0: float = 0.1, dt_out: float = 0.05) -> LawScan:
+    """:func:`law_run` over every (mu, omega3(0)) pair, to ``t_max`` s (light settings: rtol 1e-8,
+    output every ``dt_out``; times are located on the dense output, T_upp is maximised over the samples)."""
     mus = np.asarray(mus, dtype=float)
     omegas = np.asarray(omegas, dtype=float)
     t_max = check_positive("t_max", t_max)
@@ -152,7 +156,7 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
                                            "T_upp")}
     for i, mu in enumerate(mus):
         for j, w in enumerate(omegas):
-            r = law_run(top, friction, float(mu), float(w), start, t_end=t_max, theta0=theta0)
+            r = law_run(top, friction, float(mu), float(w), start, t_end=t_max, theta0=theta0, dt_out=dt_out)
             outcome[i, j] = OUTCOMES.index(r.outcome)
             f["t_inverted"][i, j], f["t_end"][i, j], f["t_roll"][i, j] = r.t_inverted, r.t_end, r.t_roll
             f["rolling_time"][i, j] = r.rolling_time()
@@ -163,6 +167,51 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
                 lam = float(r.traj.jellett[0])
                 f["T_upp"][i, j] = _t_upp_along(r.traj, lam, it.t_min, it.t_inverted)[0]
     return LawScan(friction, start, t_max, mus, omegas, outcome, **f)
+
+
+#: the chapter's Coulomb scans of Example 1's top (theta(0) = 0.1 rad), one per start
+SCAN_SPEC = {"friction": "coulomb", "theta0": 0.1, "t_max": 200.0, "dt_out": 0.05,
+             "mu": [0.002, 0.003, 0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.05, 0.1, 0.2, 0.5],
+             "omega3_0": [80.0, 100.0, 120.0, 155.0, 200.0, 250.0], "starts": list(STARTS)}
+#: where :func:`load_or_compute_scans` keeps them (the book's data folder)
+SCAN_PATH = Path(__file__).resolve().parents[2] / "book" / "_data" / "beyond_scans.npz"
+# the modules whose code determines the scans; their source is hashed into the cache key
+_CODE_FILES = ("model.py", "motion.py", "integrator.py", "integrals.py", "dynamics.py", "potential.py", "period.py",
+               "oscillation.py", "atlas.py", "plotting/beyond.py")
+_ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc", "T_upp")
+
+
+def scan_code_version() -> str:
+    """SHA-256 (first 16 hex digits) of the source of the modules that compute the scans."""
+    h = hashlib.sha256()
+    here = Path(__file__).resolve().parents[1]
+    for name in _CODE_FILES:
+        h.update(name.encode())
+        h.update((here / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def load_or_compute_scans(top: TippeTop | None = None, path: str | Path | None = None, *,
+                          force: bool = False) -> dict[str, LawScan]:
+    """The :data:`SCAN_SPEC` scans of Example 1's top by start: read from ``path`` (:data:`SCAN_PATH`)
+    when it was made with the same spec and :func:`scan_code_version`, else computed by
+    :func:`law_scan` (about 30 s) and saved there."""
+    top = TippeTop.example1() if top is None else top
+    if top != TippeTop.example1():
+        raise ValueError("load_or_compute_scans caches Example 1's top only; call law_scan for another top")
+    path = SCAN_PATH if path is None else Path(path)
+    key = json.dumps(SCAN_SPEC, sort_keys=True) + scan_code_version()
+    if not force and path.exists():
+        with np.load(path, allow_pickle=False) as z:
+            if str(z["key"]) == key:
+                return {st: LawScan(SCAN_SPEC["friction"], st, SCAN_SPEC["t_max"],
+                                    **{a: z[f"{st}/{a}"] for a in _ARRAYS}) for st in SCAN_SPEC["starts"]}
+    scans = {st: law_scan(top, SCAN_SPEC["friction"], SCAN_SPEC["mu"], SCAN_SPEC["omega3_0"], st,
+                          t_max=SCAN_SPEC["t_max"], theta0=SCAN_SPEC["theta0"], dt_out=SCAN_SPEC["dt_out"])
+             for st in SCAN_SPEC["starts"]}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(path, key=key, **{f"{st}/{a}": getattr(s, a) for st, s in scans.items() for a in _ARRAYS})
+    return scans
 
 
 # --------------------------------------------------------------------------- drawing
@@ -178,21 +227,23 @@ def draw_phases(ax: Axes, phases, *, label: bool = True) -> None:
 
 def figure_three_models(runs) -> Figure:
     """theta(t) under the three models, one panel per top: ``runs`` is a sequence of
-    (title, viscous LawRun, Coulomb LawRun, MuJoCo run or None); the Coulomb run's rolling phases are shaded."""
+    (title, viscous Trajectory, Coulomb Trajectory, MuJoCo run or None); the Coulomb run's rolling
+    phases (``info["phases"]``) are shaded."""
     runs = list(runs)
-    fig = Figure(figsize=(8.0, 3.4 * len(runs)), layout="constrained")
+    fig = Figure(figsize=(8.0, 3.2 * len(runs)), layout="constrained")
     axes = fig.subplots(len(runs), 1, squeeze=False)[:, 0]
-    for ax, (title, vis, cou, muj) in zip(axes, runs):
-        draw_phases(ax, cou.phases)
-        ax.plot(vis.traj.t, vis.traj.theta, color="black", lw=1.2, label="paper's law (viscous)")
-        ax.plot(cou.traj.t, cou.traj.theta, color="tab:orange", lw=1.6, label="Coulomb stick–slip")
+    for k, (ax, (title, vis, cou, muj)) in enumerate(zip(axes, runs)):
+        draw_phases(ax, cou.info.get("phases", ()), label=k == 0)
+        ax.plot(vis.t, vis.theta, color="black", lw=1.2, label="paper's law (viscous)" if k == 0 else None)
+        ax.plot(cou.t, cou.theta, color="tab:orange", lw=2.2, label="Coulomb stick–slip" if k == 0 else None)
         if muj is not None:
             ax.plot(muj.t, muj.theta, color="tab:blue", lw=1.0, ls="--", label="MuJoCo (Coulomb)")
-        ax.set_xlim(0, max(vis.traj.t[-1], cou.traj.t[-1]))
+        ax.set_xlim(0, max(vis.t[-1], cou.t[-1]))
         ax.set_ylim(0, 3.3)
         ax.set_ylabel("θ (rad)")
         ax.set_title(title, loc="left")
-        ax.legend(loc="center right", fontsize=10)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="center right", fontsize=10)
     axes[-1].set_xlabel("t (s)")
     return fig
 

@@ -15,8 +15,11 @@ from . import Explorer
 
 __all__ = ["FrictionLawExplorer"]
 
-#: the slider ranges: (min, max) of each numeric control
-RANGES = {"mu": (0.002, 0.5), "omega3_0": (80.0, 250.0), "t_end": (12.0, 200.0)}
+#: log10 of the ends of the mu slider
+_LOG_MU = (math.log10(0.002), math.log10(0.5))
+#: the slider ranges, (min, max) of each numeric control, as :meth:`Explorer.slider_range` gives them
+#: (for the log slider 10**min, 10**max, which may differ from 0.002 and 0.5 in the last bit)
+RANGES = {"mu": (10 ** _LOG_MU[0], 10 ** _LOG_MU[1]), "omega3_0": (80.0, 250.0), "t_end": (12.0, 200.0)}
 
 
 class FrictionLawExplorer(Explorer):
@@ -34,7 +37,7 @@ class FrictionLawExplorer(Explorer):
                  omega3_0: float = 155.0, start: str = "rolling", t_end: float = 12.0) -> None:
         self.top = TippeTop.example1() if top is None else top
         if not isinstance(self.top, TippeTop):
-            raise ValueError(f"top must be a TippeTop; got top={top!r}")
+            raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule
         if friction not in FRICTION_LAWS:
             raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
         if start not in STARTS:
@@ -47,8 +50,8 @@ class FrictionLawExplorer(Explorer):
         self.last: LawRun | None = None
         controls = {
             "friction": ipywidgets.ToggleButtons(options=list(FRICTION_LAWS), value=friction, description="law"),
-            "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=math.log10(RANGES["mu"][0]),
-                                            max=math.log10(RANGES["mu"][1]), step=0.05, description="μ"),
+            "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=_LOG_MU[0],
+                                            max=_LOG_MU[1], step=0.05, description="μ"),
             "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=RANGES["omega3_0"][0], max=RANGES["omega3_0"][1],
                                                step=5.0, description="ω3(0) rad/s"),
             "start": ipywidgets.ToggleButtons(options=list(STARTS), value=start, description="start"),
