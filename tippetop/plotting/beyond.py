@@ -34,6 +34,8 @@ __all__ = ["SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases
 STARTS = ("rolling", "in place")
 #: inverted means theta >= pi - MARGIN (as in the oscillation chapter)
 MARGIN = 0.1
+#: a run stops a little past pi - MARGIN (stop_theta), so that the crossing itself is located on the dense output
+_STOP_PAST = 1e-6
 #: outcome codes of :class:`LawScan`
 INVERTED, NOT_INVERTED, LOST_CONTACT = 0, 1, 2
 OUTCOMES = ("inverted", "not inverted", "lost contact")
@@ -94,7 +96,8 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
             atol: float = 1e-10) -> LawRun:
     """Run :func:`tippetop.simulate` with ``friction`` from theta(0) = ``theta0``, omega3(0), the
     ``start`` velocity (:func:`start_velocity`) until theta rises through pi - MARGIN (the event
-    ``stop_theta``) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact"."""
+    ``stop_theta``, set 1e-6 rad past it so that :func:`tippetop.inversion_times` locates the
+    crossing on the dense output) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact"."""
     friction = _check_law(friction)
     mu = check_finite("mu", mu)
     if mu < 0:
@@ -103,14 +106,14 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     nx, ny = start_velocity(top, theta0, omega3_0, start)
     try:
         tr = simulate(top, mu, theta0, omega3_0, t_end, 0.0, 0.0, nx, ny, friction=friction,
-                      stop_theta=math.pi - MARGIN, dt_out=dt_out, rtol=rtol, atol=atol)
+                      stop_theta=math.pi - MARGIN + _STOP_PAST, dt_out=dt_out, rtol=rtol, atol=atol)
         outcome = "inverted" if "stopped" in tr.info else "not inverted"
     except SimulationError as exc:
         if exc.reason.name not in ("CONTACT", "NO_CONTACT"):
             raise
         tr, outcome = exc.trajectory, "lost contact"
     t_stop = float(tr.t[-1]) if tr is not None else 0.0
-    t_inv = t_stop if outcome == "inverted" else math.nan
+    t_inv = inversion_times(tr, MARGIN).t_inverted if outcome == "inverted" else math.nan
     phases = tr.info.get("phases", ()) if tr is not None else ()
     t_roll = next((a for a, _b, m in phases if m == "rolling"), math.nan)
     return LawRun(friction, mu, omega3_0, start, outcome, t_inv, t_stop, float(t_roll), tr)
