@@ -1,0 +1,133 @@
+"""Tests of the "Beyond the paper" chapter's code: tippetop.plotting.beyond (runs, scans, their cache,
+figures) and tippetop.widgets.beyond.FrictionLawExplorer (refusing bad values, redrawing)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import tippetop as tt
+from tippetop.plotting import beyond as bp
+from tippetop.plotting import data_summary
+from tippetop.widgets.beyond import RANGES, FrictionLawExplorer
+
+EX1 = tt.TippeTop.example1()
+
+
+@pytest.fixture(scope="module")
+def explorer() -> FrictionLawExplorer:
+    return FrictionLawExplorer()
+
+
+# --------------------------------------------------------------------------- runs
+def test_viscous_run_inverts_at_the_time_of_the_precise_run():
+    """law_run (rtol 1e-8, stop event) times the viscous inversion of Fig. 3 a as the oscillation chapter's
+    12 s run at rtol 1e-10 does (inversion_times on its dense output), to 1e-3 s."""
+    r = bp.law_run(EX1, "viscous", 0.3, 155.0, "rolling")
+    ref = tt.inversion_times(tt.figure3_runs()[0]).t_inverted
+    assert r.outcome == "inverted"
+    assert abs(r.t_inverted - ref) < 1e-3
+    assert r.traj.theta[-1] >= math.pi - bp.MARGIN  # the run ends just past the level
+
+
+def test_coulomb_rolling_start_rolls_and_in_place_start_glides_first():
+    """At mu = 0.3 Fig. 3's rolling start rolls from t = 0 to 12 s; spun in place the top glides first
+    (its contact moves at R omega3 sin theta(0)) and rolls from t_roll > 0 on."""
+    r = bp.law_run(EX1, "coulomb", 0.3, 155.0, "rolling")
+    assert r.outcome == "not inverted" and r.t_roll == 0.0 and r.rolling_time() == pytest.approx(12.0, abs=1e-9)
+    p = bp.law_run(EX1, "coulomb", 0.3, 155.0, "in place")
+    assert p.phases[0][2] == "gliding" and 0.0 < p.t_roll < 0.1
+    nx, ny = bp.start_velocity(EX1, 0.1, 155.0, "in place")
+    assert nx == 0.0 and ny == pytest.approx(EX1.R * 155.0 * math.sin(0.1), rel=1e-12)
+
+
+def test_small_mu_coulomb_glides_and_inverts():
+    """Below the friction rolling needs at the start (about 0.024 g_n) the top glides and inverts."""
+    r = bp.law_run(EX1, "coulomb", 0.01, 155.0, "rolling", t_end=60.0)
+    assert r.outcome == "inverted" and math.isnan(r.t_roll) and 20.0 < r.t_inverted < 60.0
+
+
+@pytest.mark.parametrize(("kw", "name"), [({"friction": "tanh"}, "friction"), ({"start": "sliding"}, "start"),
+                                          ({"mu": -0.1}, "mu"), ({"omega3_0": 0.0}, "omega3_0")])
+def test_law_run_refuses_bad_input(kw, name):
+    args = {"friction": "coulomb", "mu": 0.3, "omega3_0": 155.0, "start": "rolling", **kw}
+    with pytest.raises(ValueError, match=name):
+        bp.law_run(EX1, args["friction"], args["mu"], args["omega3_0"], args["start"])
+
+
+def test_scan_matches_single_runs():
+    """Each cell of law_scan is the law_run of its (mu, omega3(0)): outcome and located inversion time."""
+    s = bp.law_scan(EX1, "coulomb", [0.01, 0.3], [155.0], "rolling", t_max=40.0)
+    for i, mu in enumerate(s.mu):
+        r = bp.law_run(EX1, "coulomb", float(mu), 155.0, "rolling", t_end=40.0, dt_out=0.05)
+        assert bp.OUTCOMES[s.outcome[i, 0]] == r.outcome
+        assert (math.isnan(r.t_inverted) and math.isnan(s.t_inverted[i, 0])) or s.t_inverted[i, 0] == r.t_inverted
+    assert s.count("inverted") == 1 and s.count("not inverted") == 1
+
+
+def test_scan_cache_is_read_back_and_keyed(tmp_path, monkeypatch):
+    """load_or_compute_scans saves the scans and reads them back without computing; another spec recomputes."""
+    spec = {**bp.SCAN_SPEC, "mu": [0.3], "omega3_0": [155.0], "t_max": 2.0}
+    monkeypatch.setattr(bp, "SCAN_SPEC", spec)
+    path = tmp_path / "scans.npz"
+    first = bp.load_or_compute_scans(path=path)
+    assert path.exists()
+
+    def boom(*_a, **_k):
+        raise AssertionError("recomputed although the cache matches")
+
+    monkeypatch.setattr(bp, "law_scan", boom)
+    again = bp.load_or_compute_scans(path=path)
+    for st in bp.STARTS:
+        np.testing.assert_array_equal(first[st].outcome, again[st].outcome)
+        np.testing.assert_array_equal(first[st].t_roll, again[st].t_roll)
+    monkeypatch.setattr(bp, "SCAN_SPEC", {**spec, "t_max": 3.0})
+    with pytest.raises(AssertionError, match="recomputed"):
+        bp.load_or_compute_scans(path=path)
+    with pytest.raises(ValueError, match="Example 1"):
+        bp.load_or_compute_scans(tt.TippeTop.cohen(), path=path)
+
+
+# --------------------------------------------------------------------------- figures
+def test_figures_are_not_empty():
+    vis = tt.figure3_runs()[0]
+    cou = tt.simulate(EX1, 0.3, 0.1, 155.0, 12.0, friction="coulomb")
+    fig = bp.figure_three_models([("a", vis, cou, None)])
+    assert data_summary(fig) == "axes=1 empty=0"
+    s = bp.law_scan(EX1, "coulomb", [0.01, 0.3], [120.0, 155.0], "rolling", t_max=5.0)
+    assert data_summary(bp.figure_coulomb_map([s, s])) == "axes=2 empty=0"
+
+
+# --------------------------------------------------------------------------- explorer
+@pytest.mark.parametrize(("kw", "name"), [({"mu": 0.6}, "mu"), ({"mu": 0.001}, "mu"), ({"omega3_0": 79.0}, "omega3_0"),
+                                          ({"omega3_0": 251.0}, "omega3_0"), ({"t_end": 5.0}, "t_end"),
+                                          ({"t_end": 201.0}, "t_end"), ({"friction": "tanh"}, "friction"),
+                                          ({"start": "sliding"}, "start")])
+def test_constructor_refuses_what_update_refuses(explorer, kw, name):
+    """The constructor and update() refuse the same out-of-range value with the same message."""
+    with pytest.raises(ValueError, match=name) as from_init:
+        FrictionLawExplorer(**kw)
+    with pytest.raises(ValueError, match=name) as from_update:
+        explorer.update(**kw)
+    assert str(from_init.value) == str(from_update.value)
+
+
+def test_ranges_are_the_sliders():
+    e = FrictionLawExplorer(mu=RANGES["mu"][0], omega3_0=RANGES["omega3_0"][1], t_end=RANGES["t_end"][0])
+    for name, rng in RANGES.items():
+        assert e.slider_range(name) == rng
+
+
+def test_a_move_redraws(explorer):
+    """Changing the law redraws another picture; moving back redraws the first one."""
+    explorer.update(friction="coulomb", mu=0.3, start="rolling")
+    before = explorer.png()
+    assert data_summary(explorer.figure) == "axes=1 empty=0"
+    explorer.update(friction="viscous")
+    assert explorer.last.outcome == "inverted"
+    assert explorer.png() != before
+    explorer.update(friction="coulomb")
+    assert explorer.last.outcome == "not inverted"
+    assert explorer.png() == before
