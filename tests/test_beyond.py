@@ -131,3 +131,14 @@ def test_a_move_redraws(explorer):
     explorer.update(friction="coulomb")
     assert explorer.last.outcome == "not inverted"
     assert explorer.png() == before
+
+
+def test_clicking_a_toggle_redraws_and_the_widget_shows_the_toggles():
+    e = FrictionLawExplorer()
+    e.choices["friction"].value = "viscous"  # as a click does
+    assert e.last.friction == "viscous" and e.last.outcome == "inverted"
+    e.choices["start"].value = "in place"
+    assert e.last.start == "in place"
+    assert list(e.widget.children[0].children) == list(e.choices.values())
+    with pytest.raises(ValueError, match=r"unknown control\(s\) \['nope'\]"):
+        e.update(nope=1.0, friction="viscous")

@@ -48,24 +48,57 @@ class FrictionLawExplorer(Explorer):
                 raise ValueError(f"{name} must lie in the slider's range [{lo!r}, {hi!r}]; got {name}={value!r}")
         self._cache: dict[tuple, LawRun] = {}
         self.last: LawRun | None = None
-        controls = {
+        # the two choices are toggle buttons kept apart from ``controls``, which holds the sliders only
+        # (tests/test_widgets.py moves every control by a quarter of its range)
+        self.choices: dict[str, ipywidgets.ToggleButtons] = {
             "friction": ipywidgets.ToggleButtons(options=list(FRICTION_LAWS), value=friction, description="law"),
+            "start": ipywidgets.ToggleButtons(options=list(STARTS), value=start, description="start"),
+        }
+        for choice in self.choices.values():
+            choice.observe(self._on_change, names="value")
+        controls = {
             "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=_LOG_MU[0],
                                             max=_LOG_MU[1], step=0.05, description="μ"),
             "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=RANGES["omega3_0"][0], max=RANGES["omega3_0"][1],
                                                step=5.0, description="ω3(0) rad/s"),
-            "start": ipywidgets.ToggleButtons(options=list(STARTS), value=start, description="start"),
             "t_end": ipywidgets.FloatSlider(value=t_end, min=RANGES["t_end"][0], max=RANGES["t_end"][1], step=4.0,
                                             description="t_end s"),
         }
         super().__init__(controls, figsize=(7.0, 3.4), dpi=90)
 
+    def values(self) -> dict:
+        """The slider values and the two choices, by name."""
+        return {**super().values(), **{name: c.value for name, c in self.choices.items()}}
+
     def update(self, **values):
-        """As :meth:`Explorer.update`, and the two choices must be among their options."""
+        """As :meth:`Explorer.update`, also for the choices ``friction`` and ``start``, which must be among
+        their options."""
+        chosen = {}
         for name, options in (("friction", tuple(FRICTION_LAWS)), ("start", STARTS)):
-            if name in values and values[name] not in options:
-                raise ValueError(f"{name} must be one of {options}; got {name}={values[name]!r}")
+            if name in values:
+                value = values.pop(name)
+                if value not in options:
+                    raise ValueError(f"{name} must be one of {options}; got {name}={value!r}")
+                chosen[name] = value
+        if set(values) - set(self.controls):
+            return super().update(**values)  # refuses the unknown names, naming the valid ones
+        for name, value in chosen.items():
+            control = self.choices[name]
+            control.unobserve(self._on_change, names="value")
+            try:
+                control.value = value
+            finally:
+                control.observe(self._on_change, names="value")
         return super().update(**values)
+
+    @property
+    def widget(self) -> ipywidgets.Widget:
+        """The choices and the sliders above the picture."""
+        if self._widget is None:
+            box = super().widget
+            box.children = (ipywidgets.HBox(list(self.choices.values()), layout=ipywidgets.Layout(flex_flow="row wrap")),
+                            *box.children)
+        return self._widget
 
     def run(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> LawRun:
         """The (cached) run for these control values."""
