@@ -27,7 +27,7 @@ from ..model import TippeTop, check_finite, check_positive
 from ..motion import FRICTION_LAWS
 from ..oscillation import inversion_times, theta_dot_sign_changes
 
-__all__ = ["SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map",
+__all__ = ["MARGIN", "OUTCOMES", "SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map",
            "figure_three_models", "law_run", "law_scan", "load_or_compute_scans", "scan_code_version", "start_velocity"]
 
 #: the two starts: Fig. 3's (v_A = 0, "rolling") and a top spun in place ("in place", the centre of mass at rest)
@@ -38,6 +38,7 @@ MARGIN = 0.1
 _STOP_PAST = 1e-6
 #: outcome codes of :class:`LawScan`
 INVERTED, NOT_INVERTED, LOST_CONTACT = 0, 1, 2
+#: the outcomes of a run, in the order of their codes
 OUTCOMES = ("inverted", "not inverted", "lost contact")
 _PHASE_COLOURS = {"gliding": "#fde2c8", "rolling": "#cfe3f5"}
 

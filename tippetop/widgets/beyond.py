@@ -71,7 +71,7 @@ class FrictionLawExplorer(Explorer):
         return {**super().values(), **{name: c.value for name, c in self.choices.items()}}
 
     def update(self, **values):
-        """As :meth:`Explorer.update`, also for the choices ``friction`` and ``start``, which must be among
+        """As :meth:`tippetop.widgets.Explorer.update`, also for the choices ``friction`` and ``start``, which must be among
         their options."""
         chosen = {}
         for name, options in (("friction", tuple(FRICTION_LAWS)), ("start", STARTS)):
