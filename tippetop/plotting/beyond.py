@@ -28,7 +28,8 @@ from ..motion import FRICTION_LAWS
 from ..oscillation import inversion_times, theta_dot_sign_changes
 
 __all__ = ["MARGIN", "OUTCOMES", "SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map",
-           "figure_three_models", "law_run", "law_scan", "load_or_compute_scans", "scan_code_version", "start_velocity"]
+           "figure_three_models", "law_run", "law_scan", "load_or_compute_scans", "sampled_phases", "scan_code_version",
+           "start_velocity"]
 
 #: the two starts: Fig. 3's (v_A = 0, "rolling") and a top spun in place ("in place", the centre of mass at rest)
 STARTS = ("rolling", "in place")
@@ -88,8 +89,39 @@ class LawRun:
         return tuple(self.traj.info.get("phases", ((0.0, self.t_end, "gliding"),)))
 
     def rolling_time(self) -> float:
-        """Total time spent rolling (s)."""
+        """Total time spent rolling (s), from the recorded (event-located) phases."""
         return float(sum(b - a for a, b, m in self.phases if m == "rolling"))
+
+    def glide_after_roll(self) -> float:
+        """Largest |v_A| (m/s) on the samples after the top first rolls (0 when it rolls from then to the
+        end; NaN if it never rolls): read from the state, not from the recorded phases."""
+        if self.traj is None or math.isnan(self.t_roll):
+            return math.nan
+        after = self.traj.t >= self.t_roll
+        return float(np.max(np.hypot(self.traj.nu_x[after], self.traj.nu_y[after]), initial=0.0))
+
+    def phases_consistent(self) -> bool:
+        """True when the recorded phases agree with the state: v_A = 0 exactly on every sample inside a
+        "rolling" phase and v_A != 0 on every sample inside a "gliding" one (phase ends excluded)."""
+        if self.traj is None:
+            return True
+        t, v = self.traj.t, np.hypot(self.traj.nu_x, self.traj.nu_y)
+        for a, b, mode in self.phases:
+            inside = (t > a) & (t < b)
+            if np.any((v[inside] == 0.0) != (mode == "rolling")):
+                return False
+        return True
+
+
+def sampled_phases(traj: Trajectory) -> tuple[tuple[float, float, str], ...]:
+    """(t0, t1, "gliding" | "rolling") stretches read from the samples (rolling where v_A = 0 exactly, as
+    the rolling top keeps it), for drawing: the recorded ``info["phases"]`` can miss a switch (see the chapter)."""
+    rolling = (traj.nu_x == 0.0) & (traj.nu_y == 0.0)
+    edges = np.flatnonzero(np.diff(rolling.astype(np.int8))) + 1
+    starts = np.concatenate([[0], edges])
+    ends = np.concatenate([edges, [rolling.size - 1]])
+    return tuple((float(traj.t[a]), float(traj.t[b]), "rolling" if rolling[a] else "gliding")
+                 for a, b in zip(starts, ends))
 
 
 def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str = "rolling", *,
@@ -126,7 +158,9 @@ class LawScan:
     (codes INVERTED, NOT_INVERTED, LOST_CONTACT), ``t_inverted``, ``t_end`` (where each run
     ended), ``t_roll`` (first rolling, NaN if never), ``rolling_time`` and, for runs that invert,
     ``T_inv`` (t_inverted - t_min), ``n_osc`` (sign changes of theta_dot in [t_min, t_inverted])
-    and ``T_upp`` (largest T_upp(D(t)) of Proposition 4 over that window, NaN where undefined)."""
+    and ``T_upp`` (largest T_upp(D(t)) of Proposition 4 over that window, NaN where undefined);
+    ``glide_after_roll`` and ``consistent`` (1.0 or 0.0) as :meth:`LawRun.glide_after_roll` and
+    :meth:`LawRun.phases_consistent`."""
 
     friction: str
     start: str
@@ -141,6 +175,8 @@ class LawScan:
     T_inv: np.ndarray
     n_osc: np.ndarray
     T_upp: np.ndarray
+    glide_after_roll: np.ndarray
+    consistent: np.ndarray
 
     def count(self, outcome: str) -> int:
         """How many runs had ``outcome``."""
@@ -157,13 +193,15 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
     shape = (mus.size, omegas.size)
     outcome = np.zeros(shape, dtype=int)
     f = {k: np.full(shape, np.nan) for k in ("t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc",
-                                           "T_upp")}
+                                           "T_upp", "glide_after_roll", "consistent")}
     for i, mu in enumerate(mus):
         for j, w in enumerate(omegas):
             r = law_run(top, friction, float(mu), float(w), start, t_end=t_max, theta0=theta0, dt_out=dt_out)
             outcome[i, j] = OUTCOMES.index(r.outcome)
             f["t_inverted"][i, j], f["t_end"][i, j], f["t_roll"][i, j] = r.t_inverted, r.t_end, r.t_roll
             f["rolling_time"][i, j] = r.rolling_time()
+            f["glide_after_roll"][i, j] = r.glide_after_roll()
+            f["consistent"][i, j] = float(r.phases_consistent())
             if r.outcome == "inverted":
                 it = inversion_times(r.traj, MARGIN)
                 f["T_inv"][i, j] = it.duration
@@ -182,7 +220,8 @@ SCAN_PATH = Path(__file__).resolve().parents[2] / "book" / "_data" / "beyond_sca
 # the modules whose code determines the scans; their source is hashed into the cache key
 _CODE_FILES = ("model.py", "motion.py", "integrator.py", "integrals.py", "dynamics.py", "potential.py", "period.py",
                "oscillation.py", "atlas.py", "plotting/beyond.py")
-_ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc", "T_upp")
+_ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc", "T_upp",
+           "glide_after_roll", "consistent")
 
 
 def scan_code_version() -> str:
@@ -232,12 +271,12 @@ def draw_phases(ax: Axes, phases, *, label: bool = True) -> None:
 def figure_three_models(runs) -> Figure:
     """theta(t) under the three models, one panel per top: ``runs`` is a sequence of
     (title, viscous Trajectory, Coulomb Trajectory, MuJoCo run or None); the Coulomb run's rolling
-    phases (``info["phases"]``) are shaded."""
+    stretches (:func:`sampled_phases`) are shaded."""
     runs = list(runs)
     fig = Figure(figsize=(8.0, 3.2 * len(runs)), layout="constrained")
     axes = fig.subplots(len(runs), 1, squeeze=False)[:, 0]
     for k, (ax, (title, vis, cou, muj)) in enumerate(zip(axes, runs)):
-        draw_phases(ax, cou.info.get("phases", ()), label=k == 0)
+        draw_phases(ax, sampled_phases(cou), label=k == 0)
         ax.plot(vis.t, vis.theta, color="black", lw=1.2, label="paper's law (viscous)" if k == 0 else None)
         ax.plot(cou.t, cou.theta, color="tab:orange", lw=2.2, label="Coulomb stick–slip" if k == 0 else None)
         if muj is not None:
@@ -268,7 +307,7 @@ def figure_coulomb_map(scans) -> Figure:
             for j in range(nx):
                 if s.outcome[i, j] == INVERTED:
                     ax.text(j, i, f"{s.t_inverted[i, j]:.0f}", ha="center", va="center", fontsize=8)
-                elif s.outcome[i, j] == NOT_INVERTED and s.rolling_time[i, j] > 0:
+                elif s.outcome[i, j] == NOT_INVERTED and s.glide_after_roll[i, j] == 0.0:
                     ax.text(j, i, "R", ha="center", va="center", fontsize=8, color="#2b5d8a")
         ax.set_xticks(range(nx), [f"{w:.0f}" for w in s.omega3_0], fontsize=9)
         ax.set_yticks(range(ny), [f"{m:.3g}" for m in s.mu], fontsize=9)

@@ -10,7 +10,7 @@ import ipywidgets
 
 from ..model import TippeTop
 from ..motion import FRICTION_LAWS
-from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run
+from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run, sampled_phases
 from . import Explorer
 
 __all__ = ["FrictionLawExplorer"]
@@ -112,8 +112,8 @@ class FrictionLawExplorer(Explorer):
         r = self.run(friction, mu, omega3_0, start, t_end)
         self.last = r
         (ax,) = self.fresh_axes()
-        draw_phases(ax, r.phases, label=False)
         if r.traj is not None and r.traj.t.size >= 2:
+            draw_phases(ax, sampled_phases(r.traj), label=False)
             ax.plot(r.traj.t, r.traj.theta, color="black" if friction == "viscous" else "tab:orange", lw=1.3)
         ax.axhline(math.pi - 0.1, color="grey", lw=0.8, ls=":")
         ax.set_xlim(0, t_end)
@@ -126,6 +126,6 @@ class FrictionLawExplorer(Explorer):
             status = f"lost contact at {r.t_end:.2f} s"
         else:
             status = f"not inverted by {r.t_end:.0f} s"
-        rolled = r.rolling_time()
+        rolled = sum(b - a for a, b, m in sampled_phases(r.traj) if m == "rolling") if r.traj is not None else 0.0
         ax.set_title(f"{friction}, μ = {mu:.3g}, ω3(0) = {omega3_0:g} rad/s, {start} start: {status}; "
                      f"rolls {rolled:.1f} s", loc="left", fontsize=9)
