@@ -24,8 +24,10 @@ RANGES = {"mu": (10 ** _LOG_MU[0], 10 ** _LOG_MU[1]), "omega3_0": (80.0, 250.0),
 
 class FrictionLawExplorer(Explorer):
     """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
-    :func:`tippetop.plotting.beyond.law_run` (theta(0) = 0.1 rad, rtol 1e-8, output every 20 ms,
-    until theta >= pi - 0.1 or t_end) and redraws theta(t). Runs are cached by control values.
+    :func:`tippetop.plotting.beyond.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
+    theta >= pi - 0.1 or t_end) and redraws theta(t). The runs use rtol 1e-6, atol 1e-8, so that the
+    longest move (200 s of a top rolling at 250 rad/s, about 1e5 steps) stays under a second (measured
+    0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are cached by control values.
     The constructor refuses values outside the controls' ranges with the same ``ValueError`` as
     :meth:`update` (a slider would clip them silently)."""
 
@@ -104,7 +106,8 @@ class FrictionLawExplorer(Explorer):
         """The (cached) run for these control values."""
         key = (friction, round(mu, 12), round(omega3_0, 9), start, round(t_end, 9))
         if key not in self._cache:
-            self._cache[key] = law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02)
+            self._cache[key] = law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
+                                            rtol=1e-6, atol=1e-8)
         return self._cache[key]
 
     def draw(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> None:
