@@ -1,0 +1,134 @@
+"""The "Beyond the paper" chapter's explorer: switch the friction law (the paper's viscous law or
+Coulomb stick-slip), mu, omega3(0), the start (Fig. 3's rolling start or spun in place) and the
+length of the run, and see theta(t) with the Coulomb run's rolling phases shaded."""
+
+from __future__ import annotations
+
+import math
+
+import ipywidgets
+
+from ..model import TippeTop
+from ..motion import FRICTION_LAWS
+from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run, sampled_phases
+from . import Explorer
+
+__all__ = ["FrictionLawExplorer"]
+
+#: log10 of the ends of the mu slider
+_LOG_MU = (math.log10(0.002), math.log10(0.5))
+#: the slider ranges, (min, max) of each numeric control, as :meth:`Explorer.slider_range` gives them
+#: (for the log slider 10**min, 10**max, which may differ from 0.002 and 0.5 in the last bit)
+RANGES = {"mu": (10 ** _LOG_MU[0], 10 ** _LOG_MU[1]), "omega3_0": (80.0, 250.0), "t_end": (12.0, 200.0)}
+
+
+class FrictionLawExplorer(Explorer):
+    """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
+    :func:`tippetop.plotting.beyond.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
+    theta >= pi - 0.1 or t_end) and redraws theta(t). The runs use rtol 1e-6, atol 1e-8, so that the
+    longest move (200 s of a top rolling at 250 rad/s, about 1e5 steps) stays under a second (measured
+    0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are cached by control values.
+    The constructor refuses values outside the controls' ranges with the same ``ValueError`` as
+    :meth:`update` (a slider would clip them silently)."""
+
+    alt = ("theta(t) of a simulated tippe top under the chosen friction law (viscous or Coulomb), "
+           "with the stretches where the Coulomb top rolls shaded blue.")
+    caption = "Blue band: the Coulomb top rolls (v_A = 0); elsewhere it glides. Dotted line: θ = π − 0.1."
+
+    def __init__(self, top: TippeTop | None = None, *, friction: str = "coulomb", mu: float = 0.3,
+                 omega3_0: float = 155.0, start: str = "rolling", t_end: float = 12.0) -> None:
+        self.top = TippeTop.example1() if top is None else top
+        if not isinstance(self.top, TippeTop):
+            raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule
+        if friction not in FRICTION_LAWS:
+            raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
+        if start not in STARTS:
+            raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
+        for name, value in (("mu", mu), ("omega3_0", omega3_0), ("t_end", t_end)):
+            lo, hi = RANGES[name]
+            if not (isinstance(value, (int, float)) and lo <= value <= hi):  # the message of Explorer.update
+                raise ValueError(f"{name} must lie in the slider's range [{lo!r}, {hi!r}]; got {name}={value!r}")
+        self._cache: dict[tuple, LawRun] = {}
+        self.last: LawRun | None = None
+        # the two choices are toggle buttons kept apart from ``controls``, which holds the sliders only
+        # (tests/test_widgets.py moves every control by a quarter of its range)
+        self.choices: dict[str, ipywidgets.ToggleButtons] = {
+            "friction": ipywidgets.ToggleButtons(options=list(FRICTION_LAWS), value=friction, description="law"),
+            "start": ipywidgets.ToggleButtons(options=list(STARTS), value=start, description="start"),
+        }
+        for choice in self.choices.values():
+            choice.observe(self._on_change, names="value")
+        controls = {
+            "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=_LOG_MU[0],
+                                            max=_LOG_MU[1], step=0.05, description="μ"),
+            "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=RANGES["omega3_0"][0], max=RANGES["omega3_0"][1],
+                                               step=5.0, description="ω3(0) rad/s"),
+            "t_end": ipywidgets.FloatSlider(value=t_end, min=RANGES["t_end"][0], max=RANGES["t_end"][1], step=4.0,
+                                            description="t_end s"),
+        }
+        super().__init__(controls, figsize=(7.0, 3.4), dpi=90)
+
+    def values(self) -> dict:
+        """The slider values and the two choices, by name."""
+        return {**super().values(), **{name: c.value for name, c in self.choices.items()}}
+
+    def update(self, **values):
+        """As :meth:`tippetop.widgets.Explorer.update`, also for the choices ``friction`` and ``start``, which must be among
+        their options."""
+        chosen = {}
+        for name, options in (("friction", tuple(FRICTION_LAWS)), ("start", STARTS)):
+            if name in values:
+                value = values.pop(name)
+                if value not in options:
+                    raise ValueError(f"{name} must be one of {options}; got {name}={value!r}")
+                chosen[name] = value
+        if set(values) - set(self.controls):
+            return super().update(**values)  # refuses the unknown names, naming the valid ones
+        for name, value in chosen.items():
+            control = self.choices[name]
+            control.unobserve(self._on_change, names="value")
+            try:
+                control.value = value
+            finally:
+                control.observe(self._on_change, names="value")
+        return super().update(**values)
+
+    @property
+    def widget(self) -> ipywidgets.Widget:
+        """The choices and the sliders above the picture."""
+        if self._widget is None:
+            box = super().widget
+            box.children = (ipywidgets.HBox(list(self.choices.values()), layout=ipywidgets.Layout(flex_flow="row wrap")),
+                            *box.children)
+        return self._widget
+
+    def run(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> LawRun:
+        """The (cached) run for these control values."""
+        key = (friction, round(mu, 12), round(omega3_0, 9), start, round(t_end, 9))
+        if key not in self._cache:
+            self._cache[key] = law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
+                                            rtol=1e-6, atol=1e-8)
+        return self._cache[key]
+
+    def draw(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> None:
+        """Run (or fetch) and draw theta(t), shading the rolling phases."""
+        r = self.run(friction, mu, omega3_0, start, t_end)
+        self.last = r
+        (ax,) = self.fresh_axes()
+        if r.traj is not None and r.traj.t.size >= 2:
+            draw_phases(ax, sampled_phases(r.traj), label=False)
+            ax.plot(r.traj.t, r.traj.theta, color="black" if friction == "viscous" else "tab:orange", lw=1.3)
+        ax.axhline(math.pi - 0.1, color="grey", lw=0.8, ls=":")
+        ax.set_xlim(0, t_end)
+        ax.set_ylim(0, 3.3)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("θ (rad)")
+        if r.outcome == "inverted":
+            status = f"inverted at {r.t_inverted:.2f} s"
+        elif r.outcome == "lost contact":
+            status = f"lost contact at {r.t_end:.2f} s"
+        else:
+            status = f"not inverted by {r.t_end:.0f} s"
+        rolled = sum(b - a for a, b, m in sampled_phases(r.traj) if m == "rolling") if r.traj is not None else 0.0
+        ax.set_title(f"{friction}, μ = {mu:.3g}, ω3(0) = {omega3_0:g} rad/s, {start} start: {status}; "
+                     f"rolls {rolled:.1f} s", loc="left", fontsize=9)
