@@ -144,15 +144,18 @@ def test_clicking_a_toggle_redraws_and_the_widget_shows_the_toggles():
         e.update(nope=1.0, friction="viscous")
 
 
-def test_sampled_phases_follow_the_state_and_flag_a_missed_switch():
+def test_sampled_phases_follow_the_state_and_agree_with_the_located_switches():
     """sampled_phases reads rolling from v_A = 0 on the samples: for the top spun in place at mu = 0.3 it
-    glides until the located switch (to one output step) and rolls after; phases_consistent is True there
-    and False for a run whose record says rolling while the state glides (mu = 0.025, 120 rad/s)."""
+    glides until the located switch (to one output step) and rolls after; for a run that rolls first and
+    glides later (mu = 0.025, 120 rad/s) the recorded switch to gliding is the sampled one (to one output
+    step) and phases_consistent holds (it failed before the cone event used the uncapped rolling force)."""
     p = bp.law_run(EX1, "coulomb", 0.3, 155.0, "in place", dt_out=0.01)
     ph = bp.sampled_phases(p.traj)
     assert [m for *_, m in ph] == ["gliding", "rolling"]
     assert abs(ph[0][1] - p.t_roll) <= 0.01 and ph[-1][1] == p.traj.t[-1]
     assert p.phases_consistent() and p.glide_after_roll() == 0.0
-    bad = bp.law_run(EX1, "coulomb", 0.025, 120.0, "rolling", t_end=20.0)
-    assert not bad.phases_consistent() and bad.glide_after_roll() > 0.1
-    assert "gliding" in [m for *_, m in bp.sampled_phases(bad.traj)]
+    late = bp.law_run(EX1, "coulomb", 0.025, 120.0, "rolling", t_end=20.0)
+    assert late.phases_consistent() and late.glide_after_roll() > 0.1
+    sampled, recorded = bp.sampled_phases(late.traj), late.phases
+    assert [m for *_, m in sampled[:2]] == [m for *_, m in recorded[:2]] == ["rolling", "gliding"]
+    assert abs(sampled[0][1] - recorded[0][1]) <= late.traj.t[1] - late.traj.t[0]

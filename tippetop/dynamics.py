@@ -82,6 +82,7 @@ class StopReason(enum.Enum):
     POLE = "theta reached 0 or pi"  #: the Euler angles are singular there
     FAILURE = "integrator failure"  #: too small a step, too many steps, a non-finite state, an engine warning
     NOT_INVERTED = "not inverted"  #: a run asked to invert did not by its t_max
+    SWITCH_LIMIT = "stick-slip switch limit"  #: a Coulomb run switched more often than its max_switches
 
 
 class SimulationError(RuntimeError):
@@ -344,7 +345,9 @@ class DenseOutput:
 _N = 7
 _MAX_STEPS = 20_000_000  # a run needing more steps is reported as an integrator failure
 _RTOL_MIN = 100 * np.finfo(float).eps  # below this SciPy clips rtol with a warning; here it is an error
-#: a Coulomb run with more stick-slip switches than this is reported as an integrator failure
+#: the default budget of stick-slip switches of a Coulomb run (simulate's max_switches); a run that
+#: needs more stops with StopReason.SWITCH_LIMIT (a top that keeps sticking and slipping at every
+#: nutation, e.g. Example 1 at mu = 0.03, 250 rad/s: 10 000 switches in 98.6 s)
 MAX_SWITCHES = 10_000
 
 
@@ -513,6 +516,7 @@ def simulate(
     dense: bool = True,
     friction: str = "viscous",
     stop_theta: float | None = None,
+    max_switches: int = MAX_SWITCHES,
 ) -> Trajectory:
     """Integrate (ddth3)-(nu_y3) with g_n from (equ_for_g_n) from t = 0 to ``t_end``.
 
@@ -533,7 +537,8 @@ def simulate(
     switches at events: when |v_A| falls to :data:`SLIP_STOP` (1e-9 m/s) v_A is set to 0 and the top
     rolls; when the rolling force reaches the cone it glides again. ``info["phases"]`` lists the
     stretches as (t_start, t_end, "gliding" | "rolling"); at mu = 0 no switch exists and the run is
-    the viscous law's. With ``stop_theta`` the run ends where theta first rises through it (an event
+    the viscous law's. A run that needs more than ``max_switches`` switches (an integer in
+    [0, 1e7]) stops with :class:`SimulationError` of reason ``StopReason.SWITCH_LIMIT``. With ``stop_theta`` the run ends where theta first rises through it (an event
     located on the dense output; the last sample is that point, ``info["stopped"]`` says so)."""
     law = check_friction(friction)
     mu, start, run = _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol)
@@ -547,9 +552,11 @@ def simulate(
     p = _params(top, mu, math.pi if stop_theta is None else stop_theta)  # pi: a level theta never reaches
     if normal_force_nb(law, p, y0) <= 0:
         raise _stop(StopReason.NO_CONTACT, 0.0)
+    max_switches = integer("max_switches", max_switches, 0, 10**7)
     events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())
     Ys, n, status, what, t_stop, info, dense_out = _run(law, p, y0, t_eval, t_end, rtol, atol, events,
-                                                       law == COULOMB and mu > 0, DENSE_MAX_STEPS if dense else 0)
+                                                       law == COULOMB and mu > 0, DENSE_MAX_STEPS if dense else 0,
+                                                       max_switches)
     steps_kept = info.pop("dense_steps")
     info["dense"] = ("kept" if dense_out is not None else "not requested" if not dense else
                      "no step taken" if steps_kept == 0 else
@@ -564,8 +571,9 @@ def simulate(
     if status == _int.EVENT:
         raise _stop(what, t_stop, traj)
     if status == _SWITCHES:
-        raise SimulationError(f"integrator failure: more than MAX_SWITCHES = {MAX_SWITCHES} stick-slip switches",
-                              t_stop, traj, reason=StopReason.FAILURE)
+        raise SimulationError(f"more than max_switches = {max_switches} stick-slip switches (the top keeps "
+                              "sticking and slipping; raise max_switches to follow it further)",
+                              t_stop, traj, reason=StopReason.SWITCH_LIMIT)
     if status != _int.OK:
         raise SimulationError(_FAILURES[int(status)], t_stop, traj, reason=StopReason.FAILURE)
     return traj
@@ -581,7 +589,7 @@ def _mode(law: int, p: FloatArray, y: FloatArray) -> str:
     return "gliding"
 
 
-def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max):
+def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max, max_switches=MAX_SWITCHES):
     """Integrate phase by phase: with ``switching`` (Coulomb, mu > 0) each phase adds its switching
     event (:data:`_SWITCH_EVENTS`) to ``events``; a switch ends the phase and the next starts from
     the state there (with v_A = 0 after the gliding stops); a stop event or a failure ends the run.
@@ -615,7 +623,7 @@ def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max):
         if not switch:
             break
         switches += 1
-        if switches > MAX_SWITCHES:
+        if switches > max_switches:
             status = _SWITCHES
             break
         y = np.array(y_stop)

@@ -35,7 +35,7 @@ import numpy as np
 
 __all__ = ["COULOMB", "EVENT_CONTACT", "EVENT_POLE", "EVENT_SLIP_STOP", "EVENT_STICK_LIMIT", "EVENT_THETA",
            "FRICTION_LAWS", "N_PARAMS", "P_SLIP_EPS", "P_THETA_STOP", "VISCOUS", "check_friction", "equations",
-           "event_nb", "normal_force_many", "normal_force_nb", "rhs_nb", "rolling_force"]
+           "event_nb", "normal_force_many", "normal_force_nb", "required_force", "rhs_nb", "rolling_force"]
 
 #: the paper's viscous friction law F = -mu g_n v_A, (friction)
 VISCOUS = 0
@@ -118,13 +118,12 @@ def equations(p, y, gn, k, ex, ey, out):  # pragma: no cover - compiled
     )
 
 
-@numba.njit(**_JIT)
-def rolling_force(p, y):  # pragma: no cover - compiled
-    """(g_n, F_x, F_y, inside) at a state with v_A = 0: the friction force that keeps v_A = 0
-    (d nu_x/dt = d nu_y/dt = 0 in (nu_x3), (nu_y3), with g_n from the contact condition), and whether
-    it lies in the cone |F| <= mu g_n. Outside, the force is the cone's edge in its direction (the
-    Coulomb force at the onset of gliding, continuous with the rolling force at the cone)."""
-    m, R, a, I1, I3, mu = p[0], p[1], p[2], p[3], p[4], p[6]
+@numba.njit(**_INLINE)
+def required_force(p, y):  # pragma: no cover - compiled
+    """(g_n, F_x, F_y) at a state with v_A = 0: the friction force that keeps v_A = 0
+    (d nu_x/dt = d nu_y/dt = 0 in (nu_x3), (nu_y3)) and g_n from the contact condition with it,
+    whether or not the cone allows it."""
+    m, R, a, I1, I3 = p[0], p[1], p[2], p[3], p[4]
     th, thd, phd, w3 = y[0], y[2], y[3], y[4]
     s, c = math.sin(th), math.cos(th)
     n0, dg, kappa = _contact_terms(p, y)
@@ -137,10 +136,20 @@ def rolling_force(p, y):  # pragma: no cover - compiled
     by = w3 * thd * R / I1 * (I3 * (a - c) + I1 * c)
     cyy = (I1 * I3 + m * R * R * I3 * (a - c) ** 2 + m * R * R * I1 * s * s) / (m * I1 * I3)
     fy = -by / cyy
-    gn = (n0 - kappa * fx) / dg
+    return (n0 - kappa * fx) / dg, fx, fy
+
+
+@numba.njit(**_JIT)
+def rolling_force(p, y):  # pragma: no cover - compiled
+    """(g_n, F_x, F_y, inside) at a state with v_A = 0: the force of :func:`required_force` and
+    whether it lies in the cone |F| <= mu g_n. Outside, the force is the cone's edge in its direction
+    (the Coulomb force at the onset of gliding, continuous with the rolling force at the cone)."""
+    mu = p[6]
+    gn, fx, fy = required_force(p, y)
     f = math.hypot(fx, fy)
     if f <= mu * gn:
         return gn, fx, fy, True
+    n0, dg, kappa = _contact_terms(p, y)
     ux, uy = fx / f, fy / f
     gn = n0 / (dg + kappa * mu * ux)
     return gn, mu * gn * ux, mu * gn * uy, False
@@ -228,5 +237,5 @@ def _switch_event(code, p, y):  # pragma: no cover - compiled
     omega3 only, so it is continuous where a step starts to glide)."""
     if code == EVENT_SLIP_STOP:
         return math.hypot(y[5], y[6]) - p[P_SLIP_EPS]
-    gn, fx, fy, _inside = rolling_force(p, y)
+    gn, fx, fy = required_force(p, y)  # the force rolling needs, not the cone-capped one: the margin turns negative
     return p[6] * gn - math.hypot(fx, fy)

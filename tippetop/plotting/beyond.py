@@ -38,9 +38,12 @@ MARGIN = 0.1
 #: a run stops a little past pi - MARGIN (stop_theta), so that the crossing itself is located on the dense output
 _STOP_PAST = 1e-6
 #: outcome codes of :class:`LawScan`
-INVERTED, NOT_INVERTED, LOST_CONTACT = 0, 1, 2
-#: the outcomes of a run, in the order of their codes
-OUTCOMES = ("inverted", "not inverted", "lost contact")
+INVERTED, NOT_INVERTED, LOST_CONTACT, STICK_SLIP = 0, 1, 2, 3
+#: the outcomes of a run, in the order of their codes ("stick-slip": it kept sticking and slipping
+#: beyond the run's budget of switches, MAX_SWITCHES, and was stopped there, not inverted)
+OUTCOMES = ("inverted", "not inverted", "lost contact", "stick-slip")
+#: the switch budget of a scan run (10**4 switches of a 200 s run cost about 40 s)
+MAX_SWITCHES = 2_000
 _PHASE_COLOURS = {"gliding": "#fde2c8", "rolling": "#cfe3f5"}
 
 
@@ -115,7 +118,8 @@ class LawRun:
 
 def sampled_phases(traj: Trajectory) -> tuple[tuple[float, float, str], ...]:
     """(t0, t1, "gliding" | "rolling") stretches read from the samples (rolling where v_A = 0 exactly, as
-    the rolling top keeps it), for drawing: the recorded ``info["phases"]`` can miss a switch (see the chapter)."""
+    the rolling top keeps it), for drawing at the samples' resolution; the chapter checks that they agree
+    with the event-located ``info["phases"]``."""
     rolling = (traj.nu_x == 0.0) & (traj.nu_y == 0.0)
     edges = np.flatnonzero(np.diff(rolling.astype(np.int8))) + 1
     starts = np.concatenate([[0], edges])
@@ -130,7 +134,8 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     """Run :func:`tippetop.simulate` with ``friction`` from theta(0) = ``theta0``, omega3(0), the
     ``start`` velocity (:func:`start_velocity`) until theta rises through pi - MARGIN (the event
     ``stop_theta``, set 1e-6 rad past it so that :func:`tippetop.inversion_times` locates the
-    crossing on the dense output) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact"."""
+    crossing on the dense output) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact",
+    more than MAX_SWITCHES stick-slip switches with "stick-slip"."""
     friction = _check_law(friction)
     mu = check_finite("mu", mu)
     if mu < 0:
@@ -139,12 +144,13 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     nx, ny = start_velocity(top, theta0, omega3_0, start)
     try:
         tr = simulate(top, mu, theta0, omega3_0, t_end, 0.0, 0.0, nx, ny, friction=friction,
-                      stop_theta=math.pi - MARGIN + _STOP_PAST, dt_out=dt_out, rtol=rtol, atol=atol)
+                      stop_theta=math.pi - MARGIN + _STOP_PAST, dt_out=dt_out, rtol=rtol, atol=atol,
+                      max_switches=MAX_SWITCHES)
         outcome = "inverted" if "stopped" in tr.info else "not inverted"
     except SimulationError as exc:
-        if exc.reason.name not in ("CONTACT", "NO_CONTACT"):
+        if exc.reason.name not in ("CONTACT", "NO_CONTACT", "SWITCH_LIMIT"):
             raise
-        tr, outcome = exc.trajectory, "lost contact"
+        tr, outcome = exc.trajectory, "stick-slip" if exc.reason.name == "SWITCH_LIMIT" else "lost contact"
     t_stop = float(tr.t[-1]) if tr is not None else 0.0
     t_inv = inversion_times(tr, MARGIN).t_inverted if outcome == "inverted" else math.nan
     phases = tr.info.get("phases", ()) if tr is not None else ()
@@ -297,8 +303,8 @@ def figure_coulomb_map(scans) -> Figure:
     scans = list(scans)
     fig = Figure(figsize=(8.0, 3.6 * len(scans)), layout="constrained")
     axes = fig.subplots(len(scans), 1, squeeze=False)[:, 0]
-    cmap = ListedColormap(["#74c476", "#d9d9d9", "#fb6a4a"])
-    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5], cmap.N)
+    cmap = ListedColormap(["#74c476", "#d9d9d9", "#fb6a4a", "#9e9ac8"])
+    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5, 3.5], cmap.N)
     for ax, s in zip(axes, scans):
         ny, nx = s.outcome.shape
         ax.pcolormesh(np.arange(nx + 1) - 0.5, np.arange(ny + 1) - 0.5, s.outcome, cmap=cmap, norm=norm,

@@ -11,6 +11,7 @@ import ipywidgets
 from ..model import TippeTop
 from ..motion import FRICTION_LAWS
 from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run, sampled_phases
+from ..validate import ArgumentError, real
 from . import Explorer
 
 __all__ = ["FrictionLawExplorer"]
@@ -46,8 +47,10 @@ class FrictionLawExplorer(Explorer):
             raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
         for name, value in (("mu", mu), ("omega3_0", omega3_0), ("t_end", t_end)):
             lo, hi = RANGES[name]
-            if not (isinstance(value, (int, float)) and lo <= value <= hi):  # the message of Explorer.update
-                raise ValueError(f"{name} must lie in the slider's range [{lo!r}, {hi!r}]; got {name}={value!r}")
+            try:  # the check and the message of Explorer.check_values (update), before a slider could clip
+                real(name, value, lo, hi)
+            except ArgumentError:
+                raise ArgumentError(name, f"a real number in the slider's range [{lo!r}, {hi!r}]", value) from None
         self._cache: dict[tuple, LawRun] = {}
         self.last: LawRun | None = None
         # the two choices are toggle buttons kept apart from ``controls``, which holds the sliders only
@@ -127,6 +130,8 @@ class FrictionLawExplorer(Explorer):
             status = f"inverted at {r.t_inverted:.2f} s"
         elif r.outcome == "lost contact":
             status = f"lost contact at {r.t_end:.2f} s"
+        elif r.outcome == "stick-slip":
+            status = f"sticks and slips: stopped after 2000 switches at {r.t_end:.1f} s"
         else:
             status = f"not inverted by {r.t_end:.0f} s"
         rolled = sum(b - a for a, b, m in sampled_phases(r.traj) if m == "rolling") if r.traj is not None else 0.0
