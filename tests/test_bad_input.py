@@ -104,7 +104,8 @@ BAD_OBJECTS = [None, "x", 1.0, [1.0]]
 
 # by import_module: ``tippetop.potential`` is the function, the module is shadowed by the star import
 MODULES = tuple(importlib.import_module(f"tippetop.{m}") for m in (
-    "model", "integrals", "potential", "minimum", "period", "oscillation", "atlas", "vector_model", "rolling", "checks"))
+    "model", "integrals", "potential", "diagnostics", "minimum", "period", "oscillation", "atlas", "vector_model",
+    "rolling", "checks"))
 
 
 def _widget_classes():

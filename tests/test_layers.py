@@ -19,7 +19,7 @@ LAYERS = {
     "integrals": 1,
     "dynamics": 2,
     "vector_model": 3, "rolling": 3, "potential": 3, "engine": 3,
-    "minimum": 4, "period": 4, "oscillation": 4,
+    "minimum": 4, "period": 4, "oscillation": 4, "diagnostics": 4,
     "atlas": 5,
     "plotting": 6,
     "widgets": 7,
@@ -99,3 +99,10 @@ def test_import_tippetop_loads_neither_matplotlib_nor_joblib():
     code = "import sys, tippetop; print(sorted(m for m in ('matplotlib', 'joblib') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout + out.stderr
+
+
+def test_potential_imports_no_run_code():
+    """The potential is a function of (z, D, lambda) alone: the run diagnostics that take a Trajectory
+    live in ``diagnostics``, so ``potential`` imports only the model, the integrals and the checks."""
+    assert _imports(PKG / "potential.py") <= {"model", "integrals", "validate"}
+    assert "dynamics" in _imports(PKG / "diagnostics.py")

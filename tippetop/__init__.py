@@ -7,6 +7,7 @@ model, motion -> integrator, integrals -> dynamics -> potential, vector_model, r
 """
 
 from .checks import *
+from .diagnostics import *
 from .dynamics import *
 from .integrals import *
 from .minimum import *

@@ -15,15 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .dynamics import Trajectory, rhs
 from .integrals import boundary_values, d_of_z
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
+from .validate import MAX_MAGNITUDE, integer, real, reals
 from .validate import size as bounded_size
 
 __all__ = [
     "ConvexityScan",
-    "RateCheck",
     "a_param",
     "b_param",
     "beta_param",
@@ -35,12 +33,9 @@ __all__ = [
     "d_of_z",
     "f_of_z",
     "g_of_z",
-    "mett_residual",
     "potential",
     "potential_d2z",
     "potential_dz",
-    "printed_rates",
-    "rate_check",
     "rational_potential",
     "turning_points",
     "u_d2z_scaled",
@@ -458,93 +453,3 @@ def upright_curvature_D0(top: TippeTop) -> float:
     N1 = dp / (2 * np.sqrt(d1)) - t0
     N2 = dpp / (2 * np.sqrt(d1)) - dp**2 / (4 * d1**1.5)
     return float(N1 * (N1 / 2 - N2))
-
-
-_RUN_FIELDS = ("top", "mu", "t", "theta", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y", "state", "routh",
-               "jellett", "modified_energy")
-
-
-def _check_run(traj: object, needs: tuple[str, ...] = _RUN_FIELDS) -> None:
-    """A run: a :class:`Trajectory`, or any object with the fields ``needs`` (tests pass stand-ins)."""
-    if not all(hasattr(traj, k) for k in needs):
-        raise ArgumentError("traj", "a Trajectory (a run of tippetop.simulate)", traj)
-
-
-def mett_residual(traj: Trajectory) -> FloatArray:
-    """E~(t) - g(cos theta) theta_dot^2 - V(cos theta, D(t), lambda(t)) along a run (the METT of Section 3),
-    each sample with its own D(t) = routh and lambda(t) = jellett. A run with lambda < 0 (omega3(0) < 0)
-    is evaluated through the mirror symmetry V(z, -D, -lambda) = V(z, D, lambda) (see :func:`potential`)."""
-    _check_run(traj)
-    z = np.cos(traj.theta)
-    top = traj.top
-    s = np.where(traj.jellett < 0, -1.0, 1.0)
-    V = potential(top, z, s * traj.routh, s * traj.jellett)
-    return traj.modified_energy - g_of_z(top, z) * traj.theta_dot**2 - V
-
-
-def printed_rates(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
-    """The right-hand sides the paper prints for d/dt D and d/dt E~ (Section 3), along a run:
-    gamma m R sin(theta)/sqrt(d(cos theta)) (phi_dot nu_x + nu_y') and m v_A'.(omega x a), with nu_x',
-    nu_y' from (nu_x3), (nu_y3) and v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat."""
-    _check_run(traj)
-    top = traj.top
-    Y = traj.state
-    rates = np.array([rhs(top, traj.mu, Y[:, i])[0] for i in range(Y.shape[1])]).T
-    nx_dot, ny_dot = rates[5], rates[6]
-    th, thd, phd, w3, nx, ny = traj.theta, traj.theta_dot, traj.phi_dot, traj.omega3, traj.nu_x, traj.nu_y
-    s, c = np.sin(th), np.cos(th)
-    R, a = top.R, top.alpha
-    vy_dot = ny_dot + phd * nx
-    vx_dot = nx_dot - phd * ny
-    dD = top.gamma * top.m * R * s / np.sqrt(d_of_z(top, c)) * vy_dot
-    # omega x a = (th_dot R (alpha - c), R s (omega3 + phi_dot (alpha - c)), -th_dot R s) in (1, 2, 3);
-    # x-hat = cos th 1-hat + sin th 3-hat, y-hat = 2-hat
-    dE = top.m * (vx_dot * thd * R * (a * c - 1) + vy_dot * R * s * (w3 + phd * (a - c)))
-    return dD, dE
-
-
-@dataclass(frozen=True)
-class RateCheck:
-    """Relative discrepancies between D(t), E~(t) of a run and the printed d/dt D, d/dt E~
-    (:func:`printed_rates`): ``deriv_*`` compares a five-point central difference of the samples
-    with the printed rate (relative to max |rate|); ``integral_*`` compares D(t) - D(0) and
-    E~(t) - E~(0) with the cumulative Simpson integral of the printed rate (relative to the range of
-    D and E~). Both are limited by the sampling step h: O(h^4) errors."""
-
-    deriv_D: float
-    deriv_E: float
-    integral_D: float
-    integral_E: float
-
-
-def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = None) -> RateCheck:
-    """:class:`RateCheck` of a run sampled at a uniform step (``simulate``'s ``dt_out``), for the printed
-    rates or for the given ``rates`` (dD/dt, dE~/dt) arrays (e.g. a deliberately wrong formula)."""
-    from scipy.integrate import cumulative_simpson
-
-    _check_run(traj, ("t", "routh", "modified_energy") if rates is not None else _RUN_FIELDS)
-    t = traj.t
-    if t.size < 9:
-        raise ValueError(f"rate_check needs at least 9 samples; got {t.size}")
-    h = np.diff(t)
-    if not np.allclose(h, h[0], rtol=1e-9, atol=0):
-        raise ValueError("rate_check needs uniformly sampled times (simulate with t_end a multiple of dt_out)")
-    h0 = float(h[0])
-    if rates is not None:
-        if not (isinstance(rates, tuple | list) and len(rates) == 2):
-            raise ArgumentError("rates", "None or a pair (dD/dt, dE~/dt) of arrays of the run's length", rates)
-        rates = tuple(reals("rates", r, -MAX_MAGNITUDE, MAX_MAGNITUDE) for r in rates)
-        if any(r.shape != t.shape for r in rates):
-            raise ArgumentError("rates", f"a pair of arrays of shape {t.shape}", [r.shape for r in rates])
-    dD, dE = printed_rates(traj) if rates is None else rates
-
-    def d5(y):
-        return (y[:-4] - 8 * y[1:-3] + 8 * y[3:-1] - y[4:]) / (12 * h0)
-
-    out = []
-    for y, r in ((traj.routh, dD), (traj.modified_energy, dE)):
-        out.append(float(np.max(np.abs(d5(y) - r[2:-2])) / np.max(np.abs(r))))
-    for y, r in ((traj.routh, dD), (traj.modified_energy, dE)):
-        integral = cumulative_simpson(r, x=t, initial=0.0)
-        out.append(float(np.max(np.abs(y - y[0] - integral)) / np.ptp(y)))
-    return RateCheck(*out)
