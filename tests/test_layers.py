@@ -106,3 +106,21 @@ def test_potential_imports_no_run_code():
     live in ``diagnostics``, so ``potential`` imports only the model, the integrals and the checks."""
     assert _imports(PKG / "potential.py") <= {"model", "integrals", "validate"}
     assert "dynamics" in _imports(PKG / "diagnostics.py")
+
+
+def _imports_sympy(path: Path) -> bool:
+    """True if the source file imports SymPy anywhere (also inside a function)."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        names = [a.name for a in node.names] if isinstance(node, ast.Import) else (
+            [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else [])
+        if any(n.split(".")[0] == "sympy" for n in names):
+            return True
+    return False
+
+
+def test_only_the_symbolic_package_uses_sympy():
+    """SymPy derivations live in ``tippetop/symbolic/``: no other module imports SymPy (not even inside
+    a function), so the computing layers never depend on it and ``import tippetop`` does not load it."""
+    users = sorted(str(p.relative_to(PKG)) for p in SOURCES if _unit(p) != "symbolic" and _imports_sympy(p))
+    assert not users, f"move the SymPy code of {users} to tippetop/symbolic/<topic>.py"
+    assert _imports_sympy(PKG / "symbolic" / "oscillation.py")  # the checker sees a SymPy import

@@ -32,9 +32,13 @@ def fig3():
 
 # ------------------------------------------------------------------ frozen D: (dyn_sys_theta)
 def test_mett_symbolic_certificate():
-    dE_dt, thdd_mett, thdd_paper = tt.mett_symbolic()
+    from tippetop.symbolic.oscillation import mett_symbolic
+
+    dE_dt, thdd_mett, thdd_paper = mett_symbolic()
     assert sp.simplify(dE_dt) == 0
     assert sp.simplify(thdd_mett - thdd_paper) == 0
+    # tippetop.mett_symbolic (the chapter's name) is the same derivation, imported on first call
+    assert tt.mett_symbolic() == (dE_dt, thdd_mett, thdd_paper)
 
 
 def test_g_dz_is_the_derivative_of_g():
