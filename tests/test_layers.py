@@ -19,7 +19,7 @@ LAYERS = {
     "integrals": 1,
     "dynamics": 2,
     "vector_model": 3, "rolling": 3, "potential": 3, "engine": 3,
-    "minimum": 4, "period": 4, "oscillation": 4, "diagnostics": 4,
+    "minimum": 4, "period": 4, "oscillation": 4, "diagnostics": 4, "cache": 4,
     "atlas": 5,
     "plotting": 6,
     "widgets": 7,

@@ -7,7 +7,8 @@ import math
 
 import ipywidgets
 
-from ..dynamics import SimulationError, Trajectory, simulate
+from ..cache import RUNS, cached_run, run_key
+from ..dynamics import Trajectory
 from ..model import TippeTop
 from ..oscillation import inversion_times, nutational_band, run_lambda
 from ..plotting.oscillation import draw_band
@@ -21,8 +22,10 @@ class OscillationExplorer(Explorer):
     """Sliders for mu, omega3(0) and theta(0); each change re-runs :func:`~tippetop.simulate` for
     the chosen top (theta_dot = phi_dot = nu_x = nu_y = 0 at t = 0) over ``t_end`` seconds with the
     lighter settings ``rtol`` = 1e-8, ``atol`` = 1e-10, output every ``dt_out`` = 5 ms, and redraws
-    theta(t) with its band. Runs are cached by slider values; ``seed`` (a run of the same top, e.g.
-    Fig. 3's) is used as is for its own slider values, so the first picture costs no simulation.
+    theta(t) with its band. Runs and their bands are kept in the library's run cache
+    (:data:`tippetop.cache.RUNS`, keyed by the run's inputs, shared with the other explorers); ``seed`` (a
+    run of the same top, e.g. Fig. 3's) is used as is for its own slider values, so the first picture
+    costs no simulation (it stays with this explorer: its settings are not the explorer's).
 
     A run that loses contact (g_n reaches 0) is drawn up to that moment and says so. ``t_end`` is at
     most 120 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples (every run is cached);
@@ -36,8 +39,8 @@ class OscillationExplorer(Explorer):
                  seed: Trajectory | None = None) -> None:
         self.top = self.top_or_example1(top)
         self.t_end, self.dt_out = run_length(t_end, dt_out, t_end_max=120.0)
-        self._cache: dict[tuple[float, float, float], tuple[Trajectory | None, str]] = {}
-        self._bands: dict = {}
+        self._seed: tuple[tuple[float, float, float], Trajectory] | None = None
+        self._seed_band: tuple | None = None
         self.last: Trajectory | None = None
         self.message = ""
         if seed is not None:
@@ -46,7 +49,7 @@ class OscillationExplorer(Explorer):
             if seed.top != self.top:
                 raise ValueError("seed must be a run of the explorer's top")
             key = (round(seed.mu, 12), round(float(seed.omega3[0]), 12), round(float(seed.theta[0]), 12))
-            self._cache[key] = (seed, "")
+            self._seed = (key, seed)
         controls = {
             "mu": ipywidgets.FloatSlider(value=0.3, min=0.05, max=0.6, step=0.05, description="μ"),
             "omega3_0": ipywidgets.FloatSlider(value=155.0, min=60.0, max=300.0, step=5.0,
@@ -57,32 +60,36 @@ class OscillationExplorer(Explorer):
 
     def run(self, mu: float, omega3_0: float, theta0: float) -> tuple[Trajectory | None, str]:
         """The (cached) run for these values and a message ('' or why it stopped early)."""
+        return self._lookup(mu, omega3_0, theta0)[1]
+
+    def _lookup(self, mu: float, omega3_0: float, theta0: float) -> tuple[tuple | None, tuple[Trajectory | None, str]]:
+        """(cache key, (run, message)): the seed for its own values (key None), else the library's run cache."""
         mu = real("mu", mu, 0.0, 1e6)
         omega3_0 = real("omega3_0", omega3_0, 0.0, 1e6, lo_open=True)
         theta0 = real("theta0", theta0, 0.0, math.acos(self.top.alpha), lo_open=True, hi_open=True,
                       hint="theta0 < arccos(alpha) so that lambda > 0")
-        key = (round(mu, 12), round(omega3_0, 12), round(theta0, 12))
-        if key not in self._cache:
-            try:
-                tr, msg = simulate(self.top, mu, theta0, omega3_0, self.t_end, dt_out=self.dt_out,
-                                   rtol=1e-8, atol=1e-10), ""
-            except SimulationError as exc:
-                tr, msg = exc.trajectory, f"stopped at t = {exc.t:.2f} s: {exc.message}"
-            self._cache[key] = (tr, msg)
-        return self._cache[key]
+        if self._seed is not None and self._seed[0] == (round(mu, 12), round(omega3_0, 12), round(theta0, 12)):
+            return None, (self._seed[1], "")
+        settings = {"dt_out": self.dt_out, "rtol": 1e-8, "atol": 1e-10}
+        key = run_key("gliding", self.top, mu, theta0, omega3_0, self.t_end, **settings)
+        return key, cached_run("gliding", self.top, mu, theta0, omega3_0, self.t_end, **settings)
 
     def draw(self, mu: float, omega3_0: float, theta0: float) -> None:
         """Re-run (or fetch) the simulation and draw theta(t) with its band [theta_-(t), theta_+(t)]."""
-        tr, msg = self.run(mu, omega3_0, theta0)
+        key, (tr, msg) = self._lookup(mu, omega3_0, theta0)
         self.last, self.message = tr, msg
         (ax,) = self.fresh_axes()
         if tr is None or tr.t.size < 2:
             ax.text(0.5, 0.5, msg or "no run", ha="center", va="center", transform=ax.transAxes)
             ax.set_axis_off()
             return
-        band = self._bands.get(id(tr))  # the band of a cached run is computed once (about 30 ms)
-        if band is None:
-            band = self._bands[id(tr)] = nutational_band(tr)
+        # the band of a cached run is computed once (about 30 ms)
+        if key is None:
+            if self._seed_band is None:
+                self._seed_band = nutational_band(tr)
+            band = self._seed_band
+        else:
+            band = RUNS.get(("nutational_band", key), lambda: nutational_band(tr))
         draw_band(ax, tr, band)
         ax.set_ylim(0, 3.3)
         ax.set_xlim(0, self.t_end)

@@ -7,40 +7,39 @@ import math
 import ipywidgets
 import numpy as np
 
-from ..dynamics import SimulationError, Trajectory, simulate
+from ..cache import RUNS, cached_run, run_key
+from ..dynamics import Trajectory
 from ..model import TippeTop, check_open_interval
 from ..period import run_periods
 from ..plotting.period import draw_gliding_vs_rolling, draw_h_functions
-from ..rolling import RollingTrajectory, simulate_rolling
+from ..rolling import RollingTrajectory
 from ..validate import real
 from . import Explorer, run_length
 
 __all__ = ["GlidingExplorer", "PeriodExplorer"]
 
 
-_ROLLING_RATIO: dict[int, tuple[object, float]] = {}
+#: the settings of the explorer's runs (the rolling run is checked tighter: its period is the reference)
+_GLIDE_SETTINGS = {"rtol": 1e-9, "atol": 1e-11}
+_ROLL_SETTINGS = {"rtol": 1e-10, "atol": 1e-12}
 
 
 def _rolling_ratio(roll) -> float:
-    """Median measured / frozen period of a rolling run, cached by the run (kept alive with it)."""
-    hit = _ROLLING_RATIO.get(id(roll))
-    if hit is None or hit[0] is not roll:
-        try:
-            value = float(np.median(run_periods(roll, swing=False).ratio))
-        except ValueError:
-            value = float("nan")
-        if len(_ROLLING_RATIO) > 64:
-            _ROLLING_RATIO.clear()
-        _ROLLING_RATIO[id(roll)] = hit = (roll, value)
-    return hit[1]
+    """Median measured / frozen period of a rolling run (NaN if it has fewer than two maxima of theta)."""
+    try:
+        return float(np.median(run_periods(roll, swing=False).ratio))
+    except ValueError:
+        return float("nan")
 
 
-def _period_ratios(glide, roll) -> dict[str, float]:
+def _period_ratios(glide, roll, roll_key: tuple | None = None) -> dict[str, float]:
     """Medians over the nutations of the runs: ``"gliding"`` and ``"rolling"`` are measured period /
     frozen period T(E~, D) of (Integral_for_period) for the gliding and the rolling run,
     ``"smooth"`` is the gliding run's measured period / smooth-plane period, and ``"T_glide"``,
     ``"T_smooth"``, ``"T_frozen"`` (s) are the gliding run's measured, smooth-plane and frozen
-    (rolling) periods. NaN, shown as such, where a run has fewer than two maxima of theta."""
+    (rolling) periods. NaN, shown as such, where a run has fewer than two maxima of theta. With
+    ``roll_key`` (the rolling run's key in :data:`tippetop.cache.RUNS`) the rolling ratio, shared by every
+    mu, is measured once per rolling run."""
     ratios = dict.fromkeys(("gliding", "rolling", "smooth", "T_glide", "T_smooth", "T_frozen"), float("nan"))
     try:
         p = run_periods(glide, swing=False)
@@ -49,7 +48,8 @@ def _period_ratios(glide, roll) -> dict[str, float]:
                       T_frozen=float(np.median(p.frozen)))
     except ValueError:  # fewer than two maxima of theta in the run
         pass
-    ratios["rolling"] = _rolling_ratio(roll)
+    ratios["rolling"] = (_rolling_ratio(roll) if roll_key is None
+                         else RUNS.get(("rolling_ratio", roll_key), lambda: _rolling_ratio(roll)))
     return ratios
 
 
@@ -84,7 +84,8 @@ class GlidingExplorer(Explorer):
     seconds for the gliding top (:func:`tippetop.simulate`, rtol 1e-9) and for the purely rolling top
     (:func:`tippetop.simulate_rolling`) from the same start, with three periods side by side: the
     gliding run's measured nutation period, the smooth-plane (mu = 0) period of its integrals and the
-    frozen-potential (rolling) period. Runs are cached by slider values; a change of mu re-runs only the gliding
+    frozen-potential (rolling) period. Runs and their periods are kept in the library's run cache
+    (:data:`tippetop.cache.RUNS`, keyed by the run's inputs); a change of mu re-runs only the gliding
     top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s). ``t_end`` is at
     most 10 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples."""
 
@@ -98,10 +99,7 @@ class GlidingExplorer(Explorer):
                  t_end: float = 0.2, dt_out: float = 2e-4) -> None:
         self.top = self.top_or_example1(top)
         self.t_end, self.dt_out = run_length(t_end, dt_out, t_end_max=10.0)
-        self._glide: dict[tuple[float, float, float], Trajectory | None] = {}
-        self._roll: dict[tuple[float, float], RollingTrajectory | None] = {}
         self.ratios: dict[str, float] = {}
-        self._ratios: dict[tuple[int, int], dict[str, float]] = {}
         controls = {
             "mu": ipywidgets.FloatLogSlider(value=0.3, base=10, min=-3, max=3, step=0.25, description="μ",
                                             readout_format=".3g"),
@@ -113,28 +111,25 @@ class GlidingExplorer(Explorer):
 
     def runs(self, mu: float, theta0: float, omega3_0: float) -> tuple[Trajectory | None, RollingTrajectory | None]:
         """The (cached) gliding and rolling runs for these values; None for a run that stops at once."""
+        return self._lookup(mu, theta0, omega3_0)[1]
+
+    def _lookup(self, mu: float, theta0: float, omega3_0: float
+                ) -> tuple[tuple[tuple, tuple], tuple[Trajectory | None, RollingTrajectory | None]]:
+        """((gliding key, rolling key), (gliding run, rolling run)) from the library's run cache."""
         mu = real("mu", mu, 0.0, 1e6)
         theta0 = check_open_interval("theta0", theta0, 0.0, math.pi)
         omega3_0 = real("omega3_0", omega3_0, 0.0, 1e6, lo_open=True)
-        key = (round(theta0, 12), round(omega3_0, 12))
-        if key not in self._roll:
-            try:
-                self._roll[key] = simulate_rolling(self.top, theta0, omega3_0, self.t_end, dt_out=self.dt_out,
-                                                   rtol=1e-10, atol=1e-12)
-            except SimulationError as exc:
-                self._roll[key] = exc.trajectory
-        gkey = (round(mu, 12), *key)
-        if gkey not in self._glide:
-            try:
-                self._glide[gkey] = simulate(self.top, mu, theta0, omega3_0, self.t_end, dt_out=self.dt_out,
-                                             rtol=1e-9, atol=1e-11)
-            except SimulationError as exc:
-                self._glide[gkey] = exc.trajectory
-        return self._glide[gkey], self._roll[key]
+        start = (self.top, None, theta0, omega3_0, self.t_end)
+        roll, _ = cached_run("rolling", *start, dt_out=self.dt_out, **_ROLL_SETTINGS)
+        start = (self.top, mu, theta0, omega3_0, self.t_end)
+        glide, _ = cached_run("gliding", *start, dt_out=self.dt_out, **_GLIDE_SETTINGS)
+        keys = (run_key("gliding", *start, dt_out=self.dt_out, **_GLIDE_SETTINGS),
+                run_key("rolling", *start, dt_out=self.dt_out, **_ROLL_SETTINGS))
+        return keys, (glide, roll)
 
     def draw(self, mu: float, theta0: float, omega3_0: float) -> None:
         """Run (or fetch) both tops and draw theta(t), with the period ratios in the legend."""
-        glide, roll = self.runs(mu, theta0, omega3_0)
+        (gkey, rkey), (glide, roll) = self._lookup(mu, theta0, omega3_0)
         (ax,) = self.fresh_axes()
         if glide is None or roll is None or glide.t.size < 2 or roll.t.size < 2:
             ax.text(0.5, 0.5, "a run stopped at once (the normal force is not positive)", ha="center",
@@ -142,10 +137,8 @@ class GlidingExplorer(Explorer):
             ax.set_axis_off()
             self.ratios = {}
             return
-        key = (id(glide), id(roll))  # the ratios of cached runs are measured once (about 25 ms)
-        if key not in self._ratios:
-            self._ratios[key] = _period_ratios(glide, roll)
-        self.ratios = self._ratios[key]
+        # the ratios of cached runs are measured once (about 25 ms)
+        self.ratios = RUNS.get(("period_ratios", gkey, rkey), lambda: _period_ratios(glide, roll, rkey))
         draw_gliding_vs_rolling(ax, glide, roll)
         ax.set_xlim(0, self.t_end)
         r = self.ratios
