@@ -45,10 +45,25 @@ def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, 
     return t_end, dt_out
 
 
-class Explorer:
+class _DrawAfterInit(type):
+    """The metaclass of :class:`Explorer`: the first picture is drawn after the whole constructor has run
+    (the subclass's ``__init__`` included), not inside ``Explorer.__init__``."""
+
+    def __call__(cls, *args: Any, **kwargs: Any) -> Any:
+        explorer = super().__call__(*args, **kwargs)
+        explorer._first_draw()
+        return explorer
+
+
+class Explorer(metaclass=_DrawAfterInit):
     """Base class: subclasses build ``controls`` and implement :meth:`draw`.
 
-    ``alt`` is the text description used as the static picture's alternative text."""
+    ``alt`` is the text description used as the static picture's alternative text.
+
+    The first picture is drawn lazily, when the constructor of the subclass has returned: a subclass may
+    set the state its :meth:`draw` needs before or after calling ``super().__init__`` (which checks the
+    initial values and builds the figure, but draws nothing). A constructed explorer has been drawn once,
+    as before (its ``figure`` and whatever ``draw`` records are there)."""
 
     alt: str = "interactive figure"
     #: a line of text under the picture in the live widget (e.g. a colour key that need not be redrawn)
@@ -58,7 +73,8 @@ class Explorer:
                  dpi: int = 100, values: Mapping[str, Any] | None = None) -> None:
         """``values``: the initial control values the caller asked for, checked exactly as
         :meth:`update` checks them (a slider would clip an out-of-range value and draw another one),
-        before anything is drawn, and then set."""
+        before anything is drawn, and then set. Draws nothing: the first :meth:`update` runs when the
+        subclass's constructor has returned (or earlier, if the constructor calls :meth:`update`)."""
         self.controls: dict[str, ipywidgets.ValueWidget] = dict(controls)
         if values:
             self.check_values(values)
@@ -73,7 +89,12 @@ class Explorer:
         self._layouts: dict[tuple[str, ...], list] = {}
         self._frozen_engine: object | None = None
         self._axes: tuple[Axes, ...] = ()
-        self.update()
+        self._drawn = False
+
+    def _first_draw(self) -> None:
+        """The first picture, unless the constructor drew one already."""
+        if not self.__dict__.get("_drawn", True):
+            self.update()
 
     # -- subclass API -----------------------------------------------------------------------
     def draw(self, **values: Any) -> None:  # pragma: no cover - abstract
@@ -128,6 +149,7 @@ class Explorer:
             finally:
                 control.observe(self._on_change, names="value")
         self.draw(**self.values())
+        self._drawn = True
         self._image.value = self.png()
         return self.figure
 
