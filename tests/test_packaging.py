@@ -159,3 +159,53 @@ def test_the_checker_sees_imports():
     assert _needs("widgets") >= {"ipywidgets", "matplotlib", "pillow"}
     assert _name("tippetop[engine, book]") == ("tippetop", {"engine", "book"})
     assert _name("numpy>=2.0") == ("numpy", set())
+
+
+# ----------------------------------------------------------------- the name tippetop.potential
+
+
+def test_tippetop_potential_is_the_function_and_the_module_is_reached_by_its_full_name():
+    """``tippetop.potential`` is the function V (the star import binds the package's name to it); the module
+    is ``importlib.import_module("tippetop.potential")``; ``from tippetop.potential import ...`` reads the
+    module; ``import tippetop.potential as m`` gives the function (Python >= 3.7 binds the alias by getattr on
+    the package, bpo-30024). Documented in the module's docstring."""
+    import importlib
+    import types
+
+    import numpy as np
+
+    import tippetop as tt
+
+    module = importlib.import_module("tippetop.potential")
+    assert isinstance(module, types.ModuleType) and module is sys.modules["tippetop.potential"]
+    assert callable(tt.potential) and not isinstance(tt.potential, types.ModuleType)
+    assert tt.potential is module.potential and tt.potential.__module__ == "tippetop.potential"
+    top = tt.TippeTop.example1()
+    lam = 2.0 * top.lambda_thres
+    assert np.isfinite(tt.potential(top, 0.3, 0.0, lam))
+    ns: dict = {}
+    exec("from tippetop.potential import z_min, potential as V", ns)
+    assert ns["z_min"] is module.z_min and ns["V"] is tt.potential
+    exec("import tippetop.potential as m", ns)
+    assert ns["m"] is tt.potential  # the function, not the module
+    exec("import tippetop.potential", ns)  # a later plain import leaves the package's name alone
+    assert ns["tippetop"].potential is tt.potential
+
+
+def test_no_other_name_of_the_package_hides_its_module():
+    """Every other submodule of tippetop is what its name in the package gives (a new function named like
+    its module would hide the module as ``potential`` does, and fail here)."""
+    import importlib
+    import pkgutil
+    import types
+
+    import tippetop as tt
+
+    hidden = set()
+    for info in pkgutil.iter_modules(tt.__path__):
+        module = importlib.import_module(f"tippetop.{info.name}")
+        value = getattr(tt, info.name)
+        if value is not module:
+            assert not isinstance(value, types.ModuleType), f"tippetop.{info.name} is another module"
+            hidden.add(info.name)
+    assert hidden == {"potential"}

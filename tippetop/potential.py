@@ -6,6 +6,13 @@ scan of the convexity of the algebraic potential, which the paper leaves open.
 
 Here z = cos(theta) in (-1, 1). Functions are vectorised: z, D, lambda (and E~) broadcast against
 each other as NumPy arrays (``z_min`` and ``turning_points`` take one lambda).
+
+The name ``tippetop.potential`` is the function V (the package star-imports this module's ``__all__``,
+which binds the name to the function), so ``tippetop.potential(top, z, D, lam)`` works. The module is
+``importlib.import_module("tippetop.potential")`` (or ``sys.modules["tippetop.potential"]``), and
+``from tippetop.potential import z_min`` works; but ``import tippetop.potential as m`` gives the function,
+since Python (3.7 and later) binds ``m`` to the attribute ``potential`` of the package. It is the only
+such name of the package; ``tests/test_packaging.py`` pins all of this.
 """
 
 from __future__ import annotations
