@@ -183,13 +183,16 @@ def test_tippetop_potential_is_the_function_and_the_module_is_reached_by_its_ful
     top = tt.TippeTop.example1()
     lam = 2.0 * top.lambda_thres
     assert np.isfinite(tt.potential(top, 0.3, 0.0, lam))
-    ns: dict = {}
-    exec("from tippetop.potential import z_min, potential as V", ns)
-    assert ns["z_min"] is module.z_min and ns["V"] is tt.potential
-    exec("import tippetop.potential as m", ns)
-    assert ns["m"] is tt.potential  # the function, not the module
-    exec("import tippetop.potential", ns)  # a later plain import leaves the package's name alone
-    assert ns["tippetop"].potential is tt.potential
+    from tippetop.potential import potential as V
+    from tippetop.potential import z_min
+
+    assert z_min is module.z_min and V is tt.potential
+    import tippetop.potential as m
+
+    assert m is tt.potential  # the function, not the module
+    import tippetop.potential  # a later plain import leaves the package's name alone
+
+    assert tippetop.potential is tt.potential
 
 
 def test_no_other_name_of_the_package_hides_its_module():
