@@ -61,3 +61,19 @@ def test_state_set_before_works_as_before_and_is_drawn_once():
 def test_bad_initial_values_are_refused_before_anything_is_drawn():
     with pytest.raises(ValueError, match="x"):
         StateAfter(1.5)
+
+
+class NoInit(StateBefore.__base__):  # Explorer itself, without an __init__ of its own
+    def draw(self, x: float) -> None:
+        (ax,) = self.fresh_axes()
+        ax.plot([0, 1], [0, x])
+
+
+def test_a_subclass_without_its_own_init_is_drawn_and_signatures_are_kept():
+    import inspect
+
+    ex = NoInit(_controls(), figsize=(2.0, 1.5), dpi=50)
+    assert len(ex.figure.axes[0].lines) == 1
+    # the wrapped constructors keep their signatures (the API page and the accepts table read them)
+    assert list(inspect.signature(StateAfter).parameters) == ["x"]
+    assert list(inspect.signature(NoInit).parameters)[:2] == ["controls", "figsize"]

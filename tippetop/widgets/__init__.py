@@ -11,6 +11,7 @@ so a reader without a kernel still sees the picture.
 from __future__ import annotations
 
 import base64
+import functools
 import io
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -45,17 +46,28 @@ def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, 
     return t_end, dt_out
 
 
-class _DrawAfterInit(type):
-    """The metaclass of :class:`Explorer`: the first picture is drawn after the whole constructor has run
-    (the subclass's ``__init__`` included), not inside ``Explorer.__init__``."""
+def _draws_after(init: Callable[..., None]) -> Callable[..., None]:
+    """``init`` wrapped so that the first picture is drawn when the outermost constructor returns (the
+    subclass's ``__init__`` included), not inside ``Explorer.__init__``; the signature is kept (``wraps``)."""
+    if getattr(init, "_draws_after", False):
+        return init
 
-    def __call__(cls, *args: Any, **kwargs: Any) -> Any:
-        explorer = super().__call__(*args, **kwargs)
-        explorer._first_draw()
-        return explorer
+    @functools.wraps(init)
+    def __init__(self: Explorer, *args: Any, **kwargs: Any) -> None:
+        depth = self.__dict__.get("_init_depth", 0)
+        self._init_depth = depth + 1
+        try:
+            init(self, *args, **kwargs)
+        finally:
+            self._init_depth = depth
+        if depth == 0:
+            self._first_draw()
+
+    __init__._draws_after = True
+    return __init__
 
 
-class Explorer(metaclass=_DrawAfterInit):
+class Explorer:
     """Base class: subclasses build ``controls`` and implement :meth:`draw`.
 
     ``alt`` is the text description used as the static picture's alternative text.
@@ -90,6 +102,11 @@ class Explorer(metaclass=_DrawAfterInit):
         self._frozen_engine: object | None = None
         self._axes: tuple[Axes, ...] = ()
         self._drawn = False
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "__init__" in cls.__dict__:
+            cls.__init__ = _draws_after(cls.__dict__["__init__"])
 
     def _first_draw(self) -> None:
         """The first picture, unless the constructor drew one already."""
@@ -243,3 +260,6 @@ class Explorer(metaclass=_DrawAfterInit):
         bundle["image/png"] = base64.b64encode(self.png(data_summary=True)).decode("ascii")
         bundle["text/plain"] = self.alt
         return bundle
+
+
+Explorer.__init__ = _draws_after(Explorer.__init__)  # a subclass without its own __init__
