@@ -29,7 +29,7 @@ class OscillationExplorer(Explorer):
 
     A run that loses contact (g_n reaches 0) is drawn up to that moment and says so. ``t_end`` is at
     most 120 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples (every run is cached);
-    constructor values outside a slider's range are refused as :meth:`update` refuses them."""
+    constructor values outside a slider's range are refused as :meth:`~tippetop.widgets.Explorer.update` refuses them."""
 
     alt = ("theta(t) of a simulated tippe top (black) inside its nutational band (orange) for the slider "
            "values of mu, omega3(0) and theta(0).")
