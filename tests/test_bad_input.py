@@ -107,8 +107,8 @@ BAD_OBJECTS = [None, "x", 1.0, [1.0]]
 
 # by import_module: ``tippetop.potential`` is the function, the module is shadowed by the star import
 MODULES = tuple(importlib.import_module(f"tippetop.{m}") for m in (
-    "model", "integrals", "dynamics", "potential", "minimum", "period", "oscillation", "atlas", "vector_model",
-    "rolling", "checks", "engine"))
+    "model", "integrals", "dynamics", "potential", "diagnostics", "minimum", "period", "oscillation", "atlas",
+    "vector_model", "rolling", "checks", "engine"))
 
 
 def _widget_classes():

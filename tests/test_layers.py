@@ -19,7 +19,7 @@ LAYERS = {
     "integrals": 1,
     "dynamics": 2,
     "vector_model": 3, "rolling": 3, "potential": 3, "engine": 3,
-    "minimum": 4, "period": 4, "oscillation": 4,
+    "minimum": 4, "period": 4, "oscillation": 4, "diagnostics": 4, "cache": 4,
     "atlas": 5,
     "plotting": 6,
     "widgets": 7,
@@ -99,3 +99,28 @@ def test_import_tippetop_loads_neither_matplotlib_nor_joblib():
     code = "import sys, tippetop; print(sorted(m for m in ('matplotlib', 'joblib') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout + out.stderr
+
+
+def test_potential_imports_no_run_code():
+    """The potential is a function of (z, D, lambda) alone: the run diagnostics that take a Trajectory
+    live in ``diagnostics``, so ``potential`` imports only the model, the integrals and the checks."""
+    assert _imports(PKG / "potential.py") <= {"model", "integrals", "validate"}
+    assert "dynamics" in _imports(PKG / "diagnostics.py")
+
+
+def _imports_sympy(path: Path) -> bool:
+    """True if the source file imports SymPy anywhere (also inside a function)."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        names = [a.name for a in node.names] if isinstance(node, ast.Import) else (
+            [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else [])
+        if any(n.split(".")[0] == "sympy" for n in names):
+            return True
+    return False
+
+
+def test_only_the_symbolic_package_uses_sympy():
+    """SymPy derivations live in ``tippetop/symbolic/``: no other module imports SymPy (not even inside
+    a function), so the computing layers never depend on it and ``import tippetop`` does not load it."""
+    users = sorted(str(p.relative_to(PKG)) for p in SOURCES if _unit(p) != "symbolic" and _imports_sympy(p))
+    assert not users, f"move the SymPy code of {users} to tippetop/symbolic/<topic>.py"
+    assert _imports_sympy(PKG / "symbolic" / "oscillation.py")  # the checker sees a SymPy import

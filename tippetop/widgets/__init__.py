@@ -11,6 +11,7 @@ so a reader without a kernel still sees the picture.
 from __future__ import annotations
 
 import base64
+import functools
 import io
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -45,10 +46,36 @@ def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, 
     return t_end, dt_out
 
 
+def _draws_after(init: Callable[..., None]) -> Callable[..., None]:
+    """``init`` wrapped so that the first picture is drawn when the outermost constructor returns (the
+    subclass's ``__init__`` included), not inside ``Explorer.__init__``; the signature is kept (``wraps``)."""
+    if getattr(init, "_draws_after", False):
+        return init
+
+    @functools.wraps(init)
+    def __init__(self: Explorer, *args: Any, **kwargs: Any) -> None:
+        depth = self.__dict__.get("_init_depth", 0)
+        self._init_depth = depth + 1
+        try:
+            init(self, *args, **kwargs)
+        finally:
+            self._init_depth = depth
+        if depth == 0:
+            self._first_draw()
+
+    __init__._draws_after = True
+    return __init__
+
+
 class Explorer:
     """Base class: subclasses build ``controls`` and implement :meth:`draw`.
 
-    ``alt`` is the text description used as the static picture's alternative text."""
+    ``alt`` is the text description used as the static picture's alternative text.
+
+    The first picture is drawn lazily, when the constructor of the subclass has returned: a subclass may
+    set the state its :meth:`draw` needs before or after calling ``super().__init__`` (which checks the
+    initial values and builds the figure, but draws nothing). A constructed explorer has been drawn once,
+    as before (its ``figure`` and whatever ``draw`` records are there)."""
 
     alt: str = "interactive figure"
     #: a line of text under the picture in the live widget (e.g. a colour key that need not be redrawn)
@@ -58,7 +85,8 @@ class Explorer:
                  dpi: int = 100, values: Mapping[str, Any] | None = None) -> None:
         """``values``: the initial control values the caller asked for, checked exactly as
         :meth:`update` checks them (a slider would clip an out-of-range value and draw another one),
-        before anything is drawn, and then set."""
+        before anything is drawn, and then set. Draws nothing: the first :meth:`update` runs when the
+        subclass's constructor has returned (or earlier, if the constructor calls :meth:`update`)."""
         self.controls: dict[str, ipywidgets.ValueWidget] = dict(controls)
         if values:
             self.check_values(values)
@@ -73,7 +101,17 @@ class Explorer:
         self._layouts: dict[tuple[str, ...], list] = {}
         self._frozen_engine: object | None = None
         self._axes: tuple[Axes, ...] = ()
-        self.update()
+        self._drawn = False
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "__init__" in cls.__dict__:
+            cls.__init__ = _draws_after(cls.__dict__["__init__"])
+
+    def _first_draw(self) -> None:
+        """The first picture, unless the constructor drew one already."""
+        if not self.__dict__.get("_drawn", True):
+            self.update()
 
     # -- subclass API -----------------------------------------------------------------------
     def draw(self, **values: Any) -> None:  # pragma: no cover - abstract
@@ -128,6 +166,7 @@ class Explorer:
             finally:
                 control.observe(self._on_change, names="value")
         self.draw(**self.values())
+        self._drawn = True
         self._image.value = self.png()
         return self.figure
 
@@ -221,3 +260,6 @@ class Explorer:
         bundle["image/png"] = base64.b64encode(self.png(data_summary=True)).decode("ascii")
         bundle["text/plain"] = self.alt
         return bundle
+
+
+Explorer.__init__ = _draws_after(Explorer.__init__)  # a subclass without its own __init__
