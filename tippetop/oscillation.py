@@ -46,6 +46,7 @@ __all__ = [
     "FIG3_T_END",
     "InversionRow",
     "InversionTimes",
+    "NotInverted",
     "Orbit",
     "band_at",
     "band_crossing",
