@@ -2,8 +2,9 @@
 *Dynamics of an Inverting Tippe Top*, SIGMA 10 (2014) 017, as a small typed library.
 
 Modules (data flows downwards; nothing imports a module below it in this list):
-model, motion -> integrator, integrals -> dynamics -> potential, vector_model, rolling -> minimum, period, oscillation -> atlas
--> plotting -> widgets (tests/test_layers.py checks it; symbolic stands apart, beside model).
+validate, model, motion -> integrator, integrals -> dynamics -> potential, vector_model, rolling, engine -> minimum, period,
+oscillation, diagnostics, cache -> atlas -> plotting -> widgets (tests/test_layers.py checks it; symbolic stands apart,
+beside model).
 """
 
 from .checks import *
