@@ -145,14 +145,6 @@ def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> str:
     return value
 
 
-def _check_top(top: TippeTop) -> None:
-    check_top(top)
-
-
-def _check_mu(mu: float) -> float:
-    return check_mu(mu)
-
-
 def _check_solref(name: str, solref, timestep: float) -> tuple[float, float]:
     try:
         tau, zeta = (float(v) for v in solref)
@@ -231,8 +223,8 @@ def mjcf(
 
     ``solref`` defaults to (2 timestep, 1) and ``solreffriction`` (the friction rows' own reference
     dynamics) to ``solref``; the other settings are described in the module docstring. Raises ``ValueError`` for a bad top, mu or setting."""
-    _check_top(top)
-    mu = _check_mu(mu)
+    check_top(top)
+    mu = check_mu(mu)
     return _write_mjcf(top, mu, _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio,
                                                   noslip_iterations, tolerance, iterations, solreffriction))
 
@@ -279,7 +271,7 @@ def initial_state(
     """MuJoCo's free-joint ``(qpos, qvel)`` of the library's initial state (see the module docstring):
     phi = psi = 0, A on the plane, body angular velocity (-phi_dot sin theta, theta_dot, omega3) and
     CM velocity v_A - omega x a with v_A = (nu_x, nu_y, 0)."""
-    _check_top(top)
+    check_top(top)
     start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)  # the simulators' one set of checks
     theta0, w3, thd, phd, nx, ny = (start.theta0, start.omega3_0, start.theta_dot0, start.phi_dot0, start.nu_x0,
                                     start.nu_y0)
@@ -440,8 +432,8 @@ def simulate_mujoco(
     meets a bad acceleration or state (it would otherwise reset the run silently). Unlike
     ``simulate``, a run goes on through a lift-off: the normal force is then 0."""
     mujoco = _import_mujoco()
-    _check_top(top)
-    mu = _check_mu(mu)
+    check_top(top)
+    mu = check_mu(mu)
     settings = _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
                                  tolerance, iterations, solreffriction)
     xml = _write_mjcf(top, mu, settings)

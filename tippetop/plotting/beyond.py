@@ -22,8 +22,8 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 
 from ..atlas import _t_upp_along
-from ..dynamics import SimulationError, Trajectory, nu_at_rest, simulate
-from ..model import TippeTop, check_finite, check_positive
+from ..dynamics import SimulationError, Trajectory, check_mu, nu_at_rest, simulate
+from ..model import TippeTop, check_positive
 from ..motion import FRICTION_LAWS
 from ..oscillation import inversion_times, theta_dot_sign_changes
 
@@ -137,9 +137,7 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     crossing on the dense output) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact",
     more than MAX_SWITCHES stick-slip switches with "stick-slip"."""
     friction = _check_law(friction)
-    mu = check_finite("mu", mu)
-    if mu < 0:
-        raise ValueError(f"mu must be >= 0 (valid range [0, inf)); got mu={mu!r}")
+    mu = check_mu(mu)
     omega3_0 = check_positive("omega3_0", omega3_0)
     nx, ny = start_velocity(top, theta0, omega3_0, start)
     try:

@@ -11,7 +11,6 @@ import ipywidgets
 from ..model import TippeTop
 from ..motion import FRICTION_LAWS
 from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run, sampled_phases
-from ..validate import ArgumentError, real
 from . import Explorer
 
 __all__ = ["FrictionLawExplorer"]
@@ -38,19 +37,11 @@ class FrictionLawExplorer(Explorer):
 
     def __init__(self, top: TippeTop | None = None, *, friction: str = "coulomb", mu: float = 0.3,
                  omega3_0: float = 155.0, start: str = "rolling", t_end: float = 12.0) -> None:
-        self.top = TippeTop.example1() if top is None else top
-        if not isinstance(self.top, TippeTop):
-            raise ValueError(f"top must be a TippeTop; got top={top!r}")  # noqa: TRY004 - house rule
+        self.top = self.top_or_example1(top)
         if friction not in FRICTION_LAWS:
             raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
         if start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
-        for name, value in (("mu", mu), ("omega3_0", omega3_0), ("t_end", t_end)):
-            lo, hi = RANGES[name]
-            try:  # the check and the message of Explorer.check_values (update), before a slider could clip
-                real(name, value, lo, hi)
-            except ArgumentError:
-                raise ArgumentError(name, f"a real number in the slider's range [{lo!r}, {hi!r}]", value) from None
         self._cache: dict[tuple, LawRun] = {}
         self.last: LawRun | None = None
         # the two choices are toggle buttons kept apart from ``controls``, which holds the sliders only
@@ -62,14 +53,15 @@ class FrictionLawExplorer(Explorer):
         for choice in self.choices.values():
             choice.observe(self._on_change, names="value")
         controls = {
-            "mu": ipywidgets.FloatLogSlider(value=mu, base=10, min=_LOG_MU[0],
+            "mu": ipywidgets.FloatLogSlider(value=RANGES["mu"][1], base=10, min=_LOG_MU[0],
                                             max=_LOG_MU[1], step=0.05, description="μ"),
-            "omega3_0": ipywidgets.FloatSlider(value=omega3_0, min=RANGES["omega3_0"][0], max=RANGES["omega3_0"][1],
+            "omega3_0": ipywidgets.FloatSlider(value=RANGES["omega3_0"][0], min=RANGES["omega3_0"][0], max=RANGES["omega3_0"][1],
                                                step=5.0, description="ω3(0) rad/s"),
-            "t_end": ipywidgets.FloatSlider(value=t_end, min=RANGES["t_end"][0], max=RANGES["t_end"][1], step=4.0,
+            "t_end": ipywidgets.FloatSlider(value=RANGES["t_end"][0], min=RANGES["t_end"][0], max=RANGES["t_end"][1], step=4.0,
                                             description="t_end s"),
         }
-        super().__init__(controls, figsize=(7.0, 3.4), dpi=90)
+        # the asked-for values are checked by the base exactly as update() checks them (a slider would clip)
+        super().__init__(controls, figsize=(7.0, 3.4), dpi=90, values={"mu": mu, "omega3_0": omega3_0, "t_end": t_end})
 
     def values(self) -> dict:
         """The slider values and the two choices, by name."""
