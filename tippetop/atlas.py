@@ -28,8 +28,9 @@ joblib backend: on a Dask cluster through joblib's dask backend (``distributed``
 ``with distributed.Client("tcp://scheduler:8786"), joblib.parallel_config(backend="dask"): sweep(...)``,
 with the same results bit for bit (``tests/test_atlas_dask.py``: a two-process ``LocalCluster`` against
 the in-process sweep; the workers need the same pins and ``tippetop``). :func:`load_or_compute` caches the atlas in
-``book/_data/atlas.npz`` together with the parameters and a hash of the code that made it, and
-recomputes it when the file is absent, was made by other code or other parameters.
+``book/_data/atlas.npz`` together with the parameters, a hash of the code that made it and a checksum of
+its arrays (:mod:`tippetop.datafile`), and recomputes it when the file is absent, damaged, of the wrong
+shapes, or was made by other code or other parameters.
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ from joblib import Parallel, delayed
 from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
+from . import datafile
 from .checks import Table
 from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
@@ -95,7 +97,9 @@ ATLAS_PATH = Path(__file__).resolve().parent.parent / "book" / "_data" / "atlas.
 #: the grids of the book's atlas. mu_omega: Example 1's top, mu and omega3(0) log-spaced;
 #: alpha_gamma: the family m = 0.02 kg, R = 0.02 m, I3 = 2/5 m R^2, I1 = gamma I3 with
 #: gamma = 1 + s alpha, s in (-1, 1) (so 1 - alpha < gamma < 1 + alpha), omega3(0) giving
-#: lambda = lam_ratio lambda_thres; rational: the same family on its rational curve.
+#: lambda = lam_ratio lambda_thres; alpha <= 1/2, so that the whole wedge has gamma > 1/2, i.e.
+#: I3 < 2 I1, as the principal moments of a rigid body must (:class:`tippetop.TippeTop`);
+#: rational: the same family on its rational curve.
 DEFAULT_SPEC: dict[str, Any] = {
     "theta0": 0.1,
     "t_max": 60.0,
@@ -104,10 +108,13 @@ DEFAULT_SPEC: dict[str, Any] = {
     "rtol": 1e-10,
     "atol": 1e-12,
     "mu_omega": {"mu": [0.05, 1.0, 20], "omega3_0": [40.0, 400.0, 20]},
-    "alpha_gamma": {"alpha": [0.1, 0.6, 20], "s": [-0.95, 0.95, 20], "mu": 0.3, "lam_ratio": 2.0},
+    "alpha_gamma": {"alpha": [0.1, 0.5, 20], "s": [-0.95, 0.95, 20], "mu": 0.3, "lam_ratio": 2.0},
     "rational": {"alpha": [0.1, 0.6, 20], "mu": 0.3, "lam_ratio": 2.0},
     "family": {"m": 0.02, "R": 0.02, "I3_over_mR2": 0.4},
 }
+
+#: the ranges of the family's parameters (:func:`family_top`), checked up front by :func:`check_spec`
+FAMILY_RANGE = {"m": (1e-4, 1e4), "R": (1e-4, 1e2), "I3_over_mR2": (1e-2, 1.0)}
 
 # the modules whose code determines the atlas; their source is hashed into the cache key
 _CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "potential", "period", "oscillation", "atlas")
@@ -127,12 +134,13 @@ def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_
     """The top of the (alpha, gamma) atlas: mass ``m``, radius ``R``, I3 = ``I3_over_mR2`` m R^2,
     I1 = gamma I3. It is rational (Section 3.1) exactly on gamma = (1 + sigma (1 - alpha^2)) / (1 + sigma),
     sigma = 1/``I3_over_mR2`` (gamma = 1 - 5 alpha^2 / 7 for the default, Example 1 at alpha = 0.3).
-    Ranges: alpha in (0, 1), gamma in [1e-3, 2], m in [1e-4, 1e4] kg, R in [1e-4, 100] m,
-    I3_over_mR2 in [0.01, 1]."""
+    Ranges: alpha in (0, 1), gamma in [1/2, 2] (gamma >= 1/2 is I3 <= 2 I1, which the principal
+    moments of a rigid body satisfy), m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1]
+    (``FAMILY_RANGE``)."""
     alpha = check_open_interval("alpha", alpha, 0.0, 1.0)
-    gamma = real("gamma", gamma, 1e-3, 2.0)
-    m, R = real("m", m, 1e-4, 1e4), real("R", R, 1e-4, 1e2)
-    I3 = real("I3_over_mR2", I3_over_mR2, 1e-2, 1.0) * m * R * R
+    gamma = real("gamma", gamma, 0.5, 2.0, hint="gamma = I1/I3 < 1/2 is I3 > 2 I1, which no rigid body has")
+    m, R = real("m", m, *FAMILY_RANGE["m"]), real("R", R, *FAMILY_RANGE["R"])
+    I3 = real("I3_over_mR2", I3_over_mR2, *FAMILY_RANGE["I3_over_mR2"]) * m * R * R
     return TippeTop(m=m, R=R, alpha=float(alpha), I1=gamma * I3, I3=I3)
 
 
@@ -360,9 +368,7 @@ def _grid_spec(where: str, value: object, lo: float, hi: float, log: bool) -> No
         raise ArgumentError(where, "a list [first, last, count]", value)
     real(f"{where}[0]", value[0], lo, hi, lo_open=log)
     real(f"{where}[1]", value[1], lo, hi, lo_open=log)
-    n = value[2]
-    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 200:
-        raise ArgumentError(f"{where}[2]", "an integer count in [1, 200]", n)
+    integer(f"{where}[2]", value[2], 1, 200)
 
 
 def check_spec(spec: object) -> dict:
@@ -372,7 +378,9 @@ def check_spec(spec: object) -> dict:
     Ranges: theta0 in (0, 0.5] rad (cos theta0 > 0.6 >= alpha, so lambda > 0 on every grid); t_max in (0, 1e4] s; margin in (0, pi/2); dt_out in [1e-5, 1] s; rtol in
     [1e-14, 1e-3]; atol in [1e-16, 1e-3]; grids [first, last, count] with count in [1, 200];
     mu in (0, 1e6]; omega3_0 in (0, 1e6] rad/s; alpha in (0, 1); s in (-1, 1); lam_ratio in (0, 100];
-    family m, R, I3_over_mR2 > 0."""
+    family m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1] (``FAMILY_RANGE``, as
+    :func:`family_top`); the alpha_gamma grid must keep gamma = 1 + s alpha >= 1/2 (I3 <= 2 I1) at its
+    corners. NumPy scalars are accepted and returned as Python numbers."""
     if not isinstance(spec, dict):
         raise ArgumentError("spec", "a dict like DEFAULT_SPEC", spec)
     missing = sorted(set(DEFAULT_SPEC) - set(spec))
@@ -400,8 +408,14 @@ def check_spec(spec: object) -> dict:
         real(f"spec[{key!r}]['lam_ratio']", spec[key]["lam_ratio"], 0.0, 100.0, lo_open=True,
              hint="lambda = lam_ratio lambda_thres > 0; a top spun the other way is the mirror image of this one")
     for key in ("m", "R", "I3_over_mR2"):
-        real(f"spec['family'][{key!r}]", spec["family"][key], 1e-6, 1e6)
-    return json.loads(json.dumps(spec))
+        real(f"spec['family'][{key!r}]", spec["family"][key], *FAMILY_RANGE[key])
+    ag = spec["alpha_gamma"]
+    gamma_min = 1.0 + min(float(ag["s"][0]), float(ag["s"][1]), 0.0) * max(float(ag["alpha"][0]), float(ag["alpha"][1]))
+    if gamma_min < 0.5:
+        raise ArgumentError("spec['alpha_gamma']", "a grid with gamma = 1 + s alpha >= 1/2 everywhere", ag,
+                            f"spec['alpha_gamma'] reaches gamma = 1 + s alpha = {gamma_min:.4g} < 1/2, i.e. I3 > 2 I1, "
+                            "which no rigid body has; lower the largest alpha or raise the smallest s")
+    return json.loads(json.dumps(datafile.plain(spec)))
 
 
 def compute_atlas(spec: dict | None = None, *, n_jobs: int = -1, progress: bool = True) -> Atlas:
@@ -446,22 +460,27 @@ _ARRAYS = ("mu", "omega3_0", "mu_omega", "alpha", "s", "gamma", "alpha_gamma", "
            "rational")
 
 
-def _save(atlas: Atlas, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp.npz")
-    np.savez_compressed(tmp, spec=np.array(json.dumps(atlas.spec, sort_keys=True)), version=np.array(atlas.version),
-                        seconds=np.array(atlas.seconds), n_runs=np.array(atlas.n_runs),
-                        fields=np.array(FIELDS), **{k: getattr(atlas, k) for k in _ARRAYS})
-    tmp.replace(path)
+def _schema(spec: dict) -> datafile.Schema:
+    """The shape, dtype kind and finiteness of every array of the atlas of ``spec``."""
+    n_mu, n_w = spec["mu_omega"]["mu"][2], spec["mu_omega"]["omega3_0"][2]
+    n_a, n_s, n_r = spec["alpha_gamma"]["alpha"][2], spec["alpha_gamma"]["s"][2], spec["rational"]["alpha"][2]
+    F = len(FIELDS)
+    return {"mu": ((n_mu,), "f", True), "omega3_0": ((n_w,), "f", True), "mu_omega": ((n_mu, n_w, F), "f", False),
+            "alpha": ((n_a,), "f", True), "s": ((n_s,), "f", True), "gamma": ((n_a, n_s), "f", True),
+            "alpha_gamma": ((n_a, n_s, F), "f", False), "rational_alpha": ((n_r,), "f", True),
+            "rational_gamma": ((n_r,), "f", True), "rational": ((n_r, F), "f", False),
+            "seconds": ((), "f", True), "n_runs": ((), "i", True)}
 
 
-def _load(path: Path) -> Atlas:
-    with np.load(path, allow_pickle=False) as z:
-        return Atlas(spec=json.loads(str(z["spec"])), version=str(z["version"]), seconds=float(z["seconds"]),
-                     n_runs=int(z["n_runs"]), source=f"cached in {path.name}", **{k: z[k] for k in _ARRAYS})
+def _key(spec: dict) -> dict:
+    """What made an atlas: its spec, the code version and the fields (the data file's key)."""
+    return {"spec": spec, "version": code_version(), "fields": list(FIELDS)}
 
 
 def _check_path(path: object) -> Path:
+    """``path`` as a Path to a ``.npz`` file (not a directory); no write access is asked for (a valid
+    cache in a read-only directory is read; a stale one there is recomputed in memory, see
+    :func:`tippetop.datafile.load_or_compute`)."""
     import os
 
     if not isinstance(path, str | os.PathLike) or not str(path):
@@ -470,37 +489,35 @@ def _check_path(path: object) -> Path:
     if p.is_dir() or p.suffix != ".npz":
         raise ArgumentError("path", "the path of a .npz file (not a directory)", str(path),
                             hint="e.g. path=Path(dir) / 'atlas.npz'")
-    parent = p.parent
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if not (parent.is_dir() and os.access(parent, os.W_OK)):
-        raise ArgumentError("path", "a .npz file in a writable directory", str(path))
     return p
 
 
 def load_or_compute(path: str | Path | None = None, spec: dict | None = None, *, force: bool = False,
                     n_jobs: int = -1, progress: bool = True) -> Atlas:
     """The atlas of ``spec`` (``DEFAULT_SPEC`` if None): read from ``path`` (``ATLAS_PATH`` if None) when
-    that file was made with the same spec, fields and :func:`code_version`, else computed by
-    :func:`compute_atlas` and saved there. ``force=True`` always recomputes.
+    that file is a valid data file (:func:`tippetop.datafile.read`: readable, every array of the
+    spec's shapes, its checksum right) made with the same spec, fields and :func:`code_version`, else
+    computed by :func:`compute_atlas` and saved there atomically (unless the file or its directory is
+    read-only: then the atlas is returned computed, with a ``DataFileWarning``). ``force=True`` always
+    recomputes. A damaged file is recomputed, never an exception.
 
-    ``path`` (a ``.npz`` file, not a directory, in a writable directory) and ``spec`` are checked
-    before anything is computed."""
+    ``path`` (a ``.npz`` file, not a directory) and ``spec`` are checked before anything is computed."""
     path = _check_path(ATLAS_PATH if path is None else path)
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     _check_n_jobs(n_jobs)
-    if not force and path.exists():
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                same = (json.loads(str(z["spec"])) == spec and str(z["version"]) == code_version()
-                        and tuple(z["fields"]) == FIELDS)
-        except (OSError, KeyError, ValueError):
-            same = False
-        if same:
-            return _load(path)
-    atlas = compute_atlas(spec, n_jobs=n_jobs, progress=progress)
-    _save(atlas, path)
-    return atlas
+    box: list[Atlas] = []
+
+    def compute() -> dict[str, np.ndarray]:
+        atlas = compute_atlas(spec, n_jobs=n_jobs, progress=progress)
+        box.append(atlas)
+        return {"seconds": np.array(atlas.seconds), "n_runs": np.array(atlas.n_runs),
+                **{k: getattr(atlas, k) for k in _ARRAYS}}
+
+    arrays, source = datafile.load_or_compute(path, _key(spec), _schema(spec), compute, force=force, what="atlas")
+    if box:
+        return box[0]
+    return Atlas(spec=spec, version=code_version(), seconds=float(arrays["seconds"]), n_runs=int(arrays["n_runs"]),
+                 source=source, **{k: arrays[k] for k in _ARRAYS})
 
 
 # --------------------------------------------------------------------------- figures

@@ -11,7 +11,6 @@ the Coulomb law (the atlas is the viscous law's), so :func:`law_scan` lives here
 from __future__ import annotations
 
 import hashlib
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,11 +20,13 @@ from matplotlib.axes import Axes
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 
+from .. import datafile
 from ..atlas import _t_upp_along
 from ..dynamics import SimulationError, Trajectory, check_mu, nu_at_rest, simulate
 from ..model import TippeTop, check_positive
 from ..motion import FRICTION_LAWS
 from ..oscillation import inversion_times, theta_dot_sign_changes
+from ..validate import choice
 
 __all__ = ["MARGIN", "OUTCOMES", "SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map",
            "figure_three_models", "law_run", "law_scan", "load_or_compute_scans", "sampled_phases", "scan_code_version",
@@ -48,15 +49,11 @@ _PHASE_COLOURS = {"gliding": "#fde2c8", "rolling": "#cfe3f5"}
 
 
 def _check_start(start: str) -> str:
-    if start not in STARTS:
-        raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
-    return start
+    return choice("start", start, STARTS)  # an array or other unhashable value is named, not compared
 
 
 def _check_law(friction: str) -> str:
-    if friction not in FRICTION_LAWS:
-        raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
-    return friction
+    return choice("friction", friction, tuple(FRICTION_LAWS))
 
 
 def start_velocity(top: TippeTop, theta0: float, omega3_0: float, start: str) -> tuple[float, float]:
@@ -247,18 +244,22 @@ def load_or_compute_scans(top: TippeTop | None = None, path: str | Path | None =
     if top != TippeTop.example1():
         raise ValueError("load_or_compute_scans caches Example 1's top only; call law_scan for another top")
     path = SCAN_PATH if path is None else Path(path)
-    key = json.dumps(SCAN_SPEC, sort_keys=True) + scan_code_version()
-    if not force and path.exists():
-        with np.load(path, allow_pickle=False) as z:
-            if str(z["key"]) == key:
-                return {st: LawScan(SCAN_SPEC["friction"], st, SCAN_SPEC["t_max"],
-                                    **{a: z[f"{st}/{a}"] for a in _ARRAYS}) for st in SCAN_SPEC["starts"]}
-    scans = {st: law_scan(top, SCAN_SPEC["friction"], SCAN_SPEC["mu"], SCAN_SPEC["omega3_0"], st,
-                          t_max=SCAN_SPEC["t_max"], theta0=SCAN_SPEC["theta0"], dt_out=SCAN_SPEC["dt_out"])
-             for st in SCAN_SPEC["starts"]}
-    path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, key=key, **{f"{st}/{a}": getattr(s, a) for st, s in scans.items() for a in _ARRAYS})
-    return scans
+    key = {"spec": SCAN_SPEC, "version": scan_code_version()}
+    n_mu, n_w = len(SCAN_SPEC["mu"]), len(SCAN_SPEC["omega3_0"])
+    schema = {f"{st}/{a}": ((n_mu,) if a == "mu" else (n_w,) if a == "omega3_0" else (n_mu, n_w),
+                            "i" if a == "outcome" else "f", a in ("mu", "omega3_0"))
+              for st in SCAN_SPEC["starts"] for a in _ARRAYS}
+
+    def compute() -> dict[str, np.ndarray]:
+        scans = {st: law_scan(top, SCAN_SPEC["friction"], SCAN_SPEC["mu"], SCAN_SPEC["omega3_0"], st,
+                              t_max=SCAN_SPEC["t_max"], theta0=SCAN_SPEC["theta0"], dt_out=SCAN_SPEC["dt_out"])
+                 for st in SCAN_SPEC["starts"]}
+        return {f"{st}/{a}": getattr(s, a) for st, s in scans.items() for a in _ARRAYS}
+
+    # read and written by tippetop.datafile: a damaged or foreign file is recomputed, writes are atomic
+    z, _ = datafile.load_or_compute(path, key, schema, compute, force=force, what="Coulomb scans")
+    return {st: LawScan(SCAN_SPEC["friction"], st, SCAN_SPEC["t_max"], **{a: z[f"{st}/{a}"] for a in _ARRAYS})
+            for st in SCAN_SPEC["starts"]}
 
 
 # --------------------------------------------------------------------------- drawing
