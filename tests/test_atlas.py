@@ -103,7 +103,7 @@ def test_family_top_rational_curve():
         (lambda: run_point(EX1, 0.3, 155.0, t_max=0.0), r"t_max must be a finite real number in \(0, 10000\]"),
         (lambda: run_point(EX1, -1.0, 155.0), r"mu must be a finite real number in \[0, 1e\+06\]"),
         (lambda: run_point(EX1, 0.3, 155.0, 3.5), r"theta0 must be a finite real number in \(0, 3.14159\)"),
-        (lambda: run_point(EX1, 0.3, 155.0, margin=2.0), r"margin must be a finite real number in \(0, 1.5708\)"),
+        (lambda: run_point(EX1, 0.3, 155.0, margin=2.0), r"margin must be a finite real number in \[1e-09, 1.5708\)"),
         (lambda: family_top(1.2, 1.0), "alpha must be a finite real number in"),
         (lambda: family_top(0.3, -1.0), r"gamma must be a finite real number in \[0.5, 2\]"),
         (lambda: family_top(0.6, 0.45), "I3 > 2 I1, which no rigid body has"),

@@ -8,12 +8,18 @@ all-valid call succeeds) with NaN, +-inf, +-1e300, 1e-300, -1, 0, None, a string
 number and a bool (objects such as ``top`` or ``traj`` get None, a string, a number and a list).
 
 Each call runs in a forked child under ``resource.setrlimit(RLIMIT_AS, current + 3 GB)`` and a
-wall-time limit of 20 s, with RuntimeWarnings as errors. It passes when it either returns results
+CPU-time limit of 20 s (``RLIMIT_CPU``: the child's own CPU seconds, so a loaded machine does not fail
+a case; a wall-time limit of 600 s is only a backstop against a child that waits), with RuntimeWarnings
+as errors. It passes when it either returns results
 whose every float (in numbers, arrays, tuples, lists, dicts and dataclasses) is finite (NaN or inf
 only where a docstring says so: ``NAN_OK``, ``INF_OK``), or raises ``TypeError``/``ValueError``
 whose message names an argument that received a bad value, or raises :class:`tippetop.SimulationError`
 (a physical outcome, named by its reason). A MemoryError, a timeout, a crash, another exception, an
 error for all-valid input, or an error naming none of the bad arguments fails.
+
+The fuzz classes of issue 24 are drawn too: arrays and unhashable values where a string option is
+expected (``BAD_OPTIONS``), a run of another kind where a ``Trajectory`` is (``BAD_OBJECTS``), empty
+sequences, NumPy float32 scalars and bodies against the triangle inequality of principal moments.
 
 Hypothesis runs derandomized (the same cases on every machine), without shrinking (each case is a
 fork), and with few examples per callable, so the file stays near a minute on a loaded two-core box.
@@ -28,6 +34,7 @@ import math
 import multiprocessing as mp
 import re
 import resource
+import signal
 import tempfile
 import warnings
 from pathlib import Path
@@ -102,8 +109,15 @@ SLOW = {"simulate_mujoco", "simulate_reference", "run_point", "sweep", "compute_
         "rate_check", "convexity_sweep", "figure_sharpness", "figure_windows", "figure_run"}
 
 OBJECTS = {"ax", "top", "traj", "band", "spec", "path", "seed", "tops", "rates", "a_run", "edges", "t_span"}
-BAD_NUMBERS = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1.0, 0.0, None, "x", [1.0, 2.0], 1 + 1j, True]
-BAD_OBJECTS = [None, "x", 1.0, [1.0]]
+#: a top whose moments no rigid body has (I3 > 2 I1): a mathematical case the formulas accept and the
+#: simulators refuse by name
+NOT_RIGID = tt.TippeTop(m=0.02, R=0.02, alpha=0.3, I1=1e-6, I3=3e-6)
+BAD_NUMBERS = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1.0, 0.0, None, "x", [1.0, 2.0], 1 + 1j, True,
+               [], np.float32(1e38), np.array([0.1, 0.2])]
+BAD_OBJECTS = [None, "x", 1.0, [1.0], [], SHORT_VEC]
+#: the arguments that take a string option, and what is drawn for them
+OPTIONS = {"friction", "cone", "solver", "integrator", "start", "method", "pole", "kind"}
+BAD_OPTIONS = [np.array(["viscous", "coulomb"]), ["viscous"], {"a": 1}, None, 1.0, "nope", b"viscous"]
 
 # by import_module: ``tippetop.potential`` is the function, the module is shadowed by the star import
 MODULES = tuple(importlib.import_module(f"tippetop.{m}") for m in (
@@ -134,7 +148,7 @@ PLOTTING = {"model": ["draw_top", "figure1", "figure_run"],
 
 #: the checks themselves: their message names the caller's argument ``name``, not their own parameters;
 #: tests/test_validate.py and tests/test_mutants_model.py test them
-CHECKERS = {"check_finite", "check_open_interval", "check_positive", "check_top"}
+CHECKERS = {"check_finite", "check_open_interval", "check_positive", "check_rigid_body", "check_top"}
 
 
 def public_callables() -> dict[str, object]:
@@ -228,18 +242,23 @@ def _names(message: str, names: list[str]) -> bool:
     return any(re.search(rf"(?<![A-Za-z0-9_]){re.escape(n)}(?![A-Za-z0-9_])", message) for n in names)
 
 
-def _sandbox() -> None:
-    """In the child: the memory limit, and the atlas's default path pointed away from the book's
-    ``book/_data/atlas.npz`` (a call with ``path=None`` and a tiny spec would overwrite it)."""
+#: the CPU seconds one case may use (RLIMIT_CPU of the child), and the wall-clock backstop
+CPU_LIMIT, WALL_LIMIT = 20, 600.0
+
+
+def _sandbox(cpu: int = CPU_LIMIT) -> None:
+    """In the child: the memory and CPU-time limits, and the atlas's default path pointed away from the
+    book's ``book/_data/atlas.npz`` (a call with ``path=None`` and a tiny spec would overwrite it)."""
     limit = _vm_bytes() + 3 * 1024**3
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 5))  # SIGXCPU at cpu s, SIGKILL 5 s later
     import tippetop.atlas as atlas_module
 
     atlas_module.ATLAS_PATH = SANDBOX_ATLAS
 
 
-def _child(conn, fn, kwargs, bad_names, name):
-    _sandbox()
+def _child(conn, fn, kwargs, bad_names, name, cpu=CPU_LIMIT):
+    _sandbox(cpu)
     warnings.simplefilter("error", RuntimeWarning)
     try:
         result = fn(**kwargs)
@@ -270,20 +289,26 @@ def _vm_bytes() -> int:
         return int(f.read().split()[0]) * resource.getpagesize()
 
 
-def run_case(name: str, kwargs: dict, bad_names: list[str], timeout: float = 20.0) -> tuple[str, str]:
+def run_case(name: str, kwargs: dict, bad_names: list[str], timeout: float = WALL_LIMIT,
+             cpu: int = CPU_LIMIT) -> tuple[str, str]:
+    """(verdict, detail) of one call in a forked child limited to ``cpu`` CPU seconds (and ``timeout``
+    wall seconds as a backstop)."""
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(send, CALLABLES[name], kwargs, bad_names, name))
+    proc = ctx.Process(target=_child, args=(send, CALLABLES[name], kwargs, bad_names, name, cpu))
     proc.start()
     send.close()
     if not recv.poll(timeout):
         proc.kill()
         proc.join()
-        return "fail", f"timeout after {timeout} s"
+        return "fail", f"timeout after {timeout} s of wall time"
     try:
         verdict = recv.recv()
     except EOFError:
-        verdict = ("fail", "the child died without an answer")
+        proc.join(5)
+        if proc.exitcode in (-signal.SIGXCPU, -signal.SIGKILL):
+            return "fail", f"CPU time limit of {cpu} s exceeded"
+        verdict = ("fail", f"the child died without an answer (exit code {proc.exitcode})")
     proc.join(5)
     if proc.is_alive():
         proc.kill()
@@ -304,6 +329,10 @@ class Arg(tuple):
 def _strategy(name: str, p: inspect.Parameter):
     valid = _valid(name, p)
     bad = BAD_OBJECTS if p.name in OBJECTS or name in ("compare_runs",) and p.name in ("a", "b") else BAD_NUMBERS
+    if p.name in OPTIONS:
+        bad = BAD_OPTIONS
+    if p.name in ("top", "tops"):
+        bad = [*BAD_OBJECTS, NOT_RIGID]
     if p.default is None:  # None means the default there, a valid value
         bad = [b for b in bad if b is not None]
     return st.one_of(st.just(Arg(("valid", valid))), st.sampled_from(bad).map(lambda v: Arg(("bad", v))))
@@ -363,18 +392,31 @@ def test_bad_input_is_named_or_harmless(name):
     _property(name)()
 
 
+def _spin(s: float) -> None:
+    """Burn CPU for ``s`` seconds of this process's CPU time."""
+    import time
+
+    end = time.process_time() + s
+    while time.process_time() < end:
+        pass
+
+
 def test_memory_limit_and_timeout_are_enforced():
     """The harness itself: a call that allocates 8 GB fails with a MemoryError in the child, not by
-    swapping; one that sleeps past the limit is a timeout."""
+    swapping; one that computes past its CPU-time limit fails on the CPU limit (however loaded the
+    machine, since it counts the child's own CPU seconds); one that only waits hits the wall backstop."""
     CALLABLES["_alloc"] = lambda n: np.ones(n)
     CALLABLES["_sleep"] = lambda s: __import__("time").sleep(s)
+    CALLABLES["_spin"] = _spin
     try:
         verdict, detail = run_case("_alloc", {"n": 10**9}, [])
         assert verdict == "fail" and "MemoryError" in detail
+        verdict, detail = run_case("_spin", {"s": 30.0}, [], cpu=1)
+        assert verdict == "fail" and "CPU time limit of 1 s" in detail
         verdict, detail = run_case("_sleep", {"s": 5.0}, [], timeout=0.5)
         assert verdict == "fail" and "timeout" in detail
     finally:
-        del CALLABLES["_alloc"], CALLABLES["_sleep"]
+        del CALLABLES["_alloc"], CALLABLES["_sleep"], CALLABLES["_spin"]
 
 
 @pytest.mark.parametrize(("arg", "value", "what"), SIMULATE_DEFECTS)

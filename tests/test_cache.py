@@ -72,8 +72,8 @@ def test_different_inputs_never_share_a_key():
     assert len(set(keys)) == len(keys) == 10
     for a, b in itertools.combinations(keys, 2):
         assert a != b
-    # the same run asked for twice with round-off in the slider values is one key; the rolling top has no mu
-    assert run_key("gliding", EX1, 0.1 + 0.2, 0.1, 155.0, 1.0, **SETTINGS) == run_key(*base, **SETTINGS)
+    # keys are exact: mu = 0.1 + 0.2 is another run than mu = 0.3 (they differ in the last bit); the rolling top has no mu
+    assert run_key("gliding", EX1, 0.1 + 0.2, 0.1, 155.0, 1.0, **SETTINGS) != run_key(*base, **SETTINGS)
     assert run_key("rolling", EX1, 0.3, 0.1, 155.0, 1.0, **SETTINGS) == run_key(
         "rolling", EX1, None, 0.1, 155.0, 1.0, **SETTINGS)
     with pytest.raises(ValueError, match="kind"):

@@ -185,7 +185,7 @@ def test_load_or_compute_checks_the_path_before_any_work(monkeypatch, tmp_path):
         with pytest.raises(ArgumentError, match=r"^path must be"):
             atlas.load_or_compute(bad)
     (tmp_path / "file").write_text("not a directory")
-    with pytest.raises(ArgumentError, match=r"^path must be a \.npz file in a writable directory"):
+    with pytest.raises(ArgumentError, match=r"^path must be a \.npz file in a directory"):
         atlas.load_or_compute(Path(tmp_path / "file" / "atlas.npz"))
 
 

@@ -7,6 +7,10 @@ oscillation, diagnostics, cache -> atlas -> plotting -> widgets (tests/test_laye
 beside model).
 """
 
+from . import _numba_cache
+
+_numba_cache.ensure_numba_cache()  # before the first compiled function is defined: a read-only install imports
+
 from .checks import *
 from .diagnostics import *
 from .dynamics import *

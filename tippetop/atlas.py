@@ -38,6 +38,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import numbers
 import sys
 import time
 from collections.abc import Sequence
@@ -368,14 +369,16 @@ def _grid_spec(where: str, value: object, lo: float, hi: float, log: bool) -> No
         raise ArgumentError(where, "a list [first, last, count]", value)
     real(f"{where}[0]", value[0], lo, hi, lo_open=log)
     real(f"{where}[1]", value[1], lo, hi, lo_open=log)
-    integer(f"{where}[2]", value[2], 1, 200)
+    n = value[2]
+    if isinstance(n, bool | np.bool_) or not isinstance(n, numbers.Integral) or not 1 <= n <= 200:
+        raise ArgumentError(f"{where}[2]", "an integer count in [1, 200]", n)
 
 
 def check_spec(spec: object) -> dict:
     """``spec`` as a plain dict if it has every key of ``DEFAULT_SPEC`` with a valid value, else an
     ``ArgumentError`` naming the missing keys or the bad entry ("spec['mu_omega']['mu'][0]" ...).
 
-    Ranges: theta0 in (0, 0.5] rad (cos theta0 > 0.6 >= alpha, so lambda > 0 on every grid); t_max in (0, 1e4] s; margin in (0, pi/2); dt_out in [1e-5, 1] s; rtol in
+    Ranges: theta0 in (0, 0.5] rad (cos theta0 > 0.6 >= alpha, so lambda > 0 on every grid); t_max in (0, 1e4] s; margin in [1e-9, pi/2); dt_out in [1e-5, 1] s; rtol in
     [1e-14, 1e-3]; atol in [1e-16, 1e-3]; grids [first, last, count] with count in [1, 200];
     mu in (0, 1e6]; omega3_0 in (0, 1e6] rad/s; alpha in (0, 1); s in (-1, 1); lam_ratio in (0, 100];
     family m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1] (``FAMILY_RANGE``, as
@@ -394,7 +397,7 @@ def check_spec(spec: object) -> dict:
             raise ArgumentError(f"spec[{key!r}]", f"a dict with the keys {list(grids)}", sub)
     real("spec['theta0']", spec["theta0"], 0.0, 0.5, lo_open=True)
     real("spec['t_max']", spec["t_max"], 0.0, T_MAX_LIMIT, lo_open=True)
-    real("spec['margin']", spec["margin"], 0.0, 0.5 * math.pi, lo_open=True, hi_open=True)
+    real("spec['margin']", spec["margin"], 1e-9, 0.5 * math.pi, hi_open=True)
     real("spec['dt_out']", spec["dt_out"], 1e-5, 1.0)
     real("spec['rtol']", spec["rtol"], 1e-14, 1e-3)
     real("spec['atol']", spec["atol"], 1e-16, 1e-3)
@@ -489,6 +492,11 @@ def _check_path(path: object) -> Path:
     if p.is_dir() or p.suffix != ".npz":
         raise ArgumentError("path", "the path of a .npz file (not a directory)", str(path),
                             hint="e.g. path=Path(dir) / 'atlas.npz'")
+    parent = p.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ArgumentError("path", "a .npz file in a directory (a parent on the path is a file)", str(path))
     return p
 
 

@@ -1,8 +1,11 @@
 """One bounded cache of runs, shared by the simulating explorers (and anything else that re-asks for
 the same run): :data:`RUNS`, keyed by the run's inputs, least recently used entries dropped first.
 
+The cache is bounded twice: by entries and by bytes (:func:`nbytes` of each value, the arrays of a run
+and its dense output included), so a few long runs cannot fill the memory that 64 short ones fit in.
+
 A key is a tuple of the inputs themselves (the top, mu, the start values, t_end and the integrator's
-settings), compared by equality, never by ``id()``: the ``id()`` of a freed run can be reused by a new
+settings), floats as they are (exact: rtol 1e-13 and 1e-14 are two keys), compared by equality, never by ``id()``: the ``id()`` of a freed run can be reused by a new
 object, so an ``id()``-keyed memo can hand back another run's result. Values derived from a run (its
 nutational band, its measured periods) are cached under the run's key with a name prepended, so they
 go when the cache is full like the runs do.
@@ -10,34 +13,71 @@ go when the cache is full like the runs do.
 
 from __future__ import annotations
 
+import dataclasses
 from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from typing import Any
 
+import numpy as np
+
 from .dynamics import SimulationError, Trajectory, simulate
 from .model import TippeTop, check_top
 from .rolling import RollingTrajectory, simulate_rolling
-from .validate import choice, integer
+from .validate import ArgumentError, choice, integer
 
-__all__ = ["RUNS", "RunCache", "cached_run", "run_key"]
+__all__ = ["RUNS", "RunCache", "cached_run", "nbytes", "run_key"]
 
 #: the laws :func:`cached_run` runs: the gliding top of :func:`tippetop.simulate` (viscous friction
 #: ``mu``) and the purely rolling top of :func:`tippetop.simulate_rolling` (``mu`` unused, None in the key)
 RUN_KINDS = ("gliding", "rolling")
 
-#: digits the float inputs of a key are rounded to, so that a slider's 0.30000000000000004 and 0.3
-#: are one run (the explorers keyed their memos so before)
-KEY_DIGITS = 12
+
+
+def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:
+    """The bytes of the NumPy arrays inside ``value`` (through tuples, lists, dicts, dataclasses and
+    objects' ``__dict__``, e.g. a run, its ``info`` and its dense output), each array's buffer counted
+    once (a view counts its base's whole buffer, which it keeps alive), plus 64 bytes per object."""
+    seen = set() if _seen is None else _seen
+    if id(value) in seen or _depth > 8:
+        return 0
+    seen.add(id(value))
+    if isinstance(value, np.ndarray):
+        base = value
+        while isinstance(base.base, np.ndarray):
+            base = base.base
+        if base is not value:
+            if id(base) in seen:
+                return 0
+            seen.add(id(base))
+        return int(base.nbytes) + 64
+    if isinstance(value, str | bytes | int | float | complex | bool | type(None)):
+        return 64
+    if isinstance(value, dict):
+        items = list(value.values())
+    elif isinstance(value, list | tuple | set | frozenset):
+        items = list(value)
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        items = [getattr(value, f.name, None) for f in dataclasses.fields(value)]
+        items += list(getattr(value, "__dict__", {}).values())
+    else:
+        items = list(getattr(value, "__dict__", {}).values())
+    return 64 + sum(nbytes(v, seen, _depth + 1) for v in items)
 
 
 class RunCache:
-    """A least-recently-used mapping from a hashable key to a computed value, at most ``maxsize``
-    entries (1 <= maxsize <= 10**6). :meth:`get` returns the cached value (the same object) or computes,
-    stores and returns it; the oldest unused entry is dropped when the cache is full."""
+    """A least-recently-used mapping from a hashable key to a computed value, bounded by entries and by
+    bytes: at most ``maxsize`` entries (1 <= maxsize <= 10**6) holding at most ``maxbytes`` bytes in
+    all (1 MB <= maxbytes <= 64 GB, each value measured once by :func:`nbytes` when it is stored). :meth:`get`
+    returns the cached value (the same object) or computes, stores and returns it; the oldest unused
+    entries are dropped until both bounds hold. A value larger than ``maxbytes`` alone is returned and
+    not stored."""
 
-    def __init__(self, maxsize: int = 64) -> None:
+    def __init__(self, maxsize: int = 64, maxbytes: int = 512 * 2**20) -> None:
         self.maxsize = integer("maxsize", maxsize, 1, 10**6)
+        self.maxbytes = integer("maxbytes", maxbytes, 2**20, 64 * 2**30)
         self._data: OrderedDict[Hashable, Any] = OrderedDict()
+        self._sizes: dict[Hashable, int] = {}
+        self.nbytes = 0
         self.hits = 0
         self.misses = 0
 
@@ -48,9 +88,15 @@ class RunCache:
         except KeyError:
             self.misses += 1
             value = compute()
+            size = nbytes(value)
+            if size > self.maxbytes:
+                return value
             self._data[key] = value
-            while len(self._data) > self.maxsize:
-                self._data.popitem(last=False)
+            self._sizes[key] = size
+            self.nbytes += size
+            while len(self._data) > self.maxsize or self.nbytes > self.maxbytes:
+                old, _ = self._data.popitem(last=False)
+                self.nbytes -= self._sizes.pop(old)
             return value
         self.hits += 1
         self._data.move_to_end(key)
@@ -65,22 +111,26 @@ class RunCache:
     def clear(self) -> None:
         """Drop every entry (and reset the hit and miss counts)."""
         self._data.clear()
+        self._sizes.clear()
+        self.nbytes = 0
         self.hits = self.misses = 0
 
 
-#: the library's one run cache: 64 entries (runs and values derived from them). An explorer's run has at
-#: most MAX_RUN_SAMPLES = 10**5 samples, so the cache holds at most 64 such runs.
-RUNS = RunCache(64)
+#: the library's one run cache: at most 64 entries (runs and values derived from them) and 512 MB
+#: (:func:`nbytes`: a run's samples, integrals and dense output); an explorer's run has at most
+#: MAX_RUN_SAMPLES = 10**5 samples
+RUNS = RunCache(64, 512 * 2**20)
 
 
 def _r(x: float | None) -> float | None:
-    return None if x is None else round(float(x), KEY_DIGITS)
+    """A float of a key, exact (as float, so 0.3 and np.float64(0.3) are one key, 1e-13 and 1e-14 two)."""
+    return None if x is None else float(x)
 
 
 def run_key(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3_0: float, t_end: float, *,
             dt_out: float, rtol: float, atol: float) -> tuple:
     """The cache key of a run: ``(kind, top, mu, theta0, omega3_0, t_end, dt_out, rtol, atol)``, floats
-    rounded to ``KEY_DIGITS`` = 12 digits, ``mu`` None for the rolling top (which has no friction)."""
+    exact (their own value, not rounded), ``mu`` None for the rolling top (which has no friction)."""
     kind = choice("kind", kind, RUN_KINDS)
     return (kind, check_top(top), None if kind == "rolling" else _r(mu), _r(theta0), _r(omega3_0), _r(t_end),
             _r(dt_out), _r(rtol), _r(atol))
@@ -93,7 +143,10 @@ def cached_run(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3
     or the rolling run of :func:`tippetop.simulate_rolling` from theta(0) = ``theta0``, omega3(0) =
     ``omega3_0`` (the other start values 0), over ``t_end`` s with the given settings, computed on a miss.
     A run that stops early (:class:`tippetop.SimulationError`) is cached as its trajectory up to there
-    (None if it stopped at once) with ``message`` saying when and why; else ``message`` is ''."""
+    (None if it stopped at once) with ``message`` saying when and why; else ``message`` is ''.
+    ``cache`` must be None or a :class:`RunCache`."""
+    if cache is not None and not isinstance(cache, RunCache):
+        raise ArgumentError("cache", "None (the library's RUNS) or a RunCache", cache)
     key = run_key(kind, top, mu, theta0, omega3_0, t_end, dt_out=dt_out, rtol=rtol, atol=atol)
 
     def compute() -> tuple[Trajectory | RollingTrajectory | None, str]:

@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 from . import integrator as _int
 from .integrals import energy, jellett, modified_energy, routh
 from .integrator import DOP853 as _dop
-from .model import TippeTop, check_finite, check_top
+from .model import TippeTop, check_finite, check_rigid_body, check_top
 from .motion import (
     COULOMB,
     EVENT_CONTACT,
@@ -49,9 +49,11 @@ from .motion import (
     rhs_nb,
     rolling_force,
 )
-from .validate import MAX_SAMPLES, ArgumentError, choice, integer, real, reals, size
+from .validate import ArgumentError, choice, integer, real, reals, size
 
 __all__ = [
+    "MAX_RUN_BYTES",
+    "MAX_RUN_OUTPUT",
     "MAX_SWITCHES",
     "SLIP_STOP",
     "STATE_NAMES",
@@ -389,6 +391,15 @@ def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float
 #: tolerances looser than 1e-3 let the integrator report round-off as a loss of contact.
 RATE_MAX, SPEED_MAX, MU_MAX, T_END_MAX, TOL_MAX = 1e6, 1e3, 1e6, 1e6, 1e-3
 
+#: the memory a run of :func:`simulate` may take at its peak, the result and every temporary included:
+#: the samples (states, integrals, normal force: about 105 bytes each in the result, and a peak of
+#: about 300 bytes each above the process's base, measured at 1e6 and 3e6 samples; RUN_BYTES_PER_SAMPLE
+#: = 320 allows for that) plus the dense output (at most DENSE_MAX_STEPS steps of about 470 bytes)
+MAX_RUN_BYTES = 2**30
+RUN_BYTES_PER_SAMPLE = 320
+#: the most output samples of one run: (MAX_RUN_BYTES - dense output) / RUN_BYTES_PER_SAMPLE, about 3.06e6
+MAX_RUN_OUTPUT = (MAX_RUN_BYTES - 470 * DENSE_MAX_STEPS) // RUN_BYTES_PER_SAMPLE
+
 
 @dataclass(frozen=True)
 class Start:
@@ -416,8 +427,9 @@ class Start:
     def spun_in_place(cls, top: TippeTop, theta0: float, omega3_0: float, theta_dot0: float = 0.0,
                       phi_dot0: float = 0.0) -> Start:
         """The start whose centre of mass has no horizontal velocity (:func:`nu_at_rest`)."""
-        nx, ny = nu_at_rest(top, theta0, omega3_0, theta_dot0, phi_dot0)
-        return cls(theta0, omega3_0, theta_dot0, phi_dot0, nx, ny)
+        s = cls(theta0, omega3_0, theta_dot0, phi_dot0)  # checked here, so a bad value is named as the caller named it
+        nx, ny = nu_at_rest(top, s.theta0, s.omega3_0, s.theta_dot0, s.phi_dot0)
+        return cls(s.theta0, s.omega3_0, s.theta_dot0, s.phi_dot0, nx, ny)
 
     def kwargs(self) -> dict[str, float]:
         """The start as keyword arguments of :func:`simulate` and the other simulators."""
@@ -433,23 +445,24 @@ class Start:
 class RunSettings:
     """Validated settings of a run, the one set of checks of every simulator: ``t_end`` in
     (0, ``max_t_end``] s (default 1e6); ``dt_out`` in (0, t_end] with at most ``max_samples`` output
-    samples (default :data:`~tippetop.validate.MAX_SAMPLES`; a simulator whose samples cost more
-    lowers it); ``rtol`` in [100 machine epsilons, 1e-3]; ``atol`` in (0, 1e-3]."""
+    samples (default ``MAX_RUN_OUTPUT``, about 3.06e6, so that a run peaks below ``MAX_RUN_BYTES`` = 1 GiB;
+    a simulator whose samples cost more lowers it); ``rtol`` in [100 machine epsilons, 1e-3]; ``atol`` in (0, 1e-3]."""
 
     t_end: float
     dt_out: float = 1e-3
     rtol: float = 1e-10
     atol: float = 1e-12
-    max_samples: int = MAX_SAMPLES
+    max_samples: int = MAX_RUN_OUTPUT
     max_t_end: float = T_END_MAX
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "max_samples", integer("max_samples", self.max_samples, 1, MAX_SAMPLES))
+        object.__setattr__(self, "max_samples", integer("max_samples", self.max_samples, 1, MAX_RUN_OUTPUT))
         object.__setattr__(self, "max_t_end", real("max_t_end", self.max_t_end, 0.0, T_END_MAX, lo_open=True))
         t_end = real("t_end", self.t_end, 0.0, self.max_t_end, lo_open=True)
         dt_out = real("dt_out", self.dt_out, 0.0, t_end, lo_open=True)
         size("dt_out", t_end / dt_out + 2, self.max_samples,
-             f"t_end / dt_out output samples: raise dt_out or split the run (t_end={t_end!r})")
+             f"t_end / dt_out output samples (a run peaks at about {RUN_BYTES_PER_SAMPLE} bytes per sample, "
+             f"MAX_RUN_BYTES = 1 GiB in all): raise dt_out or split the run (t_end={t_end!r})")
         object.__setattr__(self, "t_end", t_end)
         object.__setattr__(self, "dt_out", dt_out)
         object.__setattr__(self, "rtol", real("rtol", self.rtol, _RTOL_MIN, TOL_MAX))
@@ -463,7 +476,7 @@ def check_mu(mu: object) -> float:
 
 
 def _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol):
-    check_top(top)
+    check_rigid_body(top)
     mu = check_mu(mu)
     start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
     return mu, start, RunSettings(t_end, dt_out, rtol, atol)
@@ -542,6 +555,8 @@ def simulate(
     located on the dense output; the last sample is that point, ``info["stopped"]`` says so)."""
     law = check_friction(friction)
     mu, start, run = _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol)
+    if not isinstance(dense, bool | np.bool_):
+        raise ArgumentError("dense", "True or False", dense)
     theta0, t_end, rtol, atol = start.theta0, run.t_end, run.rtol, run.atol
     y0 = start.state()
     t_eval = output_times(t_end, run.dt_out)
@@ -575,8 +590,21 @@ def simulate(
                               "sticking and slipping; raise max_switches to follow it further)",
                               t_stop, traj, reason=StopReason.SWITCH_LIMIT)
     if status != _int.OK:
-        raise SimulationError(_FAILURES[int(status)], t_stop, traj, reason=StopReason.FAILURE)
+        raise SimulationError(_FAILURES[int(status)] + _near_pole(traj), t_stop, traj, reason=StopReason.FAILURE)
     return traj
+
+
+def _near_pole(traj: Trajectory | None) -> str:
+    """'' or, when the failed run ended within 1e-6 rad of theta = 0 or pi, a note that the Euler
+    angles are singular there (phi_dot grows like 1/sin theta and the steps shrink)."""
+    if traj is None or traj.t.size == 0:
+        return ""
+    th = float(traj.theta[-1])
+    if min(th, math.pi - th) > 1e-6:
+        return ""
+    return (f", at theta = {th!r} (pi - theta = {math.pi - th:.3g}): the Euler angles are singular at the pole, "
+            "where phi_dot grows like 1/sin(theta) and the step size shrinks; stop the run earlier (stop_theta) "
+            "or use simulate_vector, whose state has no pole")
 
 
 _SWITCHES = -1  # status of _run: too many stick-slip switches
@@ -688,7 +716,8 @@ def simulate_reference(
         raise _stop(StopReason.NO_CONTACT, 0.0)
     sol = solve_ivp(f, (0.0, t_end), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol, events=(contact, pole))
     info = {"method": f"scipy {method}", "nfev": int(sol.nfev), "rtol": rtol, "atol": atol}
-    traj = Trajectory.from_states(top, mu, sol.t, sol.y, info) if sol.t.size else None
+    sol.t = np.asarray(sol.t, dtype=float)  # a list when the first step fails (e.g. atol = 1e-300)
+    traj = Trajectory.from_states(top, mu, sol.t, np.asarray(sol.y, dtype=float), info) if sol.t.size else None
     if sol.status == 1:
         if sol.t_events[0].size:
             raise _stop(StopReason.CONTACT, float(sol.t_events[0][0]), traj)

@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 from .validate import ArgumentError, real
 
-__all__ = ["PARAMETER_RANGE", "TippeTop", "check_finite", "check_open_interval", "check_positive", "check_top"]
+__all__ = ["PARAMETER_RANGE", "TippeTop", "check_finite", "check_open_interval", "check_positive", "check_rigid_body",
+           "check_top"]
 
 
 #: the range accepted for each dimensional parameter of a top (m, R, I1, I3, g, in SI units): wide
@@ -43,6 +44,18 @@ def check_top(top: object, name: str = "top") -> TippeTop:
     return top
 
 
+def check_rigid_body(top: object, name: str = "top") -> TippeTop:
+    """``top`` if it is a :class:`TippeTop` whose moments a rigid body can have (:attr:`TippeTop.is_rigid_body`),
+    else an ``ArgumentError`` saying why: the simulators (the physics) need one; the formulas do not."""
+    top = check_top(top, name)
+    if not top.is_rigid_body:
+        raise ArgumentError(name, "a top with I3 <= 2 I1 (gamma = I1/I3 >= 1/2)", top,
+                            f"{name} has I3 = {top.I3!r} > 2 I1 = {2 * top.I1!r} (gamma = {top.gamma:.6g} < 1/2): the "
+                            "principal moments of a rigid body satisfy the triangle inequality I3 <= I1 + I2 = 2 I1, "
+                            "so no body moves like this; such tops are mathematical cases of the formulas only")
+    return top
+
+
 def _check_parameter(name: str, value: float) -> float:
     lo, hi = PARAMETER_RANGE
     return real(name, value, lo, hi)
@@ -58,6 +71,14 @@ class TippeTop:
     (SI units) and ``0 < alpha < 1``; anything else is an ``ArgumentError`` naming the parameter.
     A top outside ``1 - alpha < gamma < 1 + alpha`` is a valid object but cannot fully invert;
     :attr:`can_invert` says which, and functions that need inversion raise.
+
+    Mathematical cases: the formulas (potential, Propositions 1-4) hold for any positive moments, and
+    the book's sweeps over (alpha, gamma, sigma) use them as such, so the object accepts moments that
+    no body has. A rigid body's principal moments satisfy I3 <= I1 + I2 = 2 I1 (gamma >= 1/2,
+    :attr:`is_rigid_body`); the simulators refuse a top that does not (:func:`check_rigid_body`). A top
+    with I3 > m R^2 (sigma < 1, e.g. I3 = 1e3 m R^2) has mass farther than R from its axis, which
+    would touch the plane when the axis lies flat (theta = pi/2): it is a mathematical case for an
+    inverting top (:attr:`rolls_on_its_sphere` says so), simulated as the model's equations say.
     """
 
     m: float
@@ -116,6 +137,18 @@ class TippeTop:
     def can_invert(self) -> bool:
         """True when 1 - alpha < gamma < 1 + alpha, the range where complete inversion is possible."""
         return 1.0 - self.alpha < self.gamma < 1.0 + self.alpha
+
+    @property
+    def is_rigid_body(self) -> bool:
+        """True when I3 <= 2 I1 (to 1e-12 relative), the triangle inequality I3 <= I1 + I2 of a rigid
+        body's principal moments (the other two, I1 <= I1 + I3, always hold)."""
+        return self.I3 <= 2.0 * self.I1 * (1.0 + 1e-12)
+
+    @property
+    def rolls_on_its_sphere(self) -> bool:
+        """True when I3 <= m R^2 (sigma >= 1): no mass needs to lie farther than R from the symmetry
+        axis, so the body can pass theta = pi/2 touching the plane with its sphere only."""
+        return self.I3 <= self.m * self.R**2 * (1.0 + 1e-12)
 
     @property
     def in_rational_range(self) -> bool:

@@ -254,6 +254,7 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     ``ValueError`` if E~(t) lies below V(z_min, D(t), lambda(t)), with lambda(t) the sample's own,
     by more than round-off: ``BAND_ROUNDOFF`` times the size of V's terms over sin^2 theta_min.
     A run with lambda < 0 is evaluated at (-D, -lambda) (the mirror symmetry, see ``_mirror``)."""
+    _check_traj(traj, needs=("top", "jellett", "routh", "modified_energy", "theta"))
     sg = _mirror(traj)
     top, lam = traj.top, sg * _lam(traj)
     E, D = traj.modified_energy, sg * traj.routh
@@ -304,6 +305,8 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
     sg = _mirror(traj)
     top = traj.top
     z = np.cos(_check_theta(traj.theta))
+    if not isinstance(lam_per_sample, bool | np.bool_):
+        raise ArgumentError("lam_per_sample", "True or False", lam_per_sample)
     V = _potential_per_sample(top, z, traj) if lam_per_sample else potential(top, z, sg * traj.routh,
                                                                               sg * _lam(traj))
     E = g_of_z(top, z) * traj.theta_dot**2 + V
@@ -334,6 +337,8 @@ def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
     their integrals: for quantities at located times (the band at the turning times, say)."""
     _check_traj(traj, needs=("top", "jellett", "at", "t", "mu", "info"))
     t = np.atleast_1d(reals("t", t, float(traj.t[0]), float(traj.t[-1]), hint="t must lie in the run"))
+    if t.size == 0:
+        raise ArgumentError("t", "one or more times in the run", t)
     return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info)
 
 
@@ -433,7 +438,8 @@ def _first_routh_below(traj: Trajectory, D0: float, sign: float = 1.0) -> float:
 
 
 def _check_margin(margin: float) -> float:
-    return real("margin", margin, 0.0, 0.5 * math.pi, lo_open=True, hi_open=True, hint="margin is in radians, < pi/2")
+    # below 1e-9 rad, pi - margin is pi to round-off (and the Euler angles are singular there)
+    return real("margin", margin, 1e-9, 0.5 * math.pi, hi_open=True, hint="margin is in radians, < pi/2")
 
 
 def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:

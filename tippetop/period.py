@@ -250,7 +250,12 @@ def period_roots(
     z1, _ = turning_points(top, E_tilde, D, lam)
     D = np.broadcast_to(np.asarray(D, float), z1.shape)
     eps, w = eps_param(top, D, lam), w_param(top, D, lam)
-    z2, z3 = z2z3_roots(z1, _check_w(w), eps)
+    bad = ~(np.abs(w) < 1.0)
+    if np.any(bad):  # named as the caller's D and lam, not as the derived w
+        raise ArgumentError("D", "", D, f"D must lie in (D1, D0) of lam, where w = a/b is in (-1, 1); got "
+                            f"D={_first(D, bad)!r} with lam={_first(np.broadcast_to(np.asarray(lam, float), w.shape), bad)!r}"
+                            f" (w={_first(w, bad)!r})")
+    z2, z3 = z2z3_roots(z1, w, eps)
     return z1, z2, z3
 
 

@@ -197,9 +197,17 @@ def potential_d2z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> 
     derivative of (rational_pot)): lam^2 u_t''(z) / (2 I3 R^2 gamma^2) with t = R D / lam."""
     check_top(top)
     z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
-    t = top.R * D / lam
-    num, _ = _u_d2z_terms(top, z, t)
-    return lam**2 * num / ((1 - z) * (1 + z)) ** 3 / (2 * top.I3 * top.R**2 * top.gamma**2)
+    # lam^2 u_t''(z) is a quadratic form in (lam, R D): evaluated so (N, N', N'' times lam), never
+    # through t = R D / lam, which overflows for small lam (lam = 1e-300, D = 1e-5: t^2 = 4e590)
+    a, s, gam = top.alpha, top.sigma, top.gamma
+    d = d_of_z(top, z)
+    sd = np.sqrt(d)
+    dp = -2 * s * (a - z) - 2 * s * gam * z
+    N, Np = _N(top, z, D, lam), _N_dz(top, z, D, lam)
+    Npp = lam * (2 * s * (1 - gam) / (2 * sd) - dp**2 / (4 * d * sd))
+    w = (1 - z) * (1 + z)
+    num = 2 * w * w * Np**2 + 2 * w * w * N * Npp + 2 * w * N**2 + 8 * z * w * N * Np + 8 * z * z * N**2
+    return num / w**3 / (2 * top.I3 * top.R**2 * top.gamma**2)
 
 
 def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:

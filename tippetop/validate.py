@@ -27,8 +27,9 @@ __all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "ArgumentError", "choice", "integer",
 
 FloatArray = NDArray[np.float64]
 
-#: the most output samples, quadrature nodes or grid points one call may allocate (8 bytes each
-#: per row: 10**7 samples of a 7-state run are 560 MB)
+#: the most quadrature nodes, grid points or values one call may allocate per array (80 MB of float64
+#: each; a call holds a few such arrays at once). A simulated run holds more per sample and has its own
+#: bound in bytes, :data:`tippetop.dynamics.MAX_RUN_BYTES`
 MAX_SAMPLES = 10_000_000
 
 #: the largest magnitude accepted for a dimensional quantity that enters squared or multiplied by

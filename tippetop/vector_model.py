@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times
-from .model import TippeTop, check_top
+from .model import TippeTop, check_rigid_body, check_top
 from .validate import MAX_MAGNITUDE, ArgumentError, real, reals
 
 __all__ = [
@@ -273,8 +273,9 @@ def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol:
     ``top`` a TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s (the SciPy path is slow), dt_out in
     (0, t_end] with at most ``MAX_RUN_SAMPLES`` = 10**6 output samples, 100 eps <= rtol <= 1e-3,
     0 < atol <= 1e-3, the named rates (``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s,
-    ``nu_x0``, ``nu_y0`` in [-1e3, 1e3] m/s); ``ArgumentError`` (a ``ValueError``) naming the parameter."""
-    check_top(top)
+    ``nu_x0``, ``nu_y0`` in [-1e3, 1e3] m/s); ``ArgumentError`` (a ``ValueError``) naming the parameter.
+    A top that is no rigid body (I3 > 2 I1) is refused (:func:`tippetop.model.check_rigid_body`)."""
+    check_rigid_body(top)
     start = Start(theta0, **rates)
     run = RunSettings(t_end, dt_out, rtol, atol, max_samples=MAX_RUN_SAMPLES, max_t_end=1e4)
     return start.theta0, run.t_end, run.dt_out, run.rtol, run.atol, [getattr(start, n) for n in rates]
@@ -301,7 +302,8 @@ def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray
     sol = solve_ivp(f, (0.0, t_end), y0, method="DOP853", t_eval=output_times(t_end, dt_out), rtol=rtol, atol=atol,
                     events=(contact,))
     info = {"method": method, "nfev": int(sol.nfev), "rtol": rtol, "atol": atol}
-    traj = build(sol.t, sol.y, info) if sol.t.size else None
+    sol.t = np.asarray(sol.t, dtype=float)  # a list when the first step fails (e.g. atol = 1e-300)
+    traj = build(sol.t, np.asarray(sol.y, dtype=float), info) if sol.t.size else None
     if sol.status == 1:
         raise SimulationError("loss of contact: the normal force g_n reached 0", float(sol.t_events[0][0]), traj,
                               reason=StopReason.CONTACT)

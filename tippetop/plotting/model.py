@@ -127,6 +127,8 @@ def figure_run(traj, title: str = "") -> Figure:
     energy E(t) beside the modified energy E~(t) (modified_energy3); the normal force g_n(t) (equ_for_g_n)."""
     if not all(hasattr(traj, k) for k in ("t", "theta", "jellett", "energy", "modified_energy", "normal_force")):
         raise ArgumentError("traj", "a run of tippetop.simulate (a Trajectory)", traj)
+    if not isinstance(title, str):
+        raise ArgumentError("title", "a string", title)
     t = traj.t
     fig = Figure(figsize=(9.0, 5.6), layout="constrained")
     axs = fig.subplots(2, 2, sharex=True)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import base64
 import functools
+import html
 import io
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -95,6 +96,10 @@ class Explorer:
         self.figure = Figure(figsize=figsize, dpi=dpi, layout="constrained")
         FigureCanvasAgg(self.figure)
         self._image = ipywidgets.Image(format="png", layout=ipywidgets.Layout(max_width="100%"))
+        #: why the last update was refused ('' after a good one); the live widget shows it under the picture
+        self.refused = ""
+        self._status = ipywidgets.HTML("")
+        self._good: dict[str, Any] | None = None
         for control in self.controls.values():
             control.observe(self._on_change, names="value")
         self._widget: ipywidgets.Widget | None = None
@@ -156,8 +161,30 @@ class Explorer:
         """Set the named controls (without triggering a second redraw), redraw, and return the figure.
 
         Unknown names and values outside a slider's range (which the slider would clip without a word)
-        raise ``ValueError``; the subclass's :meth:`draw` checks the hypotheses on the values."""
+        raise ``ValueError``; the subclass's :meth:`draw` checks the hypotheses on the values. A value
+        that :meth:`draw` refuses (``ValueError``) is re-raised after the controls are set back to the
+        last values that drew and that picture is redrawn, so the explorer stays usable; ``refused``
+        (and the line under the live picture) says why."""
         self.check_values(values)
+        self._set(values)
+        try:
+            self.draw(**self.values())
+        except ValueError as exc:
+            self.refused = f"refused: {exc}"
+            self._status.value = html.escape(self.refused[:300])
+            if self._good is not None:
+                self._set(self._good)
+                self.draw(**self.values())
+                self._image.value = self.png()
+            raise
+        self._good = {name: c.value for name, c in self.controls.items()}
+        self.refused = self._status.value = ""
+        self._drawn = True
+        self._image.value = self.png()
+        return self.figure
+
+    def _set(self, values: Mapping[str, Any]) -> None:
+        """Set the named controls without triggering a redraw."""
         for name, value in values.items():
             control = self.controls[name]
             control.unobserve(self._on_change, names="value")
@@ -165,10 +192,6 @@ class Explorer:
                 control.value = value
             finally:
                 control.observe(self._on_change, names="value")
-        self.draw(**self.values())
-        self._drawn = True
-        self._image.value = self.png()
-        return self.figure
 
     def check_values(self, values: Mapping[str, Any]) -> None:
         """Raise ``ArgumentError`` (a ``ValueError``) for an unknown control name or a value that is
@@ -180,8 +203,11 @@ class Explorer:
         for name, value in values.items():
             lo, hi = self.slider_range(name)
             if lo is not None:
+                # the ends of a slider are computed (base**min of a log slider, min + k step), so a
+                # documented end such as 0.002 may lie a few ulps outside them: 1e-12 relative is accepted
+                tol = 1e-12 * max(abs(lo), abs(hi))
                 try:
-                    real(name, value, lo, hi)
+                    real(name, value, lo - tol, hi + tol)
                 except ArgumentError:
                     raise ArgumentError(name, f"a real number in the slider's range [{lo!r}, {hi!r}]", value) from None
 
@@ -202,7 +228,10 @@ class Explorer:
         return lo, hi
 
     def _on_change(self, _change: dict) -> None:
-        self.update()
+        try:
+            self.update()
+        except ValueError:  # a refused slider value: the explorer is back at its last picture, ``refused`` says why
+            pass
 
     def _reuse_layout(self) -> None:
         """Solve the constrained layout once per arrangement of axes, then reuse it.
@@ -249,7 +278,7 @@ class Explorer:
         """The controls above the picture, as one ipywidgets container."""
         if self._widget is None:
             parts = [ipywidgets.HBox(list(self.controls.values()), layout=ipywidgets.Layout(flex_flow="row wrap")),
-                     self._image]
+                     self._image, self._status]
             if self.caption:
                 parts.append(ipywidgets.Label(self.caption))
             self._widget = ipywidgets.VBox(parts)

@@ -8,9 +8,11 @@ import math
 
 import ipywidgets
 
+from ..cache import RUNS
 from ..model import TippeTop
 from ..motion import FRICTION_LAWS
 from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run, sampled_phases
+from ..validate import choice
 from . import Explorer
 
 __all__ = ["FrictionLawExplorer"]
@@ -27,7 +29,9 @@ class FrictionLawExplorer(Explorer):
     :func:`tippetop.plotting.beyond.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
     theta >= pi - 0.1 or t_end) and redraws theta(t). The runs use rtol 1e-6, atol 1e-8, so that the
     longest move (200 s of a top rolling at 250 rad/s, about 1e5 steps) stays under a second (measured
-    0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are cached by control values.
+    0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are
+    kept in the library's run cache (:data:`tippetop.cache.RUNS`, keyed by the exact control values and
+    bounded by 64 entries and 512 MB, dense output included), not by this explorer.
     The constructor refuses values outside the controls' ranges with the same ``ValueError`` as
     :meth:`update` (a slider would clip them silently)."""
 
@@ -38,11 +42,8 @@ class FrictionLawExplorer(Explorer):
     def __init__(self, top: TippeTop | None = None, *, friction: str = "coulomb", mu: float = 0.3,
                  omega3_0: float = 155.0, start: str = "rolling", t_end: float = 12.0) -> None:
         self.top = self.top_or_example1(top)
-        if friction not in FRICTION_LAWS:
-            raise ValueError(f"friction must be one of {tuple(FRICTION_LAWS)}; got friction={friction!r}")
-        if start not in STARTS:
-            raise ValueError(f"start must be one of {STARTS}; got start={start!r}")
-        self._cache: dict[tuple, LawRun] = {}
+        choice("friction", friction, tuple(FRICTION_LAWS))  # an array is named, not compared
+        choice("start", start, STARTS)
         self.last: LawRun | None = None
         # the two choices are toggle buttons kept apart from ``controls``, which holds the sliders only
         # (tests/test_widgets.py moves every control by a quarter of its range)
@@ -50,8 +51,8 @@ class FrictionLawExplorer(Explorer):
             "friction": ipywidgets.ToggleButtons(options=list(FRICTION_LAWS), value=friction, description="law"),
             "start": ipywidgets.ToggleButtons(options=list(STARTS), value=start, description="start"),
         }
-        for choice in self.choices.values():
-            choice.observe(self._on_change, names="value")
+        for toggle in self.choices.values():
+            toggle.observe(self._on_change, names="value")
         controls = {
             "mu": ipywidgets.FloatLogSlider(value=RANGES["mu"][1], base=10, min=_LOG_MU[0],
                                             max=_LOG_MU[1], step=0.05, description="μ"),
@@ -73,10 +74,7 @@ class FrictionLawExplorer(Explorer):
         chosen = {}
         for name, options in (("friction", tuple(FRICTION_LAWS)), ("start", STARTS)):
             if name in values:
-                value = values.pop(name)
-                if value not in options:
-                    raise ValueError(f"{name} must be one of {options}; got {name}={value!r}")
-                chosen[name] = value
+                chosen[name] = choice(name, values.pop(name), options)
         if set(values) - set(self.controls):
             return super().update(**values)  # refuses the unknown names, naming the valid ones
         for name, value in chosen.items():
@@ -99,11 +97,9 @@ class FrictionLawExplorer(Explorer):
 
     def run(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> LawRun:
         """The (cached) run for these control values."""
-        key = (friction, round(mu, 12), round(omega3_0, 9), start, round(t_end, 9))
-        if key not in self._cache:
-            self._cache[key] = law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
-                                            rtol=1e-6, atol=1e-8)
-        return self._cache[key]
+        key = ("law_run", self.top, friction, float(mu), float(omega3_0), start, float(t_end))
+        return RUNS.get(key, lambda: law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
+                                             rtol=1e-6, atol=1e-8))
 
     def draw(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> None:
         """Run (or fetch) and draw theta(t), shading the rolling phases."""

@@ -15,7 +15,14 @@ from ..plotting.oscillation import draw_band
 from ..validate import ArgumentError, real
 from . import Explorer, run_length
 
-__all__ = ["OscillationExplorer"]
+__all__ = ["OscillationExplorer", "theta0_max"]
+
+
+def theta0_max(top: TippeTop) -> float:
+    """The largest theta(0) on the slider for ``top``: 1.2 rad, or less where lambda > 0 needs
+    theta(0) < arccos(alpha): the last 0.05 step below arccos(alpha) - 0.01 (at least 0.05)."""
+    edge = math.acos(top.alpha) - 0.01
+    return max(0.05, min(1.2, 0.05 * math.floor(edge / 0.05 + 1e-9)))
 
 
 class OscillationExplorer(Explorer):
@@ -29,7 +36,8 @@ class OscillationExplorer(Explorer):
 
     A run that loses contact (g_n reaches 0) is drawn up to that moment and says so. ``t_end`` is at
     most 120 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples (every run is cached);
-    constructor values outside a slider's range are refused as :meth:`~tippetop.widgets.Explorer.update` refuses them."""
+    constructor values outside a slider's range are refused as :meth:`~tippetop.widgets.Explorer.update` refuses them.
+    The theta(0) slider ends below arccos(alpha) (:func:`theta0_max`), where lambda > 0 holds."""
 
     alt = ("theta(t) of a simulated tippe top (black) inside its nutational band (orange) for the slider "
            "values of mu, omega3(0) and theta(0).")
@@ -54,7 +62,8 @@ class OscillationExplorer(Explorer):
             "mu": ipywidgets.FloatSlider(value=0.3, min=0.05, max=0.6, step=0.05, description="μ"),
             "omega3_0": ipywidgets.FloatSlider(value=155.0, min=60.0, max=300.0, step=5.0,
                                                description="ω3(0) rad/s"),
-            "theta0": ipywidgets.FloatSlider(value=0.1, min=0.05, max=1.2, step=0.05, description="θ(0) rad"),
+            "theta0": ipywidgets.FloatSlider(value=0.1, min=0.05, max=theta0_max(self.top), step=0.05,
+                                             description="θ(0) rad"),
         }
         super().__init__(controls, figsize=(7.0, 3.6), dpi=90, values={"mu": mu, "omega3_0": omega3_0, "theta0": theta0})
 
