@@ -70,15 +70,13 @@ def test_an_accepted_tiny_atol_is_an_integrator_failure_not_a_crash(run):
 
 
 def test_a_step_limit_at_the_pole_says_the_euler_angles_are_singular():
+    """The note of a failed run (the long run of Example 1 at the default tolerance, simulate(example1,
+    0.3, 0.1, 155, 1e4, dt_out=10), fails after about 160 s of CPU at theta = pi - 4e-12)."""
     from tippetop.dynamics import _near_pole
 
-    class Run:
-        t = np.array([0.0, 1.0])
-        theta = np.array([0.1, math.pi - 4e-12])
-
-    assert "Euler angles are singular at the pole" in _near_pole(Run())
-    Run.theta = np.array([0.1, 3.0])
-    assert _near_pole(Run()) == "" and _near_pole(None) == ""
+    assert "Euler angles are singular at the pole" in _near_pole(math.pi - 4e-12)
+    assert "pi - theta = 4e-12" in _near_pole(math.pi - 4e-12)
+    assert _near_pole(3.0) == "" and _near_pole(None) == "" and _near_pole(math.nan) == ""
 
 
 # ----------------------------------------------------------------------------- options and objects

@@ -581,7 +581,7 @@ def simulate(
         info["stopped"] = f"theta reached stop_theta = {stop_theta!r} at t = {t_stop!r} s"
         t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, info.pop("y_stop")[:, None]])
         n, status = n + 1, _int.OK
-    info.pop("y_stop", None)
+    y_stop = info.pop("y_stop", None)
     traj = Trajectory.from_states(top, mu, t_out, Ys, info, dense_out, friction) if n else None
     if status == _int.EVENT:
         raise _stop(what, t_stop, traj)
@@ -590,17 +590,15 @@ def simulate(
                               "sticking and slipping; raise max_switches to follow it further)",
                               t_stop, traj, reason=StopReason.SWITCH_LIMIT)
     if status != _int.OK:
-        raise SimulationError(_FAILURES[int(status)] + _near_pole(traj), t_stop, traj, reason=StopReason.FAILURE)
+        theta_stop = None if y_stop is None else float(y_stop[0])
+        raise SimulationError(_FAILURES[int(status)] + _near_pole(theta_stop), t_stop, traj, reason=StopReason.FAILURE)
     return traj
 
 
-def _near_pole(traj: Trajectory | None) -> str:
-    """'' or, when the failed run ended within 1e-6 rad of theta = 0 or pi, a note that the Euler
-    angles are singular there (phi_dot grows like 1/sin theta and the steps shrink)."""
-    if traj is None or traj.t.size == 0:
-        return ""
-    th = float(traj.theta[-1])
-    if min(th, math.pi - th) > 1e-6:
+def _near_pole(th: float | None) -> str:
+    """'' or, when the integrator failed at theta = ``th`` within 1e-6 rad of 0 or pi, a note that the
+    Euler angles are singular there (phi_dot grows like 1/sin theta and the steps shrink)."""
+    if th is None or not math.isfinite(th) or min(th, math.pi - th) > 1e-6:
         return ""
     return (f", at theta = {th!r} (pi - theta = {math.pi - th:.3g}): the Euler angles are singular at the pole, "
             "where phi_dot grows like 1/sin(theta) and the step size shrinks; stop the run earlier (stop_theta) "
