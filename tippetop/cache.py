@@ -116,10 +116,10 @@ class RunCache:
         self.hits = self.misses = 0
 
 
-#: the library's one run cache: at most 64 entries (runs and values derived from them) and 512 MB
+#: the library's one run cache: at most 64 entries (runs and values derived from them) and 256 MiB
 #: (:func:`nbytes`: a run's samples, integrals and dense output); an explorer's run has at most
 #: MAX_RUN_SAMPLES = 10**5 samples
-RUNS = RunCache(64, 512 * 2**20)
+RUNS = RunCache(64, 256 * 2**20)
 
 
 def _r(x: float | None) -> float | None:

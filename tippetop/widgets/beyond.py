@@ -31,7 +31,8 @@ class FrictionLawExplorer(Explorer):
     longest move (200 s of a top rolling at 250 rad/s, about 1e5 steps) stays under a second (measured
     0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are
     kept in the library's run cache (:data:`tippetop.cache.RUNS`, keyed by the exact control values and
-    bounded by 64 entries and 512 MB, dense output included), not by this explorer.
+    bounded by 64 entries and 256 MiB, dense output included), not by this explorer: 40 moves of mu at
+    200 s and 250 rad/s grew the process by 1 GB when each explorer kept its own runs.
     The constructor refuses values outside the controls' ranges with the same ``ValueError`` as
     :meth:`update` (a slider would clip them silently)."""
 
