@@ -13,8 +13,10 @@ import pytest
 
 import tippetop
 from tippetop import SimulationError, TippeTop
+from tippetop.dynamics import Start
 from tippetop.engine import CONVERGED, initial_state, mjcf, paper_state, simulate_mujoco
 from tippetop.integrals import energy, jellett
+from tippetop.validate import ArgumentError
 
 EX1 = TippeTop.example1()
 COHEN = TippeTop.cohen()
@@ -184,9 +186,107 @@ def test_inversion_time_is_the_first_step_past_pi_over_2():
 
 
 def test_an_unstable_step_raises_instead_of_resetting():
-    """Euler at timestep 1e-3 s with omega3 = 1e4 rad/s blows up; MuJoCo would reset the state and go on."""
+    """MuJoCo flags a bad acceleration (mjWARN_BADQACC) and resets the state; the run must stop instead.
+    Starts that would blow up are refused up front (test_too_fast_a_start_is_refused_up_front), so the
+    flag is set by hand on MuJoCo's own data."""
+    from tippetop.engine import _check_warnings
+
+    _, data = _compiled(EX1, 0.3)
+    _check_warnings(mujoco, data, 0.0)  # no warning: nothing raised
+    data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 1
     with pytest.raises(SimulationError, match="mjWARN_BADQACC"):
-        simulate_mujoco(EX1, 0.3, 0.1, 1e4, 1.0, timestep=1e-3, integrator="Euler")
+        _check_warnings(mujoco, data, 0.5)
+
+
+# ------------------------------------------------------- a published top that slides, then rolls
+LG = TippeTop.leine_glocker()
+LG_START = Start.spun_in_place(LG, 0.1, 180.0 * math.cos(0.1), 0.0, 180.0)  # omega = 180 z-hat, CM at rest
+
+
+def test_leine_glocker_preset_is_the_published_top():
+    assert (LG.m, LG.R, LG.alpha, LG.I1, LG.I3) == (0.006, 0.015, 0.2, 8e-7, 7e-7)
+    assert LG.gamma == pytest.approx(8 / 7) and LG.can_invert and not LG.is_rational
+    assert LG.I3 <= 2 * LG.I1  # a rigid body's principal moments
+
+
+@pytest.fixture(scope="module")
+def leine_glocker_runs():
+    kw = {"t_end": 5.0, "dt_out": 1e-2, "solref": (CONVERGED["tau"], 1.0)}
+    return {dt: simulate_mujoco(LG, 0.3, **LG_START.kwargs(), timestep=dt, **kw) for dt in (5e-5, 2.5e-5)}
+
+
+def test_leine_glocker_top_converges_as_the_timestep_halves(leine_glocker_runs):
+    """The top of Leine & Glocker at mu = 0.3, spun at 180 rad/s with CM at rest, 5 s: it glides, passes
+    pi/2 near 0.75 s, stops gliding near 1.05 s and rolls near theta = 2.37 rad. theta(t) at timesteps
+    5e-5 and 2.5e-5 s (contact time constant 1e-4 s in both) agrees within 1.5e-2 rad over 5 s and
+    4e-3 rad once the top rolls (measured 8.2e-3 and 2.7e-3; halving again, to 1.25e-5 s, gives
+    1.3e-3 and 4.8e-4, benchmarks/converge_engine.py). With the body frame at the centre of mass
+    (the engine before this was found) the soft contact slipped while rolling, the top kept rising
+    and the two timesteps differed by 0.09 rad at 5 s."""
+    a, b = leine_glocker_runs[5e-5], leine_glocker_runs[2.5e-5]
+    d = np.abs(a.theta - b.theta)
+    assert np.max(d) < 1.5e-2
+    assert np.max(d[a.t >= 1.5]) < 4e-3
+    for run in (a, b):
+        assert run.inversion_time == pytest.approx(0.75, abs=0.01)
+        rolls = run.t >= 1.5
+        assert np.max(run.gliding_speed[rolls]) < 1e-6  # measured 2e-7: rolling, no creep
+        E = run.energy[rolls]
+        assert np.max(np.abs(E / E[0] - 1)) < 1e-6  # rolling does no work (measured 1.4e-7 at 5e-5 s)
+
+
+def test_leine_glocker_top_agrees_with_the_librarys_coulomb_law(leine_glocker_runs):
+    """MuJoCo at timestep 2.5e-5 s against simulate(friction="coulomb") from the same start: within
+    3e-2 rad over 5 s and 5e-3 rad once the top rolls (measured 2.2e-2 and 2.9e-3). What is left,
+    2.0e-2 at timestep 1.25e-5 s, sits in the gliding phase: MuJoCo's convex soft contact lifts a
+    sliding sphere (it touches the plane at a tenth of the samples before 1 s), which the rigid law
+    does not; it shrinks as the contact softens (benchmarks/converge_engine.py)."""
+    ref = tippetop.simulate(LG, 0.3, **LG_START.kwargs(), t_end=5.0, dt_out=1e-2, friction="coulomb")
+    run = leine_glocker_runs[2.5e-5]
+    np.testing.assert_array_equal(run.t, ref.t)
+    d = np.abs(run.theta - ref.theta)
+    assert np.max(d) < 3e-2
+    assert np.max(d[run.t >= 1.5]) < 5e-3
+    assert np.max(ref.theta) > 2.3 and np.max(run.theta) < 2.45  # both pass pi/2 and roll short of pi
+
+
+# ---------------------------------------------------------------- faults and odd input (issue 24)
+def test_the_step_budget_is_checked_before_any_work(monkeypatch):
+    """t_end beyond MAX_STEPS timesteps is an ArgumentError naming t_end, raised before MuJoCo is
+    imported or a model compiled."""
+    from tippetop import engine
+
+    monkeypatch.setattr(engine, "_import_mujoco", lambda: pytest.fail("work started"))
+    with pytest.raises(ArgumentError, match=r"^t_end must .*got t_end=1000000.0.*MAX_STEPS"):
+        simulate_mujoco(EX1, 0.3, 0.1, 155.0, 1e6)
+    with pytest.raises(ArgumentError, match=r"^t_end "):
+        simulate_mujoco(EX1, 0.3, 0.1, 155.0, (engine.MAX_STEPS + 1) * CONVERGED["timestep"])
+
+
+@pytest.mark.parametrize("name", ["omega3_0", "theta_dot0", "phi_dot0"])
+def test_too_fast_a_start_is_refused_up_front(name, monkeypatch):
+    """omega3_0 = 1e6 rad/s turns the top by 50 rad per step of 5e-5 s: refused, naming the argument."""
+    from tippetop import engine
+
+    monkeypatch.setattr(engine, "_import_mujoco", lambda: pytest.fail("work started"))
+    kw = dict(GOOD)
+    kw[name] = 1e6
+    with pytest.raises(ArgumentError, match=rf"^{name} must .*{name}=1000000.0.*rad per MuJoCo step"):
+        simulate_mujoco(**kw)
+
+
+def test_paper_state_at_the_pole_is_refused_and_near_it_finite():
+    """An upright quaternion has no phi or phi_dot: an ArgumentError, never NaN; theta0 = 1e-9 (the
+    axis 1e-9 rad off the vertical) gives finite values, theta from atan2 to full precision."""
+    with pytest.raises(ArgumentError, match=r"^qpos .*poles"):
+        paper_state(EX1, [0, 0, EX1.R, 1, 0, 0, 0], [0, 0, 0, 0, 0, 155.0])
+    qpos, qvel = initial_state(EX1, 1e-9, 155.0, 0.0, 3.0)
+    st = paper_state(EX1, qpos, qvel)
+    assert all(np.all(np.isfinite(v)) for v in st.values())
+    assert st["theta"][0] == pytest.approx(1e-9, rel=1e-12)
+    assert st["phi_dot"][0] == pytest.approx(3.0, rel=1e-6)
+    run = simulate_mujoco(EX1, 0.3, 1e-9, 155.0, 0.01)
+    assert all(np.all(np.isfinite(getattr(run, f))) for f in ("theta", "phi", "theta_dot", "phi_dot", "omega3"))
 
 
 # ------------------------------------------------------------------------------- bad input
@@ -228,17 +328,21 @@ BAD_SETTINGS = [
     ("noslip_iterations", 2.5),
     ("tolerance", 0.0),
     ("iterations", 0),
+    ("cone", ["elliptic"]),
+    ("integrator", np.array(["RK4", "RK4"])),
+    ("solref", np.array([math.nan, 1.0])),
+    ("iterations", True),
 ]
 
 
 @pytest.mark.parametrize(("name", "value"), BAD_RUN + BAD_SETTINGS)
-def test_bad_input_to_simulate_mujoco_is_a_value_error_naming_it(name, value):
-    with pytest.raises(ValueError, match=rf"^{name}\b.*\b{name}="):
+def test_bad_input_to_simulate_mujoco_is_an_argument_error_naming_it(name, value):
+    with pytest.raises(ArgumentError, match=rf"^{name}\b.*\b{name}="):
         simulate_mujoco(**dict(GOOD, **{name: value}))
 
 
 @pytest.mark.parametrize(("name", "value"), BAD_RUN[:3] + BAD_RUN[15:] + BAD_SETTINGS)
-def test_bad_input_to_mjcf_is_a_value_error_naming_it(name, value):
+def test_bad_input_to_mjcf_is_an_argument_error_naming_it(name, value):
     kw = {"top": EX1, "mu": 0.3, name: value}
-    with pytest.raises(ValueError, match=rf"^{name}\b.*\b{name}="):
+    with pytest.raises(ArgumentError, match=rf"^{name}\b.*\b{name}="):
         mjcf(**kw)

@@ -1,106 +1,23 @@
-"""The same tippe top in an independent engine, MuJoCo (issue 17): :func:`mjcf` writes the MJCF
-model of any :class:`~tippetop.model.TippeTop`, :func:`simulate_mujoco` runs it from the state
-that :func:`tippetop.dynamics.simulate` starts from and returns a :class:`MujocoRun`.
+"""The same tippe top in an independent engine, MuJoCo: :func:`mjcf` writes the MJCF model of any
+:class:`~tippetop.model.TippeTop`, :func:`simulate_mujoco` runs it from the state that
+:func:`tippetop.dynamics.simulate` starts from and returns a :class:`MujocoRun` in the paper's variables.
 
-The model (Section 2 of the paper)
-----------------------------------
-One free body whose frame sits at the centre of mass CM with its z axis along the symmetry axis
-3-hat; mass m and principal moments (I1, I1, I3) about CM (``<inertial>``, so MuJoCo computes no
-inertia from the geometry). The collision geometry is a sphere of radius R centred at the geometric
-centre O = CM + alpha R 3-hat: the vector from CM to the lowest point A = O - R z-hat is then
-a = R (alpha 3-hat - z-hat), the paper's (TT_diagram_3). The plane z = 0 is the table; gravity is
--g z-hat. The one contact is an explicit ``<pair>`` (the geoms themselves collide with nothing)
-with ``condim=3`` and friction (mu, mu) in the two tangent directions: Coulomb's law
-|F_t| <= mu g_n, no torsional and no rolling friction, as in the paper's model; with mu = 0 it has
-``condim=1`` (normal force only).
+The model is Section 2's: one free body of mass m with principal moments (I1, I1, I3) about its
+centre of mass CM (``<inertial>``, no inertia from the geometry), a sphere of radius R whose centre
+O = CM + alpha R 3-hat, and the plane z = 0 with one explicit contact ``<pair>``: ``condim=3`` and
+friction (mu, mu), Coulomb's |F_t| <= mu g_n with no torsional or rolling friction (``condim=1``
+for mu = 0). The body frame, and so the free joint's reference point, sits at O: MuJoCo drives a
+contact's J qacc to its reference acceleration and leaves out the term J' qvel, which for a sphere
+on a plane is zero when the Jacobian's reference point is O but is omega x (omega x alpha R 3-hat)
+when it is CM; a soft rolling contact then slips at tau/2 times that term and the slip dissipates
+energy (``benchmarks/converge_engine.py`` measures both). The contact is soft: solref = (tau, 1)
+with tau = max(1e-4 s, 2 timestep), solimp d = 0.9999, the elliptic cone, the Newton solver and
+RK4; :data:`CONVERGED` holds the settings that the convergence study chose.
 
-Contact settings (the defaults of :func:`mjcf` and :func:`simulate_mujoco`; see CONVERGED)
-------------------------------------------------------------------------------------------
-MuJoCo's contacts are soft: the constraint force drives the penetration r towards
-a_ref = -b r' - k r with k = 1/(d_max^2 tau^2 zeta^2), b = 2/(d_max tau), where
-``solref = (tau, zeta)`` (time constant, damping ratio) and the impedance d of
-``solimp = (d_min, d_max, width, mid, power)`` mixes that reference with the unconstrained motion
-(d -> 1 is a hard contact; MuJoCo caps d at 0.9999). A resting top penetrates by about
-(1 - d)/d g/k. The settings used here:
-
-- ``solver="Newton"``, ``cone="elliptic"`` (the exact circular Coulomb cone; the pyramidal cone
-  is a 4-sided polygon that makes the friction anisotropic), ``impratio=1``, no noslip iterations;
-- ``solimp = (0.9999, 0.9999, 0.001, 0.5, 2)``: d = 0.9999 everywhere, the stiffest MuJoCo allows;
-- ``solref = (tau, 1)`` with tau = 2 timestep (MuJoCo's own floor, ``refsafe``), critically damped,
-  for the normal and (``solreffriction``, by default the same) the friction rows;
-- ``integrator="RK4"``; solver ``tolerance=1e-12``, ``iterations=100``;
-- ``timestep`` as in CONVERGED.
-
-Convergence (``benchmarks/converge_engine.py``, MuJoCo 4.0.1, Example 1 from Fig. 3's start
-theta(0) = 0.1 rad, omega3(0) = 155 rad/s; tau = solref[0], d = d_min = d_max)::
-
-    =========  ========  ======  ====================  ===========  =======================  ==============
-    timestep   tau       d       mu = 0, 2 s:          mu = 0.3, 12 s:
-                                 max |dtheta| vs       lambda       max gliding speed,       inversion
-                                 ``simulate`` (rad)    rel. drift   energy change            (theta = pi/2)
-    =========  ========  ======  ====================  ===========  =======================  ==============
-    2e-4       4e-4      0.9999  2.2e-6                5.3e-5       1.1 m/s, -62 %           4.025 s
-    1e-4       2e-4      0.9999  5.6e-7                2.9e-5       1.0 m/s, -62 %           7.1205 s
-    5e-5       1e-4      0.9999  1.4e-7                1.8e-9       4.8e-4 m/s, -0.056 %     none by 12 s
-    2.5e-5     5e-5      0.9999  3.7e-8                1.8e-10      2.5e-5 m/s, -0.00089 %   none by 12 s
-    5e-5       4e-4      0.9999  2.3e-6                2.5e-5       1.1 m/s, -62 %           4.0966 s
-    5e-5       1.6e-3    0.9999  3.4e-5                1.2e-4       1.1 m/s, -62 %           1.7655 s
-    5e-5       1e-4      0.99    1.4e-7                9.8e-10      4.5e-4 m/s, -0.049 %     none by 12 s
-    5e-5       1e-4      0.9     1.5e-7                1.6e-9       2.3e-4 m/s, -0.028 %     none by 12 s
-    =========  ========  ======  ====================  ===========  =======================  ==============
-
-At mu = 0.3, theta(t) over 2 s differs from the finest row's by 2.8e-4 rad at timestep 5e-5 s
-(1.3e-3 at 1e-4, 7.7e-3 at 2e-4). The chosen settings, :data:`CONVERGED`, are timestep 5e-5 s with
-tau = 1e-4 s and d = 0.9999: the frictionless theta agrees with the paper's equations to 1.4e-7 rad
-(the target is 2e-4), lambda drifts by 1.8e-9 (target 1e-6), and theta over 2 s at mu = 0.3 is
-within 2.8e-4 rad of the run with half the timestep. A 12 s run costs about 240 000 steps
-(~20 us each: RK4 solves the contact four times a step).
-
-What limits the agreement (measured in the table):
-
-- at mu = 0 the difference from the paper's rigid contact is the soft contact's lag: it scales as
-  tau^2 (1.4e-7, 2.3e-6, 3.4e-5 rad for tau = 1e-4, 4e-4, 1.6e-3 s at one timestep; the same
-  2.2e-6 rad for tau = 4e-4 s at timesteps 2e-4 and 5e-5 s), not with the timestep or the impedance
-  d (0.9 to 0.9999 change it by < 5 %);
-- at mu = 0.3 from Fig. 3's start (no gliding, v_A = 0) MuJoCo's Coulomb friction holds the top in
-  rolling: it does not glide but creeps, |v_A| up to 2.5e-5 to 5e-4 m/s, at a speed set by the
-  friction rows' time constant: at timestep 5e-5 s, normal tau 4e-4 s with friction tau 1e-4 s gives
-  no inversion within 12 s and a creep below 1.2e-5 m/s over 2 s; normal tau 1e-4 s with friction
-  tau 4e-4 s creeps at up to 3.3e-4 m/s and inverts at 4.06305 s, as both at 4e-4 s do (4.09655 s). In its sticking
-  regime MuJoCo's soft Coulomb contact thus acts as a stiff viscous friction. The creep dissipates energy and so drives
-  the paper's mechanism at a rate set by tau: the top inverts at 1.8 s (tau = 1.6e-3 s), 4.0-4.1 s
-  (tau = 4e-4 s, either timestep) and 7.1 s (tau = 2e-4 s), and not within 12 s for tau <= 1e-4 s.
-  MuJoCo's inversion time from a rolling start is therefore a property of its soft contact and
-  does not converge; as the contact hardens the top keeps rolling: over 2 s theta follows the
-  library's purely rolling top (:func:`tippetop.rolling.simulate_rolling`) within 1.5e-3 rad at
-  timestep 1e-4 s and 4.7e-4 rad at 5e-5 s, and the friction used is at most 0.033 g_n.
-  The soft contact also chatters: in 122 of the 40 000 steps of that 2 s run the sphere is up to
-  1e-11 m above the plane and the normal force is 0 (none at mu = 0). The same holds for Cohen's top
-  (omega3(0) = 100 rad/s): no inversion within 12 s at timesteps 5e-5 and 2.5e-5 s.
-- from a gliding start (nu_y(0) = 0.3 m/s, mu = 0.3) the friction stops the gliding (|v_A| < 1 mm/s)
-  at t = 0.038 s and the top rolls on near theta = 0.037; theta over 2 s differs from the run at
-  timestep 2.5e-5 s by 7.6e-3 rad (1e-4 s) and 1.3e-3 rad (5e-5 s), and the pyramidal cone moves it
-  by 6.4e-3 rad (at 5e-5 s): a comparison at the 2e-3 rad level from a gliding start needs the
-  elliptic cone and timestep 2.5e-5 s; lambda drifts by < 5e-8 in these runs.
-- lambda is conserved to 2e-9 while the top rolls or creeps; it drifts by 3e-5 to 1.2e-4 only in
-  the softer runs that glide at ~1 m/s through the inversion. The drift is the torque of the
-  friction applied at MuJoCo's contact point, the middle of the penetration, instead of at A:
-  d lambda/dt = -(a' x F).a with CM + a' that point, which is (depth/2) (a' x F).z-hat, zero for a
-  rigid contact. Integrated along the run with timestep 2e-4 s, tau = 4e-4 s it predicts a drift of
-  5.49e-5 lambda(0) against the measured 5.27e-5 (difference 2.7e-6, the quadrature of the budget),
-  so the offset accounts for the drift (``converge_engine.jellett_budget``).
-
-State conversion
-----------------
-The library's state is (theta, theta_dot, phi_dot, omega3, nu_x, nu_y) with phi = 0 and the top
-touching the plane. The Euler angles are those of Section 2: the body frame is
-Rz(phi) Ry(theta) Rz(psi) of the world frame, so with phi = psi = 0 the body quaternion is
-(cos theta/2, 0, sin theta/2, 0), the body axes are (1-hat, 2-hat, 3-hat) and the body angular
-velocity is omega = (-phi_dot sin theta, theta_dot, omega3). The CM sits at height
-R (1 - alpha cos theta) (A on the plane) and moves with s' = v_A - omega x a, where the gliding
-velocity v_A = nu_x x-hat + nu_y y-hat is horizontal. MuJoCo's free joint takes qpos =
-(CM position, quaternion) and qvel = (CM velocity in the world frame, angular velocity in the body
-frame).
+The state conversion uses Section 2's Euler angles, body frame Rz(phi) Ry(theta) Rz(psi) of the
+world: with phi = psi = 0 the quaternion is (cos theta/2, 0, sin theta/2, 0) and the body angular
+velocity omega = (-phi_dot sin theta, theta_dot, omega3); the free joint's qvel is (velocity of O
+in the world frame, angular velocity in the body frame), with v_O = v_A + omega x R z-hat.
 """
 
 from __future__ import annotations
@@ -112,9 +29,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from .dynamics import RunSettings, SimulationError, Start, check_mu, output_times
+from .dynamics import T_END_MAX, RunSettings, SimulationError, Start, check_mu, output_times
 from .model import TippeTop, check_positive, check_top
-from .validate import ArgumentError, reals
+from .validate import ArgumentError, choice, integer, real, reals
 
 __all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
@@ -124,11 +41,18 @@ CONES = ("elliptic", "pyramidal")
 SOLVERS = ("Newton", "CG", "PGS")
 INTEGRATORS = ("RK4", "Euler", "implicit", "implicitfast")
 
-#: the settings chosen from the convergence table (see the module docstring); solref defaults to
-#: (2 timestep, 1) = (1e-4 s, 1) and solimp to d = 0.9999
-CONVERGED = {"timestep": 5e-5}
+#: the settings chosen from ``benchmarks/converge_engine.py``: timestep 5e-5 s and the contact time
+#: constant tau = solref[0] = 1e-4 s (the default solref is (max(tau, 2 timestep), 1)), solimp d = 0.9999
+CONVERGED = {"timestep": 5e-5, "tau": 1e-4}
 _DEFAULT_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 _ZHAT = np.array([0.0, 0.0, 1.0])
+#: the most MuJoCo steps one run may take (t_end / timestep), checked before any work: about
+#: 20 us each (RK4 solves the contact four times a step), so the budget is ~100 s of CPU
+MAX_STEPS = 5_000_000
+#: the largest rotation per step, |rate| timestep in rad, accepted for each of omega3_0, theta_dot0
+#: and phi_dot0: beyond it RK4 no longer resolves the spin and MuJoCo's step goes unstable
+MAX_TURN_PER_STEP = 0.1
+TIMESTEP_MAX = 1e-3
 
 
 def _import_mujoco():
@@ -139,66 +63,55 @@ def _import_mujoco():
     return mujoco
 
 
-def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> str:
-    if value not in choices:
-        raise ValueError(f"{name} must be one of {choices!r}; got {name}={value!r}")
-    return value
+def _numbers(name: str, value: object, n: int, what: str) -> tuple[float, ...]:
+    """``value`` as a tuple of ``n`` finite floats, or an ArgumentError in the library's form."""
+    try:
+        out = tuple(real(f"{name}[{k}]", v) for k, v in enumerate(value))
+    except (TypeError, ArgumentError):
+        raise ArgumentError(name, f"{n} finite numbers {what}", value) from None
+    if len(out) != n:
+        raise ArgumentError(name, f"{n} finite numbers {what}", value)
+    return out
 
 
 def _check_solref(name: str, solref, timestep: float) -> tuple[float, float]:
-    try:
-        tau, zeta = (float(v) for v in solref)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a pair (timeconst, dampratio); got {name}={solref!r}") from exc
-    if not (math.isfinite(tau) and tau >= 2.0 * timestep * (1 - 1e-12)):
-        raise ValueError(
-            f"{name}[0] (the contact time constant) must be finite and >= 2 timestep = {2 * timestep!r} s "
-            f"(below it MuJoCo silently raises it to 2 timestep); got {name}={solref!r}"
-        )
-    if not (math.isfinite(zeta) and zeta > 0):
-        raise ValueError(f"{name}[1] (the damping ratio) must be finite and > 0; got {name}={solref!r}")
+    tau, zeta = _numbers(name, solref, 2, "(timeconst, dampratio)")
+    if not tau >= 2.0 * timestep * (1 - 1e-12):
+        raise ArgumentError(name, f"(timeconst, dampratio) with timeconst >= 2 timestep = {2 * timestep!r} s", solref,
+                            hint="below it MuJoCo silently raises the time constant to 2 timestep")
+    if not zeta > 0:
+        raise ArgumentError(name, "(timeconst, dampratio) with dampratio > 0", solref)
     return tau, zeta
 
 
 def _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
                       tolerance, iterations, solreffriction=None):
     """The checked contact and solver settings as a dict (the values written into the MJCF)."""
-    timestep = check_positive("timestep", timestep)
-    if timestep > 1e-3:
-        raise ValueError(f"timestep must lie in (0, 1e-3] s (the top spins at ~100 rad/s); got timestep={timestep!r}")
+    timestep = real("timestep", timestep, 0.0, TIMESTEP_MAX, lo_open=True, hint="the top spins at ~100 rad/s")
     if solref is None:
-        solref = (2.0 * timestep, 1.0)
+        solref = (max(CONVERGED["tau"], 2.0 * timestep), 1.0)
     solref = _check_solref("solref", solref, timestep)
     solreffriction = solref if solreffriction is None else _check_solref("solreffriction", solreffriction, timestep)
-    try:
-        imp = tuple(float(v) for v in solimp)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"solimp must be 5 numbers (dmin, dmax, width, mid, power); got solimp={solimp!r}") from exc
-    if len(imp) != 5:
-        raise ValueError(f"solimp must be 5 numbers (dmin, dmax, width, mid, power); got solimp={solimp!r}")
+    imp = _numbers("solimp", solimp, 5, "(dmin, dmax, width, mid, power)")
     dmin, dmax, width, mid, power = imp
     if not (1e-4 <= dmin <= 0.9999 and 1e-4 <= dmax <= 0.9999):
-        raise ValueError(f"solimp dmin and dmax must lie in [0.0001, 0.9999] (MuJoCo clamps outside); got solimp={solimp!r}")
-    if not (math.isfinite(width) and width > 0 and 0 < mid < 1 and math.isfinite(power) and power >= 1):
-        raise ValueError(f"solimp needs width > 0, 0 < mid < 1 and power >= 1; got solimp={solimp!r}")
-    impratio = check_positive("impratio", impratio)
-    tolerance = check_positive("tolerance", tolerance)
-    for name, v in (("noslip_iterations", noslip_iterations), ("iterations", iterations)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (0 if name == "noslip_iterations" else 1):
-            lo = 0 if name == "noslip_iterations" else 1
-            raise ValueError(f"{name} must be an integer >= {lo}; got {name}={v!r}")
+        raise ArgumentError("solimp", "(dmin, dmax, width, mid, power) with dmin, dmax in [0.0001, 0.9999]", solimp,
+                            hint="MuJoCo clamps outside")
+    if not (width > 0 and 0 < mid < 1 and power >= 1):
+        raise ArgumentError("solimp", "(dmin, dmax, width, mid, power) with width > 0, 0 < mid < 1, power >= 1",
+                            solimp)
     return {
         "timestep": timestep,
         "solref": solref,
         "solreffriction": solreffriction,
         "solimp": imp,
-        "cone": _check_choice("cone", cone, CONES),
-        "solver": _check_choice("solver", solver, SOLVERS),
-        "integrator": _check_choice("integrator", integrator, INTEGRATORS),
-        "impratio": impratio,
-        "noslip_iterations": int(noslip_iterations),
-        "tolerance": tolerance,
-        "iterations": int(iterations),
+        "cone": choice("cone", cone, CONES),
+        "solver": choice("solver", solver, SOLVERS),
+        "integrator": choice("integrator", integrator, INTEGRATORS),
+        "impratio": check_positive("impratio", impratio),
+        "noslip_iterations": integer("noslip_iterations", noslip_iterations, 0, 10_000),
+        "tolerance": check_positive("tolerance", tolerance),
+        "iterations": integer("iterations", iterations, 1, 10_000),
     }
 
 
@@ -221,8 +134,9 @@ def mjcf(
     """The MJCF (MuJoCo XML) model of ``top`` on a plane with Coulomb friction ``mu`` (Section 2's
     sphere, CM alpha R below the centre O along 3-hat, a = R (alpha 3-hat - z-hat)).
 
-    ``solref`` defaults to (2 timestep, 1) and ``solreffriction`` (the friction rows' own reference
-    dynamics) to ``solref``; the other settings are described in the module docstring. Raises ``ValueError`` for a bad top, mu or setting."""
+    ``solref`` defaults to (max(1e-4 s, 2 timestep), 1) and ``solreffriction`` (the friction rows' own reference
+    dynamics) to ``solref``; the other settings are described in the module docstring. Raises
+    :class:`~tippetop.validate.ArgumentError` for a bad top, mu or setting."""
     check_top(top)
     mu = check_mu(mu)
     return _write_mjcf(top, mu, _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio,
@@ -247,8 +161,8 @@ def _write_mjcf(top: TippeTop, mu: float, s: dict) -> str:
     <geom name="table" type="plane" size="0 0 1" contype="0" conaffinity="0"/>
     <body name="top">
       <freejoint name="free"/>
-      <inertial pos="0 0 0" mass="{top.m!r}" diaginertia="{top.I1!r} {top.I1!r} {top.I3!r}"/>
-      <geom name="sphere" type="sphere" size="{R!r}" pos="0 0 {a * R!r}" contype="0" conaffinity="0"/>
+      <inertial pos="0 0 {-a * R!r}" mass="{top.m!r}" diaginertia="{top.I1!r} {top.I1!r} {top.I3!r}"/>
+      <geom name="sphere" type="sphere" size="{R!r}" pos="0 0 0" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
   <contact>
@@ -269,8 +183,9 @@ def initial_state(
     nu_y0: float = 0.0,
 ) -> tuple[FloatArray, FloatArray]:
     """MuJoCo's free-joint ``(qpos, qvel)`` of the library's initial state (see the module docstring):
-    phi = psi = 0, A on the plane, body angular velocity (-phi_dot sin theta, theta_dot, omega3) and
-    CM velocity v_A - omega x a with v_A = (nu_x, nu_y, 0)."""
+    phi = psi = 0, A on the plane (O at height R), body angular velocity
+    (-phi_dot sin theta, theta_dot, omega3) and velocity of O v_A + omega x R z-hat with
+    v_A = (nu_x, nu_y, 0)."""
     check_top(top)
     start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)  # the simulators' one set of checks
     theta0, w3, thd, phd, nx, ny = (start.theta0, start.omega3_0, start.theta_dot0, start.phi_dot0, start.nu_x0,
@@ -278,10 +193,9 @@ def initial_state(
     s, c = math.sin(theta0), math.cos(theta0)
     rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])  # Ry(theta): columns 1-hat, 2-hat, 3-hat
     w_body = np.array([-phd * s, thd, w3])
-    a = top.R * (top.alpha * rot[:, 2] - _ZHAT)
-    v_cm = np.array([nx, ny, 0.0]) - np.cross(rot @ w_body, a)
-    qpos = np.array([0.0, 0.0, -a[2], math.cos(theta0 / 2), 0.0, math.sin(theta0 / 2), 0.0])
-    qvel = np.concatenate([v_cm, w_body])
+    v_centre = np.array([nx, ny, 0.0]) + np.cross(rot @ w_body, top.R * _ZHAT)  # v_O = v_A + omega x (O - A)
+    qpos = np.array([0.0, 0.0, top.R, math.cos(theta0 / 2), 0.0, math.sin(theta0 / 2), 0.0])
+    qvel = np.concatenate([v_centre, w_body])
     return qpos, qvel
 
 
@@ -313,19 +227,23 @@ def paper_state(top: TippeTop, qpos: FloatArray, qvel: FloatArray) -> dict[str, 
         raise ArgumentError("qvel", f"free-joint velocities of shape ({qpos.shape[0]}, 6)", qvel)
     M = _quat_to_mat(qpos[:, 3:7])
     e3 = M[:, :, 2]
-    theta = np.arccos(np.clip(e3[:, 2], -1.0, 1.0))
+    sin_theta = np.hypot(e3[:, 0], e3[:, 1])  # accurate near the poles, unlike arccos(e3_z)
+    if np.any(sin_theta == 0.0):
+        k = int(np.argmax(sin_theta == 0.0))
+        raise ArgumentError("qpos", "orientations off the poles theta = 0, pi (there phi and phi_dot are undefined)",
+                            qpos[k], hint=f"row {k} has the symmetry axis exactly vertical")
+    theta = np.arctan2(sin_theta, e3[:, 2])
     phi = np.unwrap(np.arctan2(e3[:, 1], e3[:, 0]))
     w_body = qvel[:, 3:6]
     w = np.einsum("nij,nj->ni", M, w_body)
     L = np.einsum("nij,nj->ni", M, w_body * np.array([top.I1, top.I1, top.I3]))
     a = top.R * (top.alpha * e3 - _ZHAT)
-    vA = qvel[:, 0:3] + np.cross(w, a)
+    vA = qvel[:, 0:3] - np.cross(w, top.R * _ZHAT)  # the body frame sits at O: v_A = v_O + omega x (A - O)
     cp, sp = np.cos(phi), np.sin(phi)
     xhat = np.stack([cp, sp, np.zeros_like(cp)], axis=1)
     yhat = np.stack([-sp, cp, np.zeros_like(cp)], axis=1)
     one = np.cos(theta)[:, None] * xhat - np.sin(theta)[:, None] * _ZHAT
-    with np.errstate(divide="ignore", invalid="ignore"):
-        phi_dot = -np.einsum("ni,ni->n", w, one) / np.sin(theta)
+    phi_dot = -np.einsum("ni,ni->n", w, one) / sin_theta
     return {
         "theta": theta,
         "phi": phi,
@@ -428,26 +346,35 @@ def simulate_mujoco(
     (a whole multiple of ``timestep``; ``t_end`` too) and at ``t_end``: the same times as
     :func:`~tippetop.dynamics.simulate`. ``inversion_time`` is located at one-step resolution by
     replaying, from MuJoCo's saved state, the sampling interval in which theta passes pi/2.
-    Raises ``ValueError`` for bad input and :class:`~tippetop.dynamics.SimulationError` if MuJoCo
-    meets a bad acceleration or state (it would otherwise reset the run silently). Unlike
+    Raises :class:`~tippetop.validate.ArgumentError` for bad input (before any work: t_end is
+    bounded by the step budget :data:`MAX_STEPS`, each start rate by :data:`MAX_TURN_PER_STEP` / timestep)
+    and :class:`~tippetop.dynamics.SimulationError` if MuJoCo meets a bad acceleration or state (it
+    would otherwise reset the run silently) or theta lands exactly on a pole. Unlike
     ``simulate``, a run goes on through a lift-off: the normal force is then 0."""
-    mujoco = _import_mujoco()
     check_top(top)
     mu = check_mu(mu)
     settings = _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
                                  tolerance, iterations, solreffriction)
-    xml = _write_mjcf(top, mu, settings)
-    qpos0, qvel0 = initial_state(top, theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
-    run = RunSettings(t_end, dt_out)  # the simulators' bounds on t_end and the number of samples
+    timestep = settings["timestep"]
+    # the simulators' bounds on t_end and the samples, and the step budget, before any work
+    real("t_end", t_end, 0.0, min(T_END_MAX, MAX_STEPS * timestep), lo_open=True,
+         hint=f"the step budget is tippetop.engine.MAX_STEPS = {MAX_STEPS} steps of timestep={timestep!r} s")
+    run = RunSettings(t_end, dt_out)
     t_end, dt_out = run.t_end, run.dt_out
     per = round(dt_out / timestep)
     if per < 1 or abs(per * timestep - dt_out) > 1e-9 * dt_out:
-        raise ValueError(
-            f"dt_out must be a whole multiple of timestep = {timestep!r} s; got dt_out={dt_out!r}"
-        )
+        raise ArgumentError("dt_out", f"a whole multiple of timestep = {timestep!r} s", dt_out)
     n_steps = round(t_end / timestep)
     if abs(n_steps * timestep - t_end) > 1e-9 * t_end or n_steps < 1:
-        raise ValueError(f"t_end must be a whole multiple of timestep = {timestep!r} s; got t_end={t_end!r}")
+        raise ArgumentError("t_end", f"a whole multiple of timestep = {timestep!r} s", t_end)
+    start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
+    turn = MAX_TURN_PER_STEP / timestep
+    for name in ("omega3_0", "theta_dot0", "phi_dot0"):
+        real(name, getattr(start, name), -turn, turn,
+             hint=f"at most {MAX_TURN_PER_STEP} rad per MuJoCo step of timestep={timestep!r} s; lower the timestep")
+    mujoco = _import_mujoco()
+    xml = _write_mjcf(top, mu, settings)
+    qpos0, qvel0 = initial_state(top, **start.kwargs())
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
     data.qpos[:] = qpos0
@@ -480,7 +407,12 @@ def simulate_mujoco(
     t = output_times(t_end, dt_out)  # the library's grid: k dt_out (= MuJoCo's k per timestep up to rounding)
     if t.size != len(marks):  # pragma: no cover - guarded by the whole-multiple checks above
         raise RuntimeError(f"output grid mismatch: {t.size} times, {len(marks)} samples")
-    st = paper_state(top, qpos, qvel)
+    if not (np.all(np.isfinite(qpos)) and np.all(np.isfinite(qvel))):  # pragma: no cover - _check_warnings stops first
+        raise SimulationError("MuJoCo's state became non-finite", float(t[np.argmax(~np.isfinite(qpos).all(1))]))
+    try:
+        st = paper_state(top, qpos, qvel)
+    except ArgumentError as exc:  # theta reached 0 or pi exactly: the paper's phi_dot is undefined there
+        raise SimulationError(f"theta reached 0 or pi, where the Euler angles are singular ({exc})", t_end) from None
     info = {
         "engine": f"MuJoCo {mujoco.__version__}",
         "settings": settings,

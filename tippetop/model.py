@@ -101,6 +101,13 @@ class TippeTop:
         I = 0.4 * m * R * R
         return cls(m=m, R=R, alpha=0.2, I1=I, I3=I)
 
+    @classmethod
+    def leine_glocker(cls) -> TippeTop:
+        """The tippe top of Leine & Glocker (2003, Eur. J. Mech. A/Solids 22): m = 0.006 kg, R = 0.015 m,
+        alpha = 0.2 (CM 3 mm from the centre), I1 = 8e-7 kg m^2, I3 = 7e-7 kg m^2 (gamma = 8/7, not
+        rational; 1 - alpha < gamma < 1 + alpha, so it can invert)."""
+        return cls(m=0.006, R=0.015, alpha=0.2, I1=8e-7, I3=7e-7)
+
     # ------------------------------------------------------------ derived values
     @property
     def gamma(self) -> float:
