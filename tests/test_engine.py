@@ -239,8 +239,9 @@ def test_leine_glocker_top_agrees_with_the_librarys_coulomb_law(leine_glocker_ru
     """MuJoCo at timestep 2.5e-5 s against simulate(friction="coulomb") from the same start: within
     3e-2 rad over 5 s and 5e-3 rad once the top rolls (measured 2.2e-2 and 2.9e-3). What is left,
     2.0e-2 at timestep 1.25e-5 s, sits in the gliding phase: MuJoCo's convex soft contact lifts a
-    sliding sphere (it touches the plane at a tenth of the samples before 1 s), which the rigid law
-    does not; it shrinks as the contact softens (benchmarks/converge_engine.py)."""
+    sliding sphere (it touches the plane at only 1-3 % of the 10 ms samples before 1 s, up to 2e-5 m
+    above it at tau = 1e-4 s), which the rigid law does not; it shrinks as the contact softens
+    (benchmarks/converge_engine.py)."""
     ref = tippetop.simulate(LG, 0.3, **LG_START.kwargs(), t_end=5.0, dt_out=1e-2, friction="coulomb")
     run = leine_glocker_runs[2.5e-5]
     np.testing.assert_array_equal(run.t, ref.t)
