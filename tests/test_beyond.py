@@ -11,6 +11,7 @@ import pytest
 import tippetop as tt
 from tippetop.plotting import beyond as bp
 from tippetop.plotting import data_summary
+from tippetop.validate import ArgumentError
 from tippetop.widgets.beyond import RANGES, FrictionLawExplorer
 
 EX1 = tt.TippeTop.example1()
@@ -159,3 +160,56 @@ def test_sampled_phases_follow_the_state_and_agree_with_the_located_switches():
     sampled, recorded = bp.sampled_phases(late.traj), late.phases
     assert [m for *_, m in sampled[:2]] == [m for *_, m in recorded[:2]] == ["rolling", "gliding"]
     assert abs(sampled[0][1] - recorded[0][1]) <= late.traj.t[1] - late.traj.t[0]
+
+
+# ------------------------------------------------- passing pi/2 and rolling short of inversion
+LG = tt.TippeTop.leine_glocker()
+LG_START = tt.Start.spun_in_place(LG, 0.1, 180.0 * math.cos(0.1), 0.0, 180.0)
+
+
+@pytest.fixture(scope="module")
+def lg_coulomb() -> bp.LawRun:
+    return bp.start_run(LG, "coulomb", 0.3, LG_START, t_end=3.0, dt_out=0.01)
+
+
+def test_published_top_passes_half_and_rolls_at_an_intermediate_angle(lg_coulomb):
+    """Leine and Glocker's top spun in place at 180 rad/s, Coulomb mu = 0.3: theta passes pi/2 (located on
+    the dense output: theta there is pi/2 to 1e-9), the top then rolls to the end, and the band of the
+    rolling theta is that of its located extrema, which the samples lie inside and nearly fill."""
+    r = lg_coulomb
+    assert r.outcome == "rolls past pi/2"
+    assert 0.7 < r.t_half < r.t_roll < 1.2
+    assert abs(r.traj.at(r.t_half)[0] - math.pi / 2) < 1e-9
+    assert r.phases[-1][2] == "rolling" and r.glide_after_roll() == 0.0
+    lo, hi = r.roll_band
+    last = r.traj.t >= r.phases[-1][0]
+    samples = r.traj.theta[last]
+    assert math.pi / 2 < lo <= samples.min() and samples.max() <= hi < math.pi - bp.MARGIN
+    assert samples.min() - lo < 1e-3 and hi - samples.max() < 1e-3
+
+
+def test_the_category_needs_the_rolling_end_and_the_pass():
+    """A run that rolls below pi/2 (Fig. 3's rolling start, mu = 0.3) and one that inverts are not in it."""
+    assert bp.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=2.0).outcome == "not inverted"
+    r = bp.start_run(LG, "viscous", 0.3, LG_START, t_end=3.0)
+    assert r.outcome == "not inverted" and math.isnan(r.roll_band[0])  # gliding throughout: no rolling band
+
+
+def test_start_run_refuses_a_start_that_is_not_a_start():
+    with pytest.raises(ArgumentError, match="^start "):
+        bp.start_run(LG, "coulomb", 0.3, (0.1, 180.0))
+
+
+def test_chapter_figures_have_no_text_below_9_points():
+    """At 8 in and 100 dpi, 9 pt is 12.5 px; on a 1280 px page the figure is shown at least 600 px wide,
+    so no text is below 9 px."""
+    from matplotlib.text import Text
+
+    scans = bp.load_or_compute_scans()
+    run = bp.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=1.0)
+    vis = bp.law_run(EX1, "viscous", 0.3, 155.0, "rolling", t_end=1.0)
+    for fig in (bp.figure_coulomb_map(scans.values()), bp.figure_three_models([("t", vis.traj, run.traj, None)])):
+        fig.canvas.draw()
+        sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_text()]
+        assert sizes and min(sizes) >= 9
+        assert fig.get_size_inches()[0] == pytest.approx(8.0)

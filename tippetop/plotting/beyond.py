@@ -22,14 +22,15 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 
 from ..atlas import _t_upp_along
-from ..dynamics import SimulationError, Trajectory, check_mu, nu_at_rest, simulate
+from ..dynamics import SimulationError, Start, Trajectory, check_mu, nu_at_rest, simulate
 from ..model import TippeTop, check_positive
 from ..motion import FRICTION_LAWS
 from ..oscillation import inversion_times, theta_dot_sign_changes
+from ..validate import ArgumentError
 
 __all__ = ["MARGIN", "OUTCOMES", "SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "draw_phases", "figure_coulomb_map",
            "figure_three_models", "law_run", "law_scan", "load_or_compute_scans", "sampled_phases", "scan_code_version",
-           "start_velocity"]
+           "start_run", "start_velocity"]
 
 #: the two starts: Fig. 3's (v_A = 0, "rolling") and a top spun in place ("in place", the centre of mass at rest)
 STARTS = ("rolling", "in place")
@@ -38,10 +39,12 @@ MARGIN = 0.1
 #: a run stops a little past pi - MARGIN (stop_theta), so that the crossing itself is located on the dense output
 _STOP_PAST = 1e-6
 #: outcome codes of :class:`LawScan`
-INVERTED, NOT_INVERTED, LOST_CONTACT, STICK_SLIP = 0, 1, 2, 3
+INVERTED, NOT_INVERTED, LOST_CONTACT, STICK_SLIP, ROLLS_PAST_HALF = 0, 1, 2, 3, 4
 #: the outcomes of a run, in the order of their codes ("stick-slip": it kept sticking and slipping
-#: beyond the run's budget of switches, MAX_SWITCHES, and was stopped there, not inverted)
-OUTCOMES = ("inverted", "not inverted", "lost contact", "stick-slip")
+#: beyond the run's budget of switches, MAX_SWITCHES, and was stopped there, not inverted; "rolls past
+#: pi/2": theta rose through pi/2, located on the dense output, and the top then rolls to the end with
+#: every located minimum of theta above pi/2, never reaching pi - MARGIN)
+OUTCOMES = ("inverted", "not inverted", "lost contact", "stick-slip", "rolls past pi/2")
 #: the switch budget of a scan run (10**4 switches of a 200 s run cost about 40 s)
 MAX_SWITCHES = 2_000
 _PHASE_COLOURS = {"gliding": "#fde2c8", "rolling": "#cfe3f5"}
@@ -72,7 +75,9 @@ class LawRun:
     """One run and what it did: ``outcome`` (one of :data:`OUTCOMES`), ``t_inverted`` (theta first
     >= pi - MARGIN, located on the dense output; NaN if not), ``t_end`` (where the run ended),
     ``t_roll`` (end of the first gliding phase, when the top starts to roll; NaN if it never rolls)
-    and the run ``traj`` (up to a loss of contact)."""
+    and the run ``traj`` (up to a loss of contact). ``t_half`` is the first time theta rises
+    through pi/2 and ``roll_band`` the (lowest, highest) located extrema of theta over the last
+    rolling phase (NaN where there is none), both from the dense output."""
 
     friction: str
     mu: float
@@ -83,6 +88,8 @@ class LawRun:
     t_end: float
     t_roll: float
     traj: Trajectory | None
+    t_half: float = math.nan
+    roll_band: tuple[float, float] = (math.nan, math.nan)
 
     @property
     def phases(self) -> tuple[tuple[float, float, str], ...]:
@@ -135,13 +142,32 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     ``start`` velocity (:func:`start_velocity`) until theta rises through pi - MARGIN (the event
     ``stop_theta``, set 1e-6 rad past it so that :func:`tippetop.inversion_times` locates the
     crossing on the dense output) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact",
-    more than MAX_SWITCHES stick-slip switches with "stick-slip"."""
+    more than MAX_SWITCHES stick-slip switches with "stick-slip" (:func:`start_run` for any start)."""
     friction = _check_law(friction)
     mu = check_mu(mu)
     omega3_0 = check_positive("omega3_0", omega3_0)
     nx, ny = start_velocity(top, theta0, omega3_0, start)
+    return start_run(top, friction, mu, Start(theta0, omega3_0, 0.0, 0.0, nx, ny), t_end=t_end, dt_out=dt_out,
+                     rtol=rtol, atol=atol, label=start)
+
+
+def _roll_band(tr: Trajectory, a: float, b: float) -> tuple[float, float]:
+    """(lowest, highest) of theta over [a, b]: its located extrema and the ends, from the dense output."""
+    _, lo = tr.extrema("min", (a, b))
+    _, hi = tr.extrema("max", (a, b))
+    ends = tr.at(np.array([a, b]))[0]
+    return float(np.min(np.concatenate([lo, ends]))), float(np.max(np.concatenate([hi, ends])))
+
+
+def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: float = 12.0, dt_out: float = 0.01,
+              rtol: float = 1e-8, atol: float = 1e-10, label: str = "given") -> LawRun:
+    """:func:`law_run` from any :class:`~tippetop.dynamics.Start` (``label`` names it in the result)."""
+    friction = _check_law(friction)
+    mu = check_mu(mu)
+    if not isinstance(start, Start):
+        raise ArgumentError("start", "a tippetop.dynamics.Start", start)
     try:
-        tr = simulate(top, mu, theta0, omega3_0, t_end, 0.0, 0.0, nx, ny, friction=friction,
+        tr = simulate(top, mu, **start.kwargs(), t_end=t_end, friction=friction,
                       stop_theta=math.pi - MARGIN + _STOP_PAST, dt_out=dt_out, rtol=rtol, atol=atol,
                       max_switches=MAX_SWITCHES)
         outcome = "inverted" if "stopped" in tr.info else "not inverted"
@@ -153,7 +179,16 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     t_inv = inversion_times(tr, MARGIN).t_inverted if outcome == "inverted" else math.nan
     phases = tr.info.get("phases", ()) if tr is not None else ()
     t_roll = next((a for a, _b, m in phases if m == "rolling"), math.nan)
-    return LawRun(friction, mu, omega3_0, start, outcome, t_inv, t_stop, float(t_roll), tr)
+    t_half, band = math.nan, (math.nan, math.nan)
+    if tr is not None and tr.dense is not None:
+        up = tr.locate("theta", math.pi / 2, 1)
+        t_half = float(tr.t[0]) if tr.theta[0] >= math.pi / 2 else (float(up[0]) if up.size else math.nan)
+        last = phases[-1] if phases else None
+        if last is not None and last[2] == "rolling" and last[1] > last[0]:
+            band = _roll_band(tr, last[0], last[1])
+            if outcome == "not inverted" and not math.isnan(t_half) and band[0] > math.pi / 2:
+                outcome = "rolls past pi/2"
+    return LawRun(friction, mu, start.omega3_0, label, outcome, t_inv, t_stop, float(t_roll), tr, t_half, band)
 
 
 @dataclass(frozen=True)
@@ -164,7 +199,8 @@ class LawScan:
     ``T_inv`` (t_inverted - t_min), ``n_osc`` (sign changes of theta_dot in [t_min, t_inverted])
     and ``T_upp`` (largest T_upp(D(t)) of Proposition 4 over that window, NaN where undefined);
     ``glide_after_roll`` and ``consistent`` (1.0 or 0.0) as :meth:`LawRun.glide_after_roll` and
-    :meth:`LawRun.phases_consistent`."""
+    :meth:`LawRun.phases_consistent`; ``t_half``, ``roll_lo`` and ``roll_hi`` as :attr:`LawRun.t_half`
+    and :attr:`LawRun.roll_band`."""
 
     friction: str
     start: str
@@ -181,6 +217,9 @@ class LawScan:
     T_upp: np.ndarray
     glide_after_roll: np.ndarray
     consistent: np.ndarray
+    t_half: np.ndarray
+    roll_lo: np.ndarray
+    roll_hi: np.ndarray
 
     def count(self, outcome: str) -> int:
         """How many runs had ``outcome``."""
@@ -197,7 +236,7 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
     shape = (mus.size, omegas.size)
     outcome = np.zeros(shape, dtype=int)
     f = {k: np.full(shape, np.nan) for k in ("t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc",
-                                           "T_upp", "glide_after_roll", "consistent")}
+                                           "T_upp", "glide_after_roll", "consistent", "t_half", "roll_lo", "roll_hi")}
     for i, mu in enumerate(mus):
         for j, w in enumerate(omegas):
             r = law_run(top, friction, float(mu), float(w), start, t_end=t_max, theta0=theta0, dt_out=dt_out)
@@ -206,6 +245,7 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
             f["rolling_time"][i, j] = r.rolling_time()
             f["glide_after_roll"][i, j] = r.glide_after_roll()
             f["consistent"][i, j] = float(r.phases_consistent())
+            f["t_half"][i, j], (f["roll_lo"][i, j], f["roll_hi"][i, j]) = r.t_half, r.roll_band
             if r.outcome == "inverted":
                 it = inversion_times(r.traj, MARGIN)
                 f["T_inv"][i, j] = it.duration
@@ -225,7 +265,7 @@ SCAN_PATH = Path(__file__).resolve().parents[2] / "book" / "_data" / "beyond_sca
 _CODE_FILES = ("model.py", "motion.py", "integrator.py", "integrals.py", "dynamics.py", "potential.py", "period.py",
                "oscillation.py", "atlas.py", "plotting/beyond.py")
 _ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc", "T_upp",
-           "glide_after_roll", "consistent")
+           "glide_after_roll", "consistent", "t_half", "roll_lo", "roll_hi")
 
 
 def scan_code_version() -> str:
@@ -301,8 +341,8 @@ def figure_coulomb_map(scans) -> Figure:
     scans = list(scans)
     fig = Figure(figsize=(8.0, 3.6 * len(scans)), layout="constrained")
     axes = fig.subplots(len(scans), 1, squeeze=False)[:, 0]
-    cmap = ListedColormap(["#74c476", "#d9d9d9", "#fb6a4a", "#9e9ac8"])
-    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5, 3.5], cmap.N)
+    cmap = ListedColormap(["#74c476", "#d9d9d9", "#fb6a4a", "#9e9ac8", "#9ecae1"])
+    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5, 3.5, 4.5], cmap.N)
     for ax, s in zip(axes, scans):
         ny, nx = s.outcome.shape
         ax.pcolormesh(np.arange(nx + 1) - 0.5, np.arange(ny + 1) - 0.5, s.outcome, cmap=cmap, norm=norm,
@@ -310,11 +350,13 @@ def figure_coulomb_map(scans) -> Figure:
         for i in range(ny):
             for j in range(nx):
                 if s.outcome[i, j] == INVERTED:
-                    ax.text(j, i, f"{s.t_inverted[i, j]:.0f}", ha="center", va="center", fontsize=8)
+                    ax.text(j, i, f"{s.t_inverted[i, j]:.0f}", ha="center", va="center", fontsize=9)
                 elif s.outcome[i, j] == NOT_INVERTED and s.glide_after_roll[i, j] == 0.0:
-                    ax.text(j, i, "R", ha="center", va="center", fontsize=8, color="#2b5d8a")
-        ax.set_xticks(range(nx), [f"{w:.0f}" for w in s.omega3_0], fontsize=9)
-        ax.set_yticks(range(ny), [f"{m:.3g}" for m in s.mu], fontsize=9)
+                    ax.text(j, i, "R", ha="center", va="center", fontsize=9, color="#2b5d8a")
+                elif s.outcome[i, j] == ROLLS_PAST_HALF:  # the lowest angle it rolls at, in rad
+                    ax.text(j, i, f"{s.roll_lo[i, j]:.1f}", ha="center", va="center", fontsize=9, color="#08306b")
+        ax.set_xticks(range(nx), [f"{w:.0f}" for w in s.omega3_0], fontsize=10)
+        ax.set_yticks(range(ny), [f"{m:.3g}" for m in s.mu], fontsize=10)
         ax.set_xlabel("ω3(0) (rad/s)")
         ax.set_ylabel("μ")
         ax.set_title(f"{s.friction}, {s.start} start, t ≤ {s.t_max:g} s", loc="left")
