@@ -73,8 +73,11 @@ def test_one_start_for_every_simulator(ex1):
     start = tt.Start.spun_in_place(ex1, 0.1, 155.0)
     from tippetop.engine import initial_state
 
-    _, qvel = initial_state(ex1, **start.kwargs())
-    assert np.max(np.abs(qvel[:2])) < 1e-15  # spun in place: no horizontal velocity of the centre of mass
+    _, qvel = initial_state(ex1, **start.kwargs())  # qvel[:3] is the velocity of the ball's centre O
+    c, s = math.cos(0.1), math.sin(0.1)
+    e3, omega = np.array([s, 0.0, c]), np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]) @ qvel[3:]
+    v_cm = qvel[:3] - np.cross(omega, ex1.alpha * ex1.R * e3)  # CM = O - alpha R 3-hat
+    assert np.max(np.abs(v_cm[:2])) < 1e-15  # spun in place: no horizontal velocity of the centre of mass
     a = tt.simulate(ex1, 0.3, **start.kwargs(), t_end=0.05)
     np.testing.assert_array_equal(a.state[:, 0], start.state())
     b = tt.simulate_vector(ex1, 0.3, **start.kwargs(), t_end=0.05)
