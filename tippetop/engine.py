@@ -33,7 +33,7 @@ from .dynamics import T_END_MAX, RunSettings, SimulationError, Start, check_mu, 
 from .model import TippeTop, check_positive, check_top
 from .validate import ArgumentError, choice, integer, real, reals
 
-__all__ = ["CONVERGED", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
+__all__ = ["CONVERGED", "MAX_STEPS", "MAX_TURN_PER_STEP", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
 FloatArray = NDArray[np.float64]
 
