@@ -1,6 +1,7 @@
 """tippetop.engine, the tippe top in MuJoCo (issue 17): the MJCF against the compiled MjModel, the
 initial state against the library's integrals, agreement with the paper's equations at mu = 0,
-Jellett's integral under Coulomb friction, the inversion time's resolution, and bad input.
+Jellett's integral under Coulomb friction, convergence on a published top (Leine and Glocker's) and
+its agreement with the library's Coulomb law, the inversion time's resolution, and bad input.
 
 Every number MuJoCo contributes here is read from MuJoCo's own data (MjModel, MjData and its
 functions), not from the conversion code under test."""
@@ -120,12 +121,12 @@ def frictionless():
 
 
 def test_frictionless_theta_agrees_with_the_papers_equations(frictionless):
-    """mu = 0, Fig. 3's start (quadplot): MuJoCo against simulate's (ddth3)-(nu_y3), 2 s, 2e-4 rad.
-    The measured difference (1.4e-7 rad at the default timestep 5e-5 s) shrinks as tau^2 with the
-    contact time constant tau = solref[0] (benchmarks/converge_engine.py)."""
+    """mu = 0, Fig. 3's start (quadplot): MuJoCo against simulate's (ddth3)-(nu_y3), 2 s, 1e-7 rad
+    (measured 2.1e-9 at the default timestep 5e-5 s, 9.5e-10 at half of it; with the body frame at
+    the centre of mass it was 1.4e-7; benchmarks/converge_engine.py)."""
     ref = tippetop.simulate(EX1, 0.0, 0.1, 155.0, 2.0)
     np.testing.assert_array_equal(frictionless.t, ref.t)
-    assert np.max(np.abs(frictionless.theta - ref.theta)) < 2e-4
+    assert np.max(np.abs(frictionless.theta - ref.theta)) < 1e-7
     assert np.max(np.abs(frictionless.omega3 - ref.omega3)) < 1e-9 * 155.0  # mu = 0: omega3 is constant
     # the soft contact carries the paper's normal force (equ_for_g_n) once the first-step transient is over
     late = frictionless.t >= 0.01
@@ -143,25 +144,24 @@ def test_jellett_is_conserved_under_coulomb_friction(coulomb_fig3):
     lam = coulomb_fig3.jellett
     assert lam[0] == pytest.approx(float(jellett(EX1, 0.1, 0.0, 155.0)), rel=1e-12)
     assert np.max(np.abs(lam / lam[0] - 1)) < 1e-6
-    # friction dissipates; MuJoCo's energy (kinetic + gravity) leaves out what the soft contact stores,
-    # so between samples it may rise, by at most 6e-8 E(0) in this run (g_n x penetration ~ 3e-9 J)
+    # the top rolls the whole run, so no energy is lost (measured 3.5e-9 relative; MuJoCo's energy leaves
+    # out what the soft contact stores); a slipping contact lost 4.9e-3 in 2.5 s (the Leine-Glocker top)
     E = coulomb_fig3.energy
-    assert E[-1] < E[0]
-    assert np.max(np.diff(E)) < 1e-7 * E[0]
+    assert np.max(np.abs(E / E[0] - 1)) < 1e-7
 
 
 def test_coulomb_from_a_rolling_start_keeps_rolling():
     """mu = 0.3 from Fig. 3's start (v_A = 0): the friction that rolling needs stays far below
     mu g_n, so MuJoCo's top rolls, and theta follows the library's purely rolling top
-    (simulate_rolling, vector form) within 1e-3 rad over 2 s (measured 4.7e-4 at timestep 5e-5 s,
-    1.5e-3 at 1e-4 s: the soft contact's creep, see the module docstring)."""
+    (simulate_rolling, vector form) within 1e-6 rad over 2 s (measured 6.8e-8 over 12 s at timesteps
+    5e-5 and 2.5e-5 s; with the body frame at the centre of mass the contact crept and it was 4.7e-4)."""
     run = simulate_mujoco(EX1, 0.3, 0.1, 155.0, 2.0)
     roll = tippetop.simulate_rolling(EX1, 0.1, 155.0, 2.0)
-    assert np.max(np.abs(run.theta - roll.theta)) < 1e-3
+    assert np.max(np.abs(run.theta - roll.theta)) < 1e-6
     touching = run.normal_force > 0  # 0 where the sphere is momentarily <= 1e-11 m above the plane
     assert np.mean(touching) > 0.99
     assert np.max(run.friction_force[touching] / run.normal_force[touching]) < 0.3 / 5
-    assert np.max(run.gliding_speed) < 1e-3
+    assert np.max(run.gliding_speed) < 1e-7  # measured 4.6e-9 m/s
 
 
 def test_jellett_is_conserved_while_the_top_glides():
