@@ -213,6 +213,40 @@ def test_loss_of_contact_is_recorded_in_a_scan():
     assert rows[0].lam_ratio == pytest.approx(rows[1].lam_ratio)
 
 
+def test_loss_of_contact_time_and_theta_agree_with_the_vector_form():
+    """The scan's (t, theta) at a loss of contact are one located state: both agree with SciPy's event
+    location on the independent vector form (no Euler angles), far closer than the last 2 ms output
+    sample's theta, which the scan once paired with the located time."""
+    from scipy.integrate import solve_ivp
+
+    from tippetop import vector_model as vm
+
+    mu = 0.5
+    row = tt.inversion_scan(EX1, mu, 155.0)[0]
+    assert row.times is None and row.outcome == "loss of contact"
+
+    def f(_t, y):
+        return vm.vector_rhs(EX1, mu, y)[0]
+
+    def gn(_t, y):
+        return vm.vector_rhs(EX1, mu, y)[1]
+
+    gn.terminal, gn.direction = True, -1
+    y0 = vm.vector_state_from_euler(EX1, 0.1, 0.0, 0.0, 0.0, 155.0, 0.0, 0.0)
+    sol = solve_ivp(f, (0.0, 10.0), y0, method="DOP853", rtol=1e-10, atol=1e-12, events=(gn,))
+    t_ref, e3 = float(sol.t_events[0][0]), sol.y_events[0][0][:3]
+    theta_ref = math.atan2(math.hypot(e3[0], e3[1]), e3[2])
+    assert row.lost_contact_at == pytest.approx(t_ref, abs=1e-7)
+    assert row.theta_at_loss == pytest.approx(theta_ref, abs=1e-6)
+    # the pairing this replaces: theta of the last output sample before the loss is off by more than 1e-3 rad
+    try:
+        tt.simulate(EX1, mu, 0.1, 155.0, 10.0, rtol=1e-8, atol=1e-10, dt_out=2e-3, dense=False)
+    except tt.SimulationError as exc:
+        assert abs(float(exc.trajectory.theta[-1]) - theta_ref) > 1e-3
+    else:
+        pytest.fail("the mu = 0.5 run should lose contact")
+
+
 def test_omega3_for_lambda_round_trip():
     w = tt.omega3_for_lambda(EX1, LAM, 0.1)
     assert float(tt.jellett(EX1, 0.1, 0.0, w)) == pytest.approx(LAM, rel=1e-14)

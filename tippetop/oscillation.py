@@ -527,7 +527,7 @@ def simulate_until_inverted(
     if theta0 >= level:
         t_cross = 0.0
     else:
-        first = simulate(top, mu, theta0, omega3_0, t_max, stop_theta=level, dense=False, **kw)
+        first = simulate(top, mu, theta0, omega3_0, t_max, stop_theta=level, **kw)  # dense: a stop is located
         if "stopped" not in first.info:
             raise NotInverted(
                 f"the run does not invert by t_max={t_max!r} s: theta reaches at most {float(first.theta.max())!r} "
@@ -570,6 +570,18 @@ class InversionRow:
     outcome: str = "inverted"
 
 
+def _theta_at_stop(exc: SimulationError) -> float:
+    """theta at the time ``exc.t`` where a run stopped (a loss of contact, the event located on the
+    dense output), read from the same dense output; nan if the run kept no trajectory (it stopped at
+    t = 0) and the last sample's theta if it kept no dense output reaching ``exc.t``."""
+    tr = exc.trajectory
+    if tr is None:
+        return float("nan")
+    if tr.dense is not None and tr.t[0] <= exc.t <= tr.dense.t_end:
+        return float(tr.at(exc.t)[0])
+    return float(tr.theta[-1])
+
+
 def inversion_scan(
     top: TippeTop,
     mus: ArrayLike,
@@ -584,9 +596,9 @@ def inversion_scan(
 ) -> list[InversionRow]:
     """Inversion times for each pair (mu, omega3_0) of the broadcast arrays ``mus``, ``omega3_0s``
     (runs by :func:`simulate_until_inverted`). A run whose normal force reaches 0 before it inverts
-    is recorded with the time and theta of the loss of contact instead of times (``outcome`` the
-    stop reason); a run that has not inverted by ``t_max`` is recorded with ``outcome`` "not inverted
-    by t_max", and the scan goes on. At most ``MAX_RUNS`` = 10**4 runs; the arguments are checked
+    is recorded with the time and theta of the loss of contact instead of times (both located on the
+    run's dense output; ``outcome`` the stop reason); a run that has not inverted by ``t_max`` is
+    recorded with ``outcome`` "not inverted by t_max", and the scan goes on. At most ``MAX_RUNS`` = 10**4 runs; the arguments are checked
     before the first run. omega3_0 of either sign (see :func:`inversion_times`)."""
     check_top(top)
     mus_a = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
@@ -611,7 +623,7 @@ def inversion_scan(
             tr = simulate_until_inverted(top, float(mu), theta0, float(w), margin=margin, t_max=t_max,
                                          rtol=rtol, atol=atol, dt_out=dt_out)
         except SimulationError as exc:
-            th = float(exc.trajectory.theta[-1]) if exc.trajectory is not None else float("nan")
+            th = _theta_at_stop(exc)
             reason = getattr(exc.reason, "value", exc.reason)
             rows.append(InversionRow(float(mu), float(w), ratio, None, exc.t, th, outcome=str(reason)))
             continue
