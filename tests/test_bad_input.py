@@ -98,7 +98,8 @@ NAN_OK = {"run_point", "sweep", "compute_atlas", "load_or_compute", "run_periods
 INF_OK = {"delta_plus_sharp", "delta_by_bisection", "delta_minus_sharp"}
 #: the slow callables get fewer examples (each runs a simulation or a sweep)
 SLOW = {"simulate_mujoco", "simulate_reference", "run_point", "sweep", "compute_atlas", "load_or_compute", "inversion_scan", "simulate_until_inverted",
-        "prop4_extrema", "OscillationExplorer", "GlidingExplorer", "figure3_runs", "run_periods", "printed_rates",
+        "prop4_extrema", "OscillationExplorer", "GlidingExplorer", "figure3_runs", "run_periods", "smooth_plane_offset",
+        "printed_rates",
         "rate_check", "convexity_sweep", "figure_sharpness", "figure_windows", "figure_run"}
 
 OBJECTS = {"ax", "top", "traj", "band", "spec", "path", "seed", "tops", "rates", "a_run", "edges", "t_span"}

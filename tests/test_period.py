@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 import tippetop as tt
 from tippetop import TippeTop
+from tippetop.validate import ArgumentError
 
 TOP = TippeTop.example1()
 LAM = 2 * TOP.lambda_thres
@@ -336,3 +337,24 @@ def test_run_periods_located_maxima_agree_with_a_scipy_run_with_events():
     tm = tm[tm > 0]  # SciPy reports theta_dot(0) = 0 of the start at rest; the library does not count it
     assert tm.size == rp.measured.size + 1
     assert np.max(np.abs(np.diff(tm) - rp.measured)) < 1e-8
+
+
+def test_smooth_plane_offset_splits_the_gap_into_friction_and_drift():
+    """Restarted from a state of a gliding run, the top without friction nutates with T_s of that state, the
+    restart at the run's own mu repeats the run's nutation, and the offset grows with mu; the integrals' drift
+    within the nutation moves T_s far less than friction does."""
+    run = tt.simulate(TOP, 0.3, 0.1, 155.0, 0.6)
+    rp = tt.run_periods(run, swing=False)
+    off = tt.smooth_plane_offset(run, 0.4, [0.0, 0.15, 0.3])
+    i = int(np.argmin(np.abs(rp.t_start - off.t)))
+    assert rp.t_start[i] == pytest.approx(off.t, abs=1e-12) and off.t >= 0.4
+    assert abs(off.offset[0]) < 1e-8
+    assert off.offset[2] == pytest.approx(rp.smooth_ratio[i] - 1, abs=1e-7)
+    assert 0 < off.offset[1] < off.offset[2]
+    assert 0 < off.spread < 0.05 * off.offset[2]
+    with pytest.raises(ArgumentError, match="traj must be a run of tippetop.simulate with dense output"):
+        tt.smooth_plane_offset(tt.simulate(TOP, 0.3, 0.1, 155.0, 0.2, dense=False), 0.05, 0.3)
+    with pytest.raises(ArgumentError, match="t must be"):
+        tt.smooth_plane_offset(run, 0.59, 0.3)
+    with pytest.raises(ArgumentError, match="mus must be"):
+        tt.smooth_plane_offset(run, 0.4, -0.1)

@@ -7,6 +7,8 @@
 * :func:`nutation_period`: the period T of (Integral_for_period), by quadrature or in closed form
   through the roots z1, z2, z3 of (z2z3_equ) (period_integral);
 * :func:`T_max` and :func:`T_upp`: the bounds of Propositions 3 (T_epsilon) and 4 (T_upp);
+* :func:`run_periods` and :func:`smooth_plane_offset`: the nutation periods along a simulated run
+  against the rolling (frozen) and the smooth-plane top, and what sets the gap to the latter;
 
 z = cos(theta). Everything broadcasts over NumPy arrays (D, E~, z1, w, epsilon).
 """
@@ -21,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.special import elliprf, elliprj
 
+from .dynamics import check_mu, simulate
 from .integrals import boundary_values, modified_energy, routh
 from .model import TippeTop, check_top
 from .potential import (
@@ -44,6 +47,7 @@ __all__ = [
     "T_UPP_CONSTANT",
     "Extremum",
     "RunPeriods",
+    "SmoothPlaneOffset",
     "T_max",
     "T_max_factor",
     "T_upp",
@@ -59,6 +63,7 @@ __all__ = [
     "prop4_extrema",
     "run_periods",
     "smooth_plane_integrals",
+    "smooth_plane_offset",
     "smooth_plane_period",
     "smooth_plane_roots",
     "theta_maxima",
@@ -711,6 +716,18 @@ def _smooth_or_nan(top: TippeTop, E: FloatArray, Lz: FloatArray, L3: FloatArray)
         return out
 
 
+def _gauss_nodes(a: FloatArray, b: FloatArray, nodes: int) -> tuple[FloatArray, FloatArray]:
+    """Gauss-Legendre nodes (one row per interval [a, b]) and the weights of the mean over an interval."""
+    x, wq = np.polynomial.legendre.leggauss(int(nodes))
+    return 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * x, 0.5 * wq
+
+
+def _states_at(traj, tq: FloatArray) -> tuple[FloatArray, ...]:
+    """(theta, theta_dot, phi_dot, omega3) of a run at the times ``tq``, from its dense output."""
+    Y = traj.at(tq.ravel())
+    return tuple(Y[k].reshape(tq.shape) for k in (0, 2, 3, 4))
+
+
 def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     """Measured, frozen (rolling) and smooth-plane nutation periods along a run (a
     :class:`tippetop.Trajectory`, or any trajectory with ``t``, ``theta``, ``theta_dot``, ``phi_dot``,
@@ -733,12 +750,10 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     if tm.size < 2:
         raise ValueError(f"run_periods needs at least two maxima of theta; found {tm.size}")
     a, b = tm[:-1], tm[1:]
-    x, wq = np.polynomial.legendre.leggauss(int(nodes))
-    tq = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * x
+    tq, wq = _gauss_nodes(a, b, nodes)
     top = traj.top
     if located:
-        Y = traj.at(tq.ravel())
-        th, thd, phd, w3 = (Y[k].reshape(tq.shape) for k in (0, 2, 3, 4))
+        th, thd, phd, w3 = _states_at(traj, tq)
         D = routh(top, th, w3)
         Et = modified_energy(top, th, thd, phd, w3)
         Es, Lz, L3 = smooth_plane_integrals(top, th, thd, phd, w3)
@@ -753,7 +768,7 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
             *smooth_plane_integrals(top, th_s, thd_s, phd_s, w3_s)))
 
     def mean(v):
-        return 0.5 * (v @ wq)
+        return v @ wq
 
     lam = float(np.mean(traj.jellett))
     Dm, Em = mean(D), mean(Et)
@@ -765,3 +780,61 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
     return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dp, lp),
                       smooth=_smooth_or_nan(top, mean(Es), mean(Lz), mean(L3)), D=Dm, E_tilde=Em, lam=lam,
                       located=located, E_tilde_swing=swing_v)
+
+
+@dataclass(frozen=True)
+class SmoothPlaneOffset:
+    """What sets the gap between a gliding run's nutation period and the smooth-plane period T_s
+    (:func:`smooth_plane_offset`): restarts of the run from its state at the maximum of theta at
+    time ``t`` with the friction coefficients ``mu``, each with the offset measured / T_s - 1 of its
+    first nutation (``offset``), and ``spread``, the relative range (max - min)/mean of T_s over the
+    run's nutation from ``t`` (T_s of the integrals at each quadrature node)."""
+
+    t: float
+    mu: FloatArray
+    offset: FloatArray
+    spread: float
+
+
+def smooth_plane_offset(traj, t: float, mus: ArrayLike, *, nodes: int = 16) -> SmoothPlaneOffset:
+    """Split the offset measured / T_s - 1 of a gliding run's nutation into its possible causes.
+
+    ``traj`` is a run of :func:`tippetop.simulate` with dense output; the nutation is the one from the
+    first located maximum of theta at or after ``t`` to the next. From the state there the run is
+    restarted with each friction coefficient of ``mus`` (in [0, 1e6]; the run's friction law) until
+    three of its nutations have passed, and ``offset`` is measured / T_s - 1 of each restart's first
+    nutation (its length from the start, a maximum, to the next located maximum; T_s of the nutation's
+    mean E_s, L_z, L_3 as in :func:`run_periods`). At mu = 0 that is the smooth-plane top, whose
+    period is T_s; how the offset grows with mu is what the friction term contributes within one
+    nutation. ``spread`` bounds the other cause, the slow change of E_s, L_z, L_3 that T_s freezes at
+    their means: T_s over the ``nodes`` Gauss-Legendre nodes of the run's nutation ranges over
+    ``spread`` times its mean."""
+    nodes = integer("nodes", nodes, 2, 200)
+    if getattr(traj, "dense", None) is None or not hasattr(traj, "extrema"):
+        raise ArgumentError("traj", "a run of tippetop.simulate with dense output", traj)
+    tm = traj.extrema("max")[0]
+    t = real("t", t, float(traj.t[0]), float(tm[-2]) if tm.size >= 2 else float(traj.t[0]),
+             hint="the nutation from t needs two located maxima of theta at or after t")
+    mu_a = np.atleast_1d(reals("mus", mus, 0.0, 1e6, max_size=100))
+    k = int(np.searchsorted(tm, t))
+    a, b = tm[k], tm[k + 1]
+    top = traj.top
+    law = getattr(traj, "friction", "viscous")
+    tq, _ = _gauss_nodes(np.array([a]), np.array([b]), nodes)
+    T_nodes = smooth_plane_period(top, *smooth_plane_integrals(top, *_states_at(traj, tq)))
+    spread = float(np.ptp(T_nodes) / np.mean(T_nodes))
+    th, _phi, thd, phd, w3, nx, ny = (float(v) for v in traj.at(a))
+    offsets = []
+    for mu in mu_a:
+        r = simulate(top, check_mu(float(mu)), th, w3, 3 * (b - a), thd, phd, nx, ny, friction=law,
+                     rtol=traj.info.get("rtol", 1e-10), atol=traj.info.get("atol", 1e-12))
+        m = r.extrema("max")[0]
+        m = m[m > 0.5 * (b - a)]  # the start is a maximum itself; the next one ends the nutation
+        if m.size == 0:
+            raise ValueError(f"mus: the restart with mu={float(mu)!r} has no maximum of theta within three nutations "
+                             f"of the run ({3 * (b - a)!r} s): it does not nutate there")
+        end = float(m[0])
+        q, wq = _gauss_nodes(np.array([0.0]), np.array([end]), nodes)
+        Es, Lz, L3 = (v @ wq for v in smooth_plane_integrals(top, *_states_at(r, q)))
+        offsets.append(end / float(smooth_plane_period(top, Es, Lz, L3)[0]) - 1.0)
+    return SmoothPlaneOffset(float(a), mu_a, np.array(offsets), spread)
