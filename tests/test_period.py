@@ -358,3 +358,24 @@ def test_smooth_plane_offset_splits_the_gap_into_friction_and_drift():
         tt.smooth_plane_offset(run, 0.59, 0.3)
     with pytest.raises(ArgumentError, match="mus must be"):
         tt.smooth_plane_offset(run, 0.4, -0.1)
+
+
+def test_settled_offset_of_an_exponential_approach():
+    """Offsets 0.008 (1 - exp(-t/0.15)) reach 90 % of their late median (0.008 to 1e-3 relative) first after
+    t = 0.15 ln 10 (to the nutation spacing)."""
+    t0 = np.arange(0.0, 3.0, 0.01)
+    t1 = t0 + 0.01
+    mid = 0.5 * (t0 + t1)
+    smooth = np.full(mid.shape, 0.037)
+    off = 0.008 * (1 - np.exp(-mid / 0.15))
+    nan = np.full(mid.shape, np.nan)
+    rp = tt.RunPeriods(t0, t1, smooth * (1 + off), nan, smooth, nan, nan, 1.0, True)
+    t_s, steady = rp.settled_offset(2.5)
+    assert t_s == pytest.approx(0.15 * math.log(10), abs=0.01) and t_s >= 0.15 * math.log(10) * (1 - 1e-3)
+    assert steady.size == np.count_nonzero((mid >= t_s) & (mid < 2.5)) and steady.min() >= 0.9 * 0.008 * (1 - 1e-3)
+    with pytest.raises(ValueError, match="no nutation"):
+        rp.settled_offset(1.005)  # midpoints 0.995 and 1.005: none in [1, 1.005)
+    with pytest.raises(ArgumentError, match="after must be"):
+        rp.settled_offset(0.5)
+    with pytest.raises(ArgumentError, match="level must be"):
+        rp.settled_offset(2.5, level=0.0)

@@ -676,6 +676,23 @@ class RunPeriods:
         """measured / smooth for each nutation: 1 where the run nutates as the top on a smooth plane."""
         return self.measured / self.smooth
 
+    def settled_offset(self, t_end: float, *, level: float = 0.9, after: float = 1.0) -> tuple[float, FloatArray]:
+        """(t_s, offsets): where the offset ``smooth_ratio - 1`` has settled before ``t_end``, and its values from
+        there. t_s is the first nutation midpoint at which the offset reaches ``level`` (in (0, 1]) times its
+        median over the nutations with midpoints in [``after``, ``t_end``); ``offsets`` are those of the
+        nutations with midpoints in [t_s, t_end). Raises ``ValueError`` if no nutation lies in [after, t_end)."""
+        level = real("level", level, 0.0, 1.0, lo_open=True)
+        t_end = real("t_end", t_end, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+        after = real("after", after, -MAX_MAGNITUDE, t_end, hi_open=True)
+        sel = self.t < t_end
+        off, t = self.smooth_ratio[sel] - 1.0, self.t[sel]
+        late = off[t >= after]
+        if late.size == 0 or not np.all(np.isfinite(late)):
+            raise ValueError(f"settled_offset: no nutation with a smooth-plane period has its midpoint in [after, t_end) = "
+                             f"[{after!r}, {t_end!r})")
+        k = int(np.argmax(off >= level * float(np.median(late))))
+        return float(t[k]), off[k:]
+
 
 def theta_maxima(t: ArrayLike, theta_dot: ArrayLike) -> FloatArray:
     """Times of the maxima of theta from samples: theta_dot changes sign from + to -, linearly
