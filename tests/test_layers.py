@@ -14,7 +14,7 @@ PKG = Path(__file__).resolve().parent.parent / "tippetop"
 
 # the layer of each module or subpackage, lowest first; a module may import its own layer or lower
 LAYERS = {
-    "validate": 0, "model": 0, "checks": 0, "ledger": 0, "symbolic": 0, "motion": 0,
+    "validate": 0, "notebook": 0, "model": 0, "checks": 0, "ledger": 0, "symbolic": 0, "motion": 0,
     "integrator": 1,
     "integrals": 1,
     "dynamics": 2,

@@ -23,11 +23,12 @@ PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["
 DISTRIBUTION = {
     "numpy": "numpy", "scipy": "scipy", "sympy": "sympy", "numba": "numba", "matplotlib": "matplotlib",
     "ipywidgets": "ipywidgets", "PIL": "pillow", "joblib": "joblib", "tqdm": "tqdm", "mujoco": "mujoco",
-    "yaml": "pyyaml", "IPython": "ipython",
+    "yaml": "pyyaml", "IPython": "ipython", "myst_nb": "myst-nb",
 }
 
 #: the extra of each unit (top-level module or subpackage) that needs more than ``dependencies``
-EXTRA_OF = {"engine": "engine", "atlas": "atlas", "plotting": "plotting", "widgets": "widgets", "ledger": "book"}
+EXTRA_OF = {"engine": "engine", "atlas": "atlas", "plotting": "plotting", "widgets": "widgets", "ledger": "book",
+            "notebook": "book"}
 
 
 def _name(requirement: str) -> tuple[str, set[str]]:
