@@ -6,12 +6,19 @@ directory holding a copy of ``book/model.md``, opens that file as a notebook thr
 cells, then presses the right-arrow key on the theta slider's handle and asserts that the
 explorer's image (an ipywidgets.Image showing a PNG) got a new ``src``, that the slider moved, and
 that the console shows no error. Headless Debian chromium, driven by Playwright, as in test_site.py.
+
+And what a reader gets with no extra step: README command 1 installs JupyterLab's settings override
+(``.ci/jupyterlab-overrides.json`` as ``overrides.json`` in the environment's
+``share/jupyter/lab/settings``), so a double-click on ``book/period.md`` in the file browser opens it as a
+notebook (jupytext), and once its cells have run, the numbers the prose takes from them
+(``{glue:text}``, which JupyterLab shows raw) are printed under the cells that compute them.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import shutil
 import subprocess
@@ -26,6 +33,11 @@ from playwright.sync_api import sync_playwright
 from site_helpers import REPO, chromium, free_port, watch
 
 CHAPTER = REPO / "book" / "model.md"
+DOUBLE_CLICKED = REPO / "book" / "period.md"
+OVERRIDES = REPO / ".ci" / "jupyterlab-overrides.json"
+# where JupyterLab reads its settings overrides: the environment's, as README command 1 installs them
+# (TIPPETOP_LAB_APP_SETTINGS: another directory holding an overrides.json, to try a change before installing it)
+APP_SETTINGS = Path(os.environ.get("TIPPETOP_LAB_APP_SETTINGS", Path(sys.prefix) / "share" / "jupyter" / "lab" / "settings"))
 SLIDER = "θ (rad)"  # the description of TopExplorer's theta slider
 FACTORY = "Jupytext Notebook"  # jupytext's "Open With" entry for text notebooks in JupyterLab 4
 
@@ -35,7 +47,8 @@ def lab(tmp_path_factory):
     """A running JupyterLab serving a temporary copy of the chapter; yields (base URL, token)."""
     root = tmp_path_factory.mktemp("lab")
     (root / "book").mkdir()
-    shutil.copy2(CHAPTER, root / "book" / CHAPTER.name)
+    for chapter in (CHAPTER, DOUBLE_CLICKED):
+        shutil.copy2(chapter, root / "book" / chapter.name)
     settings = root / ".settings"  # a clean user-settings dir: no news pop-up, nothing from ~/.jupyter
     (settings / "@jupyterlab" / "apputils-extension").mkdir(parents=True)
     (settings / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings").write_text(
@@ -50,7 +63,7 @@ def lab(tmp_path_factory):
          f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}", "--allow-root",
          "--LabApp.extension_manager=readonly",  # no PyPI queries from the extension manager
          "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
-         "--LabApp.expose_app_in_browser=True"],
+         "--LabApp.expose_app_in_browser=True", f"--LabApp.app_settings_dir={APP_SETTINGS}"],
         cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}/"
     try:
@@ -140,3 +153,83 @@ def test_slider_moves_the_model_figure(lab):
         problems = [m for m in log.problems() if "request leaving" in m or "uncaught" in m or "console error" in m]
         assert not problems, "\n".join(problems)
         context.close()
+
+
+def test_command_1_installs_the_default_viewer():
+    installed = APP_SETTINGS / "overrides.json"
+    assert installed.is_file(), f"no {installed}: README command 1 (bash .ci/build) installs {OVERRIDES.name} there"
+    viewers = json.loads(installed.read_text())["@jupyterlab/docmanager-extension:plugin"]["defaultViewers"]
+    assert viewers == json.loads(OVERRIDES.read_text())["@jupyterlab/docmanager-extension:plugin"]["defaultViewers"]
+    assert viewers["markdown"] == FACTORY
+
+
+def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
+    base, token = lab
+    with sync_playwright() as p, chromium(p) as browser:
+        context = browser.new_context(viewport={"width": 1400, "height": 1000})
+        page = context.new_page()
+        page.set_default_timeout(60_000)
+        log = watch(page)
+        page.goto(f"{base}lab?token={token}&reset")
+        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.restored")
+        page.evaluate("() => window.jupyterapp.restored.then(() => true)")
+        # What a reader does: double-click the folder book, then the chapter.
+        page.locator(".jp-DirListing-item[data-file-type='directory']", has_text="book").first.dblclick()
+        item = page.locator(".jp-DirListing-item", has=page.locator(f".jp-DirListing-itemText:text-is('{DOUBLE_CLICKED.name}')"))
+        item.first.dblclick()
+        panel = page.locator(".jp-NotebookPanel").first
+        panel.wait_for(state="visible")
+        assert page.locator(".jp-FileEditor").count() == 0, "the chapter opened in the text editor"
+        assert page.locator(".jp-NotebookPanel .jp-Cell").count() > 5, f"{DOUBLE_CLICKED.name} is not a notebook"
+        page.wait_for_function("() => window.jupyterapp.shell.currentWidget.sessionContext.session"
+                               " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
+        page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+        page.wait_for_function("""() => {
+            const nb = window.jupyterapp.shell.currentWidget;
+            const ctx = nb.sessionContext;
+            if (!ctx.session || !ctx.session.kernel || ctx.session.kernel.status !== 'idle') return false;
+            const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
+            return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
+        }""", timeout=600_000, polling=500)
+        errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
+        assert errors.count() == 0, "a cell raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
+        # The prose says {glue:text}`eps_max:.4f` (shown raw); the cell that computes it prints the value.
+        outputs = "\n".join(page.locator(".jp-OutputArea-output").all_inner_texts())
+        glued = re.findall(r"\{glue:text\}`([A-Za-z0-9_]+)", DOUBLE_CLICKED.read_text(encoding="utf-8"))
+        assert len(glued) > 10
+        shown = {m.group(1): m.group(2) for m in re.finditer(r"^([A-Za-z0-9_]+) = (\S.*)$", outputs, re.MULTILINE)}
+        missing = sorted(set(glued) - set(shown))
+        assert not missing, f"glued numbers of the prose not shown in the notebook: {missing}"
+        float(shown["eps_max"])  # a number, not a placeholder
+        problems = [m for m in log.problems() if "request leaving" in m or "uncaught" in m]
+        assert not problems, "\n".join(problems)
+        context.close()
+
+
+WARM = """
+import time
+import tippetop as tt
+from tippetop.motion import FRICTION_LAWS
+start = time.process_time()
+for law in FRICTION_LAWS:
+    tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.05, friction=law).locate("theta_dot")
+print(time.process_time() - start)
+"""
+
+
+def test_the_numba_cache_is_warm_after_command_1():
+    """A chapter's first figure comes in seconds: README command 1 compiled every friction law's integrator
+    into the on-disk numba cache, so a fresh process's first runs load it (about 40 s CPU to compile).
+    The child may use 30 s of CPU in all (imports included; the kernel kills it past that), its runs 5 s."""
+    import resource
+
+    def limit_cpu() -> None:
+        resource.setrlimit(resource.RLIMIT_CPU, (30, 31))
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    done = subprocess.run([sys.executable, "-c", WARM], capture_output=True, text=True, env=env, cwd=REPO,
+                          preexec_fn=limit_cpu, check=False)
+    assert done.returncode == 0, (f"a fresh process's first runs did not finish within 30 s of CPU (exit code "
+                                  f"{done.returncode}): is the numba cache warm? Run README command 1.\n{done.stderr[-2000:]}")
+    cpu = float(done.stdout.split()[-1])
+    assert cpu < 5, f"a fresh process's first run of each friction law took {cpu:.1f} s of CPU: the numba cache is cold"
