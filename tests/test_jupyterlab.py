@@ -88,16 +88,35 @@ def lab(tmp_path_factory):
         log.close()
 
 
+
+def _open_lab(browser, base: str, token: str):
+    """A new page on JupyterLab with every plugin activated; returns (context, page, its PageLog)."""
+    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    page = context.new_page()
+    page.set_default_timeout(60_000)
+    log = watch(page)
+    page.goto(f"{base}lab?token={token}&reset")
+    page.wait_for_function("() => window.jupyterapp && window.jupyterapp.restored")
+    page.evaluate("() => window.jupyterapp.restored.then(() => true)")  # all plugins activated
+    return context, page, log
+
+
+def _run_all(page, timeout: int) -> None:
+    """Run all cells of the current notebook and wait until each code cell has run and the kernel is idle."""
+    page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    page.wait_for_function("""() => {
+        const nb = window.jupyterapp.shell.currentWidget;
+        const ctx = nb.sessionContext;
+        if (!ctx.session || !ctx.session.kernel || ctx.session.kernel.status !== 'idle') return false;
+        const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
+        return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
+    }""", timeout=timeout, polling=250)
+
+
 def test_slider_moves_the_model_figure(lab):
     base, token = lab
     with sync_playwright() as p, chromium(p) as browser:
-        context = browser.new_context(viewport={"width": 1400, "height": 1000})
-        page = context.new_page()
-        page.set_default_timeout(60_000)
-        log = watch(page)
-        page.goto(f"{base}lab?token={token}&reset")
-        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.restored")
-        page.evaluate("() => window.jupyterapp.restored.then(() => true)")  # all plugins activated
+        context, page, log = _open_lab(browser, base, token)
         # What a reader does: right-click book/model.md, Open With -> Jupytext Notebook.
         factories = page.evaluate(f"() => [...window.jupyterapp.docRegistry.preferredWidgetFactories("
                                   f"'book/{CHAPTER.name}')].map(f => f.name)")
@@ -114,15 +133,7 @@ def test_slider_moves_the_model_figure(lab):
                                " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
         assert page.locator(".jp-NotebookPanel .jp-Cell").count() > 5, "model.md did not open as a notebook"
 
-        page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        # Wait until every code cell has run (an execution count on each, the kernel idle).
-        page.wait_for_function("""() => {
-            const nb = window.jupyterapp.shell.currentWidget;
-            const ctx = nb.sessionContext;
-            if (!ctx.session || !ctx.session.kernel || ctx.session.kernel.status !== 'idle') return false;
-            const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
-            return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
-        }""", timeout=90_000, polling=250)
+        _run_all(page, timeout=90_000)
         errors = page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']"
                               ", .jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
         assert errors.count() == 0, "a cell of model.md raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
@@ -166,13 +177,7 @@ def test_command_1_installs_the_default_viewer():
 def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
     base, token = lab
     with sync_playwright() as p, chromium(p) as browser:
-        context = browser.new_context(viewport={"width": 1400, "height": 1000})
-        page = context.new_page()
-        page.set_default_timeout(60_000)
-        log = watch(page)
-        page.goto(f"{base}lab?token={token}&reset")
-        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.restored")
-        page.evaluate("() => window.jupyterapp.restored.then(() => true)")
+        context, page, log = _open_lab(browser, base, token)
         # What a reader does: double-click the folder book, then the chapter.
         page.locator(".jp-DirListing-item[data-file-type='directory']", has_text="book").first.dblclick()
         item = page.locator(".jp-DirListing-item", has=page.locator(f".jp-DirListing-itemText:text-is('{DOUBLE_CLICKED.name}')"))
@@ -183,14 +188,7 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
         assert page.locator(".jp-NotebookPanel .jp-Cell").count() > 5, f"{DOUBLE_CLICKED.name} is not a notebook"
         page.wait_for_function("() => window.jupyterapp.shell.currentWidget.sessionContext.session"
                                " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
-        page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        page.wait_for_function("""() => {
-            const nb = window.jupyterapp.shell.currentWidget;
-            const ctx = nb.sessionContext;
-            if (!ctx.session || !ctx.session.kernel || ctx.session.kernel.status !== 'idle') return false;
-            const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
-            return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
-        }""", timeout=600_000, polling=500)
+        _run_all(page, timeout=600_000)
         errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
         assert errors.count() == 0, "a cell raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
         # The prose says {glue:text}`eps_max:.4f` (shown raw); the cell that computes it prints the value.
