@@ -7,11 +7,11 @@ cells, then presses the right-arrow key on the theta slider's handle and asserts
 explorer's image (an ipywidgets.Image showing a PNG) got a new ``src``, that the slider moved, and
 that the console shows no error. Headless Debian chromium, driven by Playwright, as in test_site.py.
 
-And what a reader gets with no extra step: README command 1 installs JupyterLab's settings override
-(``.ci/jupyterlab-overrides.json`` as ``overrides.json`` in the environment's
-``share/jupyter/lab/settings``), so a double-click on ``book/period.md`` in the file browser opens it as a
-notebook (jupytext), and once its cells have run, the numbers the prose takes from them
-(``{glue:text}``, which JupyterLab shows raw) are printed under the cells that compute them.
+And what a reader gets with no extra step: README command 1 installs the small JupyterLab extension
+``.ci/jupyterlab-chapters`` into the environment, so a double-click on ``book/period.md`` in the file
+browser opens it as a notebook (jupytext) while ``README.md`` keeps the text editor, and once the
+chapter's cells have run, the numbers its prose takes from them (``{glue:text}``, which JupyterLab shows
+raw) are printed under the cells that compute them. And the numba cache is warm after command 1.
 """
 
 from __future__ import annotations
@@ -34,10 +34,9 @@ from site_helpers import REPO, chromium, free_port, watch
 
 CHAPTER = REPO / "book" / "model.md"
 DOUBLE_CLICKED = REPO / "book" / "period.md"
-OVERRIDES = REPO / ".ci" / "jupyterlab-overrides.json"
-# where JupyterLab reads its settings overrides: the environment's, as README command 1 installs them
-# (TIPPETOP_LAB_APP_SETTINGS: another directory holding an overrides.json, to try a change before installing it)
-APP_SETTINGS = Path(os.environ.get("TIPPETOP_LAB_APP_SETTINGS", Path(sys.prefix) / "share" / "jupyter" / "lab" / "settings"))
+TEXT = REPO / "README.md"  # other Markdown: a double-click opens it in the editor, as JupyterLab always did
+EXTENSION = REPO / ".ci" / "jupyterlab-chapters"  # README command 1 installs it into the environment:
+INSTALLED = Path(sys.prefix) / "share" / "jupyter" / "labextensions" / "tippetop-chapters"
 SLIDER = "θ (rad)"  # the description of TopExplorer's theta slider
 FACTORY = "Jupytext Notebook"  # jupytext's "Open With" entry for text notebooks in JupyterLab 4
 
@@ -49,6 +48,7 @@ def lab(tmp_path_factory):
     (root / "book").mkdir()
     for chapter in (CHAPTER, DOUBLE_CLICKED):
         shutil.copy2(chapter, root / "book" / chapter.name)
+    shutil.copy2(TEXT, root / TEXT.name)
     settings = root / ".settings"  # a clean user-settings dir: no news pop-up, nothing from ~/.jupyter
     (settings / "@jupyterlab" / "apputils-extension").mkdir(parents=True)
     (settings / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings").write_text(
@@ -63,7 +63,7 @@ def lab(tmp_path_factory):
          f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}", "--allow-root",
          "--LabApp.extension_manager=readonly",  # no PyPI queries from the extension manager
          "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
-         "--LabApp.expose_app_in_browser=True", f"--LabApp.app_settings_dir={APP_SETTINGS}"],
+         "--LabApp.expose_app_in_browser=True"],
         cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}/"
     try:
@@ -166,12 +166,12 @@ def test_slider_moves_the_model_figure(lab):
         context.close()
 
 
-def test_command_1_installs_the_default_viewer():
-    installed = APP_SETTINGS / "overrides.json"
-    assert installed.is_file(), f"no {installed}: README command 1 (bash .ci/build) installs {OVERRIDES.name} there"
-    viewers = json.loads(installed.read_text())["@jupyterlab/docmanager-extension:plugin"]["defaultViewers"]
-    assert viewers == json.loads(OVERRIDES.read_text())["@jupyterlab/docmanager-extension:plugin"]["defaultViewers"]
-    assert viewers["markdown"] == FACTORY
+def test_command_1_installs_the_chapter_extension():
+    files = sorted(p.relative_to(EXTENSION) for p in EXTENSION.rglob("*") if p.is_file())
+    assert files, EXTENSION
+    for rel in files:
+        assert (INSTALLED / rel).is_file(), f"no {INSTALLED / rel}: README command 1 (bash .ci/build) installs {EXTENSION}"
+        assert (INSTALLED / rel).read_bytes() == (EXTENSION / rel).read_bytes(), f"{INSTALLED / rel} is out of date"
 
 
 def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
@@ -179,15 +179,24 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
     with sync_playwright() as p, chromium(p) as browser:
         context, page, log = _open_lab(browser, base, token)
         # What a reader does: double-click the folder book, then the chapter.
-        page.locator(".jp-DirListing-item[data-file-type='directory']", has_text="book").first.dblclick()
-        item = page.locator(".jp-DirListing-item", has=page.locator(f".jp-DirListing-itemText:text-is('{DOUBLE_CLICKED.name}')"))
-        item.first.dblclick()
+        listing = page.locator(".jp-DirListing-content")
+        listing.get_by_text("book", exact=True).dblclick()
+        try:
+            listing.get_by_text(DOUBLE_CLICKED.name, exact=True).dblclick()
+        except Exception as exc:  # say what the file browser showed
+            raise AssertionError(f"no {DOUBLE_CLICKED.name} in the file browser: "
+                                 f"{listing.locator('.jp-DirListing-itemText').all_inner_texts()}") from exc
         panel = page.locator(".jp-NotebookPanel").first
         panel.wait_for(state="visible")
         assert page.locator(".jp-FileEditor").count() == 0, "the chapter opened in the text editor"
-        assert page.locator(".jp-NotebookPanel .jp-Cell").count() > 5, f"{DOUBLE_CLICKED.name} is not a notebook"
+        factory = page.evaluate(f"() => window.jupyterapp.docRegistry.defaultWidgetFactory('{DOUBLE_CLICKED.name}').name")
+        assert factory == FACTORY, factory
+        # Other Markdown stays text: the default viewer of README.md is not jupytext's.
+        other = page.evaluate(f"() => window.jupyterapp.docRegistry.defaultWidgetFactory('{TEXT.name}').name")
+        assert other != FACTORY, f"{TEXT.name} would open as a notebook"
         page.wait_for_function("() => window.jupyterapp.shell.currentWidget.sessionContext.session"
                                " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
+        page.wait_for_function("() => document.querySelectorAll('.jp-NotebookPanel .jp-Cell').length > 5")
         _run_all(page, timeout=600_000)
         errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
         assert errors.count() == 0, "a cell raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
