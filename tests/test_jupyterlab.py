@@ -201,7 +201,8 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
         errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
         assert errors.count() == 0, "a cell raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
         # The prose says {glue:text}`eps_max:.4f` (shown raw); the cell that computes it prints the value.
-        outputs = "\n".join(page.locator(".jp-OutputArea-output").all_inner_texts())
+        # textContent, not innerText: JupyterLab skips rendering the cells far from the view (content-visibility)
+        outputs = "\n".join(page.locator(".jp-OutputArea-output").all_text_contents())
         glued = re.findall(r"\{glue:text\}`([A-Za-z0-9_]+)", DOUBLE_CLICKED.read_text(encoding="utf-8"))
         assert len(glued) > 10
         shown = {m.group(1): m.group(2) for m in re.finditer(r"^([A-Za-z0-9_]+) = (\S.*)$", outputs, re.MULTILINE)}
