@@ -37,15 +37,16 @@ FOOTER = ('<div style="width: 100%; font-size: 8px; font-family: DejaVu Sans, sa
           ' text-align: center;">Dynamics of an Inverting Tippe Top, re-derived &#8212; page '
           '<span class="pageNumber"></span> of <span class="totalPages"></span></div>')
 # What the printed page leaves out: the theme's navigation (sidebars, header, footer, prev/next links),
-# the "run this chapter" notes (their links point into the site), code cells' fold buttons, and the
-# play/step buttons of an animation (the printed page shows its first frame).
+# the "run this chapter" notes (their links point into the site), the folded code cells ("Show code cell
+# source": a printed page cannot unfold them; their outputs stay), and the play/step buttons of an
+# animation (the printed page shows its first frame).
 # Display equations may not be cut at the right margin: a wide one is scaled down instead (below).
 PRINT_CSS = """
 @page { size: A4; margin: 16mm 14mm 18mm 14mm; }
 .bd-header, .bd-sidebar-primary, .bd-sidebar-secondary, .bd-footer, .bd-footer-article,
 .bd-footer-content, .prev-next-area, .header-article, .tippetop-run-note, .skip-link,
 .bd-header-announcement, #pst-back-to-top, .search-button-field, .sidebar-toggle, .toggle-hidden,
-.cell_input.toggle-hidden, details.hide summary ~ *, .anim-controls, .anim-slider, .anim-state
+.cell_input.toggle-hidden, details.hide.above-input, .anim-controls, .anim-slider, .anim-state
 { display: none !important; }
 .bd-main .bd-content .bd-article-container { max-width: 100% !important; }
 .bd-page-width { max-width: 100% !important; }

@@ -241,3 +241,19 @@ def test_the_numba_cache_is_warm_after_command_1():
                                   f"{done.returncode}): is the numba cache warm? Run README command 1.\n{done.stderr[-2000:]}")
     cpu = float(done.stdout.split()[-1])
     assert cpu < 5, f"a fresh process's first run of each friction law took {cpu:.1f} s of CPU: the numba cache is cold"
+
+
+# What running a chapter writes: its checks for the ledger, JupyterLab's checkpoints, MuJoCo's log, numba's cache,
+# the build. None of it may show in a reader's `git status`.
+WRITTEN = ["book/_checks/period.jsonl", "book/.ipynb_checkpoints/period-checkpoint.md", "MUJOCO_LOG.TXT",
+           "book/MUJOCO_LOG.TXT", "tippetop/__pycache__/integrator._step-1.py311.nbi", "_build/html/index.html",
+           "book/period.ipynb"]
+
+
+def test_what_a_run_writes_is_git_ignored():
+    if shutil.which("git") is None or not (REPO / ".git").exists():
+        pytest.skip("not a git checkout")
+    done = subprocess.run(["git", "check-ignore", "--no-index", *WRITTEN], cwd=REPO, capture_output=True, text=True,
+                          check=False)
+    ignored = set(done.stdout.split())
+    assert ignored == set(WRITTEN), f"not git-ignored: {sorted(set(WRITTEN) - ignored)}"
