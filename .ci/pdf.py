@@ -41,6 +41,7 @@ FOOTER = ('<div style="width: 100%; font-size: 8px; font-family: DejaVu Sans, sa
 # source": a printed page cannot unfold them; their outputs stay), and the play/step buttons of an
 # animation (the printed page shows its first frame).
 # Display equations may not be cut at the right margin: a wide one is scaled down instead (below).
+PRINT_WIDTH_PX = round((210 - 14 - 14) / 25.4 * 96)  # A4's width less @page's side margins, in CSS px
 PRINT_CSS = """
 @page { size: A4; margin: 16mm 14mm 18mm 14mm; }
 .bd-header, .bd-sidebar-primary, .bd-sidebar-secondary, .bd-footer, .bd-footer-article,
@@ -55,6 +56,9 @@ body { background: white !important; }
 figure, img, .MathJax, mjx-container[display="true"], table, .cell_output img { break-inside: avoid; }
 h1, h2, h3 { break-after: avoid; }
 mjx-container[display="true"] { overflow: visible !important; }
+.pst-scrollable-table-container, div.highlight, .cell_output .output { overflow: visible !important; }
+table { max-width: none !important; }
+th, td { overflow-wrap: normal !important; word-break: normal !important; hyphens: manual !important; }  /* "paper", not "pape/r" */
 """
 
 
@@ -78,7 +82,9 @@ def print_pdf(out: Path = PDF) -> Path:
     with serve(SINGLE) as base, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_ARGS, headless=True)
         try:
-            context = browser.new_context(viewport={"width": 1000, "height": 1400}, color_scheme="light")
+            # The window is as wide as the printed column (A4 less the margins, 182 mm = 688 CSS px), so that
+            # what is measured below is the layout that is printed.
+            context = browser.new_context(viewport={"width": PRINT_WIDTH_PX, "height": 1000}, color_scheme="light")
             page = context.new_page()
             page.set_default_timeout(180_000)
             # Nothing leaves the machine: every request to another host is refused.
@@ -93,12 +99,18 @@ def print_pdf(out: Path = PDF) -> Path:
                                    " && MathJax.typesetPromise", polling=200)
             page.evaluate("() => MathJax.startup.promise.then(() => MathJax.typesetPromise())")
             page.wait_for_function("() => [...document.images].every(i => i.complete)", polling=200)
-            # A display equation wider than the printed column is scaled to fit rather than cut off.
+            # A display equation, table or code block wider than the printed column is scaled to fit
+            # (a printed page cannot scroll: the columns beyond the margin would be lost).
             page.evaluate("""() => {
                 for (const m of document.querySelectorAll('mjx-container[display="true"]')) {
                     const box = m.parentElement.getBoundingClientRect().width;
                     const inner = m.firstElementChild ? m.firstElementChild.getBoundingClientRect().width : 0;
                     if (box > 0 && inner > box) m.style.fontSize = (100 * box / inner).toFixed(1) + '%';
+                }
+                for (const el of document.querySelectorAll('table, div.highlight pre, .cell_output pre')) {
+                    const column = document.querySelector('.bd-article').getBoundingClientRect().width;
+                    const wide = el.scrollWidth;
+                    if (column > 0 && wide > column) el.style.zoom = (column / wide).toFixed(3);
                 }
             }""")
             page.pdf(path=str(out), format="A4", print_background=True, display_header_footer=True,

@@ -13,6 +13,7 @@ import html
 import re
 import shutil
 import subprocess
+from collections import Counter
 from functools import cache
 from pathlib import Path
 
@@ -46,9 +47,11 @@ def pdf() -> Path:
 
 
 @cache
-def text() -> str:
-    return subprocess.run([_tool("pdftotext"), "-layout", str(pdf()), "-"], check=True, capture_output=True,
-                          text=True).stdout
+def text(layout: bool = True) -> str:
+    """The PDF's text: laid out as printed (lines of a display end with its number), or in reading order
+    (``layout=False``: the lines of one table cell stay together)."""
+    return subprocess.run([_tool("pdftotext"), *(["-layout"] if layout else []), str(pdf()), "-"], check=True,
+                          capture_output=True, text=True).stdout
 
 
 def _words(s: str) -> str:
@@ -113,6 +116,29 @@ def test_no_raw_tex_and_no_missing_glyph():
     fonts = subprocess.run([_tool("pdffonts"), str(pdf())], check=True, capture_output=True, text=True).stdout
     if any(ord(c) in PRIVATE_USE for c in body):
         assert "FontAwesome" in fonts, fonts
+
+
+def _together(words: list[str], stream: list[str]) -> bool:
+    """Whether all ``words`` occur in ``stream`` close together, around an occurrence of the first one (a
+    table's wrapped headings come out line by line across the row, so not in their order)."""
+    need = Counter(words)
+    span = 3 * len(words) + 5
+    return any(not need - Counter(stream[max(0, k - span):k + span]) for k, w in enumerate(stream) if w == words[0])
+
+
+def test_every_table_column_is_in_the_pdf():
+    """A printed page cannot scroll: a table wider than the column must be shrunk, not cut at the margin
+    (chromium leaves the cut columns out of the PDF). The headings of every table of the site are in the
+    PDF's text, together."""
+    stream = text(layout=False).split()
+    cut = []
+    for doc in toc_docnames():
+        for head in re.findall(r"<thead>(.*?)</thead>", _site_page(doc), re.DOTALL):
+            cells = [_words(html.unescape(re.sub(r"<[^>]+>", " ", c))) for c in re.findall(r"<th\b[^>]*>(.*?)</th>", head, re.DOTALL)]
+            words = " ".join(c for c in cells if "\\(" not in c).split()
+            if words and not _together(words, stream):
+                cut.append(f"{doc}: {' | '.join(cells)}")
+    assert not cut, f"{len(cut)} tables with columns missing from the PDF: {cut[:8]}"
 
 
 def test_every_figure_of_the_site_is_an_image_in_the_pdf():
