@@ -3,8 +3,8 @@
 Read back with poppler-utils (``pdfinfo``, ``pdftotext``, ``pdfimages``; .ci/build installs them): a
 page count in a plausible range, every chapter's title in the text, the same equation and figure
 numbers as the html site in the same order (the paper's "(3)", "Fig. 3" and the book's "(B2)",
-"Fig. B19"), no raw TeX or unrendered MyST role, no missing glyph, every figure of the site as an image,
-and a link to the PDF in the download menu of every page of the site.
+"Fig. B19"), no raw TeX or unrendered MyST role, no missing glyph, every table whole (no column cut at the
+margin), every figure of the site as an image, and a link to the PDF in the download menu of every page.
 """
 
 from __future__ import annotations
