@@ -2,8 +2,8 @@
 
 README command 1 (``bash .ci/build``) runs this after the html build:
 
-1. ``jupyter-book build . --builder singlehtml`` writes every chapter, in the order of ``_toc.yml``, into
-   one page, ``_build/singlehtml/book/intro.html``. It reads the executed notebooks from the same
+1. ``jupyter-book build . --builder singlehtml -W -n --keep-going`` writes every chapter, in the order
+   of ``_toc.yml``, into one page, ``_build/singlehtml/book/intro.html``. It reads the executed notebooks from the same
    execution cache as the html build (``_build/.jupyter_cache``), so nothing is computed again, and the
    site's own extensions give the figures and equations the same numbers as on the site (the paper's
    "(3)", "Fig. 3"; the book's "(B2)", "Fig. B19").
@@ -65,7 +65,7 @@ th, td { overflow-wrap: normal !important; word-break: normal !important; hyphen
 def build_singlehtml() -> None:
     """The book on one page (the executed notebooks come from the html build's cache)."""
     jupyter_book = Path(sys.executable).with_name("jupyter-book")
-    subprocess.run([str(jupyter_book), "build", ".", "--builder", "singlehtml", "-n", "--keep-going"],
+    subprocess.run([str(jupyter_book), "build", ".", "--builder", "singlehtml", "-W", "-n", "--keep-going"],
                    cwd=REPO, check=True)
     if not (SINGLE / ROOT_PAGE).is_file():
         sys.exit(f"error: the singlehtml build wrote no {SINGLE / ROOT_PAGE}")
