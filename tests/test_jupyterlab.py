@@ -6,12 +6,19 @@ directory holding a copy of ``book/model.md``, opens that file as a notebook thr
 cells, then presses the right-arrow key on the theta slider's handle and asserts that the
 explorer's image (an ipywidgets.Image showing a PNG) got a new ``src``, that the slider moved, and
 that the console shows no error. Headless Debian chromium, driven by Playwright, as in test_site.py.
+
+And what a reader gets with no extra step: README command 1 installs the small JupyterLab extension
+``.ci/jupyterlab-chapters`` into the environment, so a double-click on ``book/period.md`` in the file
+browser opens it as a notebook (jupytext) while ``README.md`` keeps the text editor, and once the
+chapter's cells have run, the numbers its prose takes from them (``{glue:text}``, which JupyterLab shows
+raw) are printed under the cells that compute them. And the numba cache is warm after command 1.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import shutil
 import subprocess
@@ -26,6 +33,10 @@ from playwright.sync_api import sync_playwright
 from site_helpers import REPO, chromium, free_port, watch
 
 CHAPTER = REPO / "book" / "model.md"
+DOUBLE_CLICKED = REPO / "book" / "period.md"
+TEXT = REPO / "README.md"  # other Markdown: a double-click opens it in the editor, as JupyterLab always did
+EXTENSION = REPO / ".ci" / "jupyterlab-chapters"  # README command 1 installs it into the environment:
+INSTALLED = Path(sys.prefix) / "share" / "jupyter" / "labextensions" / "tippetop-chapters"
 SLIDER = "θ (rad)"  # the description of TopExplorer's theta slider
 FACTORY = "Jupytext Notebook"  # jupytext's "Open With" entry for text notebooks in JupyterLab 4
 
@@ -35,7 +46,9 @@ def lab(tmp_path_factory):
     """A running JupyterLab serving a temporary copy of the chapter; yields (base URL, token)."""
     root = tmp_path_factory.mktemp("lab")
     (root / "book").mkdir()
-    shutil.copy2(CHAPTER, root / "book" / CHAPTER.name)
+    for chapter in (CHAPTER, DOUBLE_CLICKED):
+        shutil.copy2(chapter, root / "book" / chapter.name)
+    shutil.copy2(TEXT, root / TEXT.name)
     settings = root / ".settings"  # a clean user-settings dir: no news pop-up, nothing from ~/.jupyter
     (settings / "@jupyterlab" / "apputils-extension").mkdir(parents=True)
     (settings / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings").write_text(
@@ -75,16 +88,35 @@ def lab(tmp_path_factory):
         log.close()
 
 
+
+def _open_lab(browser, base: str, token: str):
+    """A new page on JupyterLab with every plugin activated; returns (context, page, its PageLog)."""
+    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    page = context.new_page()
+    page.set_default_timeout(60_000)
+    log = watch(page)
+    page.goto(f"{base}lab?token={token}&reset")
+    page.wait_for_function("() => window.jupyterapp && window.jupyterapp.restored")
+    page.evaluate("() => window.jupyterapp.restored.then(() => true)")  # all plugins activated
+    return context, page, log
+
+
+def _run_all(page, timeout: int) -> None:
+    """Run all cells of the current notebook and wait until each code cell has run and the kernel is idle."""
+    page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    page.wait_for_function("""() => {
+        const nb = window.jupyterapp.shell.currentWidget;
+        const ctx = nb.sessionContext;
+        if (!ctx.session || !ctx.session.kernel || ctx.session.kernel.status !== 'idle') return false;
+        const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
+        return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
+    }""", timeout=timeout, polling=250)
+
+
 def test_slider_moves_the_model_figure(lab):
     base, token = lab
     with sync_playwright() as p, chromium(p) as browser:
-        context = browser.new_context(viewport={"width": 1400, "height": 1000})
-        page = context.new_page()
-        page.set_default_timeout(60_000)
-        log = watch(page)
-        page.goto(f"{base}lab?token={token}&reset")
-        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.restored")
-        page.evaluate("() => window.jupyterapp.restored.then(() => true)")  # all plugins activated
+        context, page, log = _open_lab(browser, base, token)
         # What a reader does: right-click book/model.md, Open With -> Jupytext Notebook.
         factories = page.evaluate(f"() => [...window.jupyterapp.docRegistry.preferredWidgetFactories("
                                   f"'book/{CHAPTER.name}')].map(f => f.name)")
@@ -101,15 +133,7 @@ def test_slider_moves_the_model_figure(lab):
                                " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
         assert page.locator(".jp-NotebookPanel .jp-Cell").count() > 5, "model.md did not open as a notebook"
 
-        page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        # Wait until every code cell has run (an execution count on each, the kernel idle).
-        page.wait_for_function("""() => {
-            const nb = window.jupyterapp.shell.currentWidget;
-            const ctx = nb.sessionContext;
-            if (!ctx.session || !ctx.session.kernel || ctx.session.kernel.status !== 'idle') return false;
-            const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
-            return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
-        }""", timeout=90_000, polling=250)
+        _run_all(page, timeout=90_000)
         errors = page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']"
                               ", .jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
         assert errors.count() == 0, "a cell of model.md raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
@@ -140,3 +164,96 @@ def test_slider_moves_the_model_figure(lab):
         problems = [m for m in log.problems() if "request leaving" in m or "uncaught" in m or "console error" in m]
         assert not problems, "\n".join(problems)
         context.close()
+
+
+def test_command_1_installs_the_chapter_extension():
+    files = sorted(p.relative_to(EXTENSION) for p in EXTENSION.rglob("*") if p.is_file())
+    assert files, EXTENSION
+    for rel in files:
+        assert (INSTALLED / rel).is_file(), f"no {INSTALLED / rel}: README command 1 (bash .ci/build) installs {EXTENSION}"
+        assert (INSTALLED / rel).read_bytes() == (EXTENSION / rel).read_bytes(), f"{INSTALLED / rel} is out of date"
+
+
+def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
+    base, token = lab
+    with sync_playwright() as p, chromium(p) as browser:
+        context, page, log = _open_lab(browser, base, token)
+        # What a reader does: double-click the folder book, then the chapter.
+        listing = page.locator(".jp-DirListing-content")
+        listing.get_by_text("book", exact=True).dblclick()
+        try:
+            listing.get_by_text(DOUBLE_CLICKED.name, exact=True).dblclick()
+        except Exception as exc:  # say what the file browser showed
+            raise AssertionError(f"no {DOUBLE_CLICKED.name} in the file browser: "
+                                 f"{listing.locator('.jp-DirListing-itemText').all_inner_texts()}") from exc
+        panel = page.locator(".jp-NotebookPanel").first
+        panel.wait_for(state="visible")
+        assert page.locator(".jp-FileEditor").count() == 0, "the chapter opened in the text editor"
+        factory = page.evaluate(f"() => window.jupyterapp.docRegistry.defaultWidgetFactory('{DOUBLE_CLICKED.name}').name")
+        assert factory == FACTORY, factory
+        # Other Markdown stays text: the default viewer of README.md is not jupytext's.
+        other = page.evaluate(f"() => window.jupyterapp.docRegistry.defaultWidgetFactory('{TEXT.name}').name")
+        assert other != FACTORY, f"{TEXT.name} would open as a notebook"
+        page.wait_for_function("() => window.jupyterapp.shell.currentWidget.sessionContext.session"
+                               " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
+        page.wait_for_function("() => document.querySelectorAll('.jp-NotebookPanel .jp-Cell').length > 5")
+        _run_all(page, timeout=600_000)
+        errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
+        assert errors.count() == 0, "a cell raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
+        # The prose says {glue:text}`eps_max:.4f` (shown raw); the cell that computes it prints the value.
+        # textContent, not innerText: JupyterLab skips rendering the cells far from the view (content-visibility)
+        outputs = "\n".join(page.locator(".jp-OutputArea-output").all_text_contents())
+        glued = re.findall(r"\{glue:text\}`([A-Za-z0-9_]+)", DOUBLE_CLICKED.read_text(encoding="utf-8"))
+        assert len(glued) > 10
+        shown = {m.group(1): m.group(2) for m in re.finditer(r"^([A-Za-z0-9_]+) = (\S.*)$", outputs, re.MULTILINE)}
+        missing = sorted(set(glued) - set(shown))
+        assert not missing, f"glued numbers of the prose not shown in the notebook: {missing}"
+        float(shown["eps_max"])  # a number, not a placeholder
+        problems = [m for m in log.problems() if "request leaving" in m or "uncaught" in m]
+        assert not problems, "\n".join(problems)
+        context.close()
+
+
+WARM = """
+import time
+import tippetop as tt
+from tippetop.motion import FRICTION_LAWS
+start = time.process_time()
+for law in FRICTION_LAWS:
+    tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.05, friction=law).locate("theta_dot")
+print(time.process_time() - start)
+"""
+
+
+def test_the_numba_cache_is_warm_after_command_1():
+    """A chapter's first figure comes in seconds: README command 1 compiled every friction law's integrator
+    into the on-disk numba cache, so a fresh process's first runs load it (about 40 s CPU to compile).
+    The child may use 30 s of CPU in all (imports included; the kernel kills it past that), its runs 5 s."""
+    import resource
+
+    def limit_cpu() -> None:
+        resource.setrlimit(resource.RLIMIT_CPU, (30, 31))
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    done = subprocess.run([sys.executable, "-c", WARM], capture_output=True, text=True, env=env, cwd=REPO,
+                          preexec_fn=limit_cpu, check=False)
+    assert done.returncode == 0, (f"a fresh process's first runs did not finish within 30 s of CPU (exit code "
+                                  f"{done.returncode}): is the numba cache warm? Run README command 1.\n{done.stderr[-2000:]}")
+    cpu = float(done.stdout.split()[-1])
+    assert cpu < 5, f"a fresh process's first run of each friction law took {cpu:.1f} s of CPU: the numba cache is cold"
+
+
+# What running a chapter writes: its checks for the ledger, JupyterLab's checkpoints, MuJoCo's log, numba's cache,
+# the build. None of it may show in a reader's `git status`.
+WRITTEN = ["book/_checks/period.jsonl", "book/.ipynb_checkpoints/period-checkpoint.md", "MUJOCO_LOG.TXT",
+           "book/MUJOCO_LOG.TXT", "tippetop/__pycache__/integrator._step-1.py311.nbi", "_build/html/index.html",
+           "book/period.ipynb"]
+
+
+def test_what_a_run_writes_is_git_ignored():
+    if shutil.which("git") is None or not (REPO / ".git").exists():
+        pytest.skip("not a git checkout")
+    done = subprocess.run(["git", "check-ignore", "--no-index", *WRITTEN], cwd=REPO, capture_output=True, text=True,
+                          check=False)
+    ignored = set(done.stdout.split())
+    assert ignored == set(WRITTEN), f"not git-ignored: {sorted(set(WRITTEN) - ignored)}"
