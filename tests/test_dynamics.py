@@ -262,3 +262,25 @@ def test_contact_loss_time_is_the_located_zero_of_g_n():
     assert abs(normal_force(EX1, 1.0, *tr.at(exc.value.t)[[0, 2, 3, 4, 5]])) < 1e-9
     t_gn = tr.locate("normal_force", 0.0, -1)
     assert t_gn.size == 1 and abs(t_gn[0] - exc.value.t) < 1e-12
+
+
+def test_integrals_are_computed_from_the_states_on_first_access_and_kept():
+    """A run's g_n and integrals are computed when first read (not during simulate), equal the
+    functions of tippetop.integrals at the samples, and are kept; values given to the constructor
+    are kept as given."""
+    import tippetop as tt
+
+    tr = simulate(EX1, 0.3, 0.1, 155.0, 0.2, dt_out=0.01)
+    names = ("normal_force", "jellett", "routh", "energy", "modified_energy")
+    assert not any(n in tr.__dict__ for n in names)
+    assert np.array_equal(tr.jellett, tt.jellett(EX1, tr.theta, tr.phi_dot, tr.omega3))
+    assert np.array_equal(tr.routh, tt.routh(EX1, tr.theta, tr.omega3))
+    assert np.array_equal(tr.energy, tt.energy(EX1, tr.theta, tr.theta_dot, tr.phi_dot, tr.omega3, tr.nu_x, tr.nu_y))
+    assert np.array_equal(tr.modified_energy, tt.modified_energy(EX1, tr.theta, tr.theta_dot, tr.phi_dot, tr.omega3))
+    assert np.array_equal(tr.normal_force, normal_force(EX1, 0.3, tr.theta, tr.theta_dot, tr.phi_dot, tr.omega3,
+                                                        tr.nu_x, tr.nu_y))
+    assert tr.jellett is tr.jellett and all(n in tr.__dict__ for n in names)
+    given = np.zeros_like(tr.t)
+    other = Trajectory(EX1, 0.3, tr.t, tr.theta, tr.phi, tr.theta_dot, tr.phi_dot, tr.omega3, tr.nu_x, tr.nu_y,
+                       jellett=given)
+    assert other.jellett is given and np.array_equal(other.routh, tr.routh)

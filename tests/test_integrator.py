@@ -214,7 +214,7 @@ def test_a_changed_motion_module_drops_the_integrators_numba_cache(tmp_path):
     import sys
 
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    code = "import tippetop.integrator as I; print(I.integrate._cache._cache_path)"
+    code = "import tippetop.integrator as I; print(I.run._cache._cache_path)"
     where = Path(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                                 check=True).stdout.strip())
     stamp = where / "integrator.motion.sha256"
@@ -227,3 +227,38 @@ def test_a_changed_motion_module_drops_the_integrators_numba_cache(tmp_path):
     subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True)
     assert not fake.exists()
     assert stamp.read_text() != "another motion.py"
+
+
+def test_the_dense_store_grows_past_its_first_room_and_keeps_every_step():
+    """A run of more steps than the store's first room (16384) keeps the dense output of every step,
+    contiguous in time, and reproduces its own samples."""
+    import tippetop as tt
+
+    tr = tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 30.0, rtol=1e-13, dt_out=0.01)
+    d = tr.dense
+    assert tr.info["nsteps"] > 16384 and d.t0.size == tr.info["nsteps"]
+    assert np.array_equal(d.t0[1:], d.t0[:-1] + d.h[:-1])  # each step starts where the last one ended
+    np.testing.assert_allclose(tr.at(tr.t), tr.state, rtol=1e-9, atol=1e-9)
+
+
+def test_a_viscous_run_compiles_no_coulomb_loop():
+    """The loop is compiled per friction law on first use: a process that runs the paper's law only
+    has no compiled Coulomb loop (the first run of a fresh install compiles one loop, not two)."""
+    import subprocess
+    import sys
+
+    code = ("import tippetop as tt, tippetop.integrator as I; "
+            "tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.01); "
+            "print(len(I._integrate_viscous.signatures), len(I._integrate_coulomb.signatures))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["1", "0"]
+
+
+def test_weights_are_the_first_same_as_last_row():
+    """The integrator takes a step's new state from its first-same-as-last stage, which is the state
+    of the weights only if B is row 12 of A (SciPy's B, which test_bit_identical_to_scipy compares
+    with, is that row too)."""
+    from scipy.integrate._ivp import dop853_coefficients as sc
+
+    assert np.array_equal(T.B, T.A[T.n_stages, :T.n_stages])
+    assert np.array_equal(sc.B, sc.A[T.n_stages, :T.n_stages])

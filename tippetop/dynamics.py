@@ -30,7 +30,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from . import integrator as _int
 from .integrals import energy, jellett, modified_energy, routh
@@ -168,6 +167,28 @@ def rhs(top: TippeTop, mu: float, y: ArrayLike, friction: str = "viscous") -> tu
     return tuple(float(v) for v in out), float(gn)
 
 
+class _Derived:
+    """A field of :class:`Trajectory` that follows from the states (g_n and the integrals): given to
+    the constructor it is kept as given; left out, it is computed from the states on first access
+    (``Trajectory._derived``) and kept. A run's integrals cost about a fifth of a 12 s run's time and
+    many callers read only the angles, so a run does not compute them until asked."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj: object, owner: type | None = None):
+        if obj is None:
+            return self  # the dataclass default: "not given"
+        value = obj.__dict__.get(self.name)
+        if value is None:
+            value = obj.__dict__[self.name] = obj._derived(self.name)
+        return value
+
+    def __set__(self, obj: object, value: object) -> None:
+        if not isinstance(value, _Derived):
+            obj.__dict__[self.name] = value
+
+
 @dataclass(frozen=True)
 class Trajectory:
     """A simulated run: equal-length arrays sampled at ``t``.
@@ -187,11 +208,11 @@ class Trajectory:
     omega3: FloatArray
     nu_x: FloatArray
     nu_y: FloatArray
-    normal_force: FloatArray = field(repr=False)
-    jellett: FloatArray = field(repr=False)
-    routh: FloatArray = field(repr=False)
-    energy: FloatArray = field(repr=False)
-    modified_energy: FloatArray = field(repr=False)
+    normal_force: FloatArray = field(default=_Derived(), repr=False)
+    jellett: FloatArray = field(default=_Derived(), repr=False)
+    routh: FloatArray = field(default=_Derived(), repr=False)
+    energy: FloatArray = field(default=_Derived(), repr=False)
+    modified_energy: FloatArray = field(default=_Derived(), repr=False)
     info: dict = field(default_factory=dict, repr=False, compare=False)
     dense: DenseOutput | None = field(default=None, repr=False, compare=False)
     friction: str = "viscous"
@@ -199,14 +220,12 @@ class Trajectory:
     @classmethod
     def from_states(cls, top: TippeTop, mu: float, t: FloatArray, Y: FloatArray, info: dict | None = None,
                     dense: DenseOutput | None = None, friction: str = "viscous") -> Trajectory:
-        """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n), computing the integrals
-        (g_n under the friction law ``friction``); ``dense`` is the run's :class:`DenseOutput` (None
-        for a run without one)."""
-        law = check_friction(friction)
+        """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n); the integrals and g_n
+        (under the friction law ``friction``) are computed from the states on first access;
+        ``dense`` is the run's :class:`DenseOutput` (None for a run without one)."""
+        check_friction(friction)
         Y = np.ascontiguousarray(Y, dtype=float)
         th, ph, thd, phd, w3, nx, ny = (np.ascontiguousarray(row) for row in Y)
-        gn = np.empty(th.size)
-        normal_force_many(law, _params(top, mu), Y, gn)
         return cls(
             top=top,
             mu=mu,
@@ -218,15 +237,25 @@ class Trajectory:
             omega3=w3,
             nu_x=nx,
             nu_y=ny,
-            normal_force=gn,
-            jellett=jellett(top, th, phd, w3),
-            routh=routh(top, th, w3),
-            energy=energy(top, th, thd, phd, w3, nx, ny),
-            modified_energy=modified_energy(top, th, thd, phd, w3),
             info=dict(info or {}),
             dense=dense,
             friction=friction,
         )
+
+    def _derived(self, name: str) -> FloatArray:
+        """The integral or force ``name`` at the samples (see :class:`_Derived`)."""
+        top, th, thd, phd, w3 = self.top, self.theta, self.theta_dot, self.phi_dot, self.omega3
+        if name == "normal_force":
+            gn = np.empty(th.size)
+            normal_force_many(check_friction(self.friction), _params(top, self.mu), self.state, gn)
+            return gn
+        if name == "jellett":
+            return jellett(top, th, phd, w3)
+        if name == "routh":
+            return routh(top, th, w3)
+        if name == "energy":
+            return energy(top, th, thd, phd, w3, self.nu_x, self.nu_y)
+        return modified_energy(top, th, thd, phd, w3)
 
     def _dense(self) -> DenseOutput:
         if self.dense is None:
@@ -686,6 +715,8 @@ def simulate_reference(
     pole.direction = -1
     if rhs(top, mu, y0, friction)[1] <= 0:
         raise _stop(StopReason.NO_CONTACT, 0.0)
+    from scipy.integrate import solve_ivp  # here, not at the top: importing tippetop loads no scipy.integrate
+
     sol = solve_ivp(f, (0.0, t_end), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol, events=(contact, pole))
     info = {"method": f"scipy {method}", "nfev": int(sol.nfev), "rtol": rtol, "atol": atol}
     traj = Trajectory.from_states(top, mu, sol.t, sol.y, info) if sol.t.size else None

@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import motion as _motion
-from .motion import VISCOUS, event_nb, normal_force_nb, rhs_nb
+from .motion import COULOMB, VISCOUS, event_nb, normal_force_nb, rhs_nb
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
 
@@ -357,7 +357,7 @@ the first-same-as-last and dense-output stages). The tableau :func:`tippetop.sim
 
 
 # ------------------------------------------------------------------------ the compiled integrator
-# Small compiled kernels and one short loop, :func:`integrate`: SciPy's DOP853 algorithm (initial
+# Small compiled kernels and one short loop, :func:`run`: SciPy's DOP853 algorithm (initial
 # step, error norm, step-size control, 7th-order dense output, events located on the dense output)
 # on the top's equations of :mod:`tippetop.motion`, whose friction law is an integer code (so no
 # function is passed to compiled code and numba's on-disk cache holds in fresh processes).
@@ -368,11 +368,14 @@ _N = 7
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -1.0 / 8.0
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The kernels of every step are inlined into the loop at numba IR level (a compiled call costs about
-# 25 ns); the initial step and the event bisection, called once per run or per event, are ordinary
-# calls, which keeps the first compilation (two copies of the loop, see integrate) at about 36 s.
+# 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds two
+# (the step's stages with the first-same-as-last one, and the dense-output stages); what runs once
+# per run (the first right-hand side and event values, the initial step) or once per event (the
+# bisection) is an ordinary call. The loop is compiled once per friction law, on first use (see
+# integrate): a viscous run compiles no Coulomb loop.
 _KERNEL = _JIT | {"inline": "always"}
 
-#: status codes of :func:`integrate` (an event stop is ``EVENT``, with the index of the event)
+#: status codes of :func:`run` (an event stop is ``EVENT``, with the index of the event)
 OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE = 0, 1, 3, 4, 5
 _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
 
@@ -412,42 +415,55 @@ def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compile
 
 @numba.njit(**_KERNEL)
 def stages(law, p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compiled
-    """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y))."""
+    """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y)).
+
+    Each component's sum runs over the stages q in increasing order, as SciPy's ``K[:s].T @ A[s, :s]``
+    reads; the loop over q is outside the loop over the components, so that the seven sums are
+    independent chains the processor runs side by side, and the zero entries of A are skipped
+    (adding a zero product changes no sum)."""
     for s in range(first, last):
         for j in range(_N):
-            acc = 0.0
-            for q in range(s):
-                acc += K[q, j] * A[s, q]
-            ytmp[j] = y[j] + acc * h
+            ytmp[j] = 0.0
+        for q in range(s):
+            a = A[s, q]
+            if a != 0.0:
+                for j in range(_N):
+                    ytmp[j] += K[q, j] * a
+        for j in range(_N):
+            ytmp[j] = y[j] + ytmp[j] * h
         rhs_nb(law, p, ytmp, K[s])
 
 
 @numba.njit(**_KERNEL)
-def rk_step(law, p, y, h, A, B, K, y_new, ytmp):  # pragma: no cover - compiled
-    """One DOP853 step of length h from y (K[0] = f(y)): y_new and its f in K[n_stages]."""
-    stages(law, p, y, h, A, K, 1, _N_STAGES, ytmp)
+def rk_step(law, p, y, h, A, K, y_new, ytmp):  # pragma: no cover - compiled
+    """One DOP853 step of length h from y (K[0] = f(y)): y_new and its f in K[n_stages].
+
+    y_new is the first-same-as-last stage, y + h sum_q A[12, q] K[q], the same floats as the
+    weights' sum (``B == A[12, :12]``; ``tests/test_integrator.py`` checks it)."""
+    stages(law, p, y, h, A, K, 1, _N_STAGES + 1, ytmp)
     for j in range(_N):
-        acc = 0.0
-        for q in range(_N_STAGES):
-            acc += K[q, j] * B[q]
-        y_new[j] = y[j] + h * acc
-    rhs_nb(law, p, y_new, K[_N_STAGES])
+        y_new[j] = ytmp[j]
 
 
 @numba.njit(**_KERNEL)
-def error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5):  # pragma: no cover - compiled
-    """SciPy's DOP853 error norm of a step (the 5th- and 3rd-order estimators combined)."""
+def error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc):  # pragma: no cover - compiled
+    """SciPy's DOP853 error norm of a step (the 5th- and 3rd-order estimators combined); ``acc`` (2, 7)
+    is room for the two estimators."""
+    a5, a3 = acc[0], acc[1]
+    for j in range(_N):
+        a5[j] = 0.0
+        a3[j] = 0.0
+    for q in range(_N_STAGES + 1):  # over q outside, over the components inside (see stages)
+        w5, w3 = E5[q], E3[q]
+        for j in range(_N):
+            a5[j] += K[q, j] * w5
+            a3[j] += K[q, j] * w3
     e5 = 0.0
     e3 = 0.0
     for j in range(_N):
         sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
-        a5 = 0.0
-        a3 = 0.0
-        for q in range(_N_STAGES + 1):
-            a5 += K[q, j] * E5[q]
-            a3 += K[q, j] * E3[q]
-        e5 += (a5 / sc) ** 2
-        e3 += (a3 / sc) ** 2
+        e5 += (a5[j] / sc) ** 2
+        e3 += (a3[j] / sc) ** 2
     if e5 == 0.0 and e3 == 0.0:
         return 0.0
     return h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * _N)
@@ -477,11 +493,16 @@ def dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp):  # pragma: no cov
         F[0, j] = dy
         F[1, j] = h * K[0, j] - dy
         F[2, j] = 2 * dy - h * (K[n_fsal, j] + K[0, j])
-        for r in range(4):
-            acc = 0.0
-            for q in range(_N_EXT):
-                acc += D[r, q] * K[q, j]
-            F[3 + r, j] = h * acc
+    for r in range(4):  # sums over q in increasing order, q outside (see stages), zero entries skipped
+        for j in range(_N):
+            F[3 + r, j] = 0.0
+        for q in range(_N_EXT):
+            d = D[r, q]
+            if d != 0.0:
+                for j in range(_N):
+                    F[3 + r, j] += d * K[q, j]
+        for j in range(_N):
+            F[3 + r, j] = h * F[3 + r, j]
 
 
 @numba.njit(**_KERNEL)
@@ -559,7 +580,8 @@ def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma:
                         hi = mid
                 if n_out == cap:
                     bigger = np.empty(2 * cap)
-                    bigger[:cap] = out
+                    for i in range(cap):
+                        bigger[i] = out[i]
                     out = bigger
                     cap *= 2
                 out[n_out] = T0[k] + 0.5 * (lo + hi) * h
@@ -635,29 +657,29 @@ def sample(F, y, y_new, t, h, t_new, t_stop, t_eval, k, Y, ybuf):  # pragma: no 
     return k
 
 
+@numba.njit(**_JIT)
+def grow_dense(DT, DH, DY, DF, nd, cap):  # pragma: no cover - compiled
+    """The dense store (T0, H, Y0, F) with room for ``cap`` steps, its first ``nd`` kept (a rare call)."""
+    DT2, DH2, DY2, DF2 = np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
+    for i in range(nd):  # element loops: a slice assignment compiles numba's shape-error messages (seconds)
+        DT2[i] = DT[i]
+        DH2[i] = DH[i]
+        for j in range(_N):
+            DY2[i, j] = DY[i, j]
+            for r in range(7):
+                DF2[i, r, j] = DF[i, r, j]
+    return DT2, DH2, DY2, DF2
+
+
 @numba.njit(**_KERNEL)
-def keep_dense(store, nd, dense_max, t, h, y, F):  # pragma: no cover - compiled
-    """Append one step to the dense store (T0, H, Y0, F), growing it; nd = -1 once over ``dense_max``."""
-    DT, DH, DY, DF = store
-    if dense_max <= 0 or nd < 0:
-        return store, nd
-    if nd == dense_max:
-        return store, -1  # too many steps to keep: the run is returned without its dense output
-    if nd == DT.shape[0]:
-        cap = min(2 * nd, dense_max)
-        DT2, DH2, DY2, DF2 = np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
-        DT2[:nd] = DT[:nd]
-        DH2[:nd] = DH[:nd]
-        DY2[:nd] = DY[:nd]
-        DF2[:nd] = DF[:nd]
-        DT, DH, DY, DF = DT2, DH2, DY2, DF2
+def keep_dense(DT, DH, DY, DF, nd, t, h, y, F):  # pragma: no cover - compiled
+    """Write one step into row ``nd`` of the dense store (T0, H, Y0, F)."""
     DT[nd] = t
     DH[nd] = h
     for j in range(_N):
         DY[nd, j] = y[j]
         for r in range(7):
             DF[nd, r, j] = F[r, j]
-    return (DT, DH, DY, DF), nd + 1
 
 
 @numba.njit(**_KERNEL)
@@ -669,18 +691,21 @@ def _finite(y):  # pragma: no cover - compiled
 
 
 @numba.njit(**_JIT)
-def integrate(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-              A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
-    """:func:`run` with the friction law ``law`` as a compile-time constant for the paper's law: a
-    branch on the law inside the stage loop would cost 40 % of a viscous run (measured on Fig. 3's run;
-    LLVM then no longer simplifies the loop), so the loop is compiled once per branch here."""
-    if law == VISCOUS:
-        return run(VISCOUS, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-                   dense_max)
-    return run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D, dense_max)
+def first_values(law, p, y, f, codes, g):  # pragma: no cover - compiled
+    """f(y) into ``f`` and the values of the events ``codes`` at y into ``g``, once per run."""
+    rhs_nb(law, p, y, f)
+    evaluate_events(codes, law, p, y, g)
 
 
-@numba.njit(**_KERNEL)
+def integrate(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D, dense_max):
+    """:func:`run` for the friction law ``law`` (a code of :data:`tippetop.motion.FRICTION_LAWS`),
+    through that law's compiled entry (:data:`_ENTRIES`), which is compiled, or loaded from numba's
+    cache, on its first call: a process that runs the viscous law only never compiles the Coulomb loop."""
+    return _ENTRIES[law](p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
+                         dense_max)
+
+
+@numba.njit(**_JIT)
 def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
         A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
     """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
@@ -691,23 +716,37 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     the state at t_stop, where the run ended; status is OK, EVENT (event ``codes[index]``
     at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
     dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
-    when the run took more, 0 when dense_max = 0)."""
-    cap = 256 if dense_max > 0 else 1
-    store = (np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N)))
+    when the run took more, 0 when dense_max = 0). ``B`` is not read: the step's weights are the
+    first-same-as-last row of ``A``.
+
+    The friction law is a compile-time constant (``numba.literally``; each law's entry in
+    :data:`_ENTRIES` calls this with its code as a constant): the loop is compiled once per law, and
+    the branches on the law in the right-hand side fold away (a branch on the law inside the stage
+    loop would cost 40 % of a viscous run, measured on Fig. 3's run)."""
+    numba.literally(law)
+    # Room for the dense output of 16384 steps at first, 4 times more at each growth: untouched memory
+    # costs nothing, while every page written for the first time costs a page fault (about 3 us here;
+    # growing 256 rows at a time by doubling made a third of a Fig. 3 run's time).
+    cap = min(16384, dense_max) if dense_max > 0 else 1
+    DT, DH, DY, DF = np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
     nd = 0
     n_st, n_ext = _N_STAGES, _N_EXT
     Y = np.empty((_N, t_eval.shape[0]))
     K = np.empty((n_ext, _N))
+    acc = np.empty((2, _N))
     F = np.empty((7, _N))
     y, y_new, ytmp = y0.copy(), np.empty(_N), np.empty(_N)
     g_old, g_new = np.empty(codes.shape[0]), np.empty(codes.shape[0])
     t = t0
-    rhs_nb(law, p, y, K[0])
+    first_values(law, p, y, K[0], codes, g_old)
     h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
     nfev = 2
-    k = sample(F, y, y, t, 1.0, t, t, t_eval, 0, Y, ytmp)  # the times <= t0: y0 itself
+    k = 0
+    while k < t_eval.shape[0] and t_eval[k] <= t:  # the times <= t0: y0 itself
+        for j in range(_N):
+            Y[j, k] = y[j]
+        k += 1
     nsteps = 0
-    evaluate_events(codes, law, p, y, g_old)
     while t < t_end:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
         h_abs = max(h_abs, min_step)
@@ -715,36 +754,62 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
         h, t_new = 0.0, t
         while not accepted:
             if h_abs < min_step:
-                return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, store, nd
+                return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
             t_new = min(t + h_abs, t_end)
             h = t_new - t
             h_abs = abs(h)
-            rk_step(law, p, y, h, A, B, K, y_new, ytmp)
+            rk_step(law, p, y, h, A, K, y_new, ytmp)
             nfev += n_st
-            accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5), rejected)
+            accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc), rejected)
             h_abs *= factor
             rejected = rejected or not accepted
         nsteps += 1
         if not _finite(y_new):
-            return Y, k, NONFINITE, -1, t, y, nfev, nsteps, store, nd
+            return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
         dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp)
         nfev += n_ext - n_st - 1
-        store, nd = keep_dense(store, nd, dense_max, t, h, y, F)
+        if dense_max > 0 and nd >= 0:
+            if nd == dense_max:
+                nd = -1  # too many steps to keep: the run is returned without its dense output
+            else:
+                if nd == DT.shape[0]:
+                    DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(4 * nd, dense_max))
+                keep_dense(DT, DH, DY, DF, nd, t, h, y, F)
+                nd += 1
         evaluate_events(codes, law, p, y_new, g_new)
         hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
         k = sample(F, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
         if hit >= 0:
             dense_eval(F, y, x_stop, ytmp)  # at the bisection's own point: the event has crossed there
-            return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, store, nd
+            return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, (DT, DH, DY, DF), nd
         if nsteps >= max_steps:
-            return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, store, nd
+            return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, (DT, DH, DY, DF), nd
         t = t_new
         for j in range(_N):
             y[j] = y_new[j]
             K[0, j] = K[n_st, j]
         for i in range(g_old.shape[0]):
             g_old[i] = g_new[i]
-    return Y, k, OK, -1, t, y, nfev, nsteps, store, nd
+    return Y, k, OK, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
+
+
+@numba.njit(**_JIT)
+def _integrate_viscous(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+                       A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+    return run(VISCOUS, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
+               dense_max)
+
+
+@numba.njit(**_JIT)
+def _integrate_coulomb(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+                       A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+    return run(COULOMB, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
+               dense_max)
+
+
+#: the compiled entry of :func:`run` for each friction law (a new law adds one)
+_ENTRIES = {VISCOUS: _integrate_viscous, COULOMB: _integrate_coulomb}
+assert set(_ENTRIES) == set(_motion.FRICTION_LAWS.values())
 
 assert (_N_STAGES, _N_EXT) == (DOP853.n_stages, DOP853.n_stages_extended)
 
@@ -756,7 +821,7 @@ def _drop_stale_cache() -> None:
     with the old equations from the cache (seen while adding the Coulomb law). A read-only cache is
     left alone."""
     try:
-        where = Path(integrate._cache._cache_path)
+        where = Path(run._cache._cache_path)
         digest = hashlib.sha256(Path(_motion.__file__).read_bytes()).hexdigest()
         stamp = where / "integrator.motion.sha256"
         if stamp.is_file() and stamp.read_text() == digest:
