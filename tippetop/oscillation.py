@@ -30,7 +30,6 @@ from itertools import pairwise
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from .dynamics import RunSettings, SimulationError, Start, Trajectory, check_mu, simulate
 from .integrals import boundary_values, routh
@@ -182,6 +181,8 @@ def closed_orbit(
     speed = math.sqrt(max(E_tilde - float(potential(top, mid, D, lam)), 0.0) / float(g_of_z(top, mid)))
     horizon = 1e3 * (th_p - th_m) / max(speed, 1e-300) + 1.0
     y_zero.terminal = 3
+    from scipy.integrate import solve_ivp  # here, not at the top: importing tippetop loads no scipy.integrate
+
     sol = solve_ivp(f, (0.0, horizon), [th_m, 0.0], method="DOP853", rtol=rtol, atol=1e-14,
                     events=y_zero, dense_output=True)
     ev = sol.t_events[0]

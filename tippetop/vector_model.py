@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times
 from .model import TippeTop, check_top
@@ -298,6 +297,8 @@ def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray
     if rhs_gn(y0.tolist())[1] <= 0:
         raise SimulationError("the normal force g_n is <= 0 at the initial state: no contact", 0.0,
                               reason=StopReason.NO_CONTACT)
+    from scipy.integrate import solve_ivp  # here, not at the top: importing tippetop loads no scipy.integrate
+
     sol = solve_ivp(f, (0.0, t_end), y0, method="DOP853", t_eval=output_times(t_end, dt_out), rtol=rtol, atol=atol,
                     events=(contact,))
     info = {"method": method, "nfev": int(sol.nfev), "rtol": rtol, "atol": atol}
