@@ -42,7 +42,7 @@ def best_time(fn, repeat: int) -> tuple[float, float, object]:
 def main(repeat: int) -> None:
     top = tippetop.TippeTop.example1()
     print(f"Python {platform.python_version()}, MuJoCo {mujoco.__version__}, {platform.machine()}; "
-          f"Fig. 3 run of Example 1, mu = {RUN['mu']}, 12 s; best of {repeat} warm runs")
+          f"Fig. 3 run of Example 1, mu = {RUN['mu']}, {RUN['t_end']:g} s; best of {repeat} warm runs")
     laws = ["viscous"]
     if "friction" in inspect.signature(tippetop.simulate).parameters:
         laws.append("coulomb")
@@ -66,4 +66,7 @@ def main(repeat: int) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
-    main(parser.parse_args().repeat)
+    parser.add_argument("--t-end", type=float, default=RUN["t_end"], help="length of the run, s")
+    args = parser.parse_args()
+    RUN["t_end"] = args.t_end
+    main(args.repeat)
