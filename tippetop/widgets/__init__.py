@@ -259,6 +259,11 @@ class Explorer:
         bundle = dict(self.widget._repr_mimebundle_(**kwargs) or {})
         bundle["image/png"] = base64.b64encode(self.png(data_summary=True)).decode("ascii")
         bundle["text/plain"] = self.alt
+        from .static import static_bundle  # the static site's sliders (only when the book's build asks)
+
+        live = static_bundle(self)
+        if live is not None:
+            bundle["text/html"] = live
         return bundle
 
 
