@@ -1,5 +1,7 @@
-"""The top itself in 3-D: the ball, its symmetry axis with the stem's end marked, the centre of mass and
-the contact point's track on the plane, at one time of a run.
+"""The top itself in 3-D: the ball, its axis and stem, the centre of mass and the contact point's track.
+
+At one time of a run: the ball, its symmetry axis with the stem's end marked, the centre of mass and
+the contact point with its track on the plane.
 
 Geometry (Section 2 of the paper, Fig. 1). The ball's centre O is at height R above the plane. The
 symmetry axis 3-hat has polar angle theta and azimuth phi (the run's Euler angles),

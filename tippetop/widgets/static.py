@@ -1,8 +1,8 @@
-"""Explorers on the static site: every picture of a grid of slider values, drawn by the explorer itself.
+"""Explorers on the static site: their pictures precomputed over a grid of slider values.
 
 A reader of the static site has no kernel. :func:`precompute` moves an explorer's controls over a
 grid of values (:func:`default_grid`: all combinations where they are few, else one control at a time
-from the constructor's values), draws each picture with the explorer's own :meth:`~Explorer.draw`
+from the constructor's values), draws each picture with the explorer's own :meth:`~tippetop.widgets.Explorer.draw`
 (the same figure as in JupyterLab, no second plotting code) and writes it as a WebP file at the
 figure's displayed size. :func:`live_html` wraps the frames into an HTML output that the book's
 ``_static/live.js`` turns into sliders: a slider snaps to the precomputed values and shows the

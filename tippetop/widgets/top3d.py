@@ -1,4 +1,4 @@
-"""The oscillation chapter's 3-D view: the top turning over, with a time slider and a choice of run.
+"""The oscillation chapter's 3-D view of the top turning over: a time slider and a choice of run.
 
 Two runs of Example 1's top from Fig. 3's start (theta(0) = 0.1 rad, theta_dot = phi_dot = 0, v_A = 0):
 the paper's viscous friction at mu = 0.3, omega3(0) = 155 rad/s, and Coulomb friction
