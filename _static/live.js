@@ -67,6 +67,7 @@
       input.value = String(c.default);
       const out = document.createElement("output");
       out.className = "tt-live-value";
+      if (c.kind === "choice") { out.hidden = true; out.setAttribute("aria-hidden", "true"); }  // the select shows it
       input.addEventListener("input", () => { preload(); set(k, Number(input.value)); });
       input.addEventListener("change", () => set(k, Number(input.value)));
       input.addEventListener("focus", preload);

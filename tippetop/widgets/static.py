@@ -163,7 +163,7 @@ def _state(explorer: Any) -> str:
 
 def _encode(rgb: np.ndarray, quality: int) -> bytes:
     buf = io.BytesIO()
-    PIL.Image.fromarray(rgb).save(buf, format="webp", quality=quality, method=4)
+    PIL.Image.fromarray(rgb).save(buf, format="webp", quality=quality, method=2)
     return buf.getvalue()
 
 
@@ -240,8 +240,12 @@ def _note(manifest: dict) -> str:
     """Which values are precomputed, in words."""
     parts = []
     for c in manifest["controls"]:
-        labels = c["labels"]
-        parts.append(f"{c['label']}: {', '.join(labels)}")
+        labels, values = c["labels"], c["values"]
+        steps = np.diff(values) if c["kind"] == "slider" and len(values) > 12 else np.empty(0)
+        if steps.size and np.allclose(steps, steps[0], rtol=1e-9, atol=0):  # evenly spaced: say so, not all of them
+            parts.append(f"{c['label']}: {labels[0]} to {labels[-1]} in steps of {steps[0]:g} ({len(values)} values)")
+        else:
+            parts.append(f"{c['label']}: {', '.join(labels)}")
     how = ("every combination of these values" if manifest["mode"] == "product" else
            "one control at a time, the others at their start values (moving one control puts the others back)")
     return f"Precomputed pictures, {how}. {'; '.join(parts)}. In JupyterLab every value of the sliders is drawn live."
