@@ -189,13 +189,16 @@ def _exercise(page, site, docname: str) -> int:
     return n
 
 
-@pytest.fixture()
-def page(browser):
-    context = browser.new_context(viewport={"width": 1280, "height": 900})
-    page = context.new_page()
-    page.set_default_timeout(20_000)
-    yield page
-    context.close()
+@pytest.fixture(params=[1280, 390], ids=["1280px", "390px"])
+def page(request, browser):
+    """A page of the browser on a wide and on a phone-sized screen (the sliders must work on both)."""
+    context = browser.new_context(viewport={"width": request.param, "height": 900})
+    try:
+        tab = context.new_page()
+        tab.set_default_timeout(20_000)
+        yield tab
+    finally:
+        context.close()
 
 
 @pytest.mark.parametrize("docname", sorted(LIVE_PAGES))
