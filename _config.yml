@@ -45,6 +45,7 @@ sphinx:
   local_extensions:
     tippetop_site: _ext      # run note + .ipynb download on every notebook page; paper numbering check
     tippetop_api: _ext       # book/api.md: the library's prose docstrings read as prose, short references resolved
+    tippetop_ledger: _ext    # the ledger's pages read last, stale rows re-run, the results box, ledger.css
   config:
     # MathJax from the site itself, never a CDN (sphinx-mathjax-offline copies it into _static/mathjax).
     mathjax_path: mathjax/tex-chtml.js

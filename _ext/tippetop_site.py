@@ -22,8 +22,8 @@
   and display equations, a display equation or figure whose label is a paper label takes the
   paper's number, and the book's own ones are numbered B1, B2, ... through the book in reading
   order, so that "(3)" and "Fig. 3" always mean the paper's and the two can never be confused.
-* The ledger page is read (and so executed) after every other page: it renders the rows that the
-  chapters' checks recorded while they ran.
+
+The ledger's pages (read last, the results box, stale rows) are the business of ``tippetop_ledger``.
 """
 
 from __future__ import annotations
@@ -211,7 +211,6 @@ def check_paper_numbering(app: Sphinx, env: BuildEnvironment) -> None:
 
 
 _PAPER_NUMBERS = Path(__file__).resolve().parent.parent / "book" / "_data" / "paper_numbers.json"
-LAST_DOCS = ("book/ledger",)
 
 
 def paper_numbers() -> dict[str, str]:
@@ -348,14 +347,6 @@ def renumber_to_paper(app: Sphinx, env: BuildEnvironment) -> list[str]:
     return []
 
 
-def ledger_last(app: Sphinx, env: BuildEnvironment, docnames: list[str]) -> None:
-    """Read (and so execute) the ledger after every chapter whose checks it renders."""
-    for doc in LAST_DOCS:
-        if doc in docnames:
-            docnames.remove(doc)
-            docnames.append(doc)
-
-
 def setup(app: Sphinx) -> dict[str, Any]:
     app.add_node(paper_ref, html=(_visit_paper_ref, _depart_paper_ref), latex=(_visit_plain, _depart_plain),
                  text=(_visit_plain, _depart_plain), man=(_visit_plain, _depart_plain),
@@ -363,7 +354,6 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.add_role("paper", paper_role)
     app.connect("doctree-resolved", resolve_paper_refs)
     app.connect("env-get-updated", renumber_to_paper, priority=900)
-    app.connect("env-before-read-docs", ledger_last)
     app.add_config_value("tippetop_paper_numbers", {}, "env", types=[dict])
     app.add_config_value("tippetop_paper_counts", {}, "env", types=[dict])
     app.connect("doctree-read", add_run_note)

@@ -15,32 +15,69 @@ says, the method, the measured value, the tolerance, the outcome, the anchor of 
 ``<checks dir>/<chapter>.jsonl``. The ledger page reads the rows that ran (:func:`recorded_rows`),
 renders them (:func:`ledger_markdown`) and asserts :func:`problems` is empty: every label of the
 paper has at least one executed check, and every "differs" row names its erratum.
+
+A ledger also notices what did *not* run. Each chapter has a manifest, ``book/_manifests/<chapter>.checks``
+(:func:`read_manifest`), listing the id of every check it must record: the check's label, and
+``label#2``, ``label#3`` for the second and third check of the same label in the chapter. A row
+carries the hash of its chapter's code cells (:func:`chapter_hash`) and of the library's source
+(:func:`library_hash`) at the time it ran; :func:`problems` then also reports a check of the manifest
+with no row (skipped by an ``if``, or deleted), a check recorded more often than the manifest lists
+it (a cell run twice), a check missing from the manifest, and a row recorded by different code
+(stale). A manifest line ending in ``configuration`` marks a check that only reads a configured
+constant or an input back: it is listed, but not counted as a verified number, and a paper label
+checked only by such rows counts as unchecked. The errata page's entries (:func:`errata`) are read
+from its source, so the ledger's summary (:func:`summary_markdown`) and the introduction's results
+box (:func:`glance_markdown`) count the same errata as that page shows.
+
+``python -m tippetop.ledger --write-manifests`` writes the manifests from the rows of a current
+run (keeping the ``configuration`` marks); review the difference before committing it.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import re
-from dataclasses import asdict, dataclass
+from collections import Counter
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 __all__ = [
+    "CONFIGURATION",
     "OUTCOMES",
     "CheckRow",
+    "Erratum",
     "Ledger",
+    "Manifest",
+    "audit",
     "book_chapters",
+    "book_parts",
+    "chapter_hash",
+    "chapter_source",
     "checks_dir",
+    "current_chapter_hashes",
+    "errata",
+    "glance_markdown",
+    "is_configuration",
     "ledger_markdown",
+    "library_hash",
+    "manifests",
+    "manifests_dir",
     "paper_labels",
     "paper_numbers",
     "paper_numbers_from_tex",
     "problems",
+    "read_manifest",
     "recorded_rows",
+    "summary_markdown",
+    "write_manifests",
 ]
 
 _LABEL = re.compile(r"\\label\{([^}]*)\}")
-_DATA = Path(__file__).resolve().parent.parent / "book" / "_data"
+_PACKAGE = Path(__file__).resolve().parent
+_BOOK = _PACKAGE.parent / "book"
+_DATA = _BOOK / "_data"
 OUTCOMES = ("holds", "differs")
 _ID = re.compile(r"^[A-Za-z0-9_+\-.]+$")
 
@@ -126,11 +163,50 @@ def checks_dir() -> Path:
     return Path(os.environ.get("TIPPETOP_CHECKS_DIR", Path.cwd() / "_checks"))
 
 
+_CODE_CELL = re.compile(r"^(`{3,}|~{3,})\{code-cell\}[^\n]*\n(.*?)^\1[ \t]*$", re.MULTILINE | re.DOTALL)
+
+
+def chapter_hash(source: Path | str) -> str:
+    """The hash of a MyST text notebook's code cells (their options and source, in order), 16 hex digits.
+
+    Only code cells count: they are what a check runs, and what the execution cache keys on, so an
+    edit of the prose alone leaves the chapter's recorded rows current."""
+    text = Path(source).read_text(encoding="utf-8")
+    h = hashlib.sha256()
+    for match in _CODE_CELL.finditer(text):
+        h.update(match.group(2).strip().encode("utf-8") + b"\0")
+    return h.hexdigest()[:16]
+
+
+def library_hash(package: Path | str | None = None) -> str:
+    """The hash of the library's source: every ``*.py`` file of the ``tippetop`` package (its path and
+    content, in sorted order), 16 hex digits."""
+    root = Path(package) if package is not None else _PACKAGE
+    h = hashlib.sha256()
+    for file in sorted(root.rglob("*.py")):
+        if "__pycache__" in file.parts:
+            continue
+        h.update(file.relative_to(root).as_posix().encode("utf-8") + b"\0" + file.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def chapter_source(chapter: str) -> Path | None:
+    """The MyST source of a chapter: ``<chapter>.md`` in the working directory (where a notebook runs),
+    else in the book's folder beside the package; None if neither exists."""
+    for folder in (Path.cwd(), _BOOK):
+        path = folder / f"{chapter}.md"
+        if path.is_file():
+            return path
+    return None
+
+
 @dataclass(frozen=True)
 class CheckRow:
     """One executed check: the paper's ``label`` (or the book's id of a printed claim), the text a
     reader sees for the item, the claim, the method, the measured value, the tolerance, the outcome,
-    the erratum (for "differs"), and the chapter and anchor of the cell that ran it."""
+    the erratum (for "differs"), and the chapter and anchor of the cell that ran it; ``id`` is the
+    label, with ``#2``, ``#3`` for a label's later checks in the chapter, and ``chapter_hash`` and
+    ``library_hash`` say which code recorded the row."""
 
     chapter: str
     label: str
@@ -143,6 +219,9 @@ class CheckRow:
     erratum: str
     anchor: str
     order: int
+    id: str = ""
+    chapter_hash: str = ""
+    library_hash: str = ""
 
     def _repr_markdown_(self) -> str:
         mark = "✔" if self.outcome == "holds" else "✘ the paper's statement"
@@ -153,9 +232,13 @@ class CheckRow:
 
 
 class Ledger:
-    """A chapter's checks. Creating it clears the chapter's recorded rows; :meth:`check` asserts and records."""
+    """A chapter's checks. Creating it clears the chapter's recorded rows; :meth:`check` asserts and records.
 
-    def __init__(self, chapter: str, directory: Path | str | None = None) -> None:
+    ``source`` is the chapter's MyST file (default :func:`chapter_source`); its code cells' hash and the
+    library's hash are recorded with every row, so that the ledger can tell a row of an earlier run."""
+
+    def __init__(self, chapter: str, directory: Path | str | None = None, *, source: Path | str | None = None
+                 ) -> None:
         if not isinstance(chapter, str) or not _ID.match(chapter):
             raise ValueError(f"chapter must be a page name such as 'period'; got chapter={chapter!r}")
         self.chapter = chapter
@@ -165,6 +248,10 @@ class Ledger:
         self.file.write_text("", encoding="utf-8")
         self._numbers = paper_numbers()
         self._n = 0
+        self._seen: Counter[str] = Counter()
+        src = Path(source) if source is not None else chapter_source(chapter)
+        self.chapter_hash = chapter_hash(src) if src is not None and src.is_file() else ""
+        self.library_hash = library_hash()
 
     def check(self, label: str, claim: str, method: str, passed: bool, *, value: str = "", tolerance: str = "",
               anchor: str | None = None, outcome: str = "holds", erratum: str = "", item: str | None = None
@@ -175,7 +262,9 @@ class Ledger:
         id of a printed number or claim, with ``item`` the text a reader sees. ``outcome`` is
         "holds" or "differs" (the computation shows the paper's statement wrong; ``passed`` is then
         the computed evidence of the difference and ``erratum`` the target name of its erratum).
-        ``anchor`` (default ``check-<label>``) is the MyST target placed before the checking cell."""
+        ``anchor`` (default ``check-<label>``) is the MyST target placed before the checking cell.
+        The row's id is the label, or ``label#k`` for the chapter's k-th check of that label: the
+        ids the chapter's manifest lists."""
         if not isinstance(passed, (bool,)) and type(passed).__name__ != "bool_":
             raise TypeError(f"passed must be a bool computed by the check; got {type(passed).__name__}")
         if outcome not in OUTCOMES:
@@ -194,8 +283,11 @@ class Ledger:
         if not bool(passed):
             raise AssertionError(f"check failed: {item} ({label}): {claim} [{method}] value={value!r} "
                                  f"tolerance={tolerance!r}")
+        self._seen[label] += 1
+        k = self._seen[label]
         row = CheckRow(self.chapter, label, item, claim, method, value, tolerance, outcome, erratum,
-                       anchor or f"check-{label.replace('+', '-plus-')}", self._n)
+                       anchor or f"check-{label.replace('+', '-plus-')}", self._n, label if k == 1 else f"{label}#{k}",
+                       self.chapter_hash, self.library_hash)
         self._n += 1
         with self.file.open("a", encoding="utf-8") as f:
             f.write(json.dumps(asdict(row), ensure_ascii=False) + "\n")
@@ -213,25 +305,265 @@ def recorded_rows(directory: Path | str | None = None) -> list[CheckRow]:
     return rows
 
 
-def problems(rows: list[CheckRow], labels: list[str]) -> list[str]:
-    """What is wrong with the recorded rows: a label of the paper with no executed check, a row of an
-    unknown outcome, a "differs" row without its erratum."""
-    checked = {r.label for r in rows}
-    out = [f"paper label {lab!r} has no executed check" for lab in labels if lab not in checked]
-    out += [f"row {r.label!r} ({r.chapter}) has outcome {r.outcome!r}" for r in rows if r.outcome not in OUTCOMES]
-    out += [f"'differs' row {r.label!r} ({r.chapter}) names no erratum" for r in rows
-            if r.outcome == "differs" and not r.erratum]
-    return out
+_MANIFEST_ID = re.compile(r"^[A-Za-z0-9_+\-.]+(#[2-9]|#[1-9][0-9]+)?$")
+CONFIGURATION = "configuration"
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """The checks a chapter must record: their ids in order, and the ids that are configuration
+    (a check that reads a configured constant or an input back, not counted as a verified number)."""
+
+    chapter: str
+    ids: tuple[str, ...]
+    configuration: frozenset[str] = field(default_factory=frozenset)
+    path: str = ""
+
+    @property
+    def labels(self) -> Counter[str]:
+        """How many checks of each label the chapter must record."""
+        return Counter(i.split("#")[0] for i in self.ids)
+
+
+def manifests_dir() -> Path:
+    """Where the manifests are kept: ``book/_manifests`` beside the chapters."""
+    return _BOOK / "_manifests"
+
+
+def read_manifest(path: Path | str) -> Manifest:
+    """Read ``<chapter>.checks``: one check id a line, optionally followed by ``configuration``;
+    lines starting with ``#`` and blank lines are comments."""
+    path = Path(path)
+    ids: list[str] = []
+    config: set[str] = set()
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        words = line.split()
+        if not words or words[0].startswith("#"):
+            continue
+        if not _MANIFEST_ID.match(words[0]) or words[1:] not in ([], [CONFIGURATION]):
+            raise ValueError(f"{path}:{n}: a line is a check id ('label' or 'label#2') optionally followed by "
+                             f"'{CONFIGURATION}'; got {line!r}")
+        if words[0] in ids:
+            raise ValueError(f"{path}:{n}: check id {words[0]!r} is listed twice")
+        ids.append(words[0])
+        if words[1:]:
+            config.add(words[0])
+    return Manifest(path.stem, tuple(ids), frozenset(config), str(path))
+
+
+def manifests(directory: Path | str | None = None) -> dict[str, Manifest]:
+    """Every chapter's manifest in ``directory`` (default :func:`manifests_dir`), by chapter."""
+    path = Path(directory) if directory is not None else manifests_dir()
+    return {m.chapter: m for m in map(read_manifest, sorted(path.glob("*.checks")))}
+
+
+_MANIFEST_HEADER = """\
+# The checks that book/{chapter}.md must record, one id a line, in the order they run: the label
+# of Ledger.check, with #2, #3 for the chapter's second and third check of the same label.
+# "configuration" after an id: the check only reads a configured constant or an input back;
+# it is listed in the ledger but not counted as a verified number.
+# The ledger fails when a check listed here does not run, runs twice, or is not listed.
+# Written from a run by `python -m tippetop.ledger --write-manifests`; review its difference.
+"""
+
+
+def write_manifests(rows: list[CheckRow], directory: Path | str | None = None) -> list[Path]:
+    """Write ``<chapter>.checks`` for every chapter of ``rows`` (the rows of a current run), keeping
+    the ``configuration`` marks of the manifests already there. Returns the files written."""
+    path = Path(directory) if directory is not None else manifests_dir()
+    path.mkdir(parents=True, exist_ok=True)
+    old = manifests(path)
+    written = []
+    for chapter in sorted({r.chapter for r in rows}):
+        mine = sorted((r for r in rows if r.chapter == chapter), key=lambda r: r.order)
+        config = old[chapter].configuration if chapter in old else frozenset()
+        seen: Counter[str] = Counter()
+        ids = []
+        for r in mine:  # the ids Ledger.check gives: label, label#2, ... in the order the checks ran
+            seen[r.label] += 1
+            ids.append(r.label if seen[r.label] == 1 else f"{r.label}#{seen[r.label]}")
+        lines = [i + (f" {CONFIGURATION}" if i in config else "") for i in ids]
+        file = path / f"{chapter}.checks"
+        file.write_text(_MANIFEST_HEADER.format(chapter=chapter) + "\n".join(lines) + "\n", encoding="utf-8")
+        written.append(file)
+    return written
 
 
 def _cell(text: str) -> str:
     return " ".join(str(text).split()).replace("|", "\\|")
 
 
-def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], labels: list[str]) -> str:
-    """The ledger as MyST: one table per chapter (``chapters`` gives (docname stem, title) in reading
-    order), the paper's labelled items in the paper's order first, then the printed claims; the
-    rows that differ are marked and link to their erratum."""
+def _row_id(r: CheckRow) -> str:
+    return r.id or r.label
+
+
+def is_configuration(row: CheckRow, manifests: dict[str, Manifest] | None) -> bool:
+    """True when the chapter's manifest marks the row as configuration."""
+    return bool(manifests) and row.chapter in manifests and _row_id(row) in manifests[row.chapter].configuration
+
+
+def problems(rows: list[CheckRow], labels: list[str], manifests: dict[str, Manifest] | None = None, *,
+             chapter_hashes: dict[str, str] | None = None, library: str | None = None,
+             errata_targets: set[str] | None = None) -> list[str]:
+    """What is wrong with the recorded rows: a label of the paper with no executed check (or only
+    configuration rows), a row of an unknown outcome, a "differs" row without its erratum (or naming
+    an erratum the errata page does not have). With ``manifests``: a chapter that recorded nothing, a
+    check of a manifest with no row (skipped or deleted), a check recorded more often than listed
+    (duplicated), a check not in its manifest, a chapter without a manifest. With ``chapter_hashes``
+    (chapter -> :func:`chapter_hash` of its current source) and ``library`` (:func:`library_hash`
+    now): rows recorded by other code (stale)."""
+    checked = {r.label for r in rows}
+    verified = {r.label for r in rows if not is_configuration(r, manifests)}
+    out = []
+    for lab in labels:
+        if lab not in checked:
+            out.append(f"paper label {lab!r} has no executed check")
+        elif lab not in verified:
+            out.append(f"paper label {lab!r} is checked only by configuration rows, not by a verified number")
+    out += [f"row {r.label!r} ({r.chapter}) has outcome {r.outcome!r}" for r in rows if r.outcome not in OUTCOMES]
+    out += [f"'differs' row {r.label!r} ({r.chapter}) names no erratum" for r in rows
+            if r.outcome == "differs" and not r.erratum]
+    if errata_targets is not None:
+        out += [f"row {r.label!r} ({r.chapter}) names {r.erratum!r}, which the errata page does not have" for r in rows
+                if r.erratum and r.erratum not in errata_targets]
+    by_chapter: dict[str, list[CheckRow]] = {}
+    for r in rows:
+        by_chapter.setdefault(r.chapter, []).append(r)
+    if manifests is not None:
+        for chapter, man in manifests.items():
+            mine = by_chapter.get(chapter, [])
+            if not mine:
+                out.append(f"chapter {chapter!r} recorded no checks; its manifest lists {len(man.ids)} (the chapter "
+                           f"did not run, or its rows were cleared)")
+                continue
+            counts = Counter(map(_row_id, mine))
+            out += [f"check {i!r} of {chapter!r} did not run: its manifest lists it, and no row was recorded "
+                    f"(skipped or deleted)" for i in man.ids if i not in counts]
+            for i, n in counts.items():
+                label = i.split("#")[0]
+                if n > 1:
+                    out.append(f"check {i!r} of {chapter!r} is duplicated: recorded {n} times")
+                elif i not in man.ids and man.labels[label]:
+                    out.append(f"check {i!r} of {chapter!r} is duplicated: its manifest lists {man.labels[label]} "
+                               f"check(s) of {label!r} and the run recorded more")
+                elif i not in man.ids:
+                    out.append(f"check {i!r} of {chapter!r} is not in its manifest {man.path or chapter + '.checks'}")
+        out += [f"chapter {chapter!r} recorded checks but has no manifest" for chapter in by_chapter
+                if chapter not in manifests]
+    for chapter, mine in by_chapter.items():
+        if chapter_hashes is not None and chapter in chapter_hashes:
+            old = sorted({r.chapter_hash or "none" for r in mine if r.chapter_hash != chapter_hashes[chapter]})
+            if old:
+                out.append(f"rows of {chapter!r} are stale: recorded by other code of the chapter (code hash "
+                           f"{', '.join(old)}; now {chapter_hashes[chapter]})")
+        if library is not None:
+            old = sorted({r.library_hash or "none" for r in mine if r.library_hash != library})
+            if old:
+                out.append(f"rows of {chapter!r} are stale: recorded with other library code (library hash "
+                           f"{', '.join(old)}; now {library})")
+    return out
+
+
+def current_chapter_hashes(chapters: list[str] | set[str], book: Path | str | None = None) -> dict[str, str]:
+    """:func:`chapter_hash` of every chapter's source in ``book`` (default: the book's folder), where it exists."""
+    folder = Path(book) if book is not None else _BOOK
+    return {c: chapter_hash(folder / f"{c}.md") for c in sorted(chapters) if (folder / f"{c}.md").is_file()}
+
+
+def audit(directory: Path | str | None = None, *, book: Path | str | None = None) -> list[str]:
+    """:func:`problems` of the rows in ``directory`` (default :func:`checks_dir`) against everything the
+    book has now: the paper's labels, the manifests, the chapters' code, the library, the errata page."""
+    folder = Path(book) if book is not None else _BOOK
+    rows = recorded_rows(directory)
+    labels = (folder / "_data" / "paper_labels.txt").read_text(encoding="utf-8").split()
+    mans = manifests(folder / "_manifests")
+    targets = {e.target for e in errata(folder / "errata.md")} if (folder / "errata.md").is_file() else None
+    return problems(rows, labels, mans, chapter_hashes=current_chapter_hashes(set(mans) | {r.chapter for r in rows},
+                                                                                folder),
+                    library=library_hash(), errata_targets=targets)
+
+
+@dataclass(frozen=True)
+class Erratum:
+    """An entry of the errata page: its number, its target name (``erratum-N``), its title and its
+    kind (the heading of the errata page's section it stands in)."""
+
+    number: int
+    target: str
+    title: str
+    kind: str
+
+
+_ERRATUM = re.compile(r"^\((erratum-(\d+))\)=[ \t]*\n:{3,}\{admonition\}[ \t]*Erratum[ \t]+(\d+)[ \t]*[—–-][ \t]*(.+?)[ \t]*$"
+                      r"|^## (.+?)[ \t]*$", re.MULTILINE)
+
+
+def errata(source: Path | str | None = None) -> list[Erratum]:
+    """The entries of the errata page (default ``book/errata.md``), in order: each is a target
+    ``(erratum-N)=`` followed by an admonition titled "Erratum N — ...", numbered 1, 2, ... in order."""
+    path = Path(source) if source is not None else _BOOK / "errata.md"
+    kind = ""
+    out: list[Erratum] = []
+    for m in _ERRATUM.finditer(path.read_text(encoding="utf-8")):
+        if m.group(5) is not None:
+            kind = m.group(5)
+            continue
+        target, n, shown, title = m.group(1), int(m.group(2)), int(m.group(3)), m.group(4)
+        if n != shown or n != len(out) + 1:
+            raise ValueError(f"{path}: erratum target {target!r} is titled 'Erratum {shown}' as entry {len(out) + 1}; "
+                             f"the entries must be numbered 1, 2, ... in order")
+        out.append(Erratum(n, target, title, kind))
+    return out
+
+
+def _kinds(errata_list: list[Erratum]) -> str:
+    counts = Counter(e.kind for e in errata_list)
+    return ", ".join(f"{n} {k[:1].lower() + k[1:]}" for k, n in counts.items())
+
+
+def _differ(n: int) -> str:
+    return f"{n} differs" if n == 1 else f"{n} differ"
+
+
+def _titles(chapters: list[tuple[str, str]]) -> dict[str, str]:
+    return dict(chapters)
+
+
+def summary_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters: list[tuple[str, str]],
+                     manifests: dict[str, Manifest] | None = None) -> str:
+    """The opening of the ledger page: the counts, and one line per erratum of the errata page with
+    the checks that record its difference (MyST)."""
+    titles = _titles(chapters)
+    n_config = sum(is_configuration(r, manifests) for r in rows)
+    differs = [r for r in rows if r.outcome == "differs"]
+    shown = {e.target for e in errata_list} & {r.erratum for r in differs}
+    out = [(f"**{len(rows)} checks ran** in {len({r.chapter for r in rows})} chapters: {len(rows) - n_config} verify a "
+           f"computed number or claim, {n_config} only read a configured value or an input back (marked "
+           f"*configuration*, not counted as verified). **{len(differs)} of them show the printed paper wrong**; they "
+           f"are the evidence of {len(shown)} of the **{len(errata_list)} errata** of the {{doc}}`errata` page "
+           f"({_kinds(errata_list)})."), "",
+           ":::{table} What does not hold as printed",
+           ":class: ledger-table ledger-summary", ":widths: 18 52 30", "",
+           "| erratum | what the paper prints | the checks that show it |", "|---|---|---|"]
+    for e in errata_list:
+        mine = [r for r in differs if r.erratum == e.target]
+        per_chapter: dict[str, list[CheckRow]] = {}
+        for r in mine:
+            per_chapter.setdefault(r.chapter, []).append(r)
+        links = ", ".join(f"{{ref}}`{_cell(titles.get(c, c))} <{rs[0].anchor}>`" + (f" ({len(rs)} checks)" if len(rs) > 1
+                                                                                   else "")
+                          for c, rs in per_chapter.items())
+        out.append(f"| [{{ref}}`Erratum {e.number} <{e.target}>`]{{.ledger-differs}} | {_cell(e.title)} | "
+                   f"{links or 'no check records it as differing (see the erratum)'} |")
+    out += [":::", ""]
+    return "\n".join(out)
+
+
+def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], labels: list[str],
+                    manifests: dict[str, Manifest] | None = None) -> str:
+    """The ledger as MyST: one folded table per chapter (``chapters`` gives (docname stem, title) in
+    reading order), the paper's labelled items in the paper's order first, then the printed claims;
+    the rows that differ are marked and link to their erratum, configuration rows are marked."""
     order = {lab: i for i, lab in enumerate(labels)}
     out: list[str] = []
     for stem, title in chapters:
@@ -240,9 +572,13 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
             continue
         mine.sort(key=lambda r: (order.get(r.label, len(order)), r.order))
         n_diff = sum(r.outcome == "differs" for r in mine)
-        out += [f"### {title}", "",
-                f"{len(mine)} checks ran in {{doc}}`{stem}`" + (f", {n_diff} of them show the paper wrong." if n_diff
-                                                                 else ", all of them hold."), "",
+        n_config = sum(is_configuration(r, manifests) for r in mine)
+        head = f"{title}: {len(mine)} checks, " + (_differ(n_diff) if n_diff else "all hold")
+        out += [f"::::{{dropdown}} {_cell(head)}", ":class-container: ledger-chapter", "",
+                f"{len(mine)} checks ran in {{doc}}`{stem}`" + (f", {n_diff} of them {'shows' if n_diff == 1 else 'show'} "
+                                                                 "the paper wrong" if n_diff else ", all of them hold")
+                + (f"; {n_config} only read a configured value back" if n_config else "") + ".", "",
+                ":::{table}", ":class: ledger-table", ":widths: 15 26 27 19 13", "",
                 "| item | the paper says | how the book checks it | measured | outcome |", "|---|---|---|---|---|"]
         for r in mine:
             # a link's text is plain (no math): an item with math gets the link beside it
@@ -253,9 +589,62 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
                 verdict = f"[**differs**]{{.ledger-differs}} {{ref}}`erratum <{r.erratum}>`"
             else:
                 verdict = "[holds]{.ledger-holds}"
+            if is_configuration(r, manifests):
+                verdict += " [configuration]{.ledger-config}"
             out.append(f"| {link} | {_cell(r.claim)} | {_cell(r.method)} | {measured} | {verdict} |")
-        out.append("")
+        out += [":::", "::::", ""]
     return "\n".join(out)
+
+
+_STATEMENT_KINDS = ("Theorem", "Proposition", "Lemma", "Corollary", "Example", "Remark")
+_STATEMENT = re.compile(rf"^({'|'.join(_STATEMENT_KINDS)}) (\d+)$")
+
+
+def glance_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters: list[tuple[str, str]],
+                    parts: list[tuple[str, list[str]]], manifests: dict[str, Manifest] | None = None) -> str:
+    """The introduction's "results at a glance" (MyST): which of the paper's statements hold, how many
+    errata of which kind, what holds beyond the paper; every count from the recorded ``rows``."""
+    statements: dict[str, list[CheckRow]] = {}
+    for r in rows:
+        if _STATEMENT.match(r.item):
+            statements.setdefault(r.item, []).append(r)
+    names = sorted(statements, key=lambda s: (_STATEMENT_KINDS.index(s.split()[0]), int(s.split()[1])))
+    hold = [s for s in names if all(r.outcome == "holds" for r in statements[s])]
+    fail = [s for s in names if s not in hold]
+
+    def linked(name: str) -> str:
+        r = statements[name][0]
+        return f"{{ref}}`{name} <{r.anchor}>`"
+
+    differs = [r for r in rows if r.outcome == "differs"]
+    n_config = sum(is_configuration(r, manifests) for r in rows)
+    beyond_chapters = [s for caption, stems in parts if caption.lower().startswith("beyond") for s in stems]
+    beyond = [r for r in rows if r.chapter in beyond_chapters or r.item.lower().startswith("beyond the paper")]
+    by_chapter = Counter(r.chapter for r in beyond)
+    beyond_hold = sum(r.outcome == "holds" for r in beyond)
+    order = [s for s, _ in chapters]
+    where = ", ".join(f"{n} in {{doc}}`{c}`" for c, n in sorted(by_chapter.items(),
+                                                                 key=lambda kv: order.index(kv[0]) if kv[0] in order
+                                                                 else len(order)))
+    out = [f"- **The paper's statements:** {len(hold)} of {len(names)} hold as stated — "
+           + ", ".join(map(linked, hold)) + " (every check of each statement holds)"
+           + (f"; **{len(fail)} do not**: " + ", ".join(map(linked, fail)) if fail else "") + ".",
+           (f"- **{len(errata_list)} errata** on the {{doc}}`errata` page: {_kinds(errata_list)}; "
+           f"{len(differs)} checks record the differences from the printed paper."),
+           f"- **Beyond the paper:** {beyond_hold} of {len(beyond)} checks hold ({where}).",
+           (f"- **All told**, {len(rows)} checks ran in {len({r.chapter for r in rows})} chapters, listed in the "
+           f"{{doc}}`ledger`: {len(rows) - n_config} verify a computed number or claim, {n_config} only read a "
+           f"configured value back.")]
+    return "\n".join(out)
+
+
+def book_parts(toc: Path | str) -> list[tuple[str, list[str]]]:
+    """(caption, [docname stems]) of every part of a Jupyter Book ``_toc.yml``, in reading order."""
+    import yaml
+
+    data = yaml.safe_load(Path(toc).read_text(encoding="utf-8"))
+    return [(part.get("caption", ""), [Path(c["file"]).name for c in part.get("chapters", []) if "file" in c])
+            for part in data.get("parts", [])]
 
 
 def book_chapters(toc: Path | str) -> list[tuple[str, str]]:
@@ -283,3 +672,25 @@ def book_chapters(toc: Path | str) -> list[tuple[str, str]]:
                       if line.startswith("# ")), Path(f).name) if path.exists() else Path(f).name
         out.append((Path(f).name, title))
     return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m tippetop.ledger --write-manifests [CHECKS_DIR]``: write the manifests from the rows
+    of a current run; ``python -m tippetop.ledger [CHECKS_DIR]``: print the ledger's problems."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m tippetop.ledger", description=main.__doc__)
+    parser.add_argument("checks", nargs="?", default=str(_BOOK / "_checks"), help="the recorded rows (book/_checks)")
+    parser.add_argument("--write-manifests", action="store_true", help="write book/_manifests/<chapter>.checks")
+    args = parser.parse_args(argv)
+    if args.write_manifests:
+        for file in write_manifests(recorded_rows(args.checks)):
+            print(file)
+        return 0
+    found = audit(args.checks)
+    print("\n".join(found) if found else "the ledger has no problems")
+    return 1 if found else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
