@@ -81,7 +81,7 @@ def _drop_cached_execution(app: Sphinx, docnames: list[str]) -> None:
     wanted = {tuple(Path(f"{d}.md").parts[-2:]) for d in docnames}
     for record in cache.list_cache_records():
         if tuple(Path(record.uri).parts[-2:]) in wanted:
-            cache.remove_cache_record(record.pk)
+            cache.remove_cache(record.pk)
             logger.info("[ledger] dropped the cached execution of %s", record.uri)
 
 

@@ -543,7 +543,7 @@ def summary_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters:
            f"are the evidence of {len(shown)} of the **{len(errata_list)} errata** of the {{doc}}`errata` page "
            f"({_kinds(errata_list)})."), "",
            ":::{table} What does not hold as printed",
-           ":class: ledger-table ledger-summary", ":widths: 18 52 30", "",
+           ":class: ledger-table ledger-summary", "",
            "| erratum | what the paper prints | the checks that show it |", "|---|---|---|"]
     for e in errata_list:
         mine = [r for r in differs if r.erratum == e.target]
@@ -578,7 +578,7 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
                 f"{len(mine)} checks ran in {{doc}}`{stem}`" + (f", {n_diff} of them {'shows' if n_diff == 1 else 'show'} "
                                                                  "the paper wrong" if n_diff else ", all of them hold")
                 + (f"; {n_config} only read a configured value back" if n_config else "") + ".", "",
-                ":::{table}", ":class: ledger-table", ":widths: 15 26 27 19 13", "",
+                ":::{table}", ":class: ledger-table", "",
                 "| item | the paper says | how the book checks it | measured | outcome |", "|---|---|---|---|---|"]
         for r in mine:
             # a link's text is plain (no math): an item with math gets the link beside it
@@ -628,7 +628,8 @@ def glance_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters: 
                                                                  else len(order)))
     out = [f"- **The paper's statements:** {len(hold)} of {len(names)} hold as stated — "
            + ", ".join(map(linked, hold)) + " (every check of each statement holds)"
-           + (f"; **{len(fail)} do not**: " + ", ".join(map(linked, fail)) if fail else "") + ".",
+           + (f"; **{len(fail)} {'does' if len(fail) == 1 else 'do'} not**: " + ", ".join(map(linked, fail))
+              if fail else "") + ".",
            (f"- **{len(errata_list)} errata** on the {{doc}}`errata` page: {_kinds(errata_list)}; "
            f"{len(differs)} checks record the differences from the printed paper."),
            f"- **Beyond the paper:** {beyond_hold} of {len(beyond)} checks hold ({where}).",
