@@ -19,7 +19,7 @@ import pytest
 
 WIDTHS = (1280, 390)
 # The page with every chapter table folded. Unfolded it was 28 000 px (1280) and 58 000 px (390).
-MAX_HEIGHT = {1280: 7000, 390: 16000}
+MAX_HEIGHT = {1280: 5000, 390: 10000}
 
 
 def _open(browser, url: str, width: int):
@@ -42,10 +42,12 @@ def _open(browser, url: str, width: int):
 
 _OPEN_ALL = """() => { document.querySelectorAll('details.ledger-chapter').forEach(d => d.open = true); }"""
 
-_MEASURE = """() => {
+_MEASURE = r"""() => {
     const article = document.querySelector('article.bd-article') || document.querySelector('main');
     const col = article.getBoundingClientRect();
     const out = {cells: 0, overflow: [], broken: [], tables: []};
+    const NUMBER = /^[(\[]*[-+\u2212]?\d[\d.,]*(e[-+\u2212]?\d+)?[)\],;:%]*$/i;
+    const lines = range => new Set([...range.getClientRects()].filter(b => b.width > 0).map(b => Math.round(b.top))).size;
     for (const table of article.querySelectorAll('table.ledger-table')) {
         const t = table.getBoundingClientRect();
         if (t.right > col.right + 1 || t.left < col.left - 1)
@@ -54,7 +56,7 @@ _MEASURE = """() => {
             if (td.offsetParent === null) continue;        // not displayed (the phone's hidden header)
             out.cells++;
             const r = td.getBoundingClientRect();
-            const where = (td.closest('tr').innerText || '').slice(0, 50).replace(/\\s+/g, ' ');
+            const where = (td.closest('tr').innerText || '').slice(0, 50).replace(/\s+/g, ' ');
             if (td.scrollWidth > td.clientWidth + 1)
                 out.overflow.push(`cell scrolls ${td.scrollWidth} > ${td.clientWidth}: ${where}`);
             for (const el of td.querySelectorAll('mjx-container, img, code, a, span, p')) {
@@ -70,14 +72,23 @@ _MEASURE = """() => {
             const walker = document.createTreeWalker(td, NodeFilter.SHOW_TEXT, {acceptNode: n =>
                 n.parentElement.closest('mjx-container') ? NodeFilter.FILTER_REJECT : NodeFilter.FILTER_ACCEPT});
             for (let node = walker.nextNode(); node; node = walker.nextNode()) {
-                const re = /\\S+/g;
+                const re = /\S+/g;
                 let m;
                 while ((m = re.exec(node.data)) !== null) {
                     const range = document.createRange();
                     range.setStart(node, m.index);
                     range.setEnd(node, m.index + m[0].length);
-                    const tops = new Set([...range.getClientRects()].filter(b => b.width > 0).map(b => Math.round(b.top)));
-                    if (tops.size > 1) out.broken.push(`"${m[0]}" in: ${where}`);
+                    if (lines(range) <= 1) continue;
+                    // a number must stay on one line; a word may break only where Unicode allows (after a hyphen, dash, slash or bar: "non-deforming")
+                    if (NUMBER.test(m[0])) { out.broken.push(`"${m[0]}" in: ${where}`); continue; }
+                    let at = m.index;
+                    for (const piece of m[0].split(/(?<=[-\u2010-\u2014\/|])/)) {
+                        const part = document.createRange();
+                        part.setStart(node, at);
+                        part.setEnd(node, at + piece.length);
+                        at += piece.length;
+                        if (lines(part) > 1) { out.broken.push(`"${m[0]}" in: ${where}`); break; }
+                    }
                 }
             }
         }
@@ -126,16 +137,17 @@ def test_rows_are_stacked_cards_on_a_phone(browser, base_url):
         cards = page.evaluate("""() => [...document.querySelectorAll('table.ledger-table tbody tr')].map(tr => {
             const r = tr.getBoundingClientRect();
             const tds = [...tr.querySelectorAll('td')].filter(td => td.offsetParent !== null);
-            return {tr: r.width, cells: tds.map(td => [getComputedStyle(td).display, td.getBoundingClientRect().width,
+            return {tr: r.width, summary: !!tr.closest('table.ledger-summary'), cells: tds.map(td => [getComputedStyle(td).display, td.getBoundingClientRect().width,
                                                          getComputedStyle(td, '::before').content])};
         })""")
         head = page.evaluate("""() => [...document.querySelectorAll('table.ledger-table thead')]
                                 .map(h => getComputedStyle(h).display)""")
         assert len(cards) > 100 and set(head) == {"none"}
         for card in cards:
-            for display, w, label in card["cells"]:
+            for i, (display, w, label) in enumerate(card["cells"]):
                 assert display == "block" and w >= card["tr"] - 4, card
-                assert label not in ("none", "normal", '""'), card  # each cell says which column it is
+                if not (card["summary"] and i == 0):  # the summary's first cell is the erratum's name
+                    assert label not in ("none", "normal", '""'), card  # each cell says which column it is
     finally:
         context.close()
 
@@ -157,8 +169,8 @@ def test_the_summary_lists_the_errata_of_the_errata_page(browser, base_url):
         page.goto(f"{base_url}book/ledger.html", wait_until="load")
         rows = page.evaluate("""() => [...document.querySelectorAll('table.ledger-summary tbody tr')].map(tr => ({
             link: (tr.querySelector('td a') || {href: ''}).href, text: tr.querySelector('td').innerText}))""")
-        intro = page.evaluate("""() => (document.querySelector('table.ledger-summary') || {}).previousElementSibling
-                                  ? document.querySelector('table.ledger-summary').closest('section').innerText : ''""")
+        intro = page.evaluate("""() => { const t = document.querySelector('table.ledger-summary');
+                                         return t ? t.closest('section').innerText : ''; }""")
     finally:
         context.close()
     numbers = [int(re.match(r"Erratum (\d+)", b["title"]).group(1)) for b in boxes]
@@ -185,9 +197,8 @@ def test_the_results_box_counts_match_the_ledger(browser, base_url):
         page.goto(f"{base_url}book/intro.html", wait_until="load")
         box = page.evaluate("""() => { const b = document.querySelector('.results-at-a-glance');
                                        return b ? {text: b.innerText, top: b.getBoundingClientRect().top,
-                                                   h1: document.querySelector('h1').getBoundingClientRect().bottom,
-                                                   paragraphs: [...document.querySelectorAll('article p')].indexOf(
-                                                       b.querySelector('p, li')) } : null; }""")
+                                                   h1: document.querySelector('article h1').getBoundingClientRect().bottom
+                                                   } : null; }""")
     finally:
         context.close()
     assert box is not None, "the introduction has no results box"

@@ -393,6 +393,17 @@ def _cell(text: str) -> str:
     return " ".join(str(text).split()).replace("|", "\\|")
 
 
+_PROTECTED = re.compile(r"(\$[^$]*\$|`[^`]*`)")
+_SCI = re.compile(r"(?<![\w.\\])([-+−]?\d+(?:\.\d+)?[eE][-+−]?\d+)(?!\w)")
+
+
+def _nobreak(text: str) -> str:
+    """A table cell whose numbers in e-notation ("2.2e-16") are never broken at their minus sign:
+    each becomes a span of the class ``ledger-num`` (kept on one line by ledger.css); math and code are left alone."""
+    parts = _PROTECTED.split(_cell(text))
+    return "".join(part if i % 2 else _SCI.sub(r"[\1]{.ledger-num}", part) for i, part in enumerate(parts))
+
+
 def _row_id(r: CheckRow) -> str:
     return r.id or r.label
 
@@ -553,7 +564,7 @@ def summary_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters:
         links = ", ".join(f"{{ref}}`{_cell(titles.get(c, c))} <{rs[0].anchor}>`" + (f" ({len(rs)} checks)" if len(rs) > 1
                                                                                    else "")
                           for c, rs in per_chapter.items())
-        out.append(f"| [{{ref}}`Erratum {e.number} <{e.target}>`]{{.ledger-differs}} | {_cell(e.title)} | "
+        out.append(f"| [{{ref}}`Erratum {e.number} <{e.target}>`]{{.ledger-differs}} | {_nobreak(e.title)} | "
                    f"{links or 'no check records it as differing (see the erratum)'} |")
     out += [":::", ""]
     return "\n".join(out)
@@ -584,14 +595,14 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
             # a link's text is plain (no math): an item with math gets the link beside it
             link = (f"{_cell(r.item)} ({{ref}}`check <{r.anchor}>`)" if any(ch in r.item for ch in "$`<>")
                     else f"{{ref}}`{_cell(r.item)} <{r.anchor}>`")
-            measured = _cell(r.value) + (f" (tolerance {_cell(r.tolerance)})" if r.tolerance else "")
+            measured = _nobreak(r.value) + (f" (tolerance {_nobreak(r.tolerance)})" if r.tolerance else "")
             if r.outcome == "differs":
                 verdict = f"[**differs**]{{.ledger-differs}} {{ref}}`erratum <{r.erratum}>`"
             else:
                 verdict = "[holds]{.ledger-holds}"
             if is_configuration(r, manifests):
                 verdict += " [configuration]{.ledger-config}"
-            out.append(f"| {link} | {_cell(r.claim)} | {_cell(r.method)} | {measured} | {verdict} |")
+            out.append(f"| {link} | {_nobreak(r.claim)} | {_nobreak(r.method)} | {measured} | {verdict} |")
         out += [":::", "::::", ""]
     return "\n".join(out)
 
