@@ -146,10 +146,18 @@ def report_problems(app: Sphinx, env: BuildEnvironment) -> None:
         logger.warning("ledger: %s", problem, location=LEDGER_DOC)
 
 
+def css_after_the_site_css(app: Sphinx, config: Any) -> None:
+    """Jupyter Book lists every CSS file of ``_static`` in ``html_css_files``, ledger.css before tippetop.css;
+    it is dropped there and added by :func:`setup` instead, once, after them (its rules win a tie)."""
+    config.html_css_files = [f for f in config.html_css_files
+                             if (f[0] if isinstance(f, (tuple, list)) else f) != "ledger.css"]
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
+    app.connect("config-inited", css_after_the_site_css)
     app.connect("env-get-outdated", refresh_stale)
     app.connect("env-before-read-docs", ledger_last)
     app.connect("env-check-consistency", report_problems)
     app.add_directive("results-at-a-glance", ResultsAtAGlance)
-    app.add_css_file("ledger.css")
+    app.add_css_file("ledger.css", priority=900)
     return {"version": "0.1", "parallel_read_safe": False, "parallel_write_safe": True}

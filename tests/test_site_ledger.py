@@ -56,7 +56,7 @@ _MEASURE = r"""() => {
             if (td.offsetParent === null) continue;        // not displayed (the phone's hidden header)
             out.cells++;
             const r = td.getBoundingClientRect();
-            const where = (td.closest('tr').innerText || '').slice(0, 50).replace(/\s+/g, ' ');
+            const where = td.cellIndex + ': ' + (td.closest('tr').innerText || '').slice(0, 50).replace(/\s+/g, ' ');
             if (td.scrollWidth > td.clientWidth + 1)
                 out.overflow.push(`cell scrolls ${td.scrollWidth} > ${td.clientWidth}: ${where}`);
             for (const el of td.querySelectorAll('mjx-container, img, code, a, span, p')) {

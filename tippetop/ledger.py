@@ -320,9 +320,9 @@ class Manifest:
     path: str = ""
 
     @property
-    def labels(self) -> Counter[str]:
+    def labels(self) -> dict[str, int]:
         """How many checks of each label the chapter must record."""
-        return Counter(i.split("#")[0] for i in self.ids)
+        return dict(Counter(i.split("#")[0] for i in self.ids))
 
 
 def manifests_dir() -> Path:
@@ -454,7 +454,7 @@ def problems(rows: list[CheckRow], labels: list[str], manifests: dict[str, Manif
                 label = i.split("#")[0]
                 if n > 1:
                     out.append(f"check {i!r} of {chapter!r} is duplicated: recorded {n} times")
-                elif i not in man.ids and man.labels[label]:
+                elif i not in man.ids and man.labels.get(label):
                     out.append(f"check {i!r} of {chapter!r} is duplicated: its manifest lists {man.labels[label]} "
                                f"check(s) of {label!r} and the run recorded more")
                 elif i not in man.ids:
