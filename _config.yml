@@ -47,6 +47,7 @@ sphinx:
     tippetop_api: _ext       # book/api.md: the library's prose docstrings read as prose, short references resolved
     tippetop_pdf: _ext       # the whole book as one PDF (.ci/pdf.py prints it) in every page's download menu
     tippetop_live: _ext      # explorers' sliders on the static site: precomputed frames, _static/live.js
+    tippetop_ledger: _ext    # the ledger's pages read last, stale rows re-run, the results box, ledger.css
   config:
     # MathJax from the site itself, never a CDN (sphinx-mathjax-offline copies it into _static/mathjax).
     mathjax_path: mathjax/tex-chtml.js
