@@ -240,6 +240,6 @@ def test_ledger_rows_that_differ_are_marked(browser, base_url):
 
 
 def test_screenshot_command_is_documented():
-    readme = (REPO / "README.md").read_text(encoding="utf-8")
-    assert "tests/screenshots.py" in readme
+    contributing = (REPO / "CONTRIBUTING.md").read_text(encoding="utf-8")
+    assert "tests/screenshots.py" in contributing
     json.dumps(PAGES)  # the screenshot command covers the same pages (it imports toc_docnames)
