@@ -50,8 +50,32 @@ def pytest_collect_file(file_path: Path, parent):
 LAST_NOTEBOOKS = ("ledger.md",)  # pages that render what the other chapters' checks recorded
 
 
+# Test files by what they need; every chapter (nbval) is slow too. `pytest -m "not slow"` runs the fast library tests.
+BROWSER_FILES = {"test_site.py", "test_reading.py", "test_site_ledger.py", "test_site_live.py", "test_jupyterlab.py",
+                 "test_pdf.py"}
+DASK_FILES = {"test_atlas_dask.py"}
+SLOW_FILES = BROWSER_FILES | DASK_FILES | {"test_bad_input.py", "test_benchmarks.py", "test_engine.py", "test_atlas.py",
+                                           "test_beyond.py", "test_packaging.py", "test_coulomb.py", "test_faults.py",
+                                           "test_top3d.py", "test_requirements.py"}
+
+
+def _mark(items) -> None:
+    import pytest
+
+    for it in items:
+        name = Path(str(it.fspath)).name
+        if BOOK in Path(str(it.fspath)).parents or name in SLOW_FILES:
+            it.add_marker(pytest.mark.slow)
+        if name in BROWSER_FILES:
+            it.add_marker(pytest.mark.browser)
+        if name in DASK_FILES:
+            it.add_marker(pytest.mark.dask)
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """Run the ledger page after every other chapter, as the book build reads it last (_ext/tippetop_site.py)."""
+    """Mark the slow, browser and Dask tests; run the ledger page after every other chapter, as the book build
+    reads it last (_ext/tippetop_ledger.py)."""
+    _mark(items)
     last = [it for it in items if Path(str(it.fspath)).name in LAST_NOTEBOOKS and BOOK in Path(str(it.fspath)).parents]
     if last:
         items[:] = [it for it in items if it not in last] + last
