@@ -73,6 +73,7 @@ sphinx:
     nitpicky: true
     suppress_warnings: []
     bibtex_reference_style: author_year
+    bibtex_default_style: author_year   # the list labelled as the text cites ("[Cohen, 1977]"): _ext/tippetop_site.py
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"

@@ -1,8 +1,9 @@
 """Sphinx extension for the tippetop book: how a reader gets and runs each chapter, and the paper's numbering.
 
-* Every notebook page (a MyST text notebook with a ``kernelspec``) gets, right under its title, a
-  note "Run this chapter interactively" with links to the chapter as ``.ipynb`` and as ``.md``, and
-  the command that opens it live in JupyterLab. Authors do not write this note.
+* Every notebook page whose code cells import an explorer (``tippetop.widgets``) or ipywidgets gets,
+  right under its title, a one-line note that its sliders are static pictures here, with a link to the
+  chapter as ``.ipynb`` to run in JupyterLab. Pages without widgets get no note (the download menu
+  offers every chapter as ``.ipynb`` and ``.md``). Authors do not write this note.
 * The ``.ipynb`` is made from the ``.md`` with jupytext at build time (cells only, no outputs: the
   notebook a reader runs) and written to ``_sources/`` beside the ``.md`` that Sphinx copies there;
   it is also added to the theme's download menu.
@@ -22,6 +23,13 @@
   and display equations, a display equation or figure whose label is a paper label takes the
   paper's number, and the book's own ones are numbered B1, B2, ... through the book in reading
   order, so that "(3)" and "Fig. 3" always mean the paper's and the two can never be confused.
+* Every admonition titled "Erratum ..." gets the one erratum style (class ``erratum``) and must be
+  titled "Erratum N — title" as entry N of the errata page, whose title it starts (a warning, an
+  error under ``-W``, otherwise).
+* The bibliography style ``author_year`` labels the list of references as the text cites them
+  ("[Cohen, 1977]"), not with alpha keys ("[Coh77]").
+* The site's search ranks every chapter hit above every hit on the API reference (book/api/):
+  the scorer ``_ext/tippetop_search.js``.
 * The ledger page is read (and so executed) after every other page: it renders the rows that the
   chapters' checks recorded while they ran.
 """
@@ -65,40 +73,75 @@ def _source_name(env: BuildEnvironment, docname: str) -> str:
     return docname + Path(env.doc2path(docname)).suffix
 
 
+_WIDGET_IMPORT = re.compile(r"^\s*(?:from|import)\s+(?:tippetop\.widgets|ipywidgets)\b", re.MULTILINE)
+
+
+def has_widgets(path: str | Path) -> bool:
+    """True when a code cell of the MyST notebook at ``path`` imports an explorer (``tippetop.widgets``)
+    or ipywidgets: the page shows sliders that are live only in a running notebook."""
+    notebook = jupytext.read(path)
+    return any(cell.cell_type == "code" and _WIDGET_IMPORT.search(cell.source) for cell in notebook.cells)
+
+
 def add_run_note(app: Sphinx, doctree: nodes.document) -> None:
-    """Insert the "run this chapter interactively" note under the page title of a notebook page."""
+    """Insert the one-line "run this chapter" note under the title of a notebook page with widgets."""
     env = app.env
     docname = env.docname
-    if not _is_notebook(env, docname):
+    if not _is_notebook(env, docname) or not has_widgets(env.doc2path(docname)):
         return
     section = next(iter(doctree.findall(nodes.section)), None)
     if section is None or not section.children or not isinstance(section[0], nodes.title):
         return
     stem = Path(docname).name
-    source = _source_name(env, docname)
+    ref = nodes.reference("", "", internal=False, refuri=_rel(docname, f"_sources/{docname}.ipynb"))
+    ref["classes"].append("tippetop-download")
+    ref += nodes.literal(f"{stem}.ipynb", f"{stem}.ipynb")
+    para = nodes.paragraph(classes=[RUN_NOTE_CLASS])
+    para += nodes.Text("The sliders below are static pictures here; to move them, run ")
+    para += ref
+    para += nodes.Text(" in JupyterLab.")
+    section.insert(1, para)
 
-    def link(text: str, target: str) -> nodes.reference:
-        ref = nodes.reference("", "", internal=False, refuri=_rel(docname, target))
-        ref["classes"].append("tippetop-download")
-        ref += nodes.literal(text, text)
-        return ref
 
-    para = nodes.paragraph()
-    para += nodes.Text("This page is a Jupyter notebook. Download it as ")
-    para += link(f"{stem}.ipynb", f"_sources/{docname}.ipynb")
-    para += nodes.Text(" or as the MyST text notebook ")
-    para += link(Path(source).name, f"_sources/{source}")
-    para += nodes.Text(" (also in the download menu at the top of the page) and open it in Jupyter. "
-                       "In a clone of the repository, after README command 1, run ")
-    cmd = ".venv/bin/jupyter lab"
-    para += nodes.literal(cmd, cmd)
-    para += nodes.Text(", right-click the file in JupyterLab's file browser, choose Open With → "
-                       "Jupytext Notebook (jupytext reads the .md as a notebook) and run all cells. "
-                       "There the sliders are live; on this page every widget is shown as a static picture.")
-    note = nodes.admonition(classes=["tip", RUN_NOTE_CLASS])
-    note += nodes.title("Run this chapter interactively", "Run this chapter interactively")
-    note += para
-    section.insert(1, note)
+# A token of a table cell (text between spaces) that the browser could break inside: anything but a
+# plain or hyphenated word, e.g. a number ("-6.0063e-04", "131/140", "0–0.039"), "E~(t)" or a name
+# with underscores. Plain words never break (tippetop.css: overflow-wrap normal); a hyphenated word
+# ("right-hand") may still break after its hyphen.
+_UNBREAKABLE = re.compile(r"\S+")
+_WORD_HYPHEN = re.compile(r"[(\[\"“‘]*[^\W\d_]+(?:[-–][^\W\d_]+)*[,.;:!?)\]\"”’]*")
+NOWRAP_CLASS = "tippetop-nowrap"
+
+
+def nowrap_table_tokens(app: Sphinx, doctree: nodes.document, docname: str) -> None:
+    """Keep every number and other breakable token of a table cell on one line.
+
+    Browsers break a line after a hyphen or a slash even inside a number ("6.88e-" / "6"); each such
+    token of a table cell's text is wrapped in a ``span.tippetop-nowrap`` (``white-space: nowrap``).
+    Code and math are left alone (they do not wrap inside a cell: tippetop.css)."""
+    for entry in list(doctree.findall(nodes.entry)):
+        for text in list(entry.findall(nodes.Text)):
+            parent = text.parent
+            if isinstance(parent, (nodes.literal, nodes.math, nodes.raw, nodes.literal_block)) or \
+                    NOWRAP_CLASS in parent.get("classes", []):
+                continue
+            value = str(text)
+            pieces: list[nodes.Node] = []
+            last = 0
+            for m in _UNBREAKABLE.finditer(value):
+                if _WORD_HYPHEN.fullmatch(m.group(0)):
+                    continue
+                if m.start() > last:
+                    pieces.append(nodes.Text(value[last:m.start()]))
+                pieces.append(nodes.inline(m.group(0), m.group(0), classes=[NOWRAP_CLASS]))
+                last = m.end()
+            if not pieces:
+                continue
+            if last < len(value):
+                pieces.append(nodes.Text(value[last:]))
+            index = parent.index(text)
+            parent.remove(text)
+            for offset, piece in enumerate(pieces):
+                parent.insert(index + offset, piece)
 
 
 def _cell_metadata(node: nodes.Node) -> dict[str, Any]:
@@ -208,6 +251,65 @@ def check_paper_numbering(app: Sphinx, env: BuildEnvironment) -> None:
                     logger.warning("%s %s (%s) has no counterpart in the paper, which has %d; use "
                                    "prf:remark or :nonumber: for the book's own statements",
                                    kind, shown, target, counts[kind], location=docname)
+
+
+ERRATA_DOC = "book/errata"
+ERRATUM_CLASS = "erratum"
+_ERRATUM_TITLE = re.compile(r"Erratum\b\s*(?P<number>\d+)?\s*(?:—\s*(?P<title>.*))?", re.DOTALL)
+
+
+def mark_errata(app: Sphinx, doctree: nodes.document) -> None:
+    """One style and one numbering for every erratum box.
+
+    An admonition whose title starts with "Erratum" gets the class ``erratum`` (one style:
+    tippetop.css) and must be titled "Erratum N — title" with N its number on the errata page;
+    the numbers and titles are recorded here and compared with the errata page's once every page is
+    read (:func:`check_errata`)."""
+    env = app.env
+    found = env.__dict__.setdefault("tippetop_errata", {})
+    found[env.docname] = []
+    for box in doctree.findall(nodes.admonition):
+        if not box.children or not isinstance(box[0], nodes.title):
+            continue
+        title = box[0].astext().strip()
+        if not title.startswith("Erratum"):
+            continue
+        if ERRATUM_CLASS not in box["classes"]:
+            box["classes"].append(ERRATUM_CLASS)
+        m = _ERRATUM_TITLE.match(title)
+        if not (m and m.group("number") and m.group("title")):
+            logger.warning("an erratum box must be titled 'Erratum N — title', N its number on the errata page "
+                           "(%r)", title, location=box)
+            continue
+        found[env.docname].append((int(m.group("number")), " ".join(m.group("title").split()), box.line or 0))
+
+
+def merge_errata(app: Sphinx, env: BuildEnvironment, docnames: set[str], other: BuildEnvironment) -> None:
+    env.__dict__.setdefault("tippetop_errata", {}).update(
+        {d: v for d, v in other.__dict__.get("tippetop_errata", {}).items() if d in docnames})
+
+
+def purge_errata(app: Sphinx, env: BuildEnvironment, docname: str) -> None:
+    env.__dict__.get("tippetop_errata", {}).pop(docname, None)
+
+
+def check_errata(app: Sphinx, env: BuildEnvironment) -> None:
+    """Warn where a chapter's erratum box has a number the errata page does not have, or a title that
+    is not the start of that entry's title there (so "Erratum 4" means the same thing everywhere)."""
+    found: dict[str, list[tuple[int, str, int]]] = env.__dict__.get("tippetop_errata", {})
+    if ERRATA_DOC not in found:
+        return
+    page = {number: title for number, title, _ in found[ERRATA_DOC]}
+    for docname, boxes in found.items():
+        if docname == ERRATA_DOC:
+            continue
+        for number, title, line in boxes:
+            if number not in page:
+                logger.warning("Erratum %d: the errata page has no entry %d", number, number,
+                               location=(docname, line))
+            elif not page[number].startswith(title):
+                logger.warning("Erratum %d is titled %r here but %r on the errata page", number, title,
+                               page[number], location=(docname, line))
 
 
 _PAPER_NUMBERS = Path(__file__).resolve().parent.parent / "book" / "_data" / "paper_numbers.json"
@@ -335,7 +437,7 @@ def renumber_to_paper(app: Sphinx, env: BuildEnvironment) -> list[str]:
     own = {"displaymath": 0, "figure": 0}
     for docname in _toc_order(env):
         per_type = env.toc_fignumbers.get(docname, {})
-        for figtype in own:
+        for figtype in list(own):
             targets = per_type.get(figtype)
             if not targets:
                 continue
@@ -356,12 +458,73 @@ def ledger_last(app: Sphinx, env: BuildEnvironment, docnames: list[str]) -> None
             docnames.append(doc)
 
 
+def _author_year(entry: Any) -> str:
+    """"Cohen, 1977", "Ueda and Watanabe, 2005", "Bou-Rabee et al., 2004": the label sphinxcontrib-bibtex's
+    ``author_year`` reference style puts in the text, so the bibliography list shows the same one."""
+    from pybtex.richtext import Text
+
+    persons = entry.persons.get("author") or entry.persons.get("editor") or []
+    names = [Text(" ").join([*p.rich_prelast_names, *p.rich_last_names]).render_as("text") for p in persons]
+    if not names:
+        who = entry.fields.get("organization") or entry.fields.get("title", entry.key)
+    elif len(names) == 1:
+        who = names[0]
+    elif len(names) == 2:
+        who = f"{names[0]} and {names[1]}"
+    else:
+        who = f"{names[0]} et al."
+    return f"{who}, {entry.fields.get('year', 'n.d.')}"
+
+
+def register_bibliography_style() -> None:
+    """The pybtex style ``author_year`` (``bibtex_default_style``): pybtex's unsrt formatting, sorted by
+    author and year, with author-year labels, so that a citation reads "[Cohen, 1977]" in the text
+    (``bibtex_reference_style: author_year``) and in the list of the bibliography page alike."""
+    from pybtex.plugin import register_plugin
+    from pybtex.style.formatting.unsrt import Style as UnsrtStyle
+    from pybtex.style.labels import BaseLabelStyle
+
+    class AuthorYearLabels(BaseLabelStyle):
+        def format_labels(self, sorted_entries):
+            labels = [_author_year(e) for e in sorted_entries]
+            seen: dict[str, int] = {}
+            for label in labels:
+                seen[label] = seen.get(label, 0) + 1
+            count: dict[str, int] = {}
+            for label in labels:
+                if seen[label] > 1:  # "Rutstam, 2012a", "Rutstam, 2012b"
+                    count[label] = count.get(label, 0) + 1
+                    yield label + "abcdefghijklmnopqrstuvwxyz"[count[label] - 1]
+                else:
+                    yield label
+
+    class AuthorYearStyle(UnsrtStyle):
+        default_label_style = "author_year"
+        default_sorting_style = "author_year_title"
+
+    register_plugin("pybtex.style.labels", "author_year", AuthorYearLabels, force=True)
+    register_plugin("pybtex.style.formatting", "author_year", AuthorYearStyle, force=True)
+
+
+SEARCH_SCORER = Path(__file__).resolve().parent / "tippetop_search.js"
+
+
+def use_search_scorer(app: Sphinx, config: Any) -> None:
+    """Search: chapters before API entries (``html_search_scorer``, an absolute path: Sphinx opens it
+    relative to the working directory)."""
+    if not config.html_search_scorer:
+        config.html_search_scorer = str(SEARCH_SCORER)
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
+    register_bibliography_style()
+    app.connect("config-inited", use_search_scorer)
     app.add_node(paper_ref, html=(_visit_paper_ref, _depart_paper_ref), latex=(_visit_plain, _depart_plain),
                  text=(_visit_plain, _depart_plain), man=(_visit_plain, _depart_plain),
                  texinfo=(_visit_plain, _depart_plain))
     app.add_role("paper", paper_role)
     app.connect("doctree-resolved", resolve_paper_refs)
+    app.connect("doctree-resolved", nowrap_table_tokens, priority=900)
     app.connect("env-get-updated", renumber_to_paper, priority=900)
     app.connect("env-before-read-docs", ledger_last)
     app.add_config_value("tippetop_paper_numbers", {}, "env", types=[dict])
@@ -371,4 +534,8 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("html-page-context", write_ipynb_and_button, priority=502)
     app.connect("html-page-context", dedupe_scripts, priority=900)
     app.connect("env-check-consistency", check_paper_numbering)
+    app.connect("doctree-read", mark_errata)
+    app.connect("env-merge-info", merge_errata)
+    app.connect("env-purge-doc", purge_errata)
+    app.connect("env-check-consistency", check_errata)
     return {"version": "0.1", "parallel_read_safe": True, "parallel_write_safe": True}
