@@ -1,4 +1,4 @@
-"""Sphinx extension for the API reference (book/api.md): the library's prose docstrings read as prose.
+"""Sphinx extension for the API reference (book/api/): the library's prose docstrings read as prose.
 
 The docstrings of ``tippetop`` are written for a reader of the source, in plain text with the paper's
 notation, not in reStructuredText. autodoc parses them as reStructuredText, where some of that
@@ -10,7 +10,11 @@ at priority 400), changes only what would otherwise be misread, outside ``litera
 * a data, attribute or property docstring whose first line has a colon starts with an empty comment,
   so napoleon does not take "Fig. 3 (quadplot):" or "Dormand-Prince 8(5,3):" for "type: description";
 * a data docstring that is only the docstring of the value's type (a dict's, a tuple's: the constant
-  has none of its own) is dropped.
+  has none of its own) is dropped;
+* the plain-text maths of the prose is shown as maths (:func:`prose_maths`: α for "alpha", ω₃ for
+  "omega3", √( for "sqrt(", ≤ for "<=", ...), the names of parameter definitions left as spelt;
+* a constant or attribute whose value prints as an object (``SYM = <tippetop.symbolic.Symbols object>``)
+  is shown without its value.
 
 It makes ``tippetop.simulate`` name the entry of ``tippetop.dynamics.simulate`` (and so for every name of the
 top-level namespace), so chapters can link the names they call. And it resolves a short cross-reference that a docstring writes relative to the module where the
@@ -77,6 +81,47 @@ def escape_prose(line: str) -> str:
     return "".join(parts)
 
 
+_GREEK = {"alpha": "α", "beta": "β", "gamma": "γ", "delta": "δ", "epsilon": "ε", "eps": "ε", "theta": "θ",
+          "lambda": "λ", "mu": "μ", "nu": "ν", "sigma": "σ", "rho": "ρ", "omega": "ω", "phi": "φ", "psi": "ψ",
+          "kappa": "κ", "tau": "τ", "pi": "π"}
+_SUB = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+_SUP = {"2": "²", "3": "³", "4": "⁴", "-1": "⁻¹", "-2": "⁻²"}
+_MATHS = [
+    # (pattern, replacement) in order; applied to prose outside literals and roles
+    (re.compile(r"\b(alpha|beta|gamma|delta|epsilon|eps|theta|lambda|mu|nu|sigma|rho|omega|phi|psi|kappa|tau)_?dot\b"),
+     lambda m: _GREEK[m.group(1)] + "\u0307"),
+    (re.compile(r"\b(omega|nu|I)([0-9])\b"), lambda m: _GREEK.get(m.group(1), m.group(1)) + m.group(2).translate(_SUB)),
+    (re.compile(r"\b(alpha|beta|gamma|delta|epsilon|theta|lambda|mu|nu|sigma|rho|omega|phi|psi|kappa|tau|pi)\b"),
+     lambda m: _GREEK[m.group(1)]),
+    (re.compile(r"\bE~"), lambda m: "Ẽ"),
+    (re.compile(r"\bsqrt\b ?(?=\()"), lambda m: "√"),
+    (re.compile(r"(?<=[\w)])\^(-?[0-9])\b"), lambda m: _SUP.get(m.group(1), m.group(0))),
+    (re.compile(r"<="), lambda m: "≤"),
+    (re.compile(r">="), lambda m: "≥"),
+    (re.compile(r"!="), lambda m: "≠"),
+    (re.compile(r"(?<![-<])->(?!>)"), lambda m: "→"),
+    (re.compile(r"(?<=\S) \* (?=\S)"), lambda m: " · "),
+]
+# a numpydoc/Google definition line: "name : type" or "name (type): text"; its name stays as the code writes it
+_DEFINITION = re.compile(r"^(\s*\**[A-Za-z_][\w, *]*\s*(?:\([^)]*\))?\s*:)(?=\s|$)")
+
+
+def prose_maths(line: str) -> str:
+    """The plain-text maths of a docstring line as typeset maths in Unicode, outside literals and roles:
+    Greek names as Greek letters ("alpha" -> α, "omega3" -> ω₃, "theta_dot" -> θ̇), "E~" -> Ẽ,
+    "sqrt(" -> "√(", "^2" -> ², "<=" -> ≤, ">=" -> ≥, "!=" -> ≠, "->" -> →. The name of a parameter's
+    definition line ("mu : float") is left as the signature spells it."""
+    head = ""
+    m = _DEFINITION.match(line)
+    if m:
+        head, line = m.group(1), line[m.end():]
+    parts = _PROTECTED.split(line)
+    for i in range(0, len(parts), 2):
+        for pattern, repl in _MATHS:
+            parts[i] = pattern.sub(repl, parts[i])
+    return head + "".join(parts)
+
+
 def _process_docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any, lines: list[str]) -> None:
     if not name.startswith("tippetop"):
         return
@@ -86,6 +131,15 @@ def _process_docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any
             lines.clear()
             return
     lines[:] = [escape_prose(line) for line in lines]
+    literal_indent: int | None = None  # inside a literal block (after "::"): the indent of the line before it
+    for k, line in enumerate(lines):
+        indent = len(line) - len(line.lstrip())
+        if literal_indent is not None and line.strip() and indent <= literal_indent:
+            literal_indent = None
+        if literal_indent is None and not line.lstrip().startswith((">>>", "...")):
+            lines[k] = prose_maths(line)
+        if line.rstrip().endswith("::"):
+            literal_indent = indent
     first = next((line for line in lines if line.strip()), "")
     if what in ("data", "attribute", "property") and ":" in _PROTECTED.sub("", first):
         # napoleon reads the first line of such a docstring as "type: description"; an empty comment
@@ -134,8 +188,32 @@ def _alias_top_level(app: Sphinx, doctree: nodes.document) -> None:
             domain.note_object(alias, canonical.objtype, canonical.node_id, aliased=True)
 
 
+def _is_object_repr(value: object) -> bool:
+    """True when ``repr(value)`` says nothing to a reader: ``<tippetop.symbolic.Symbols object at ...>``."""
+    try:
+        text = repr(value)
+    except Exception:  # noqa: BLE001 - a repr that fails says nothing either
+        return True
+    return text.startswith("<") and text.endswith(">")
+
+
+def _value_free(base: type) -> type:
+    class Documenter(base):  # type: ignore[misc, valid-type]
+        """The same documenter, without the "= <... object>" of a value whose repr is an object's."""
+
+        def should_suppress_value_header(self) -> bool:
+            return super().should_suppress_value_header() or _is_object_repr(self.object)
+
+    Documenter.__name__ = base.__name__
+    return Documenter
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
+    from sphinx.ext.autodoc import AttributeDocumenter, DataDocumenter
+
     app.setup_extension("sphinx.ext.autodoc")
+    app.add_autodocumenter(_value_free(DataDocumenter), override=True)
+    app.add_autodocumenter(_value_free(AttributeDocumenter), override=True)
     app.connect("autodoc-process-docstring", _process_docstring, priority=400)
     app.connect("missing-reference", _resolve_top_level)
     app.connect("doctree-read", _alias_top_level)
