@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from ..dynamics import Trajectory
 from ..integrals import boundary_values
 from ..oscillation import InversionRow, Orbit, figure3_runs, nutational_band
+from . import smallest_text_px
 
 __all__ = [
     "animate_sphere",
@@ -186,7 +187,7 @@ def figure_sphere(traj: Trajectory, band: Band, times: Sequence[float]) -> Figur
 
 
 def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tuple[float, float] | None = None,
-                   trail: float = 0.4, dpi: int = 60, size: float = 4.0,
+                   trail: float = 0.4, dpi: int = 80, size: float = 5.0,
                    alt: str = "The symmetry axis of the tippe top moving on the unit sphere with its nutational band") -> str:
     """An HTML/JavaScript animation (matplotlib ``to_jshtml``, frames embedded as PNG; no kernel and
     no network request: the CDN link of the buttons is dropped) of 3-hat(t) on the unit sphere with the current nutational band: ``frames``
@@ -225,13 +226,20 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
 
     anim = FuncAnimation(fig, draw, frames=frames, interval=100, blit=False)
     html = _offline(anim.to_jshtml(default_mode="once"))
+    # the frames' smallest text (pixels of a frame), for the site's test of text sizes (as Tippetop-Text in a PNG)
+    draw(0)
+    html = html.replace('<div class="animation"', f'<div class="animation" data-tippetop-text="minpx='
+                        f'{smallest_text_px(fig):.2f}"', 1)
     alt_attr = alt.replace("&", "&amp;").replace('"', "&quot;").replace("<", "&lt;")
     return re.sub(r"<img\b(?![^>]*\balt=)", f'<img alt="{alt_attr}"', html)
 
 
-_ICONS = {"fa fa-minus": "\u2212", "fa fa-fast-backward": "\u23ee", "fa fa-step-backward": "\u23f4|",
-          "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "\u23f8", "fa fa-play": "\u25b6",
-          "fa fa-step-forward": "|\u23f5", "fa fa-fast-forward": "\u23ed", "fa fa-plus": "+"}
+#: the animation buttons' Font Awesome icons as characters that DejaVu Sans (Debian's fonts-dejavu-core,
+#: the fallback of a system without other fonts) has: the media-control symbols U+23ED-23F8 are not in
+#: it and drew as empty boxes
+_ICONS = {"fa fa-minus": "\u2212", "fa fa-fast-backward": "|\u25c0\u25c0", "fa fa-step-backward": "|\u25c0",
+          "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "\u275a\u275a", "fa fa-play": "\u25b6",
+          "fa fa-step-forward": "\u25b6|", "fa fa-fast-forward": "\u25b6\u25b6|", "fa fa-plus": "+"}
 
 
 def _offline(html: str) -> str:
@@ -260,7 +268,7 @@ def figure_inversion_times(rows_mu: Sequence[InversionRow], rows_lam: Sequence[I
         ax.set_xlabel(xlabel)
         ax.set_ylabel("time (s)")
         ax.set_ylim(bottom=0)
-        ax.legend(fontsize=7)
+        ax.legend()
     axs[0].set_title(rf"Example 1, $\omega_3(0)$ = {rows_mu[0].omega3_0:g} rad/s", fontsize=11)
     axs[1].set_title(rf"Example 1, $\mu$ = {rows_lam[0].mu:g}", fontsize=11)
     return fig

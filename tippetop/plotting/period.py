@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from ..integrals import boundary_values
 from ..period import DELTA_PROP4, RunPeriods, T_max, T_upp, h1, h3, k_squared, w_param, z_min_normalised
@@ -47,7 +48,8 @@ def periods_figure(top, rp: RunPeriods, marks: dict[str, float] | None = None) -
 
 
 def draw_h_functions(ax: Axes, eps: float, w: float) -> dict[str, float]:
-    """Plot h1(z1, w), h3(z1, w, eps) and k^2(z1, w, eps) over admissible z1 < z_min(w, eps);
+    """Plot h1(z1, w), h3(z1, w, eps) and k^2(z1, w, eps) over the admissible z1 in (-1, z_min(w, eps))
+    (the x range of the axes);
     returns the largest h3, k^2 and 1/sqrt((z2 - z3) eps) K(k^2) on that curve."""
     _check_axes(ax)
     from scipy.special import ellipk
@@ -63,8 +65,12 @@ def draw_h_functions(ax: Axes, eps: float, w: float) -> dict[str, float]:
     ax.plot(z1, C1 * ellipk(k2), label="C1·K(k²)")
     ax.axvline(zm, color="k", lw=0.6)
     ax.set_xlabel("z1 (left turning point)")
-    ax.set_xlim(-1, 1)
-    ax.legend(fontsize=8, loc="upper right")
+    # the admissible z1 only: for w near 1 it is a sliver next to -1 (for w = 0.9999, eps = 0.9,
+    # 3e-4 wide), which the whole of (-1, 1) would squeeze onto the frame
+    ax.set_xlim(-1, zm)
+    ax.ticklabel_format(axis="x", useOffset=False)
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.legend(loc="center right")
     return {"h3": float(H3.max()), "k2": float(k2.max()), "C1K": float((C1 * ellipk(k2)).max())}
 
 

@@ -26,7 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 
 from ..model import TippeTop, check_top
-from ..plotting import data_summary as _data_summary
+from ..plotting import png_text as _png_text
 from ..validate import ArgumentError, real, size
 
 __all__ = ["MAX_RUN_SAMPLES", "Explorer", "run_length"]
@@ -231,8 +231,8 @@ class Explorer:
     def png(self, *, data_summary: bool = False) -> bytes:
         """The current figure as PNG bytes: one Agg draw and a fast PNG encoding (``savefig`` would
         draw twice under the constrained layout and compress harder; measured 1.2-2x slower).
-        With ``data_summary`` the PNG carries the ``Tippetop-Data`` chunk of
-        :func:`tippetop.plotting.data_summary` (the static picture of the site does; slider moves don't)."""
+        With ``data_summary`` the PNG carries the ``Tippetop-Data`` and ``Tippetop-Text`` chunks of
+        :func:`tippetop.plotting.png_text` (the static picture of the site does; slider moves don't)."""
         self._reuse_layout()
         self.figure.canvas.draw()
         rgba = np.asarray(self.figure.canvas.buffer_rgba())
@@ -240,7 +240,8 @@ class Explorer:
         info = None
         if data_summary:
             info = PIL.PngImagePlugin.PngInfo()
-            info.add_text("Tippetop-Data", _data_summary(self.figure))
+            for key, value in _png_text(self.figure).items():
+                info.add_text(key, value)
         PIL.Image.fromarray(rgba[..., :3]).save(buf, format="png", compress_level=1, pnginfo=info)
         return buf.getvalue()
 

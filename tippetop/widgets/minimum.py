@@ -13,7 +13,7 @@ import PIL.PngImagePlugin
 from matplotlib.ticker import MaxNLocator
 
 from ..model import TippeTop
-from ..plotting import data_summary
+from ..plotting import png_text
 from ..plotting.minimum import WindowsPlot, window_axes
 from ..validate import real
 from . import Explorer
@@ -70,7 +70,8 @@ class WindowExplorer(Explorer):
         :func:`tippetop.plotting.data_summary` (as figures do), so the site's test can see it plots data."""
         bundle = super()._repr_mimebundle_(**kwargs)
         info = PIL.PngImagePlugin.PngInfo()
-        info.add_text("Tippetop-Data", data_summary(self.figure))
+        for key, value in png_text(self.figure).items():
+            info.add_text(key, value)
         buf = io.BytesIO()
         with PIL.Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))) as im:
             im.save(buf, format="png", pnginfo=info)

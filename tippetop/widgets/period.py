@@ -57,7 +57,8 @@ class PeriodExplorer(Explorer):
     """Sliders for eps = 2 beta / b^2 and w = a / b; draws h1, h3, k^2 over the admissible z1 and
     states the resulting bound T b / (R I3 gamma (alpha+1-gamma)) <= 4 sqrt 2 max C1 K. No simulation."""
 
-    alt = ("h1, h3, k squared and C1 K(k squared) plotted against the left turning point z1 for the chosen "
+    alt = ("h1, h3, k squared and C1 K(k squared) plotted against the left turning point z1, over its admissible "
+           "range from -1 to the potential minimum, for the chosen "
            "epsilon and w, with the bound on the period they give.")
 
     def __init__(self, eps: float = 0.5, w: float = 0.5) -> None:
