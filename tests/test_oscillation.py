@@ -243,7 +243,7 @@ def test_figure3_rejects_bad_runs():
 def test_animation_is_self_contained_html(short_run):
     band = tt.nutational_band(short_run)
     html = animate_sphere(short_run, band, frames=3, dpi=30, size=2.0)
-    assert html.count("data:image/png;base64") == 3
+    assert html.count("data:image/jpeg;base64") == 3
     assert "http" not in html and "fa fa-" not in html  # no network request, not even for icons
     assert html.count("<img alt=") == 1
     with pytest.raises(ValueError, match="frames must be an integer"):

@@ -189,7 +189,7 @@ def figure_sphere(traj: Trajectory, band: Band, times: Sequence[float]) -> Figur
 def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tuple[float, float] | None = None,
                    trail: float = 0.4, dpi: int = 80, size: float = 5.0,
                    alt: str = "The symmetry axis of the tippe top moving on the unit sphere with its nutational band") -> str:
-    """An HTML/JavaScript animation (matplotlib ``to_jshtml``, frames embedded as PNG; no kernel and
+    """An HTML/JavaScript animation (matplotlib ``to_jshtml``, frames embedded as JPEG; no kernel and
     no network request: the CDN link of the buttons is dropped) of 3-hat(t) on the unit sphere with the current nutational band: ``frames``
     frames evenly spaced over ``t_span`` (default the whole run), the last ``trail`` seconds of the
     path drawn; ``alt`` is the frames' alternative text. Returns the HTML string."""
@@ -225,7 +225,9 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
         return path, lo, hi, tip, label
 
     anim = FuncAnimation(fig, draw, frames=frames, interval=100, blit=False)
-    html = _offline(anim.to_jshtml(default_mode="once"))
+    # JPEG frames: a 400 px frame of the sphere is about 70 kB as PNG (80 frames, 5.4 MB of HTML) and 20 kB as JPEG
+    with matplotlib.rc_context({"animation.frame_format": "jpeg"}):
+        html = _offline(anim.to_jshtml(default_mode="once"))
     # the frames' smallest text (pixels of a frame), for the site's test of text sizes (as Tippetop-Text in a PNG)
     draw(0)
     html = html.replace('<div class="animation"', f'<div class="animation" data-tippetop-text="minpx='
