@@ -97,9 +97,9 @@ def add_run_note(app: Sphinx, doctree: nodes.document) -> None:
     ref["classes"].append("tippetop-download")
     ref += nodes.literal(f"{stem}.ipynb", f"{stem}.ipynb")
     para = nodes.paragraph(classes=[RUN_NOTE_CLASS])
-    para += nodes.Text("The sliders below are static pictures here; to move them, run ")
+    para += nodes.Text("Static sliders here: run ")
     para += ref
-    para += nodes.Text(" in JupyterLab.")
+    para += nodes.Text(" in JupyterLab to move them.")
     section.insert(1, para)
 
 

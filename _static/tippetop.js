@@ -61,4 +61,68 @@
   } else {
     whenTypeset();
   }
+
+  // On a narrow screen (a phone) a figure shrunk to the column would show its text below MIN_TEXT_PX:
+  // such a picture keeps the width at which its smallest text is MIN_TEXT_PX and scrolls sideways in
+  // its own box. A picture's smallest text (pixels of the PNG) is the "minpx=" of its Tippetop-Text
+  // chunk (tippetop.plotting.png_text), or the data-tippetop-text of an animation.
+  var MIN_TEXT_PX = 9;
+  var NARROW = 960;
+
+  function pngText(bytes) {
+    var view = new DataView(bytes), pos = 8, out = {};
+    while (pos + 8 <= bytes.byteLength) {
+      var len = view.getUint32(pos), type = String.fromCharCode.apply(null, new Uint8Array(bytes, pos + 4, 4));
+      if (type === "tEXt") {
+        var data = new Uint8Array(bytes, pos + 8, len), zero = data.indexOf(0);
+        out[String.fromCharCode.apply(null, data.subarray(0, zero))] =
+          String.fromCharCode.apply(null, data.subarray(zero + 1));
+      }
+      if (type === "IDAT" || type === "IEND") break;
+      pos += 12 + len;
+    }
+    return out;
+  }
+
+  function minPx(text) {
+    var m = /minpx=([0-9.]+)/.exec(text || "");
+    return m ? parseFloat(m[1]) : null;
+  }
+
+  function keepReadable(img, minpx) {
+    if (!minpx || !img.naturalWidth) return;
+    var need = Math.ceil(img.naturalWidth * MIN_TEXT_PX / minpx);
+    img.setAttribute("data-min-text-px", String(minpx));
+    if (window.innerWidth >= NARROW || img.getBoundingClientRect().width >= need - 0.5) return;
+    img.style.maxWidth = "none";
+    img.style.width = need + "px";
+    img.style.height = "auto";
+    var box = img.closest("figure, div.animation, div.cell_output") || img.parentElement;
+    box.style.overflowX = "auto";
+    box.style.maxWidth = "100%";
+  }
+
+  function readableFigures() {
+    document.querySelectorAll("article.bd-article img").forEach(function (img) {
+      var anim = img.closest("div.animation");
+      if (anim) {
+        var apply = function () { keepReadable(img, minPx(anim.getAttribute("data-tippetop-text"))); };
+        if (img.complete) apply(); else img.addEventListener("load", apply, {once: true});
+        return;
+      }
+      var src = img.currentSrc || img.src;
+      if (!/\.png($|\?)|^data:image\/png/.test(src)) return;
+      fetch(src).then(function (r) { return r.arrayBuffer(); }).then(function (bytes) {
+        var px = minPx(pngText(bytes)["Tippetop-Text"]);
+        var apply = function () { keepReadable(img, px); };
+        if (img.complete) apply(); else img.addEventListener("load", apply, {once: true});
+      }).catch(function () {});
+    });
+  }
+
+  if (document.readyState === "loading") {
+    document.addEventListener("DOMContentLoaded", readableFigures);
+  } else {
+    readableFigures();
+  }
 })();
