@@ -17,8 +17,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import sync_playwright
-from site_helpers import REPO, chromium, serve, site_dir, toc_docnames
+from site_helpers import REPO, chromium, serve, site_dir, toc_docnames, watch
 
 WIDTHS = (1280, 390)
 MODES = ("light", "dark")
@@ -40,16 +41,21 @@ def main(argv: list[str] | None = None) -> int:
     with serve(site) as base, sync_playwright() as p, chromium(p) as browser:
         for width in WIDTHS:
             for mode in MODES:
-                context = browser.new_context(viewport={"width": width, "height": 900}, color_scheme=mode)
-                page = context.new_page()
-                for docname in pages:
+                for docname in pages:  # a fresh context per page, as the browser tests open them
+                    context = browser.new_context(viewport={"width": width, "height": 900}, color_scheme=mode)
+                    page = context.new_page()
+                    watch(page)  # as the browser tests: every request leaving 127.0.0.1 is blocked, none hangs
                     page.goto(f"{base}{docname}.html", wait_until="load")
-                    page.wait_for_function("() => document.documentElement.hasAttribute('data-equations-fitted')",
-                                           timeout=30_000)
+                    try:
+                        page.wait_for_function("() => document.documentElement.hasAttribute('data-equations-fitted')",
+                                               timeout=30_000)
+                    except PlaywrightTimeout:
+                        print(f"{docname} ({width} px, {mode}): the page's fitting script did not finish in 30 s",
+                              file=sys.stderr)
                     target = out / f"{Path(docname).name}-{width}-{mode}.png"
                     page.screenshot(path=str(target), full_page=args.full)
                     print(target)
-                context.close()
+                    context.close()
     return 0
 
 

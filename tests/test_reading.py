@@ -4,15 +4,24 @@ Every page of ``_toc.yml`` is opened in headless Debian chromium at a desktop wi
 at a phone's width (390 px), and in dark mode, and the rendered boxes are measured:
 
 * every figure is on the page: no ``<Figure size ...>`` text where a figure should be, no figure
-  caption without its loaded image, and no PNG of the site with an axes that plots nothing (each
-  PNG made by ``tippetop.plotting.figure_png`` or an explorer carries a ``Tippetop-Data`` text chunk);
+  caption without its loaded image, and no PNG of the site with an axes that shows no data inside its
+  limits (each PNG made by ``tippetop.plotting.figure_png`` or an explorer carries a ``Tippetop-Data``
+  text chunk; a curve squeezed onto the frame counts as no data);
+* figures at the size shown: the smallest text of every picture (its ``Tippetop-Text`` chunk, or the
+  ``data-tippetop-text`` of an animation), scaled by the size the page shows it at, is at least 9 px at 1280 px;
+* every table fits its column at 1280 px (none scrolls, none sticks out), and at 390 px a table wider
+  than the screen scrolls inside its own box; at both widths no word or number of a cell is broken
+  across lines (a hyphenated word may break after its hyphen), and no formula of a cell is cut off;
 * every display equation lies inside the text column: at 1280 px at its full size (the site's
   fitting script may shrink it by at most 10 %), at 390 px after the script has shrunk it, with
   nothing cut off; no page is wider than a 390 px screen;
 * the reader sees the paper's printed numbers, never a LaTeX label of the paper's source;
 * code steps aside: at least half of each chapter's code cells are folded;
 * in dark mode every text has a contrast of at least 4.5:1 against what is behind it;
-* the introduction links the paper.
+* the introduction links the paper;
+* the book's own equations and figures are numbered B1, B2, ... with no gap, and every "(Bn)" or
+  "Fig. Bn" the text cites exists;
+* every erratum box has the one erratum style and its number ("Erratum N — ...").
 """
 
 from __future__ import annotations
@@ -26,6 +35,7 @@ import pytest
 from site_helpers import REPO, site_dir, toc_docnames, watch
 
 import tippetop
+from tippetop.plotting import MIN_TEXT_PX
 
 PAGES = toc_docnames()
 NOTEBOOK_PAGES = [d for d in PAGES if "kernelspec:" in (REPO / f"{d}.md").read_text(encoding="utf-8")[:800]]
@@ -243,3 +253,295 @@ def test_screenshot_command_is_documented():
     readme = (REPO / "README.md").read_text(encoding="utf-8")
     assert "tests/screenshots.py" in readme
     json.dumps(PAGES)  # the screenshot command covers the same pages (it imports toc_docnames)
+
+
+# -- tables ---------------------------------------------------------------------------------------------
+
+_TABLES = """() => {
+    const article = document.querySelector('article.bd-article') || document.querySelector('main');
+    const col = article.getBoundingClientRect();
+    // a plain or hyphenated word may break after its hyphen; anything else broken is a defect
+    const wordHyphen = /[-–]/;
+    const out = [];
+    article.querySelectorAll('table').forEach((t, i) => {
+        const r = t.getBoundingClientRect();
+        let box = null;  // the box that scrolls the table, if any
+        for (let e = t.parentElement; e && e !== article; e = e.parentElement) {
+            const ox = getComputedStyle(e).overflowX;
+            if ((ox === 'auto' || ox === 'scroll') && e.scrollWidth > e.clientWidth + 1) { box = e; break; }
+        }
+        const broken = [];
+        t.querySelectorAll('th, td').forEach(cell => {
+            const walker = document.createTreeWalker(cell, NodeFilter.SHOW_TEXT);
+            while (walker.nextNode()) {
+                const node = walker.currentNode;
+                if (node.parentElement.closest('mjx-container')) continue;
+                const re = /\\S+/g; let m;
+                while ((m = re.exec(node.textContent))) {
+                    const range = document.createRange();
+                    range.setStart(node, m.index); range.setEnd(node, m.index + m[0].length);
+                    const lines = new Set([...range.getClientRects()].filter(x => x.width > 0).map(x => Math.round(x.top)));
+                    if (lines.size < 2) continue;
+                    const plainWord = /^[(\\["“‘]*[\\p{L}]+([-–][\\p{L}]+)*[,.;:!?)\\]"”’]*$/u.test(m[0]);
+                    if (!(plainWord && wordHyphen.test(m[0]))) broken.push(m[0]);
+                }
+            }
+            const c = cell.getBoundingClientRect();
+            cell.querySelectorAll('mjx-container').forEach(mj => {
+                // a formula may scroll in its own box; one that sticks out of its cell or is clipped is cut off
+                const q = mj.getBoundingClientRect();
+                const ox = getComputedStyle(mj).overflowX;
+                const clipped = mj.scrollWidth > mj.clientWidth + 1 && !(ox === 'auto' || ox === 'scroll');
+                if (clipped || q.right > c.right + 1)
+                    broken.push('formula ' + (mj.querySelector('mjx-assistive-mml') || mj).textContent.slice(0, 30));
+            });
+        });
+        const head = (t.querySelector('caption, th') || {textContent: ''}).textContent.trim().slice(0, 40);
+        out.push({i, head, width: Math.round(r.width), colLeft: col.left, colRight: col.right, left: r.left, right: r.right,
+                  scrolls: box ? [box.scrollWidth, box.clientWidth] : null,
+                  boxRight: box ? box.getBoundingClientRect().right : r.right, broken});
+    });
+    return out;
+}"""
+
+
+def _table_problems(tables: list[dict], width: int) -> list[str]:
+    problems = []
+    for t in tables:
+        where = f"table {t['i']} ({t['head']!r}, {t['width']} px)"
+        if width >= 1280 and t["scrolls"]:
+            problems.append(f"{where} is wider than its column at {width} px ({t['scrolls'][0]} px in "
+                            f"{t['scrolls'][1]} px): its last columns are off-screen")
+        if not t["scrolls"] and (t["right"] > t["colRight"] + 1 or t["left"] < t["colLeft"] - 1):
+            problems.append(f"{where} sticks out of the column at {width} px")
+        if t["boxRight"] > t["colRight"] + 1:
+            problems.append(f"{where}: its scrolling box sticks out of the column at {width} px")
+        if t["broken"]:
+            problems.append(f"{where}: {len(t['broken'])} words or numbers broken across lines at {width} px, "
+                            f"e.g. {t['broken'][:5]}")
+    return problems
+
+
+@pytest.mark.parametrize("width", [1280, 390])
+@pytest.mark.parametrize("docname", PAGES)
+def test_tables_show_every_column(browser, base_url, docname, width):
+    """Every table on the page: in its column at 1280 px, in its own scrolling box at most at 390 px;
+    no word, number or formula of a cell broken or cut off."""
+    context, page, _ = _open(browser, f"{base_url}{docname}.html", width)
+    try:
+        problems = _table_problems(page.evaluate(_TABLES), width)
+        assert not problems, f"{docname}:\n  " + "\n  ".join(problems)
+    finally:
+        context.close()
+
+
+# -- figures at the size shown ---------------------------------------------------------------------------
+
+_PICTURES = """async () => {
+    const out = [];
+    const article = document.querySelector('article.bd-article') || document.querySelector('main');
+    for (const img of article.querySelectorAll('img')) {
+        img.scrollIntoView();
+        if (!img.complete) await new Promise(r => { img.onload = r; img.onerror = r; setTimeout(r, 5000); });
+        const anim = img.closest('div.animation');
+        const fig = img.closest('figure');
+        const num = fig ? (fig.querySelector('.caption-number') || {textContent: ''}).textContent.trim() : '';
+        out.push({src: img.getAttribute('src') || '', shown: img.getBoundingClientRect().width,
+                  natural: img.naturalWidth, anim: anim ? anim.getAttribute('data-tippetop-text') || '' : null,
+                  name: num || (anim ? 'animation' : (img.getAttribute('alt') || '').slice(0, 40))});
+    }
+    return out;
+}"""
+
+
+def _min_px(text: str) -> float | None:
+    m = re.search(r"minpx=([0-9.]+)", text or "")
+    return float(m.group(1)) if m else None
+
+
+def _png_chunk(site: Path, page_url_dir: str, src: str) -> dict[str, str]:
+    if src.startswith("data:image/png;base64,"):
+        import base64
+        import io
+
+        with PIL.Image.open(io.BytesIO(base64.b64decode(src.split(",", 1)[1]))) as im:
+            return {k: v for k, v in im.info.items() if isinstance(v, str)}
+    path = (site / page_url_dir / src).resolve()
+    return _png_texts(path) if path.suffix == ".png" and path.is_file() else {}
+
+
+@pytest.mark.parametrize("width", [1280, 390])
+@pytest.mark.parametrize("docname", PAGES)
+def test_figure_text_is_readable_at_the_size_shown(browser, base_url, docname, width):
+    """The smallest text of every picture, as the page shows it, is at least 9 px (the PNG's
+    Tippetop-Text says its smallest text in pixels of the PNG; the page may show the PNG smaller). At
+    1280 px the figures' own sizes do it; on a phone the site's script keeps a picture wide enough and
+    lets it scroll sideways in its box (the page itself stays 390 px wide: test_phone_page_fits_the_screen)."""
+    site = site_dir()
+    context, page, _ = _open(browser, f"{base_url}{docname}.html", width)
+    try:
+        problems = []
+        # the script reads each PNG's chunk (a fetch) before it sizes the picture
+        page.wait_for_function("""() => [...document.querySelectorAll('article img')].filter(i => {
+                const src = i.getAttribute('src') || '';
+                return src.endsWith('.png') || src.startsWith('data:image/png') || i.closest('div.animation'); })
+            .every(i => i.hasAttribute('data-min-text-px'))""", timeout=30_000)
+        for pic in page.evaluate(_PICTURES):
+            if not pic["natural"] or not pic["shown"]:
+                continue
+            if pic["anim"] is not None:
+                minpx = _min_px(pic["anim"])
+            else:
+                minpx = _min_px(_png_chunk(site, str(Path(docname).parent), pic["src"]).get("Tippetop-Text", ""))
+            if minpx is None:
+                if pic["src"].endswith(".png") or pic["src"].startswith("data:image/png"):
+                    problems.append(f"{pic['name']}: the picture does not say its text size (no Tippetop-Text)")
+                continue
+            shown = minpx * pic["shown"] / pic["natural"]
+            if minpx and shown < MIN_TEXT_PX - 0.05:
+                problems.append(f"{pic['name']}: smallest text {shown:.1f} px as shown ({minpx:.1f} px in a "
+                                f"{pic['natural']} px picture shown {pic['shown']:.0f} px wide)")
+        assert not problems, f"{docname}:\n  " + "\n  ".join(problems)
+    finally:
+        context.close()
+
+
+def test_a_curve_squeezed_onto_the_frame_shows_no_data():
+    """The figure check is not fooled by curves drawn on the frame: the static picture of the period
+    explorer once plotted its curves over z1 in (-1, -0.9997) on axes from -1 to 1 (an empty picture
+    with a legend), which Tippetop-Data must call empty; the explorer's picture now shows its data."""
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from tippetop.period import z_min_normalised
+    from tippetop.plotting import data_summary
+    from tippetop.widgets.period import PeriodExplorer
+
+    fig = Figure(figsize=(6.8, 4.2), dpi=80)
+    ax = fig.add_subplot()
+    zm = float(z_min_normalised(0.9999, 0.9))
+    z1 = np.linspace(-1 + 1e-9, zm, 400)
+    ax.plot(z1, 3 * (1 - np.exp(-(z1 + 1) * 1e5)), label="h3")
+    ax.axvline(zm)
+    ax.set_xlim(-1, 1)
+    ax.legend()
+    assert data_summary(fig) == "axes=1 empty=1"
+    ax.set_xlim(-1, zm)
+    assert data_summary(fig) == "axes=1 empty=0"
+    explorer = PeriodExplorer(eps=0.9, w=0.9999)
+    with PIL.Image.open(__import__("io").BytesIO(explorer.png(data_summary=True))) as im:
+        assert im.info["Tippetop-Data"] == "axes=1 empty=0"
+        assert _min_px(im.info["Tippetop-Text"]) >= MIN_TEXT_PX
+
+
+# -- numbering, errata, the run note ---------------------------------------------------------------------
+
+_OWN = re.compile(r"\(B(\d+)\)|Fig\.\s*B(\d+)")
+
+
+def test_the_books_own_numbers_run_from_B1_without_gaps():
+    """The book's own equations are (B1), (B2), ... and its figures Fig. B1, B2, ... with no number
+    skipped, and every "(Bn)" and "Fig. Bn" the pages cite is one of them."""
+    site = site_dir()
+    equations, figures, cited = set(), set(), []
+    for docname in PAGES:
+        html = (site / f"{docname}.html").read_text(encoding="utf-8")
+        equations |= {int(n) for n in re.findall(r'<span class="eqno">\(B(\d+)\)', html)}
+        figures |= {int(n) for n in re.findall(r'<span class="caption-number">Fig\. B(\d+) </span>', html)}
+        text = re.sub(r"<[^>]+>", "", html)
+        cited += [(docname, m.group(0)) for m in _OWN.finditer(text)]
+    assert equations and figures
+    assert sorted(equations) == list(range(1, len(equations) + 1)), f"equations: {sorted(equations)}"
+    assert sorted(figures) == list(range(1, len(figures) + 1)), f"figures: {sorted(figures)}"
+    missing = [(d, c) for d, c in cited if (c.startswith("(") and int(c[2:-1]) not in equations)
+               or (c.startswith("Fig") and int(re.sub(r"\D", "", c)) not in figures)]
+    assert not missing, f"cited numbers that do not exist: {missing}"
+
+
+_ERRATA = """() => [...document.querySelectorAll('article div.admonition')].filter(
+    a => /^\\s*Erratum/.test((a.querySelector('.admonition-title') || {textContent: ''}).textContent)).map(a => ({
+        title: a.querySelector('.admonition-title').textContent.trim().slice(0, 80),
+        erratum: a.classList.contains('erratum'),
+        border: getComputedStyle(a).borderLeftColor,
+        titleBg: getComputedStyle(a.querySelector('.admonition-title')).backgroundColor}))"""
+
+
+def test_every_erratum_box_has_one_style_and_its_number(browser, base_url):
+    """Every box titled "Erratum" on every page is "Erratum N — ...", with the erratum class and the
+    same colours as every other; N is an entry of the errata page."""
+    boxes = []
+    for docname in PAGES:
+        context, page, _ = _open(browser, f"{base_url}{docname}.html", 1280)
+        try:
+            boxes += [(docname, b) for b in page.evaluate(_ERRATA)]
+        finally:
+            context.close()
+    assert len(boxes) >= 13
+    numbers_on_errata_page = {int(re.match(r"Erratum (\d+)", b["title"]).group(1))
+                              for d, b in boxes if d == "book/errata"}
+    problems = [f"{d}: {b['title']!r} has no number" for d, b in boxes if not re.match(r"Erratum \d+ —", b["title"])]
+    problems += [f"{d}: {b['title']!r} is not styled as an erratum" for d, b in boxes if not b["erratum"]]
+    problems += [f"{d}: {b['title']!r} is not an entry of the errata page" for d, b in boxes
+                 if re.match(r"Erratum (\d+)", b["title"])
+                 and int(re.match(r"Erratum (\d+)", b["title"]).group(1)) not in numbers_on_errata_page]
+    styles = {(b["border"], b["titleBg"]) for _, b in boxes}
+    assert not problems, "\n".join(problems)
+    assert len(styles) == 1, f"erratum boxes in {len(styles)} styles: {styles}"
+
+
+@pytest.mark.parametrize("docname", NOTEBOOK_PAGES)
+def test_run_note_only_where_the_page_has_sliders(browser, base_url, docname):
+    """The "run this chapter" note is one line (at 1280 px), and only on a page whose code imports an explorer."""
+    import sys
+
+    sys.path.insert(0, str(REPO / "_ext"))
+    from tippetop_site import has_widgets
+
+    context, page, _ = _open(browser, f"{base_url}{docname}.html", 1280)
+    try:
+        notes = page.evaluate("""() => [...document.querySelectorAll('article .tippetop-run-note')].map(n => {
+            const style = getComputedStyle(n);
+            return {height: n.getBoundingClientRect().height, line: parseFloat(style.lineHeight) || 1.5 * parseFloat(style.fontSize)};
+        })""")
+        if has_widgets(REPO / f"{docname}.md"):
+            assert len(notes) == 1, f"{docname} has sliders but {len(notes)} run notes"
+            assert notes[0]["height"] <= 1.6 * notes[0]["line"], f"{docname}: the run note is {notes[0]['height']:.0f} px high"
+        else:
+            assert not notes, f"{docname} has no sliders but a run note"
+    finally:
+        context.close()
+
+
+# -- search ----------------------------------------------------------------------------------------------
+
+
+def test_search_lists_chapters_before_the_api_reference(browser, base_url):
+    """A search for a word of both the chapters and the API reference lists every chapter first."""
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    page = context.new_page()
+    try:
+        watch(page)
+        page.goto(f"{base_url}search.html?q=potential", wait_until="load")
+        page.wait_for_function("() => document.querySelectorAll('#search-results li').length > 3", timeout=30_000)
+        page.wait_for_timeout(1500)  # results are appended in batches
+        hrefs = page.evaluate("() => [...document.querySelectorAll('#search-results li a')].map(a => a.getAttribute('href'))")
+        kinds = ["api" if "book/api/" in h else "chapter" for h in hrefs if h]
+        assert "chapter" in kinds and "api" in kinds, kinds
+        first_api = kinds.index("api")
+        assert "chapter" not in kinds[first_api:], f"an API entry comes before a chapter: {hrefs[:12]}"
+    finally:
+        context.close()
+
+
+@pytest.mark.parametrize("width", [1280, 390])
+def test_one_search_box(browser, base_url, width):
+    """One visible search field or button on a page, at 1280 px and on a phone."""
+    context, page, _ = _open(browser, f"{base_url}{PAGES[1]}.html", width)
+    try:
+        shown = page.evaluate("""() => [...document.querySelectorAll('.search-button-field, .search-button, form.bd-search')]
+            .filter(e => { const r = e.getBoundingClientRect(); const s = getComputedStyle(e);
+                           return r.width > 0 && r.height > 0 && s.visibility !== 'hidden' && s.display !== 'none'; })
+            .map(e => e.className.toString().slice(0, 60))""")
+        assert len(shown) == 1, f"{len(shown)} search boxes at {width} px: {shown}"
+    finally:
+        context.close()

@@ -194,10 +194,17 @@ def test_index_redirects_to_the_root_page(page, base_url):
 
 @pytest.mark.parametrize("docname", NOTEBOOK_PAGES)
 def test_chapter_downloads(base_url, docname):
-    """Each notebook page says how to run it and offers itself as .md and as .ipynb (jupytext of that .md)."""
+    """Each notebook page offers itself as .md and as .ipynb (jupytext of that .md) in the download menu;
+    a page with sliders says, in its run note, where they are live (test_reading measures the note)."""
+    import sys
+
+    sys.path.insert(0, str(REPO / "_ext"))
+    from tippetop_site import has_widgets
+
     site = site_dir()
     html = (site / f"{docname}.html").read_text(encoding="utf-8")
-    assert "tippetop-run-note" in html, f"{docname}: no 'Run this chapter interactively' note"
+    assert ("tippetop-run-note" in html) == has_widgets(REPO / f"{docname}.md"), \
+        f"{docname}: a run note must be there exactly when the page has sliders"
     assert "download-notebook-button" in html, f"{docname}: .ipynb missing from the download menu"
     stem = Path(docname).name
     bodies = {}
