@@ -82,7 +82,7 @@ def escape_prose(line: str) -> str:
 
 
 _GREEK = {"alpha": "α", "beta": "β", "gamma": "γ", "delta": "δ", "epsilon": "ε", "eps": "ε", "theta": "θ",
-          "lambda": "λ", "mu": "μ", "nu": "ν", "sigma": "σ", "rho": "ρ", "omega": "ω", "phi": "φ", "psi": "ψ",
+          "lambda": "λ", "lam": "λ", "mu": "μ", "nu": "ν", "sigma": "σ", "rho": "ρ", "omega": "ω", "phi": "φ", "psi": "ψ",
           "kappa": "κ", "tau": "τ", "pi": "π"}
 _SUB = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
 _SUP = {"2": "²", "3": "³", "4": "⁴", "-1": "⁻¹", "-2": "⁻²"}
@@ -91,7 +91,7 @@ _MATHS = [
     (re.compile(r"\b(alpha|beta|gamma|delta|epsilon|eps|theta|lambda|mu|nu|sigma|rho|omega|phi|psi|kappa|tau)_?dot\b"),
      lambda m: _GREEK[m.group(1)] + "\u0307"),
     (re.compile(r"\b(omega|nu|I)([0-9])\b"), lambda m: _GREEK.get(m.group(1), m.group(1)) + m.group(2).translate(_SUB)),
-    (re.compile(r"\b(alpha|beta|gamma|delta|epsilon|theta|lambda|mu|nu|sigma|rho|omega|phi|psi|kappa|tau|pi)\b"),
+    (re.compile(r"\b(alpha|beta|gamma|delta|epsilon|theta|lambda|lam|mu|nu|sigma|rho|omega|phi|psi|kappa|tau|pi)\b"),
      lambda m: _GREEK[m.group(1)]),
     (re.compile(r"\bE~"), lambda m: "Ẽ"),
     (re.compile(r"\bsqrt\b ?(?=\()"), lambda m: "√"),
