@@ -51,7 +51,8 @@ sphinx:
   config:
     # MathJax from the site itself, never a CDN (sphinx-mathjax-offline copies it into _static/mathjax).
     mathjax_path: mathjax/tex-chtml.js
-    # No require.js / ipywidgets embed manager from a CDN: widget outputs are shown as their PNG.
+    # No require.js / ipywidgets embed manager from a CDN: widget outputs are shown as their
+    # PNG, and on the site as precomputed pictures that the sliders swap (_ext/tippetop_live.py).
     nb_ipywidgets_js: {}
     # Markdown outputs of cells (the tables of tippetop.atlas and of the period chapter) are parsed as
     # MyST, which has tables; the default CommonMark has none and printed them as "| a | b |" text.

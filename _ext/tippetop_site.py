@@ -1,7 +1,7 @@
 """Sphinx extension for the tippetop book: how a reader gets and runs each chapter, and the paper's numbering.
 
 * Every notebook page whose code cells import an explorer (``tippetop.widgets``) or ipywidgets gets,
-  right under its title, a one-line note that its sliders are static pictures here, with a link to the
+  right under its title, a one-line note that its sliders move over precomputed values here, with a link to the
   chapter as ``.ipynb`` to run in JupyterLab. Pages without widgets get no note (the download menu
   offers every chapter as ``.ipynb`` and ``.md``). Authors do not write this note.
 * The ``.ipynb`` is made from the ``.md`` with jupytext at build time (cells only, no outputs: the
@@ -97,9 +97,9 @@ def add_run_note(app: Sphinx, doctree: nodes.document) -> None:
     ref["classes"].append("tippetop-download")
     ref += nodes.literal(f"{stem}.ipynb", f"{stem}.ipynb")
     para = nodes.paragraph(classes=[RUN_NOTE_CLASS])
-    para += nodes.Text("Static sliders here: run ")
+    para += nodes.Text("The sliders here move over precomputed values; run ")
     para += ref
-    para += nodes.Text(" in JupyterLab to move them.")
+    para += nodes.Text(" in JupyterLab for every value.")
     section.insert(1, para)
 
 

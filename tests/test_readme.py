@@ -14,7 +14,7 @@ README = (ROOT / "README.md").read_text(encoding="utf-8")
 def test_example_prints_what_the_readme_says():
     """The ```python block of "An example", run in a fresh interpreter, prints the ```text block under it."""
     section = README.split("## An example", 1)[1].split("\n## ", 1)[0]
-    code, shown = re.findall(r"```(?:python|text)\n(.*?)```", section, flags=re.S)
+    code, shown = re.findall(r"```(?:python|text)\n(.*?)```", section, flags=re.DOTALL)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout
     assert out == shown
 
@@ -22,7 +22,7 @@ def test_example_prints_what_the_readme_says():
 def _modules_in_table() -> set[str]:
     """The module names (``name.py``) and subpackages (``name/``) in the first column of the layout table."""
     section = README.split("## Where things are", 1)[1].split("\n## ", 1)[0]
-    first_cells = re.findall(r"^\| (`tippetop/[^|]*)\|", section, flags=re.M)
+    first_cells = re.findall(r"^\| (`tippetop/[^|]*)\|", section, flags=re.MULTILINE)
     return {name for cell in first_cells for name, _ in re.findall(r"(\w+)(\.py|/)", cell.replace("tippetop/", "", 1))}
 
 
