@@ -7,7 +7,7 @@ only when the file is a readable archive, its key is the caller's, every array o
 ``schema`` is there with the shape and dtype the schema says and the checksum matches; anything
 else (a missing, truncated, empty or bit-flipped file, a missing member, a ``.npy`` file renamed,
 another key) is a miss with a reason, never an exception. :func:`write` writes a unique temporary
-file in the same directory and moves it into place with :func:`os.replace`, so concurrent writers
+file in the same directory and moves it into place with ``os.replace``, so concurrent writers
 never see each other's half-written file and a reader sees the old file or the new one.
 
 :func:`load_or_compute` is the one way the library caches a computation on disk::
@@ -82,7 +82,7 @@ def _canonical(key: Any) -> str:
 
 def write(path: str | Path, arrays: Mapping[str, np.ndarray], key: Any) -> None:
     """Write ``arrays`` and ``key`` (JSON-able: dicts, lists, strings, numbers) to ``path`` atomically:
-    a unique temporary file in the same directory, then :func:`os.replace`. ``OSError`` if it cannot."""
+    a unique temporary file in the same directory, then ``os.replace``. ``OSError`` if it cannot."""
     path = Path(path)
     arrays = {name: np.asarray(a) for name, a in arrays.items()}
     if _META in arrays:
