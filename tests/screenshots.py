@@ -28,7 +28,7 @@ MODES = ("light", "dark")
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("outdir", nargs="?", default=str(REPO / "_build" / "screenshots"))
-    parser.add_argument("--pages", default="", help="comma-separated page stems (default: every page of _toc.yml)")
+    parser.add_argument("--pages", default="", help="comma-separated page stems, or api/<module> for an API page (default: every page of _toc.yml)")
     parser.add_argument("--full", action="store_true", help="the whole page, not only its first screen")
     args = parser.parse_args(argv)
     out = Path(args.outdir)
@@ -36,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     pages = toc_docnames()
     if args.pages:
         wanted = set(args.pages.split(","))
-        pages = [p for p in pages if Path(p).name in wanted]
+        pages = [p for p in pages if Path(p).name in wanted or p.removeprefix("book/") in wanted]
     site = site_dir()
     with serve(site) as base, sync_playwright() as p, chromium(p) as browser:
         for width in WIDTHS:
@@ -52,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
                     except PlaywrightTimeout:
                         print(f"{docname} ({width} px, {mode}): the page's fitting script did not finish in 30 s",
                               file=sys.stderr)
-                    target = out / f"{Path(docname).name}-{width}-{mode}.png"
+                    target = out / f"{docname.removeprefix('book/').replace('/', '-')}-{width}-{mode}.png"
                     page.screenshot(path=str(target), full_page=args.full)
                     print(target)
                     context.close()
