@@ -60,7 +60,9 @@ def main(repeat: int) -> None:
     print(f"simulate_mujoco (timestep {dt:.3g} s)  : {wall * 1e3:8.1f} ms wall, {cpu * 1e3:8.1f} ms CPU, "
           f"{run.info['nsteps']} steps, {wall / run.info['nsteps'] * 1e6:.1f} us/step")
     for law, (w, c) in lib.items():
-        print(f"ratio MuJoCo / simulate ({law}): {wall / w:.0f} (wall), {cpu / c:.0f} (CPU)")
+        # a tiny run's CPU time can fall below process_time's resolution (0.0 ms): say so, never divide by it
+        cpu_ratio = f"{cpu / c:.0f}" if c > 0 else "n/a (simulate's CPU time below the clock's resolution)"
+        print(f"ratio MuJoCo / simulate ({law}): {wall / w:.0f} (wall), {cpu_ratio} (CPU)")
 
 
 if __name__ == "__main__":

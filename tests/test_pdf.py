@@ -55,7 +55,9 @@ def text(layout: bool = True) -> str:
 
 
 def _words(s: str) -> str:
-    return " ".join(s.split())
+    """White space folded; pdftotext puts a space between a code span and the colon after it
+    ("tippetop.model : the top ..."), which the page's <title> does not have."""
+    return " ".join(s.split()).replace(" :", ":")
 
 
 def _site_page(doc: str) -> str:

@@ -665,7 +665,10 @@ def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max, ma
         k0 += n
         if nd > 0 and nd_total >= 0:
             t_last = t_stop if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
-            dense_parts.append(DenseOutput(DT[:nd], DH[:nd], DY[:nd], DF[:nd], t_last, p, law))  # views
+            # copies of the used rows: the store is allocated with room to grow (16384 steps at first), and
+            # views would keep all of it alive for as long as the run is kept (several MB for a short run)
+            dense_parts.append(DenseOutput(DT[:nd].copy(), DH[:nd].copy(), DY[:nd].copy(), DF[:nd].copy(), t_last,
+                                           p, law))
             nd_total += nd
         elif nd < 0:
             nd_total = -1

@@ -660,8 +660,9 @@ def book_parts(toc: Path | str) -> list[tuple[str, list[str]]]:
 
 
 def book_chapters(toc: Path | str) -> list[tuple[str, str]]:
-    """(docname stem, title) of every page of a Jupyter Book ``_toc.yml``, in reading order; the
-    title is the first heading of the page (a line starting with "# ")."""
+    """(docname stem, title) of every chapter of a Jupyter Book ``_toc.yml`` (the pages in the root page's
+    folder, not the API reference's pages in a folder below it, whose stems repeat the chapters'), in
+    reading order; the title is the first heading of the page (a line starting with "# ")."""
     import yaml
 
     toc = Path(toc)
@@ -678,7 +679,10 @@ def book_chapters(toc: Path | str) -> list[tuple[str, str]]:
     for part in data.get("parts", []):
         walk(part.get("chapters", []))
     out = []
+    chapters_dir = Path(data["root"]).parent  # the chapters sit beside the root page; book/api/* are not chapters
     for f in files:
+        if Path(f).parent != chapters_dir:
+            continue
         path = toc.parent / f"{f}.md"
         title = next((line[2:].strip() for line in path.read_text(encoding="utf-8").splitlines()
                       if line.startswith("# ")), Path(f).name) if path.exists() else Path(f).name
