@@ -99,6 +99,9 @@ def print_pdf(out: Path = PDF) -> Path:
                                    " && MathJax.typesetPromise", polling=200)
             page.evaluate("() => MathJax.startup.promise.then(() => MathJax.typesetPromise())")
             page.wait_for_function("() => [...document.images].every(i => i.complete)", polling=200)
+            # Folded dropdowns (the ledger's per-chapter tables) print open: a printed page cannot unfold them.
+            # The folded code cells (details.hide) stay folded, as on the site.
+            page.evaluate("() => document.querySelectorAll('details.sd-dropdown').forEach(d => { d.open = true; })")
             # A display equation, table or code block wider than the printed column is scaled to fit
             # (a printed page cannot scroll: the columns beyond the margin would be lost).
             page.evaluate("""() => {

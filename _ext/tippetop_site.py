@@ -97,7 +97,7 @@ def add_run_note(app: Sphinx, doctree: nodes.document) -> None:
     ref["classes"].append("tippetop-download")
     ref += nodes.literal(f"{stem}.ipynb", f"{stem}.ipynb")
     para = nodes.paragraph(classes=[RUN_NOTE_CLASS])
-    para += nodes.Text("The sliders here move over precomputed values; run ")
+    para += nodes.Text("Precomputed sliders: run ")
     para += ref
     para += nodes.Text(" in JupyterLab for every value.")
     section.insert(1, para)

@@ -55,9 +55,11 @@ def text(layout: bool = True) -> str:
 
 
 def _words(s: str) -> str:
-    """White space folded; pdftotext puts a space between a code span and the colon after it
-    ("tippetop.model : the top ..."), which the page's <title> does not have."""
-    return " ".join(s.split()).replace(" :", ":")
+    """White space folded; pdftotext puts a space between a code span and the colon or parenthesis
+    beside it ("tippetop.model : the top ...", "( book/_data )"), which the page's <title> does not have,
+    and keeps the hyphen of a word broken at a line's end ("cross- check")."""
+    s = " ".join(s.split()).replace(" :", ":").replace("( ", "(").replace(" )", ")")
+    return re.sub(r"(?<=\w)- (?=\w)", "-", s)  # a word broken at its hyphen at a line's end
 
 
 def _site_page(doc: str) -> str:
