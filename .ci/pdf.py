@@ -112,7 +112,10 @@ def print_pdf(out: Path = PDF) -> Path:
                 }
                 for (const el of document.querySelectorAll('table, div.highlight pre, .cell_output pre')) {
                     const column = document.querySelector('.bd-article').getBoundingClientRect().width;
-                    const wide = el.scrollWidth;
+                    // a table whose last column runs past its own box (a scroll wrapper) is as wide as its cells
+                    const left = el.getBoundingClientRect().left;
+                    const cells = [...el.querySelectorAll('th, td')].map(c => c.getBoundingClientRect().right - left);
+                    const wide = Math.max(el.scrollWidth, ...cells);
                     if (column > 0 && wide > column) el.style.zoom = (column / wide).toFixed(3);
                 }
             }""")
