@@ -112,7 +112,12 @@ def print_pdf(out: Path = PDF) -> Path:
                 }
                 for (const el of document.querySelectorAll('table, div.highlight pre, .cell_output pre')) {
                     const column = document.querySelector('.bd-article').getBoundingClientRect().width;
-                    // a table whose last column runs past its own box (a scroll wrapper) is as wide as its cells
+                    // a table whose last column runs past its own box (a scroll wrapper) is as wide as its cells;
+                    // the wrapper must not clip it on paper
+                    for (let p = el.parentElement; p && p !== document.body; p = p.parentElement) {
+                        p.style.overflow = 'visible';
+                    }
+                    el.style.maxWidth = 'none';
                     const left = el.getBoundingClientRect().left;
                     const cells = [...el.querySelectorAll('th, td')].map(c => c.getBoundingClientRect().right - left);
                     const wide = Math.max(el.scrollWidth, ...cells);
