@@ -14,7 +14,8 @@ at priority 400), changes only what would otherwise be misread, outside ``litera
 * the plain-text maths of the prose is shown as maths (:func:`prose_maths`: α for "alpha", ω₃ for
   "omega3", √( for "sqrt(", ≤ for "<=", ...), the names of parameter definitions left as spelt;
 * a constant or attribute whose value prints as an object (``SYM = <tippetop.symbolic.Symbols object>``)
-  is shown without its value.
+  is shown without its value, and a default of a signature that prints as one
+  (``Trajectory(..., normal_force=<tippetop.dynamics._Derived object>)``) is shown as ``...``.
 
 It makes ``tippetop.simulate`` name the entry of ``tippetop.dynamics.simulate`` (and so for every name of the
 top-level namespace), so chapters can link the names they call. And it resolves a short cross-reference that a docstring writes relative to the module where the
@@ -197,6 +198,17 @@ def _is_object_repr(value: object) -> bool:
     return text.startswith("<") and text.endswith(">")
 
 
+_OBJECT_REPR = re.compile(r"<[\w.]+ object(?: at 0x[0-9a-f]+)?>")
+
+
+def _signature_without_object_reprs(app: Sphinx, what: str, name: str, obj: object, options: object,
+                                    signature: str | None, return_annotation: str | None):
+    """A signature's defaults that print as ``<module.Class object>`` are shown as ``...``."""
+    if signature and _OBJECT_REPR.search(signature):
+        return _OBJECT_REPR.sub("...", signature), return_annotation
+    return None
+
+
 def _value_free(base: type) -> type:
     class Documenter(base):  # type: ignore[misc, valid-type]
         """The same documenter, without the "= <... object>" of a value whose repr is an object's."""
@@ -215,6 +227,7 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.add_autodocumenter(_value_free(DataDocumenter), override=True)
     app.add_autodocumenter(_value_free(AttributeDocumenter), override=True)
     app.connect("autodoc-process-docstring", _process_docstring, priority=400)
+    app.connect("autodoc-process-signature", _signature_without_object_reprs)
     app.connect("missing-reference", _resolve_top_level)
     app.connect("doctree-read", _alias_top_level)
     return {"version": "0.1", "parallel_read_safe": True, "parallel_write_safe": True}

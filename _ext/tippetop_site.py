@@ -30,6 +30,10 @@
   ("[Cohen, 1977]"), not with alpha keys ("[Coh77]").
 * The site's search ranks every chapter hit above every hit on the API reference (book/api/):
   the scorer ``_ext/tippetop_search.js``.
+* Every ``<img>`` of a PNG that carries a ``Tippetop-Text`` chunk (the size of its smallest text,
+  written by ``tippetop.plotting.png_text``) gets that text as ``data-tippetop-text`` once the site is
+  written, so the site's script can keep the figure readable on a phone without reading the PNG (a
+  ``fetch`` of a local file is refused when the site is opened from disk).
 
 The ledger's pages (read last, the results box, stale rows) are the business of ``tippetop_ledger``.
 """
@@ -507,8 +511,73 @@ def use_search_scorer(app: Sphinx, config: Any) -> None:
         config.html_search_scorer = str(SEARCH_SCORER)
 
 
+_IMG = re.compile(r'<img\b[^>]*>', re.IGNORECASE)
+_IMG_SRC = re.compile(r'\bsrc="([^"]+)"')
+
+
+def png_text_chunks(data: bytes) -> dict[str, str]:
+    """The ``tEXt`` chunks of a PNG (keyword -> text, Latin-1), read up to its first image data; {} for
+    bytes that are not a PNG."""
+    import struct
+
+    out: dict[str, str] = {}
+    if not data.startswith(b"\x89PNG\r\n\x1a\n"):
+        return out
+    pos = 8
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        if kind == b"tEXt":
+            key, _, text = data[pos + 8:pos + 8 + length].partition(b"\0")
+            out[key.decode("latin-1")] = text.decode("latin-1")
+        if kind in (b"IDAT", b"IEND"):
+            break
+        pos += 12 + length
+    return out
+
+
+def _png_bytes(page: Path, src: str) -> bytes | None:
+    """The bytes of the PNG an ``<img src>`` on ``page`` shows (a file beside it or a data URI)."""
+    import base64
+    from urllib.parse import unquote
+
+    src = html.unescape(src)
+    if src.startswith("data:image/png;base64,"):
+        return base64.b64decode(src.split(",", 1)[1])
+    if "://" in src or src.startswith("data:") or not src.split("?")[0].endswith(".png"):
+        return None
+    path = page.parent / unquote(src.split("?")[0])
+    return path.read_bytes() if path.is_file() else None
+
+
+def tag_png_text_sizes(app: Sphinx, exception: Exception | None) -> None:
+    """After an HTML build, give every ``<img>`` of a PNG with a ``Tippetop-Text`` chunk the attribute
+    ``data-tippetop-text`` with that text (pages already tagged are left as they are)."""
+    if exception is not None or app.builder.format != "html":
+        return
+    for page in Path(app.outdir).rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        if "<img" not in text:
+            continue
+
+        def tag(m: re.Match[str], page: Path = page) -> str:
+            tag_html = m.group(0)
+            src = _IMG_SRC.search(tag_html)
+            if "data-tippetop-text=" in tag_html or src is None:
+                return tag_html
+            data = _png_bytes(page, src.group(1))
+            chunk = png_text_chunks(data).get("Tippetop-Text") if data else None
+            if not chunk:
+                return tag_html
+            return tag_html[:4] + f' data-tippetop-text="{html.escape(chunk)}"' + tag_html[4:]
+
+        new = _IMG.sub(tag, text)
+        if new != text:
+            page.write_text(new, encoding="utf-8")
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
     register_bibliography_style()
+    app.connect("build-finished", tag_png_text_sizes)
     app.connect("config-inited", use_search_scorer)
     app.add_node(paper_ref, html=(_visit_paper_ref, _depart_paper_ref), latex=(_visit_plain, _depart_plain),
                  text=(_visit_plain, _depart_plain), man=(_visit_plain, _depart_plain),

@@ -65,24 +65,11 @@
   // On a narrow screen (a phone) a figure shrunk to the column would show its text below MIN_TEXT_PX:
   // such a picture keeps the width at which its smallest text is MIN_TEXT_PX and scrolls sideways in
   // its own box. A picture's smallest text (pixels of the PNG) is the "minpx=" of its Tippetop-Text
-  // chunk (tippetop.plotting.png_text), or the data-tippetop-text of an animation.
+  // chunk (tippetop.plotting.png_text), which the build copies onto the <img> as data-tippetop-text
+  // (no fetch of the PNG: a browser refuses that when the site is opened from disk), or the
+  // data-tippetop-text of an animation.
   var MIN_TEXT_PX = 9;
   var NARROW = 960;
-
-  function pngText(bytes) {
-    var view = new DataView(bytes), pos = 8, out = {};
-    while (pos + 8 <= bytes.byteLength) {
-      var len = view.getUint32(pos), type = String.fromCharCode.apply(null, new Uint8Array(bytes, pos + 4, 4));
-      if (type === "tEXt") {
-        var data = new Uint8Array(bytes, pos + 8, len), zero = data.indexOf(0);
-        out[String.fromCharCode.apply(null, data.subarray(0, zero))] =
-          String.fromCharCode.apply(null, data.subarray(zero + 1));
-      }
-      if (type === "IDAT" || type === "IEND") break;
-      pos += 12 + len;
-    }
-    return out;
-  }
 
   function minPx(text) {
     var m = /minpx=([0-9.]+)/.exec(text || "");
@@ -110,13 +97,10 @@
         if (img.complete) apply(); else img.addEventListener("load", apply, {once: true});
         return;
       }
-      var src = img.currentSrc || img.src;
-      if (!/\.png($|\?)|^data:image\/png/.test(src)) return;
-      fetch(src).then(function (r) { return r.arrayBuffer(); }).then(function (bytes) {
-        var px = minPx(pngText(bytes)["Tippetop-Text"]);
-        var apply = function () { keepReadable(img, px); };
-        if (img.complete) apply(); else img.addEventListener("load", apply, {once: true});
-      }).catch(function () {});
+      var px = minPx(img.getAttribute("data-tippetop-text"));
+      if (px === null) return;
+      var apply = function () { keepReadable(img, px); };
+      if (img.complete) apply(); else img.addEventListener("load", apply, {once: true});
     });
   }
 

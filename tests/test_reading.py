@@ -381,7 +381,7 @@ def test_figure_text_is_readable_at_the_size_shown(browser, base_url, docname, w
     context, page, _ = _open(browser, f"{base_url}{docname}.html", width)
     try:
         problems = []
-        # the script reads each PNG's chunk (a fetch) before it sizes the picture
+        # the script reads each PNG's chunk (copied onto the <img> by the build) before it sizes the picture
         page.wait_for_function("""() => [...document.querySelectorAll('article img')].filter(i => {
                 const src = i.getAttribute('src') || '';
                 return src.endsWith('.png') || src.startsWith('data:image/png') || i.closest('div.animation'); })
