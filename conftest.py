@@ -8,6 +8,7 @@ options in pyproject.toml run nbval in lax mode (a cell fails when it raises, e.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import jupytext
@@ -15,6 +16,13 @@ import nbformat
 import nbval.plugin
 
 BOOK = Path(__file__).parent / "book"
+
+# matplotlib's font cache holds absolute paths into the environment that wrote it: a cache left in
+# ~/.cache/matplotlib by an environment since deleted makes every kernel print findfont warnings. The
+# tests (and the kernels and JupyterLab they start) keep the cache in this checkout's .venv, which
+# README command 1 uses too, so it lives and dies with the environment it describes.
+if (Path(__file__).parent / ".venv").is_dir():
+    os.environ.setdefault("MPLCONFIGDIR", str(Path(__file__).parent / ".venv" / "mplconfig"))
 
 
 class _NbformatWithJupytext:
