@@ -17,6 +17,11 @@ at priority 400), changes only what would otherwise be misread, outside ``litera
   is shown without its value, and a default of a signature that prints as one
   (``Trajectory(..., normal_force=<tippetop.dynamics._Derived object>)``) is shown as ``...``.
 
+After napoleon (priority 600), the entry of every public callable that checks its arguments ends with
+an "Accepts" list (:func:`accepts_lines`): what each argument must be, as the callable's own checks say
+it, read from ``book/api/accepts.json`` (written by ``tests/accepts_table.py`` from what each callable
+refuses).
+
 It makes ``tippetop.simulate`` name the entry of ``tippetop.dynamics.simulate`` (and so for every name of the
 top-level namespace), so chapters can link the names they call. And it resolves a short cross-reference that a docstring writes relative to the module where the
 name is used, not where it is defined (``:func:`simulate``` in ``tippetop.oscillation``): when the
@@ -48,6 +53,48 @@ def _paper_numbers() -> dict[str, str]:
 
 
 _NUMBERS = _paper_numbers()
+
+
+def _accepts() -> dict[str, dict]:
+    """``module.qualname`` -> {"arguments": {name: what it must be}, "size_limit": text}."""
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "book" / "api" / "accepts.json"
+    return json.loads(path.read_text(encoding="utf-8"))["callables"]
+
+
+_ACCEPTS = _accepts()
+_RST_SPECIAL = re.compile(r"([\\*`|])")
+
+
+_QUOTED = re.compile(r"((?<!\w)'[^'`]*'(?!\w))")
+
+
+def _literal_text(text: str) -> str:
+    """``text`` shown as it is spelt: a quoted option (``'viscous'``) as a literal, reStructuredText markup
+    characters elsewhere escaped."""
+    parts = _QUOTED.split(text)
+    for i in range(0, len(parts), 2):
+        parts[i] = _TRAILING_UNDERSCORE.sub(lambda m: "\\" + m.group(1), _RST_SPECIAL.sub(r"\\\1", parts[i]))
+    for i in range(1, len(parts), 2):
+        parts[i] = f"``{parts[i]}``"
+    return "".join(parts)
+
+
+def accepts_lines(obj: object) -> list[str]:
+    """The "Accepts" rubric of a callable's entry: one item per argument, saying what it must be, and
+    the size limit if there is one; no lines for a callable without an entry in ``accepts.json``."""
+    entry = _ACCEPTS.get(f"{getattr(obj, '__module__', '')}.{getattr(obj, '__qualname__', '')}")
+    if entry is None:
+        return []
+    intro = ("Checked on entry; any other value raises :class:`~tippetop.validate.ArgumentError` naming the "
+             "argument (:ref:`how to read these ranges <api-accepts>`).")
+    lines = ["", ".. rubric:: Accepts", "", intro, ""]
+    lines += [f"- ``{arg}``: {_literal_text(text)}" for arg, text in entry["arguments"].items()]
+    if entry["size_limit"]:
+        lines.append(f"- size: {_literal_text(entry['size_limit'])}")
+    return lines
 
 
 def _paper_labels() -> list[str]:
@@ -148,6 +195,11 @@ def _process_docstring(app: Sphinx, what: str, name: str, obj: Any, options: Any
         lines[:0] = ["..", ""]
 
 
+def _add_accepts(app: Sphinx, what: str, name: str, obj: Any, options: Any, lines: list[str]) -> None:
+    if name.startswith("tippetop") and what in ("function", "class"):
+        lines.extend(accepts_lines(obj))
+
+
 def _resolve_top_level(app: Sphinx, env: Any, node: nodes.Element, contnode: nodes.Element) -> nodes.Element | None:
     if node.get("refdomain") != "py":
         return None
@@ -227,6 +279,7 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.add_autodocumenter(_value_free(DataDocumenter), override=True)
     app.add_autodocumenter(_value_free(AttributeDocumenter), override=True)
     app.connect("autodoc-process-docstring", _process_docstring, priority=400)
+    app.connect("autodoc-process-docstring", _add_accepts, priority=600)
     app.connect("autodoc-process-signature", _signature_without_object_reprs)
     app.connect("missing-reference", _resolve_top_level)
     app.connect("doctree-read", _alias_top_level)

@@ -275,17 +275,61 @@ def test_every_tool_measures_both_signs_alike(mirrored_runs):
     assert tt.run_lambda(b) == pytest.approx(-tt.run_lambda(a), rel=1e-12)
 
 
-# ----------------------------------------------------------------------------- the table
-def test_accepts_table_covers_every_public_callable_and_matches_the_code():
-    """CONTRIBUTING.md's "What each function accepts" lists every public callable and each of its
-    arguments, and is what the checks say today (regenerate with ``python tests/accepts_table.py``)."""
+# ----------------------------------------------------------------------------- what each function accepts
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _documented() -> dict[str, set[str]]:
+    """module -> the names given an auto* directive on its page of the API reference (book/api/)."""
+    import re
+
+    out: dict[str, set[str]] = {}
+    for page in sorted((ROOT / "book" / "api").glob("*.md")):
+        text = page.read_text(encoding="utf-8")
+        module = re.search(r"^\.\. automodule:: (\S+)", text, re.MULTILINE)
+        if module:
+            out[module.group(1)] = set(re.findall(r"^\.\. auto(?:function|class|exception):: (\S+)", text, re.MULTILINE))
+    return out
+
+
+def test_the_api_reference_states_what_each_callable_accepts_as_the_code_refuses_it():
+    """book/api/accepts.json, from which the API reference shows each callable's "Accepts" list, names
+    every public callable and each of its arguments, and says what the callables refuse today: each is
+    called with one argument bad and the message recorded (regenerate with
+    ``python tests/accepts_table.py``)."""
     import accepts_table
 
     shown = accepts_table.current()
-    assert shown, "CONTRIBUTING.md has no generated accepts-table"
+    assert shown, "book/api/accepts.json is missing: run python tests/accepts_table.py"
     for name, fn in accepts_table.tbi.CALLABLES.items():
-        row = next((line for line in shown.splitlines() if line.startswith(f"| `{name}` |")), None)
-        assert row is not None, f"{name} is missing from the table"
-        for p in accepts_table.tbi._params(fn):
-            assert f"`{p.name}`:" in row, f"{name}: argument {p.name} is missing from the table"
-    assert shown == accepts_table.table(), "the table differs from the checks: run python tests/accepts_table.py"
+        entry = shown["callables"].get(accepts_table.qualified(fn))
+        assert entry is not None, f"{name} is missing from book/api/accepts.json"
+        assert list(entry["arguments"]) == [p.name for p in accepts_table.tbi._params(fn)], name
+    fresh = accepts_table.data()
+    changed = sorted(k for k in fresh["callables"] if fresh["callables"][k] != shown["callables"].get(k))
+    assert shown == fresh, f"the entries of {changed} differ from the checks: run python tests/accepts_table.py"
+
+
+def test_each_callable_entry_in_the_api_reference_ends_with_what_it_accepts():
+    """The Sphinx extension adds an "Accepts" list, one item per argument with what it must be, to the
+    entry of every callable of the data file, and each such callable has its entry on its module's page."""
+    import sys
+
+    import accepts_table
+
+    sys.path.insert(0, str(ROOT / "_ext"))
+    from tippetop_api import accepts_lines
+
+    documented = _documented()
+    for name, fn in accepts_table.tbi.CALLABLES.items():
+        assert name in documented.get(fn.__module__, set()), f"{name} has no entry on the page of {fn.__module__}"
+        lines = accepts_lines(fn)
+        assert ".. rubric:: Accepts" in lines, name
+        items = [line for line in lines if line.startswith("- ``")]
+        assert [line[4:].split("``")[0] for line in items] == [p.name for p in accepts_table.tbi._params(fn)], name
+    lines = accepts_lines(tt.nutation_period)
+    entry = accepts_table.current()["callables"]["tippetop.period.nutation_period"]["arguments"]
+    assert f"- ``nodes``: {entry['nodes']}" in lines  # the entry as the check words it
+    assert "- ``method``: one of ``'quadrature'``, ``'elliptic'``" in lines  # an option as a literal
+    assert any(line.startswith("- size: nodes x 512") for line in lines)
+    assert accepts_lines(tt.TippeTop.example1) == []  # no entry: no list
