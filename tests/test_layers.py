@@ -1,30 +1,41 @@
-"""Data flows one way through the library: model -> integrals -> dynamics -> potential -> minimum,
-period, oscillation -> atlas -> plotting -> widgets. No module imports one of a higher layer, so
-the equations never depend on a figure and a figure never hides a computation. Read from the
-source with ``ast``: nothing is imported."""
+"""Data flows one way through the library, in the layers of ``tippetop._LAYERS`` (lowest first): no
+module imports one of a higher layer, so the equations never depend on a figure and a figure never
+hides a computation. The table is read from the source with ``ast`` (nothing is imported), and the
+prose copies of it, in the package docstring and CONTRIBUTING.md, must spell the same layers."""
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
 
 PKG = Path(__file__).resolve().parent.parent / "tippetop"
+CONTRIBUTING = PKG.parent / "CONTRIBUTING.md"
 
+
+def _layer_table() -> tuple[tuple[str, ...], ...]:
+    """``tippetop._LAYERS``, read from ``tippetop/__init__.py`` without importing it."""
+    tree = ast.parse((PKG / "__init__.py").read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "_LAYERS" for t in node.targets):
+            return ast.literal_eval(node.value)
+    raise AssertionError("tippetop/__init__.py defines no _LAYERS")
+
+
+TABLE = _layer_table()
 # the layer of each module or subpackage, lowest first; a module may import its own layer or lower
-LAYERS = {
-    "validate": 0, "notebook": 0, "model": 0, "checks": 0, "ledger": 0, "symbolic": 0, "motion": 0, "datafile": 0,
-    "_numba_cache": 0,
-    "integrator": 1,
-    "integrals": 1,
-    "dynamics": 2,
-    "vector_model": 3, "rolling": 3, "potential": 3, "engine": 3,
-    "minimum": 4, "period": 4, "oscillation": 4, "diagnostics": 4, "cache": 4,
-    "atlas": 5,
-    "plotting": 6,
-    "widgets": 7,
-}
+LAYERS = {unit: k for k, layer in enumerate(TABLE) for unit in layer}
+
+
+def layer_prose(table=TABLE) -> str:
+    """The layers as the prose writes them: "a, b -> c -> ...", lowest first."""
+    return " -> ".join(", ".join(layer) for layer in table)
+
+
+def _flat(text: str) -> str:
+    return re.sub(r"\s+", " ", text)
 
 
 def _unit(path: Path) -> str:
@@ -61,6 +72,30 @@ def _imports(path: Path) -> set[str]:
 
 
 SOURCES = sorted(p for p in PKG.rglob("*.py") if p.name != "__init__.py" or p.parent != PKG)
+
+
+def test_the_layer_table_names_each_unit_once():
+    units = [u for layer in TABLE for u in layer]
+    assert len(units) == len(set(units)), f"named twice: {sorted(u for u in set(units) if units.count(u) > 1)}"
+    assert len(TABLE) >= 6 and LAYERS["model"] < LAYERS["dynamics"] < LAYERS["atlas"] < LAYERS["widgets"]
+
+
+@pytest.mark.parametrize("where", ["tippetop/__init__.py", "CONTRIBUTING.md"])
+def test_the_prose_spells_the_layers_of_the_table(where):
+    """The package docstring and CONTRIBUTING.md write the layers out; each must be the table's, in its
+    order (paste the line of the message to fix it)."""
+    if where == "CONTRIBUTING.md":
+        text = CONTRIBUTING.read_text(encoding="utf-8")
+    else:
+        text = ast.get_docstring(ast.parse((PKG / "__init__.py").read_text(encoding="utf-8"))) or ""
+    assert layer_prose() in _flat(text), f"{where} must spell the layers as: {layer_prose()}"
+
+
+def test_layer_prose_tells_tables_apart():
+    """The prose comparison would fail for a table with a module moved to another layer."""
+    moved = tuple(tuple(u for u in layer if u != "engine") for layer in TABLE[:4]) + (TABLE[4] + ("engine",),) + TABLE[5:]
+    assert layer_prose(moved) != layer_prose()
+    assert layer_prose(moved) not in _flat(ast.get_docstring(ast.parse((PKG / "__init__.py").read_text(encoding="utf-8"))))
 
 
 def test_every_unit_has_a_layer():

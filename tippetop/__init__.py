@@ -1,10 +1,13 @@
 """tippetop: the equations, potential and estimates of Rauch-Wojciechowski and Rutstam,
 *Dynamics of an Inverting Tippe Top*, SIGMA 10 (2014) 017, as a small typed library.
 
-Modules (data flows downwards; nothing imports a module below it in this list):
-validate, model, motion -> integrator, integrals -> dynamics -> potential, vector_model, rolling, engine -> minimum, period,
-oscillation, diagnostics, cache -> atlas -> plotting -> widgets (tests/test_layers.py checks it; symbolic stands apart,
-beside model).
+Its modules form layers and data flows one way: a module imports only modules of its own layer or
+a lower one, so the equations never depend on a figure. The layers, lowest first (``_LAYERS`` is
+the table a test enforces):
+
+validate, model, motion, checks, ledger, notebook, datafile, symbolic, _numba_cache -> integrator,
+integrals -> dynamics -> potential, vector_model, rolling, engine -> minimum, period, oscillation,
+diagnostics, cache -> atlas -> plotting -> widgets
 """
 
 from . import _numba_cache
@@ -24,6 +27,18 @@ from .rolling import *
 from .vector_model import *
 
 __version__ = "0.1.0"
+
+#: the package's layers, lowest first: each module or subpackage may import its own layer or a lower one
+_LAYERS = (
+    ("validate", "model", "motion", "checks", "ledger", "notebook", "datafile", "symbolic", "_numba_cache"),
+    ("integrator", "integrals"),
+    ("dynamics",),
+    ("potential", "vector_model", "rolling", "engine"),
+    ("minimum", "period", "oscillation", "diagnostics", "cache"),
+    ("atlas",),
+    ("plotting",),
+    ("widgets",),
+)
 
 # loaded on first use, so that ``import tippetop`` loads neither matplotlib nor joblib
 _LAZY = {"atlas": ("tippetop.atlas", None), "figure3": ("tippetop.plotting.oscillation", "figure3")}
