@@ -1,23 +1,18 @@
-"""The same tippe top in an independent engine, MuJoCo: :func:`mjcf` writes the MJCF model of any
-:class:`~tippetop.model.TippeTop`, :func:`simulate_mujoco` runs it from the state that
-:func:`tippetop.dynamics.simulate` starts from and returns a :class:`MujocoRun` in the paper's variables.
+"""The same tippe top in an independent engine, MuJoCo, to cross-check :func:`tippetop.dynamics.simulate`.
 
-The model is Section 2's: one free body of mass m with principal moments (I1, I1, I3) about its
-centre of mass CM (``<inertial>``, no inertia from the geometry), a sphere of radius R whose centre
-O = CM + alpha R 3-hat, and the plane z = 0 with one explicit contact ``<pair>``: ``condim=3`` and
-friction (mu, mu), Coulomb's |F_t| <= mu g_n with no torsional or rolling friction (``condim=1``
-for mu = 0). The body frame, and so the free joint's reference point, sits at O: MuJoCo drives a
-contact's J qacc to its reference acceleration and leaves out the term J' qvel, which for a sphere
-on a plane is zero when the Jacobian's reference point is O but is omega x (omega x alpha R 3-hat)
-when it is CM; a soft rolling contact then slips at tau/2 times that term and the slip dissipates
-energy (``benchmarks/converge_engine.py`` measures both). The contact is soft: solref = (tau, 1)
-with tau = max(1e-4 s, 2 timestep), solimp d = 0.9999, the elliptic cone, the Newton solver and
-RK4; :data:`CONVERGED` holds the settings that the convergence study chose.
+:func:`mjcf` writes the MJCF model of any :class:`~tippetop.model.TippeTop` on a plane with Coulomb
+friction; :func:`simulate_mujoco` runs it from the state that ``simulate`` starts from, with the same
+arguments, and returns a :class:`MujocoRun` in the paper's variables::
 
-The state conversion uses Section 2's Euler angles, body frame Rz(phi) Ry(theta) Rz(psi) of the
-world: with phi = psi = 0 the quaternion is (cos theta/2, 0, sin theta/2, 0) and the body angular
-velocity omega = (-phi_dot sin theta, theta_dot, omega3); the free joint's qvel is (velocity of O
-in the world frame, angular velocity in the body frame), with v_O = v_A + omega x R z-hat.
+    from tippetop import TippeTop, simulate
+    from tippetop.engine import simulate_mujoco
+
+    top = TippeTop.example1()
+    run = simulate_mujoco(top, 0.3, 0.1, 155.0, 2.0)        # mu, theta0, omega3(0), t_end
+    ref = simulate(top, 0.3, 0.1, 155.0, 2.0, friction="coulomb")
+    abs(run.theta - ref.theta).max()                        # the same sample times
+
+:data:`CONVERGED` holds the timestep and contact softness that a convergence study chose.
 """
 
 from __future__ import annotations
@@ -134,9 +129,16 @@ def mjcf(
     """The MJCF (MuJoCo XML) model of ``top`` on a plane with Coulomb friction ``mu`` (Section 2's
     sphere, CM alpha R below the centre O along 3-hat, a = R (alpha 3-hat - z-hat)).
 
-    ``solref`` defaults to (max(1e-4 s, 2 timestep), 1) and ``solreffriction`` (the friction rows' own reference
-    dynamics) to ``solref``; the other settings are described in the module docstring. Raises
-    :class:`~tippetop.validate.ArgumentError` for a bad top, mu or setting."""
+    One free body of mass m with principal moments (I1, I1, I3) about CM (``<inertial>``, no inertia
+    from the geometry), a sphere of radius R, and the plane z = 0 with one explicit contact ``<pair>``:
+    ``condim=3`` and friction (mu, mu), Coulomb's |F_t| <= mu g_n with no torsional or rolling friction
+    (``condim=1`` for mu = 0). The body frame, and so the free joint's reference point, sits at O:
+    MuJoCo's contact leaves out the term J' qvel of the contact point's acceleration, which for a sphere
+    on a plane is zero for the reference point O but not for CM, where a rolling contact would slip.
+    The contact is soft: ``solref`` defaults to (max(1e-4 s, 2 timestep), 1) and ``solreffriction``
+    (the friction rows' own reference dynamics) to ``solref``, ``solimp`` to d = 0.9999, with the
+    elliptic cone, the Newton solver and RK4. Raises :class:`~tippetop.validate.ArgumentError` for a
+    bad top, mu or setting."""
     check_top(top)
     mu = check_mu(mu)
     return _write_mjcf(top, mu, _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio,
@@ -182,10 +184,11 @@ def initial_state(
     nu_x0: float = 0.0,
     nu_y0: float = 0.0,
 ) -> tuple[FloatArray, FloatArray]:
-    """MuJoCo's free-joint ``(qpos, qvel)`` of the library's initial state (see the module docstring):
-    phi = psi = 0, A on the plane (O at height R), body angular velocity
-    (-phi_dot sin theta, theta_dot, omega3) and velocity of O v_A + omega x R z-hat with
-    v_A = (nu_x, nu_y, 0)."""
+    """MuJoCo's free-joint ``(qpos, qvel)`` of the library's initial state, in Section 2's Euler angles
+    (body frame Rz(phi) Ry(theta) Rz(psi) of the world): phi = psi = 0, so the quaternion is
+    (cos theta/2, 0, sin theta/2, 0), A on the plane (O at height R); qvel is the velocity of O in the
+    world frame, v_A + omega x R z-hat with v_A = (nu_x, nu_y, 0), and the body angular velocity
+    (-phi_dot sin theta, theta_dot, omega3)."""
     check_top(top)
     start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)  # the simulators' one set of checks
     theta0, w3, thd, phd, nx, ny = (start.theta0, start.omega3_0, start.theta_dot0, start.phi_dot0, start.nu_x0,
