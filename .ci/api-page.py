@@ -12,7 +12,7 @@ index page's list of modules (between its ``<!-- modules -->`` markers) and the 
 part of ``_toc.yml`` are rewritten from the pages, grouped as :data:`GROUPS` says. The prose of the
 pages is not touched. tests/test_api_reference.py fails when the pages are out of step.
 
-Run once on a single ``book/api.md`` (the reference before it had one page per module), it splits it.
+A single page ``book/api.md``, if there is one, is first split into these pages.
 """
 
 from __future__ import annotations

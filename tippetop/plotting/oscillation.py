@@ -238,7 +238,7 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
 
 #: the animation buttons' Font Awesome icons as characters that DejaVu Sans (Debian's fonts-dejavu-core,
 #: the fallback of a system without other fonts) has: the media-control symbols U+23ED-23F8 are not in
-#: it and drew as empty boxes
+#: it and would draw as empty boxes
 _ICONS = {"fa fa-minus": "\u2212", "fa fa-fast-backward": "|\u25c0\u25c0", "fa fa-step-backward": "|\u25c0",
           "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "\u275a\u275a", "fa fa-play": "\u25b6",
           "fa fa-step-forward": "\u25b6|", "fa fa-fast-forward": "\u25b6\u25b6|", "fa fa-plus": "+"}

@@ -75,8 +75,8 @@ class Explorer:
 
     The first picture is drawn lazily, when the constructor of the subclass has returned: a subclass may
     set the state its :meth:`draw` needs before or after calling ``super().__init__`` (which checks the
-    initial values and builds the figure, but draws nothing). A constructed explorer has been drawn once,
-    as before (its ``figure`` and whatever ``draw`` records are there)."""
+    initial values and builds the figure, but draws nothing). A constructed explorer has been drawn once
+    (its ``figure`` and whatever ``draw`` records are there)."""
 
     alt: str = "interactive figure"
     #: a line of text under the picture in the live widget (e.g. a colour key that need not be redrawn)

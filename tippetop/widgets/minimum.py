@@ -51,7 +51,7 @@ class WindowExplorer(Explorer):
         C = real("C", C, 1.0, 1e6, lo_open=True,
                  hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
         if self._plot is None:
-            # fixed margins instead of constrained layout: the layout solver was most of the redraw time
+            # fixed margins, not constrained layout: the layout solver would be most of the redraw time
             self.figure.set_layout_engine("none")
             axes = window_axes(self.figure, left=0.09, right=0.98, bottom=0.1, top=0.94, hspace=0.45, wspace=0.22)
             for ax in axes:  # at most five x ticks: tick labels are most of the drawing time

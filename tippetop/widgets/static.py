@@ -13,7 +13,7 @@ The frames are cached on disk, keyed by a hash of the library's source (every mo
 and state and the grid: a changed library recomputes them. The cache lives in the directory named
 by the environment variable ``TIPPETOP_LIVE_CACHE``, which the book's Sphinx extension
 ``_ext/tippetop_live.py`` sets for the build (under ``_build``, never committed); without it
-(JupyterLab, nbval) explorers show their live widget and PNG only, as before.
+(JupyterLab, nbval) explorers show only their live widget and PNG.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 // A JupyterLab 4 extension written by hand (no build step, no dependency): it registers the file type
 // "tippetop-chapter" for Markdown files whose name is all lower case (book/model.md, book/period.md, ...; not
 // README.md or CONTRIBUTING.md) with jupytext's "Jupytext Notebook" as its default viewer, so a double-click
-// in the file browser opens a chapter as a notebook while other Markdown files open in the editor as before.
+// in the file browser opens a chapter as a notebook while other Markdown files open in the editor.
 // JupyterLab loads it as a federated extension: a container with init() and get() on window._JUPYTERLAB.
 // README command 1 (.ci/build) copies this directory to .venv/share/jupyter/labextensions/tippetop-chapters.
 var _JUPYTERLAB = window._JUPYTERLAB = window._JUPYTERLAB || {};
