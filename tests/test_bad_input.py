@@ -148,7 +148,7 @@ PLOTTING = {"model": ["draw_top", "figure1", "figure_run"],
             "period": ["draw_h_functions"]}
 
 #: the checks themselves: their message names the caller's argument ``name``, not their own parameters;
-#: tests/test_validate.py and tests/test_mutants_model.py test them
+#: tests/test_validate.py and tests/test_model.py test them
 CHECKERS = {"check_finite", "check_open_interval", "check_positive", "check_rigid_body", "check_top"}
 
 
