@@ -1,7 +1,8 @@
-"""The METT potential (MErTT3), (rational_pot), (defn_of_fz), a, b, beta, z_min, turning points and the
-printed rates of Section 3."""
+"""The METT potential (MErTT3), (rational_pot), (defn_of_fz), a, b, beta, z_min, turning points, the METT
+along a run and the convexity of Proposition 1."""
 
 import math
+import re
 
 import mpmath as mp
 import numpy as np
@@ -9,13 +10,17 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from independent import V_printed, dV_printed
 from tops import random_rational_top
 
 import tippetop as tt
 from tippetop import TippeTop
 
-EX1 = TippeTop.example1()
-COHEN = TippeTop.cohen()
+EX1 = TippeTop.example1()  # gamma = 131/140
+COHEN = TippeTop.cohen()  # gamma = 1
+SPINDLY = TippeTop(m=0.02, R=0.02, alpha=0.35, I1=1.25 * 3.2e-6, I3=3.2e-6)  # gamma = 1.25
+# non-convex near the upright pole (tests/test_convexity.py): alpha = 0.7, gamma = 1.4, sigma = 2.5
+NONCONVEX = TippeTop(m=0.02, R=0.02, alpha=0.7, I1=1.4 * 0.02 * 0.02**2 / 2.5, I3=0.02 * 0.02**2 / 2.5)
 
 
 def _lam(top):
@@ -157,23 +162,12 @@ def test_potential_d2z_matches_sympy():
 
 
 def _zmin_mp(top, D, lam):
-    """Minimiser of V by bisection on (1 - z^2)^2 V'(z) in 60-digit arithmetic (exact derivative)."""
+    """Minimiser of V by bisection on the sign of the printed V'(z) in 60-digit arithmetic (exact derivative)."""
     with mp.workdps(60):
-        m, R, a, I1, I3, g = (mp.mpf(x) for x in (top.m, top.R, top.alpha, top.I1, top.I3, top.g))
-        gam, sig, D, lam = I1 / I3, m * R**2 / I3, mp.mpf(D), mp.mpf(lam)
-
-        def h(z):
-            d = gam + sig * (a - z) ** 2 + sig * gam * (1 - z * z)
-            dp = -2 * sig * (a - z) - 2 * sig * gam * z
-            N = lam * mp.sqrt(d) + R * D * (a - z)
-            Np = lam * dp / (2 * mp.sqrt(d)) - R * D
-            w = 1 - z * z
-            return (2 * N * Np * w + 2 * z * N**2) / (2 * I3 * R**2 * gam**2) - m * g * R * a * w * w
-
         lo, hi = mp.mpf(-1), mp.mpf(1)
         for _ in range(220):
             mid = (lo + hi) / 2
-            lo, hi = (mid, hi) if h(mid) < 0 else (lo, mid)
+            lo, hi = (mid, hi) if dV_printed(top, mid, D, lam) < 0 else (lo, mid)
         return (lo + hi) / 2
 
 
@@ -281,16 +275,6 @@ def test_mett_holds_along_a_rolling_and_gliding_run(run):
     z = np.cos(run.theta)
     r = Ev - tt.g_of_z(EX1, z) * run.theta_dot**2 - tt.potential(EX1, z, run.routh, run.jellett)
     assert np.max(np.abs(r)) < 1e-13 * np.max(Ev)
-    assert np.max(np.abs(tt.mett_residual(run))) < 1e-13 * np.max(Ev)
-
-
-def test_printed_rates_match_the_run_and_a_wrong_rate_does_not(run):
-    rc = tt.rate_check(run)
-    assert max(rc.deriv_D, rc.deriv_E) < 1e-6 and max(rc.integral_D, rc.integral_E) < 1e-7
-    dD, dE = tt.printed_rates(run)
-    wrong = tt.rate_check(run, (dD - EX1.gamma * EX1.m * EX1.R * np.sin(run.theta) / np.sqrt(
-        tt.d_of_z(EX1, np.cos(run.theta))) * run.phi_dot * run.nu_x, dE))
-    assert wrong.deriv_D > 1e-3
 
 
 def test_boundary_values_are_V_at_the_poles():
@@ -342,3 +326,211 @@ def test_printed_energies_equal_their_vector_definitions_and_a_wrong_one_does_no
     assert mett.energy3_residual(mett.energy3().subs(S.phi_dot, -S.phi_dot)) != 0
     assert mett.separation_residual(mett.modified_energy3_vector()) == 0
     assert mett.separation_residual(mett.energy3_vector() + S.m * S.g * S.R) != 0
+
+# ---------------------------------------------------------------- V', V'' and convexity on tops with gamma != 1
+# dV/dz against the derivative of the printed V taken by mpmath in 40-digit arithmetic, on tops with
+# gamma != 1 (Cohen's gamma = 1 makes gamma^2, gamma^3 and 1/gamma^2 the same number); q(z) of Proposition 1
+# against the SymPy second derivative of (az + b)^2/(1 - z^2); convexity_scan against u_t''(z) differentiated
+# by SymPy on the same grid, and convexity_sweep against the tops it says it builds.
+@pytest.mark.parametrize("top", [EX1, SPINDLY], ids=["example1", "gamma-1.25"])
+@pytest.mark.parametrize("z", [-0.95, -0.4, 0.1, 0.7, 0.98])
+def test_potential_dz_is_the_derivative_of_V_at_40_digits(top, z):
+    """dV/dz agrees with mpmath's derivative of the printed V (40 digits) to 1e-11 relative."""
+    lam = 2.0 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    D = 0.3 * bv.D0 + 0.7 * bv.D1
+    with mp.workdps(40):
+        ref = mp.diff(lambda x: V_printed(top, x, D, lam), mp.mpf(z))
+    assert float(tt.potential_dz(top, z, D, lam)) == pytest.approx(float(ref), rel=1e-11)
+
+
+@pytest.mark.parametrize("top", [EX1, SPINDLY, COHEN], ids=["example1", "gamma-1.25", "cohen"])
+def test_the_hand_derivative_of_the_printed_V_is_its_mpmath_derivative(top):
+    """The reference dV/dz of tests/independent.py (differentiated by hand) against mpmath's numerical
+    derivative of the reference V, 40 digits: the z_min reference rests on it."""
+    lam = 2.0 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    for frac, z in [(0.1, -0.9), (0.5, 0.2), (0.9, 0.97)]:
+        D = bv.D0 - frac * (bv.D0 - bv.D1)
+        with mp.workdps(40):
+            ref = mp.diff(lambda x, D=D: V_printed(top, x, D, lam), mp.mpf(z))
+            assert float(dV_printed(top, z, D, lam)) == pytest.approx(float(ref), rel=1e-25)
+
+
+@pytest.mark.parametrize("top", [EX1, SPINDLY], ids=["example1", "gamma-1.25"])
+def test_potential_d2z_is_the_second_derivative_of_V_at_40_digits(top):
+    lam = 1.5 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    D = 0.6 * bv.D0 + 0.4 * bv.D1
+    for z in (-0.9, 0.0, 0.85):
+        with mp.workdps(40):
+            ref = mp.diff(lambda x: V_printed(top, x, D, lam), mp.mpf(z), 2)
+        assert float(tt.potential_d2z(top, z, D, lam)) == pytest.approx(float(ref), rel=1e-9)
+
+
+def test_convexity_q_is_the_second_derivative_of_the_rational_term():
+    """d^2/dz^2 (az + b)^2/(1 - z^2) = 2 q(z)/(1 - z^2)^3 (rational_convex), checked at exact rationals."""
+    a, b, z = sp.symbols("a b z")
+    d2 = sp.diff((a * z + b) ** 2 / (1 - z**2), z, 2)
+    for av, bv, zv in [(sp.Rational(3, 7), sp.Rational(-5, 4), sp.Rational(1, 3)), (-2, sp.Rational(1, 9), -0.5),
+                       (sp.Rational(7, 2), 3, sp.Rational(-9, 10)), (1, -1, 0)]:
+        expected = d2.subs({a: av, b: bv, z: zv}) * (1 - sp.Rational(zv) ** 2) ** 3 / 2
+        got = float(tt.convexity_q(float(av), float(bv), float(zv)))
+        assert got == pytest.approx(float(expected), rel=1e-13, abs=1e-13)
+
+
+def _u2_sympy():
+    """u_t''(z) for u_t = (sqrt(d(z)) + t (alpha - z))^2/(1 - z^2), by SymPy, as a NumPy function."""
+    z, t, al, ga, si = sp.symbols("z t alpha gamma sigma")
+    d = ga + si * (al - z) ** 2 + si * ga * (1 - z**2)
+    u = (sp.sqrt(d) + t * (al - z)) ** 2 / (1 - z**2)
+    return sp.lambdify((z, t, al, ga, si), sp.diff(u, z, 2), "numpy")
+
+
+@pytest.mark.parametrize("top", [EX1, TippeTop.cohen(), SPINDLY, NONCONVEX],
+                         ids=["example1", "cohen", "gamma-1.25", "nonconvex"])
+def test_convexity_scan_is_the_grid_minimum_of_the_sympy_curvature(top):
+    n_D, n_z = 9, 48
+    lam = 2.0 * top.lambda_thres
+    scan = tt.convexity_scan(top, lam, n_D=n_D, n_z=n_z)
+    bv = tt.boundary_values(top, lam)
+    frac = np.linspace(0.0, 1.0, n_D)
+    t = top.R * (bv.D0 - frac * (bv.D0 - bv.D1)) / lam
+    z = np.cos(np.pi * (np.arange(n_z) + 0.5) / n_z)  # the interior theta grid, in any order
+    u2 = _u2_sympy()(z[None, :], t[:, None], top.alpha, top.gamma, top.sigma)
+    i, j = np.unravel_index(np.argmin(u2), u2.shape)
+    assert scan.min_curvature == pytest.approx(u2[i, j], rel=1e-8)
+    assert scan.worst_t == pytest.approx(t[i], rel=1e-12) and scan.worst_z == pytest.approx(z[j], rel=1e-12)
+    assert scan.worst_D_fraction == pytest.approx(frac[i], abs=1e-15)
+    assert 0 < scan.roundoff < 1e-6 * np.max(np.abs(u2))
+    assert scan.convex == bool(np.all(u2 > 0)) and scan.nonconvex == bool(np.any(u2 < 0))
+    assert scan.nonconvex == (top is NONCONVEX)  # both outcomes of the flags are exercised
+    assert (scan.alpha, scan.gamma, scan.sigma, scan.lam) == (top.alpha, top.gamma, top.sigma, lam)
+    # the minima counted on the interior D values, by sign changes of the SymPy dV/dz on a fine grid
+    zz = np.cos(np.linspace(np.pi, 0, 4001))[1:-1]
+    Dm = (bv.D0 - frac[1:-1] * (bv.D0 - bv.D1))[:, None]
+    dV = tt.potential_dz(top, zz[None, :], Dm, lam)
+    n_min = np.sum((dV[:, :-1] < 0) & (dV[:, 1:] >= 0), axis=1)
+    assert scan.max_minima == n_min.max() and scan.unique_min == bool(np.all(n_min == 1))
+
+
+def test_convexity_sweep_scans_the_tops_it_names():
+    """Each entry is the scan of the top with gamma = 1 - alpha + 2 alpha s, I3 = m R^2/sigma."""
+    alphas, fracs, sigma, c = [0.2, 0.7], [0.25, 0.9], 2.5, 1.7
+    out = tt.convexity_sweep(alphas, fracs, sigma, lam_over_thres=c, n_D=5, n_z=32)
+    assert len(out) == 4
+    for scan, (alpha, s) in zip(out, [(a, s) for a in alphas for s in fracs]):
+        gamma = 1 - alpha + 2 * alpha * s
+        assert scan.alpha == alpha and scan.gamma == pytest.approx(gamma, rel=1e-14)
+        assert scan.sigma == pytest.approx(sigma, rel=1e-14)
+        I3 = 0.02 * 0.02**2 / sigma
+        top = TippeTop(m=0.02, R=0.02, alpha=alpha, I1=gamma * I3, I3=I3)
+        assert scan.lam == pytest.approx(c * top.lambda_thres, rel=1e-14)
+        assert scan == tt.convexity_scan(top, scan.lam, n_D=5, n_z=32)
+
+
+@pytest.mark.parametrize("kw, msg", [({"sigma": 0.0}, "sigma must be"), ({"lam_over_thres": -1.0}, "lam_over_thres must"),
+                                     ({"gamma_fractions": [0.5, 1.0]}, r"gamma_fractions must be finite real number\(s\) in \(0, 1\); got gamma_fractions=1.0")])
+def test_convexity_sweep_bad_input(kw, msg):
+    args = {"alphas": [0.3], "gamma_fractions": [0.5], "sigma": 2.0} | kw
+    with pytest.raises(ValueError, match=msg):
+        tt.convexity_sweep(**args)
+
+
+# ---------------------------------------------------------------- V next to the poles, turning points, refusals
+def _V_ref(top, z, D, lam, dps=50):
+    with mp.workdps(dps):
+        return V_printed(top, z, D, lam)
+
+
+@pytest.mark.parametrize("top", [EX1, TippeTop.cohen()], ids=["example1", "cohen"])
+@pytest.mark.parametrize("pole", ["upright", "inverted"])
+def test_potential_keeps_its_digits_next_to_the_poles(top, pole):
+    """V at z = +-(1 - 1e-9) with D within 1e-9 of the matching pole value agrees with the printed V
+    in 50-digit arithmetic to 1e-12 relative (the numerator is written about the nearer pole)."""
+    lam = 2.0 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    z, D = (1 - 1e-9, bv.D0 * (1 - 1e-9)) if pole == "upright" else (-1 + 1e-9, bv.D1 * (1 - 1e-9))
+    ref = float(_V_ref(top, z, D, lam))
+    assert float(tt.potential(top, z, D, lam)) == pytest.approx(ref, rel=1e-12)
+
+
+def _turning_points_mp(top, E, D, lam):
+    """z1 < z2 with V = E~ by bisection in 50-digit arithmetic on the printed V, either side of z_min."""
+    with mp.workdps(50):
+        zm = mp.mpf(float(tt.z_min(top, D, lam)))
+
+        def root(lo, hi, sign):
+            for _ in range(200):
+                mid = (lo + hi) / 2
+                if sign * (V_printed(top, mid, D, lam) - mp.mpf(E)) > 0:
+                    lo = mid
+                else:
+                    hi = mid
+            return float((lo + hi) / 2)
+
+        return root(mp.mpf(-1) + mp.mpf(10) ** -30, zm, 1), root(mp.mpf(1) - mp.mpf(10) ** -30, zm, 1)
+
+
+@pytest.mark.parametrize("frac", [0.05, 0.5, 0.95])
+def test_turning_points_agree_with_a_50_digit_bisection(frac):
+    """Across the inversion range D1 < D < D0 (z_min from near +1 to near -1)."""
+    top = EX1
+    lam = 2.0 * top.lambda_thres
+    bv = tt.boundary_values(top, lam)
+    D = bv.D0 - frac * (bv.D0 - bv.D1)
+    zm = float(tt.z_min(top, D, lam))
+    E = float(tt.potential(top, zm, D, lam)) * (1 + 2e-3)
+    z1, z2 = tt.turning_points(top, E, D, lam)
+    r1, r2 = _turning_points_mp(top, E, D, lam)
+    assert abs(float(z1) - r1) < 1e-10 and abs(float(z2) - r2) < 1e-10
+
+
+def test_turning_points_refuse_E_at_or_below_the_minimum():
+    """E~ = V(z_min) exactly has no two turning points; the message names the first offending E~ and its D."""
+    lam = 2.0 * EX1.lambda_thres
+    D = np.array([1e-4, 2e-4])
+    zm = tt.z_min(EX1, D, lam)
+    vmin = tt.potential(EX1, zm, D, lam)
+    with pytest.raises(ValueError, match="turning_points needs E_tilde > V"):
+        tt.turning_points(EX1, float(vmin[0]), 1e-4, lam)
+    E = np.array([vmin[0] * 1.01, vmin[1] * 0.99])
+    with pytest.raises(ValueError, match=re.escape(f"= {vmin[1]!r}; got E_tilde={E[1]!r} (at D={D[1]!r})")):
+        tt.turning_points(EX1, E, D, lam)
+
+
+def test_turning_points_bad_input_named():
+    lam = 2.0 * EX1.lambda_thres
+    with pytest.raises(ValueError, match=r"^E_tilde must be finite real number\(s\) in .*; got E_tilde=nan$"):
+        tt.turning_points(EX1, np.array([1.0, float("nan")]), 1e-4, lam)
+    with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number"):
+        tt.turning_points(EX1, 1.0, 1e-4, -lam)
+    with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number"):
+        tt.count_minima(EX1, 1e-4, 0.0)
+
+
+def test_count_minima_smallest_grid_is_8():
+    lam = 2.0 * tt.TippeTop.cohen().lambda_thres
+    assert int(tt.count_minima(tt.TippeTop.cohen(), 1e-4, lam, n=8)) == 1
+    with pytest.raises(ValueError, match=r"n must be an integer in \[8, 1000000\]; got n=7"):
+        tt.count_minima(tt.TippeTop.cohen(), 1e-4, lam, n=7)
+
+
+def test_z_min_names_the_D_with_several_minima(monkeypatch):
+    import importlib
+
+    P = importlib.import_module("tippetop.potential")
+    monkeypatch.setattr(P, "count_minima", lambda top, D, lam, n=1024: np.where(np.asarray(D) > 1.5e-4, 2, 1))
+    lam = 2.0 * COHEN.lambda_thres
+    with pytest.raises(ValueError, match=r"has 2 local minima at D=np.float64\(0.0002\)|has 2 local minima at D=0.0002"):
+        tt.z_min(COHEN, np.array([1e-4, 2e-4]), lam)
+
+
+@pytest.mark.parametrize("fn, args, subject", [
+    (tt.rational_potential, (0.1, 1e-4, 1e-5), "rational_potential"), (tt.f_of_z, (0.1, 1e-4, 1e-5), "a (a_def)"),
+    (tt.a_param, (1e-4, 1e-5), "a (a_def)"), (tt.b_param, (1e-4, 1e-5), "b (b_def)"), (tt.beta_param, (), "beta (beta_def)"),
+])
+def test_rational_only_functions_name_themselves(fn, args, subject):
+    """The refusal names the formula that needs a rational top."""
+    with pytest.raises(ValueError, match=rf"^{subject.replace('(', '[(]').replace(')', '[)]')} needs a rational top"):
+        fn(COHEN, *args)

@@ -1,0 +1,177 @@
+"""The diagnostics of a run (tippetop.diagnostics): the METT residual along a run, the printed rates
+d/dt D and d/dt E~ of Section 3, and their check against the run (rate_check, RateCheck)."""
+
+import math
+from types import SimpleNamespace
+
+import mpmath as mp
+import numpy as np
+import pytest
+from independent import V_printed
+
+import tippetop as tt
+from tippetop import TippeTop
+
+EX1 = TippeTop.example1()
+#: the fields of a run that the diagnostics read
+FIELDS = ("top", "mu", "t", "theta", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y", "state", "routh", "jellett",
+          "modified_energy")
+
+
+@pytest.fixture(scope="module")
+def run():
+    """Example 1, mu = 0.3, rolling and gliding, sampled every 2e-4 s for 0.3 s."""
+    return tt.simulate(EX1, 0.3, 0.1, 155.0, 0.3, dt_out=2e-4)
+
+
+def _stand_in(run, **override):
+    """A duck-typed copy of ``run`` (the fields the diagnostics read) with some fields replaced."""
+    return SimpleNamespace(**({k: getattr(run, k) for k in FIELDS} | override))
+
+
+# ---------------------------------------------------------------- mett_residual
+def test_mett_residual_is_round_off_along_a_run_and_shows_a_planted_error(run):
+    """Along a run the METT holds, so the residual is round-off; with E~ raised by a known amount at each
+    sample, the residual is that amount, sample by sample."""
+    E = run.modified_energy
+    assert np.max(np.abs(tt.mett_residual(run))) < 1e-13 * np.max(E)
+    planted = 1e-3 * np.max(E) * np.sin(40.0 * run.t)
+    got = tt.mett_residual(_stand_in(run, modified_energy=E + planted))
+    assert np.max(np.abs(got - planted)) < 1e-13 * np.max(E)
+    assert np.max(np.abs(got)) > 1e-4 * np.max(E)
+
+
+def test_mett_residual_uses_each_samples_D_and_lambda_in_the_printed_V(run):
+    """With theta_dot = 0 and E~ set to the printed V of (MErTT3) at each sample's own D(t), lambda(t)
+    (30-digit mpmath, from the top's raw parameters), the residual vanishes to round-off; a drift put into
+    lambda(t) is seen."""
+    idx = np.arange(0, run.t.size, 50)
+    z, D, lam = np.cos(run.theta[idx]), run.routh[idx], run.jellett[idx]
+    with mp.workdps(30):
+        V = np.array([float(V_printed(EX1, zi, Di, li)) for zi, Di, li in zip(z, D, lam)])
+    fields = {k: getattr(run, k)[idx] for k in FIELDS if k not in ("top", "mu", "state")}
+    base = _stand_in(run, **fields, state=run.state[:, idx])
+    ok = tt.mett_residual(_stand_in(base, theta_dot=0.0 * idx, modified_energy=V))
+    assert np.max(np.abs(ok)) < 1e-12 * np.max(V)
+    drift = tt.mett_residual(_stand_in(base, theta_dot=0.0 * idx, modified_energy=V, jellett=lam * (1 + 1e-3)))
+    assert np.max(np.abs(drift)) > 1e-6 * np.max(V)
+
+
+def test_mett_residual_of_a_negative_lambda_is_the_mirror_image(run):
+    """V(z, -D, -lambda) = V(z, D, lambda): the run with D and lambda negated has the same residual
+    (the potential alone refuses lambda <= 0)."""
+    mirror = _stand_in(run, routh=-run.routh, jellett=-run.jellett)
+    assert np.max(np.abs(tt.mett_residual(mirror) - tt.mett_residual(run))) <= 1e-14 * np.max(run.modified_energy)
+    with pytest.raises(ValueError, match="lam must be"):
+        tt.potential(EX1, np.cos(run.theta[:3]), -run.routh[:3], -run.jellett[:3])
+
+
+# ---------------------------------------------------------------- printed_rates
+def _rate_along_the_flow(run, quantity, i, h=1e-5):
+    """d/dt of quantity(state) at sample i: a central difference along the equations of motion, the
+    state moved by +-h times tippetop.rhs (not the sampled run, not the printed rate)."""
+    y = run.state[:, i]
+    f = np.array(tt.rhs(run.top, run.mu, y)[0])
+    return (quantity(y + h * f) - quantity(y - h * f)) / (2 * h)
+
+
+def test_printed_rates_are_the_rates_of_D_and_E_tilde_along_the_equations_of_motion(run):
+    """The printed d/dt D and d/dt E~ against the derivative of D(theta, omega3) (routh) and
+    E~(theta, theta_dot, phi_dot, omega3) (modified_energy) along the flow of (ddth3)-(nu_y3), at 30
+    samples of a gliding run."""
+    top = run.top
+    dD, dE = tt.printed_rates(run)
+    assert dD.shape == dE.shape == run.t.shape
+
+    def D_of(y):
+        return float(tt.routh(top, y[0], y[4]))
+
+    def E_of(y):
+        return float(tt.modified_energy(top, y[0], y[2], y[3], y[4]))
+
+    idx = np.linspace(0, run.t.size - 1, 30).astype(int)
+    refD = np.array([_rate_along_the_flow(run, D_of, i) for i in idx])
+    refE = np.array([_rate_along_the_flow(run, E_of, i) for i in idx])
+    assert np.max(np.abs(dD[idx] - refD)) < 1e-7 * np.max(np.abs(refD))
+    assert np.max(np.abs(dE[idx] - refE)) < 1e-7 * np.max(np.abs(refE))
+    assert np.max(np.abs(refD)) > 0 and np.max(np.abs(refE)) > 0
+
+
+def test_printed_rates_match_the_run_and_a_wrong_rate_does_not(run):
+    """rate_check of the printed rates along the run is at the sampling error (five-point differences and
+    Simpson integrals of the samples); with the phi_dot nu_x term dropped from d/dt D it is not."""
+    rc = tt.rate_check(run)
+    assert isinstance(rc, tt.RateCheck)
+    assert max(rc.deriv_D, rc.deriv_E) < 1e-6 and max(rc.integral_D, rc.integral_E) < 1e-7
+    dD, dE = tt.printed_rates(run)
+    wrong = tt.rate_check(run, (dD - EX1.gamma * EX1.m * EX1.R * np.sin(run.theta) / np.sqrt(
+        tt.d_of_z(EX1, np.cos(run.theta))) * run.phi_dot * run.nu_x, dE))
+    assert wrong.deriv_D > 1e-3
+
+
+# ---------------------------------------------------------------- rate_check on functions with known derivatives
+def _fake_run(n, h=0.01, jitter=0.0):
+    """A duck-typed run: D(t) = sin t, E~(t) = exp(t/2) on n samples, optionally non-uniform."""
+    t = h * np.arange(n, dtype=float)
+    if jitter:
+        t[n // 2] += jitter * h
+    return SimpleNamespace(t=t, routh=np.sin(t), modified_energy=np.exp(t / 2)), (np.cos(t), 0.5 * np.exp(t / 2))
+
+
+def test_rate_check_of_exact_rates_is_at_the_discretisation_error():
+    """Given the exact derivatives, the five-point difference and the Simpson integral are O(h^4)."""
+    run, rates = _fake_run(101)
+    rc = tt.rate_check(run, rates)
+    assert max(rc.deriv_D, rc.deriv_E, rc.integral_D, rc.integral_E) < 1e-8
+    wrong = (1.01 * rates[0], rates[1] + 0.01)
+    bad = tt.rate_check(run, wrong)
+    # the error at the 5-point stencil's centres (t[2:-2]) relative to the largest given rate
+    t = run.t
+    assert bad.deriv_D == pytest.approx(0.01 * np.cos(t[2]) / 1.01, rel=1e-6)
+    assert bad.deriv_E == pytest.approx(0.01 / np.max(wrong[1]), rel=1e-6)
+    assert bad.integral_D > 1e-4 and bad.integral_E > 1e-4
+
+
+def test_rate_check_input_rules():
+    """At least 9 samples, uniformly spaced to 1e-9 relative."""
+    tt.rate_check(*_fake_run(9))
+    with pytest.raises(ValueError, match="^rate_check needs at least 9 samples; got 8$"):
+        tt.rate_check(*_fake_run(8))
+    with pytest.raises(ValueError, match="^rate_check needs uniformly sampled times"):
+        tt.rate_check(*_fake_run(41, jitter=1e-7))
+    tt.rate_check(*_fake_run(41, jitter=1e-11))  # within the 1e-9 tolerance
+    run, rates = _fake_run(41)
+    run.t = run.t + 1000.0  # spacing uniform, absolute times large: still accepted
+    tt.rate_check(run, rates)
+    assert math.isfinite(tt.rate_check(run, rates).deriv_D)
+
+
+def test_rate_check_integral_errors_are_relative_to_the_range():
+    """With rates wrong by 1 % (D) and by +0.01 (E~), the Simpson integrals drift by 0.01 sin t and
+    0.01 t: relative to the ranges sin 1 and e^(1/2) - 1 of D and E~ over t in [0, 1]."""
+    run, rates = _fake_run(101)
+    bad = tt.rate_check(run, (1.01 * rates[0], rates[1] + 0.01))
+    assert bad.integral_D == pytest.approx(0.01, rel=1e-6)
+    assert bad.integral_E == pytest.approx(0.01 / (math.exp(0.5) - 1), rel=1e-6)
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("fn", [tt.mett_residual, tt.printed_rates, tt.rate_check])
+@pytest.mark.parametrize("traj", [None, 1.5, "run", SimpleNamespace(t=np.arange(10.0), routh=np.ones(10))])
+def test_diagnostics_refuse_what_is_not_a_run(fn, traj):
+    """Anything without the fields of a Trajectory is refused by the name traj."""
+    with pytest.raises(ValueError, match=r"^traj must be a Trajectory \(a run of tippetop.simulate\); got traj="):
+        fn(traj)
+
+
+@pytest.mark.parametrize("rates, msg", [
+    ((np.zeros(41),), r"^rates must be None or a pair \(dD/dt, dE~/dt\) of arrays of the run's length; got rates="),
+    (np.zeros((2, 41)), r"^rates must be None or a pair"),
+    ((np.zeros(40), np.zeros(41)), r"^rates must be a pair of arrays of shape \(41,\); got rates="),
+    ((np.zeros(41), np.full(41, np.nan)), r"^rates must be finite real number\(s\) in \[.*\]; got rates="),
+    ((np.zeros(41), ["a"] * 41), r"^rates must be"),
+], ids=["one-array", "an-array-not-a-pair", "wrong-length", "nan", "strings"])
+def test_rate_check_names_bad_rates(rates, msg):
+    run, _ = _fake_run(41)
+    with pytest.raises(ValueError, match=msg):
+        tt.rate_check(run, rates)
