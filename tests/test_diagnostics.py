@@ -42,19 +42,18 @@ def test_mett_residual_is_round_off_along_a_run_and_shows_a_planted_error(run):
 
 
 def test_mett_residual_uses_each_samples_D_and_lambda_in_the_printed_V(run):
-    """With theta_dot = 0 and E~ set to the printed V of (MErTT3) at each sample's own D(t), lambda(t)
-    (30-digit mpmath, from the top's raw parameters), the residual vanishes to round-off; a drift put into
-    lambda(t) is seen."""
+    """With theta_dot = 0, lambda(t) spread by +-5 % over the samples and E~ set to the printed V of (MErTT3)
+    at each sample's own D(t), lambda(t) (30-digit mpmath, from the top's raw parameters), the residual
+    vanishes to round-off; the same E~ with lambda(t) of the run is seen to differ."""
     idx = np.arange(0, run.t.size, 50)
-    z, D, lam = np.cos(run.theta[idx]), run.routh[idx], run.jellett[idx]
+    z, D = np.cos(run.theta[idx]), run.routh[idx]
+    lam = run.jellett[idx] * (1 + 0.05 * np.linspace(-1.0, 1.0, idx.size))
     with mp.workdps(30):
         V = np.array([float(V_printed(EX1, zi, Di, li)) for zi, Di, li in zip(z, D, lam)])
     fields = {k: getattr(run, k)[idx] for k in FIELDS if k not in ("top", "mu", "state")}
-    base = _stand_in(run, **fields, state=run.state[:, idx])
-    ok = tt.mett_residual(_stand_in(base, theta_dot=0.0 * idx, modified_energy=V))
-    assert np.max(np.abs(ok)) < 1e-12 * np.max(V)
-    drift = tt.mett_residual(_stand_in(base, theta_dot=0.0 * idx, modified_energy=V, jellett=lam * (1 + 1e-3)))
-    assert np.max(np.abs(drift)) > 1e-6 * np.max(V)
+    base = _stand_in(run, **(fields | {"state": run.state[:, idx], "theta_dot": 0.0 * z, "modified_energy": V}))
+    assert np.max(np.abs(tt.mett_residual(_stand_in(base, jellett=lam)))) < 1e-12 * np.max(V)
+    assert np.max(np.abs(tt.mett_residual(base))) > 1e-4 * np.max(V)
 
 
 def test_mett_residual_of_a_negative_lambda_is_the_mirror_image(run):
