@@ -30,7 +30,7 @@ parts:
           - file: book/api/dynamics
           - file: book/api/vector_model
           - file: book/api/rolling
-          - file: book/api/potential
+          - file: book/api/mett
           - file: book/api/diagnostics
           - file: book/api/minimum
           - file: book/api/oscillation

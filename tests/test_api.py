@@ -5,7 +5,7 @@ import importlib
 
 import tippetop
 
-MODULES = ["checks", "dynamics", "integrals", "minimum", "model", "oscillation", "period", "potential", "rolling",
+MODULES = ["checks", "dynamics", "integrals", "mett", "minimum", "model", "oscillation", "period", "rolling",
            "vector_model"]
 
 

@@ -120,9 +120,8 @@ BAD_OBJECTS = [None, "x", 1.0, [1.0], [], SHORT_VEC]
 OPTIONS = {"friction", "cone", "solver", "integrator", "start", "method", "pole", "kind"}
 BAD_OPTIONS = [np.array(["viscous", "coulomb"]), ["viscous"], {"a": 1}, None, 1.0, "nope", b"viscous"]
 
-# by import_module: ``tippetop.potential`` is the function, the module is shadowed by the star import
 MODULES = tuple(importlib.import_module(f"tippetop.{m}") for m in (
-    "model", "integrals", "dynamics", "potential", "diagnostics", "minimum", "period", "oscillation", "atlas",
+    "model", "integrals", "dynamics", "mett", "diagnostics", "minimum", "period", "oscillation", "atlas",
     "vector_model", "rolling", "checks", "engine"))
 
 

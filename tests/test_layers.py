@@ -1,4 +1,4 @@
-"""Data flows one way through the library: model -> integrals -> dynamics -> potential -> minimum,
+"""Data flows one way through the library: model -> integrals -> dynamics -> mett -> minimum,
 period, oscillation -> atlas -> plotting -> widgets. No module imports one of a higher layer, so
 the equations never depend on a figure and a figure never hides a computation. Read from the
 source with ``ast``: nothing is imported."""
@@ -19,7 +19,7 @@ LAYERS = {
     "integrator": 1,
     "integrals": 1,
     "dynamics": 2,
-    "vector_model": 3, "rolling": 3, "potential": 3, "engine": 3,
+    "vector_model": 3, "rolling": 3, "mett": 3, "engine": 3,
     "minimum": 4, "period": 4, "oscillation": 4, "diagnostics": 4, "cache": 4,
     "atlas": 5,
     "plotting": 6,
@@ -78,7 +78,7 @@ def test_imports_only_go_down(path):
 
 def test_the_checker_sees_imports():
     """The parser finds the imports it polices (else every test above would pass vacuously)."""
-    assert {"model", "integrals", "potential"} <= _imports(PKG / "minimum.py")
+    assert {"model", "integrals", "mett"} <= _imports(PKG / "minimum.py")
     assert "plotting" in _imports(PKG / "widgets" / "minimum.py")
     assert "dynamics" in _imports(PKG / "atlas.py")
 
@@ -102,10 +102,10 @@ def test_import_tippetop_loads_neither_matplotlib_nor_joblib():
     assert out.stdout.strip() == "[]", out.stdout + out.stderr
 
 
-def test_potential_imports_no_run_code():
+def test_mett_imports_no_run_code():
     """The potential is a function of (z, D, lambda) alone: the run diagnostics that take a Trajectory
-    live in ``diagnostics``, so ``potential`` imports only the model, the integrals and the checks."""
-    assert _imports(PKG / "potential.py") <= {"model", "integrals", "validate"}
+    live in ``diagnostics``, so ``mett`` imports only the model, the integrals and the checks."""
+    assert _imports(PKG / "mett.py") <= {"model", "integrals", "validate"}
     assert "dynamics" in _imports(PKG / "diagnostics.py")
 
 

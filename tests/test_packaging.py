@@ -162,43 +162,40 @@ def test_the_checker_sees_imports():
     assert _name("numpy>=2.0") == ("numpy", set())
 
 
-# ----------------------------------------------------------------- the name tippetop.potential
+# ----------------------------------------------------------------- the module mett and the function potential
 
 
-def test_tippetop_potential_is_the_function_and_the_module_is_reached_by_its_full_name():
-    """``tippetop.potential`` is the function V (the star import binds the package's name to it); the module
-    is ``importlib.import_module("tippetop.potential")``; ``from tippetop.potential import ...`` reads the
-    module; ``import tippetop.potential as m`` gives the function (Python >= 3.7 binds the alias by getattr on
-    the package, bpo-30024). Documented in the module's docstring."""
+def test_mett_is_the_module_and_potential_is_its_function():
+    """``tippetop.mett`` is the module of the METT (by every form of import); ``tippetop.potential`` is
+    the function V, the same object as ``tippetop.mett.potential``, not a module."""
     import importlib
     import types
 
     import numpy as np
 
     import tippetop as tt
+    import tippetop.mett as m
 
-    module = importlib.import_module("tippetop.potential")
-    assert isinstance(module, types.ModuleType) and module is sys.modules["tippetop.potential"]
+    assert isinstance(m, types.ModuleType) and m is sys.modules["tippetop.mett"]
+    assert m is tt.mett and m is importlib.import_module("tippetop.mett")
+    from tippetop import mett
+
+    assert mett is m
     assert callable(tt.potential) and not isinstance(tt.potential, types.ModuleType)
-    assert tt.potential is module.potential and tt.potential.__module__ == "tippetop.potential"
+    assert tt.potential is m.potential and tt.potential.__module__ == "tippetop.mett"
+    from tippetop.mett import potential as V
+    from tippetop.mett import z_min
+
+    assert V is tt.potential and z_min is tt.z_min is m.z_min
     top = tt.TippeTop.example1()
     lam = 2.0 * top.lambda_thres
     assert np.isfinite(tt.potential(top, 0.3, 0.0, lam))
-    from tippetop.potential import potential as V
-    from tippetop.potential import z_min
-
-    assert z_min is module.z_min and V is tt.potential
-    import tippetop.potential as m
-
-    assert m is tt.potential  # the function, not the module
-    import tippetop.potential  # a later plain import leaves the package's name alone
-
-    assert tippetop.potential is tt.potential
+    assert "tippetop.potential" not in sys.modules  # no module of that name: the name is the function's alone
 
 
-def test_no_other_name_of_the_package_hides_its_module():
-    """Every other submodule of tippetop is what its name in the package gives (a new function named like
-    its module would hide the module as ``potential`` does, and fail here)."""
+def test_no_name_of_the_package_hides_its_module():
+    """Every submodule of tippetop is what its name in the package gives (a function named like its module
+    would hide the module, and fail here)."""
     import importlib
     import pkgutil
     import types
@@ -212,4 +209,4 @@ def test_no_other_name_of_the_package_hides_its_module():
         if value is not module:
             assert not isinstance(value, types.ModuleType), f"tippetop.{info.name} is another module"
             hidden.add(info.name)
-    assert hidden == {"potential"}
+    assert hidden == set()

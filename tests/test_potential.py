@@ -210,9 +210,8 @@ def test_z_min_refuses_the_poles():
 def test_z_min_refuses_several_minima(monkeypatch):
     """For an algebraic top z_min first counts the minima; two minima give a ValueError (no such
     top turned up in the Proposition 1 sweep, so the count is faked here)."""
-    import importlib
+    import tippetop.mett as P
 
-    P = importlib.import_module("tippetop.potential")
     monkeypatch.setattr(P, "count_minima", lambda top, D, lam, n=1024: np.full(np.shape(D), 2))
     with pytest.raises(ValueError, match="unique minimum; for this algebraic top V.* has 2 local minima"):
         tt.z_min(COHEN, 1e-4, _lam(COHEN))

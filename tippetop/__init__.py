@@ -2,7 +2,7 @@
 *Dynamics of an Inverting Tippe Top*, SIGMA 10 (2014) 017, as a small typed library.
 
 Modules (data flows downwards; nothing imports a module below it in this list):
-validate, model, motion -> integrator, integrals -> dynamics -> potential, vector_model, rolling, engine -> minimum, period,
+validate, model, motion -> integrator, integrals -> dynamics -> mett, vector_model, rolling, engine -> minimum, period,
 oscillation, diagnostics, cache -> atlas -> plotting -> widgets (tests/test_layers.py checks it; symbolic stands apart,
 beside model).
 """
@@ -15,11 +15,11 @@ from .checks import *
 from .diagnostics import *
 from .dynamics import *
 from .integrals import *
+from .mett import *
 from .minimum import *
 from .model import *
 from .oscillation import *
 from .period import *
-from .potential import *
 from .rolling import *
 from .vector_model import *
 

@@ -118,7 +118,7 @@ DEFAULT_SPEC: dict[str, Any] = {
 FAMILY_RANGE = {"m": (1e-4, 1e4), "R": (1e-4, 1e2), "I3_over_mR2": (1e-2, 1.0)}
 
 # the modules whose code determines the atlas; their source is hashed into the cache key
-_CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "potential", "period", "oscillation", "atlas")
+_CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "mett", "period", "oscillation", "atlas")
 
 
 def code_version() -> str:

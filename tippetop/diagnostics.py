@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from .dynamics import Trajectory, rhs
 from .integrals import d_of_z
-from .potential import g_of_z, potential
+from .mett import g_of_z, potential
 from .validate import MAX_MAGNITUDE, ArgumentError, reals
 
 __all__ = ["RateCheck", "mett_residual", "printed_rates", "rate_check"]

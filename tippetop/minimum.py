@@ -34,8 +34,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .integrals import boundary_values
+from .mett import beta_param, z_min
 from .model import TippeTop, check_top
-from .potential import beta_param, z_min
 from .validate import MAX_MAGNITUDE, ArgumentError, choice, real, reals
 
 __all__ = [

@@ -33,8 +33,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, Trajectory, check_mu, simulate
 from .integrals import boundary_values, routh
+from .mett import g_of_z, potential, potential_dz, turning_points, z_min
 from .model import TippeTop, check_top
-from .potential import g_of_z, potential, potential_dz, turning_points, z_min
 from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 
 __all__ = [

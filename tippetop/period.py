@@ -25,8 +25,7 @@ from scipy.special import elliprf, elliprj
 
 from .dynamics import check_mu, simulate
 from .integrals import boundary_values, modified_energy, routh
-from .model import TippeTop, check_top
-from .potential import (
+from .mett import (
     MIRROR_HINT,
     a_param,
     b_param,
@@ -38,6 +37,7 @@ from .potential import (
     turning_points,
     z_min,
 )
+from .model import TippeTop, check_top
 from .validate import MAX_MAGNITUDE, ArgumentError, choice, integer, real, reals
 from .validate import size as bounded_size
 

@@ -258,7 +258,7 @@ SCAN_SPEC = {"friction": "coulomb", "theta0": 0.1, "t_max": 200.0, "dt_out": 0.0
 #: where :func:`load_or_compute_scans` keeps them (the book's data folder)
 SCAN_PATH = Path(__file__).resolve().parents[2] / "book" / "_data" / "beyond_scans.npz"
 # the modules whose code determines the scans; their source is hashed into the cache key
-_CODE_FILES = ("model.py", "motion.py", "integrator.py", "integrals.py", "dynamics.py", "potential.py", "period.py",
+_CODE_FILES = ("model.py", "motion.py", "integrator.py", "integrals.py", "dynamics.py", "mett.py", "period.py",
                "oscillation.py", "atlas.py", "plotting/beyond.py")
 _ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc", "T_upp",
            "glide_after_roll", "consistent", "t_half", "roll_lo", "roll_hi")

@@ -13,6 +13,7 @@ from matplotlib.patches import Rectangle
 from numpy.typing import ArrayLike
 
 from ..integrals import boundary_values
+from ..mett import z_min
 from ..minimum import (
     D_near_D0,
     D_near_D1,
@@ -23,7 +24,6 @@ from ..minimum import (
     delta_plus_sharp,
 )
 from ..model import TippeTop, check_top
-from ..potential import z_min
 from ..validate import integer, real, reals
 
 __all__ = ["WindowGeometry", "WindowsPlot", "draw_windows", "figure_sharpness", "figure_windows", "window_axes",

@@ -11,8 +11,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..integrals import boundary_values
+from ..mett import ConvexityScan, a_param, b_param, convexity_q, potential, z_min
 from ..model import TippeTop, check_open_interval, check_positive
-from ..potential import ConvexityScan, a_param, b_param, convexity_q, potential, z_min
 from ..validate import MAX_MAGNITUDE, real, reals
 from . import _check_axes
 

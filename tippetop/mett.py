@@ -1,18 +1,15 @@
-"""The effective potential of the main equation (METT): V(z, D, lambda) of (MErTT3) in its
-algebraic form, the rational form (rational_pot), g(z), f(z) of (defn_of_fz) with a, b, beta of
-(a_def), (b_def), (beta_def), the minimiser z_min and the turning points z1 < z2 of V = E~;
+"""The main equation for the tippe top (METT), numerically: the effective potential V(z, D, lambda) of
+(MErTT3) in its algebraic form, the rational form (rational_pot), g(z), f(z) of (defn_of_fz) with a, b,
+beta of (a_def), (b_def), (beta_def), the minimiser z_min and the turning points z1 < z2 of V = E~;
 the second derivative of V and the cubic q(z) of Proposition 1 (rational_convex), and a numerical
-scan of the convexity of the algebraic potential, which the paper leaves open.
+scan of the convexity of the algebraic potential, which the paper leaves open. Its symbolic twin,
+the derivation of the METT, is :mod:`tippetop.symbolic.mett`.
 
 Here z = cos(theta) in (-1, 1). Functions are vectorised: z, D, lambda (and E~) broadcast against
 each other as NumPy arrays (``z_min`` and ``turning_points`` take one lambda).
 
-The name ``tippetop.potential`` is the function V (the package star-imports this module's ``__all__``,
-which binds the name to the function), so ``tippetop.potential(top, z, D, lam)`` works. The module is
-``importlib.import_module("tippetop.potential")`` (or ``sys.modules["tippetop.potential"]``), and
-``from tippetop.potential import z_min`` works; but ``import tippetop.potential as m`` gives the function,
-since Python (3.7 and later) binds ``m`` to the attribute ``potential`` of the package. It is the only
-such name of the package; ``tests/test_packaging.py`` pins all of this.
+The function V is ``tippetop.potential`` (and ``tippetop.mett.potential``):
+``tippetop.potential(top, z, D, lam)``.
 """
 
 from __future__ import annotations
