@@ -6,6 +6,7 @@ lambda < 0) handled through the mirror symmetry, which is derived here in SymPy 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -71,6 +72,52 @@ def test_integer_choice_size():
     for bad in (math.inf, math.nan, -1, "3"):
         with pytest.raises(ArgumentError):
             validate.size("n", bad, 10)
+
+
+def test_check_lam_states_its_interval_and_advice():
+    """lambda in (0, 1e50] (or above ``lam_thres``), as an array or, with ``scalar``, one float; the message
+    names lam, the value and the interval, then the advice: the mirror symmetry by default, the hypothesis of
+    Proposition 2 with ``lam_thres``, or the caller's ``hint``."""
+    assert validate.check_lam(2.0, scalar=True) == 2.0 and type(validate.check_lam(2.0, scalar=True)) is float
+    arr = validate.check_lam([1e-9, 1e50])
+    assert arr.dtype == np.float64 and arr.shape == (2,) and validate.check_lam(3.0).shape == ()
+    with pytest.raises(ArgumentError, match=r"^lam must be a finite real number in \(0, 1e\+50\]; got lam=-2\.0; "
+                                            + re.escape(validate.MIRROR_HINT) + "$"):
+        validate.check_lam(-2.0, scalar=True)
+    with pytest.raises(ArgumentError, match=r"^lam must be a finite real number in \(0, 1e\+50\]"):
+        validate.check_lam([1.0, 2.0], scalar=True)  # one number, not a sequence
+    with pytest.raises(ArgumentError, match=r"^lam must be finite real number\(s\) in \(0, 1e\+50\]; got lam=0\.0; for"):
+        validate.check_lam([1.0, 0.0])
+    with pytest.raises(ArgumentError, match=r"^lam must be finite real number\(s\) in \(0\.5, 1e\+50\]; got lam=0\.5; "
+                                            r"Proposition 2 assumes lambda > lambda_thres = 0\.5; "):
+        validate.check_lam(0.5, lam_thres=0.5)
+    assert float(validate.check_lam(0.5000001, lam_thres=0.5)) == 0.5000001
+    with pytest.raises(ArgumentError, match=r"^lam must be finite real number\(s\) in \(0, 1e\+50\]; got lam=1e\+51$"):
+        validate.check_lam(1e51, hint="")
+
+
+def _message(call) -> str:
+    with pytest.raises(ArgumentError) as err:
+        call()
+    return str(err.value)
+
+
+@pytest.mark.parametrize("bad", [-1.0, 0.0, math.nan, 1e51, "x"])
+def test_every_lambda_is_refused_by_the_one_check_lam(bad):
+    """The METT, Proposition 2 and the period functions refuse a bad lambda with check_lam's own message
+    (array or scalar as each takes it, above lambda_thres for Proposition 2)."""
+    bv = tt.boundary_values(EX1, LAM)
+    D = 0.5 * (bv.D0 + bv.D1)
+    array, scalar = _message(lambda: validate.check_lam(bad)), _message(lambda: validate.check_lam(bad, scalar=True))
+    prop2 = _message(lambda: validate.check_lam(bad, lam_thres=EX1.lambda_thres))
+    assert _message(lambda: tt.potential(EX1, 0.3, D, bad)) == array
+    assert _message(lambda: tt.rational_potential(EX1, 0.3, D, bad)) == array
+    assert _message(lambda: tt.z_min(EX1, D, bad)) == scalar
+    assert _message(lambda: tt.a_param(EX1, D, bad)) == scalar
+    assert _message(lambda: tt.nutation_period(EX1, bv.E0, D, bad)) == scalar
+    assert _message(lambda: tt.T_max(EX1, D, bad)) == scalar
+    assert _message(lambda: tt.delta_one(EX1, bad)) == prop2
+    assert _message(lambda: tt.delta_minus(EX1, 0.1, bad)) == prop2
 
 
 def test_no_finite_input_in_range_overflows():

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, real, reals
+from .validate import MAX_MAGNITUDE, check_lam, reals
 
 __all__ = [
     "BoundaryValues",
@@ -130,8 +130,8 @@ def boundary_values(top: TippeTop, lam: float) -> BoundaryValues:
     0 < lam <= 1e50. A run with lambda < 0 (omega3(0) < 0) is the mirror image of one with -lambda:
     its D0 and D1 are those of -lambda with the sign changed, E~0 and E~1 are the same."""
     check_top(top)
-    lam = real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True,
-               hint="for lambda < 0 (a top spun the other way) use -lam and change the sign of D0, D1")
+    lam = check_lam(lam, scalar=True,
+                    hint="for lambda < 0 (a top spun the other way) use -lam and change the sign of D0, D1")
     a, R = top.alpha, top.R
     d1 = float(d_of_z(top, 1.0))
     dm1 = float(d_of_z(top, -1.0))

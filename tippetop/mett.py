@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .integrals import boundary_values, d_of_z
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, integer, real, reals
+from .validate import MAX_MAGNITUDE, check_lam, integer, real, reals
 from .validate import size as bounded_size
 
 __all__ = [
@@ -53,10 +53,6 @@ FloatArray = NDArray[np.float64]
 _BISECT_STEPS = 70
 
 
-#: appended to a refused lambda: the potential's mirror symmetry covers a top spun the other way
-MIRROR_HINT = "for a top spun the other way (lambda < 0) pass (-D, -lam): V(z, -D, -lam) = V(z, D, lam)"
-
-
 def _check_z(z: ArrayLike, name: str = "z") -> FloatArray:
     """z = cos(theta) in the open interval (-1, 1)."""
     return reals(name, z, -1.0, 1.0, lo_open=True, hi_open=True)
@@ -65,16 +61,6 @@ def _check_z(z: ArrayLike, name: str = "z") -> FloatArray:
 def _check_z_closed(z: ArrayLike, name: str = "z") -> FloatArray:
     """z = cos(theta) in the closed interval [-1, 1]."""
     return reals(name, z, -1.0, 1.0)
-
-
-def _check_lam(lam: ArrayLike) -> FloatArray:
-    """0 < lambda <= MAX_MAGNITUDE, as an array (a scalar gives a 0-d array)."""
-    return reals("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True, hint=MIRROR_HINT)
-
-
-def _check_lam1(lam: object) -> float:
-    """One lambda, 0 < lambda <= MAX_MAGNITUDE."""
-    return real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True, hint=MIRROR_HINT)
 
 
 def _check_D(D: ArrayLike, name: str = "D") -> FloatArray:
@@ -140,7 +126,7 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
     periods): a top spun the other way (lambda < 0, from omega3(0) < 0) is handled by passing
     (-D, -lam); ``tests/test_validate.py`` checks it symbolically."""
     check_top(top)
-    z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
+    z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     N = _N(top, z, D, lam)
     return (
         top.m * top.g * top.R * (1 - top.alpha * z)
@@ -152,7 +138,7 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
 def potential_dz(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
     """dV/dz of (MErTT3): -m g R alpha + (2 N N' (1 - z^2) + 2 z N^2) / (2 I3 R^2 gamma^2 (1 - z^2)^2)."""
     check_top(top)
-    z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
+    z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     N, Np = _N(top, z, D, lam), _N_dz(top, z, D, lam)
     w = (1 - z) * (1 + z)
     return -top.m * top.g * top.R * top.alpha + (2 * N * Np * w + 2 * z * N**2) / (
@@ -193,7 +179,7 @@ def potential_d2z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> 
     """d^2V/dz^2 of (MErTT3) for the algebraic potential (for a rational top it is the second
     derivative of (rational_pot)): lam^2 u_t''(z) / (2 I3 R^2 gamma^2) with t = R D / lam."""
     check_top(top)
-    z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
+    z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     # lam^2 u_t''(z) is a quadratic form in (lam, R D): evaluated so (N, N', N'' times lam), never
     # through t = R D / lam, which overflows for small lam (lam = 1e-300, D = 1e-5: t^2 = 4e590)
     a, s, gam = top.alpha, top.sigma, top.gamma
@@ -211,7 +197,7 @@ def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike
     """V(z, D, lambda) in the rational form (rational_pot); needs a rational top (Section 3.1)."""
     check_top(top)
     top.require_rational("rational_potential")
-    z, D, lam = _check_z(z), _check_D(D), _check_lam(lam)
+    z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     k, g_, R = top.kappa, top.gamma, top.R
     num = (lam * (top.alpha - (1 - g_) * z) + R * D * np.sqrt(k) * (top.alpha - z)) ** 2
     return (
@@ -225,7 +211,7 @@ def a_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """a = -(1 - gamma) lam - R D sqrt(gamma + alpha^2 - 1), eq. (a_def); needs a rational top."""
     check_top(top)
     top.require_rational("a (a_def)")
-    D, lam = _check_D(D), _check_lam1(lam)
+    D, lam = _check_D(D), check_lam(lam, scalar=True)
     return -(1 - top.gamma) * lam - top.R * D * np.sqrt(top.kappa)
 
 
@@ -233,7 +219,7 @@ def b_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """b = alpha lam + alpha R D sqrt(gamma + alpha^2 - 1), eq. (b_def); needs a rational top."""
     check_top(top)
     top.require_rational("b (b_def)")
-    D, lam = _check_D(D), _check_lam1(lam)
+    D, lam = _check_D(D), check_lam(lam, scalar=True)
     return top.alpha * lam + top.alpha * top.R * D * np.sqrt(top.kappa)
 
 
@@ -281,7 +267,7 @@ def z_min(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     top, where the paper proves nothing, the sign changes of dV/dz are first counted on a grid
     (:func:`count_minima`) and a ``ValueError`` is raised if V has more than one local minimum."""
     check_top(top)
-    D, lam = _check_D(D), _check_lam1(lam)
+    D, lam = _check_D(D), check_lam(lam, scalar=True)
     bv = boundary_values(top, lam)
     at_pole = (D == bv.D0) | (D == bv.D1)
     if np.any(at_pole):
@@ -308,7 +294,7 @@ def turning_points(
     """The turning points z1 < z2 with V(z_{1,2}, D, lambda) = E~ (Sections 5 and 5.1),
     vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lambda)."""
     check_top(top)
-    D, lam = _check_D(D), _check_lam1(lam)
+    D, lam = _check_D(D), check_lam(lam, scalar=True)
     E = _check_D(E_tilde, "E_tilde")
     E, D = np.broadcast_arrays(E, D)
     zm = z_min(top, D, lam)
@@ -354,7 +340,7 @@ def count_minima(top: TippeTop, D: ArrayLike, lam: float, n: int = 1024) -> NDAr
     D of at most 2**20 grid values each, so memory stays bounded (about 50 MB) for any number of D
     values (at most MAX_SAMPLES = 10**7); n in [8, 10**6]."""
     check_top(top)
-    D, lam = _check_D(D), _check_lam1(lam)
+    D, lam = _check_D(D), check_lam(lam, scalar=True)
     n = integer("n", n, 8, 10**6)
     z = np.concatenate([[-1.0], _theta_grid(n), [1.0]])
     flat = D.reshape(-1)
@@ -401,7 +387,7 @@ def convexity_scan(top: TippeTop, lam: float, n_D: int = 81, n_z: int = 1024) ->
     A grid scan, not a proof: it can miss a non-convex spot between grid points.
     n_D in [2, 10**5], n_z in [8, 10**6], n_D n_z <= MAX_SAMPLES = 10**7."""
     check_top(top)
-    lam = _check_lam1(lam)
+    lam = check_lam(lam, scalar=True)
     n_D, n_z = integer("n_D", n_D, 2, 10**5), integer("n_z", n_z, 8, 10**6)
     bounded_size("n_D", n_D * n_z, hint="n_D * n_z is the grid size: lower n_D or n_z")
     bv = boundary_values(top, lam)

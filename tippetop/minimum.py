@@ -36,7 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from .integrals import boundary_values
 from .mett import beta_param, z_min
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, ArgumentError, choice, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, check_lam, choice, real, reals
 
 __all__ = [
     "D_near_D0",
@@ -73,13 +73,6 @@ def _check_top(top: TippeTop, what: str) -> None:
 def _check_eps(eps: ArrayLike, name: str = "eps") -> FloatArray:
     """eps in [EPS_MIN, 1) (Proposition 2, 'small eps')."""
     return reals(name, eps, EPS_MIN, 1.0, hi_open=True)
-
-
-def _check_lam(top: TippeTop, lam: ArrayLike) -> FloatArray:
-    """lambda_thres < lambda <= 1e50 (the hypothesis of Proposition 2)."""
-    return reals("lam", lam, top.lambda_thres, MAX_MAGNITUDE, lo_open=True,
-                 hint=f"Proposition 2 assumes lambda > lambda_thres = {top.lambda_thres!r}; for lambda < 0 (a top spun the other way) "
-                      "use -lam and D -> -D (V(z, -D, -lam) = V(z, D, lam))")
 
 
 def _check_sign(sign: int) -> int:
@@ -138,7 +131,7 @@ def _coefficients_plus(top: TippeTop, eps: FloatArray, lam: FloatArray, sign: in
 
 def _prepare(top: TippeTop, eps: ArrayLike, lam: ArrayLike, what: str):
     _check_top(top, what)
-    return _check_eps(eps), _check_lam(top, lam)
+    return _check_eps(eps), check_lam(lam, lam_thres=top.lambda_thres)
 
 
 # ----------------------------------------------------------------------------- Proposition 2
@@ -158,7 +151,7 @@ def delta_minus(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
 def delta_one(top: TippeTop, lam: ArrayLike) -> FloatArray:
     """delta_1 = gamma (1 + alpha) lambda of Proposition 2(ii)."""
     _check_top(top, "delta_one (Proposition 2)")
-    lam_ = _check_lam(top, lam)
+    lam_ = check_lam(lam, lam_thres=top.lambda_thres)
     return _out(top.gamma * (1.0 + top.alpha) * lam_)
 
 
@@ -308,7 +301,7 @@ def g_for_lambda(top: TippeTop, lam: ArrayLike, C: float = 2.0) -> FloatArray:
     the other parameters of ``top`` fixed: g = top.g (lam / (C lambda_thres))^2."""
     check_top(top)
     C = real("C", C, 1e-6, 1e6)
-    x = reals("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True)
+    x = check_lam(lam, hint="")
     return _out(top.g * (x / (C * top.lambda_thres)) ** 2)
 
 
@@ -338,7 +331,7 @@ def proposition2_numbers(top: TippeTop, lam: float, eps: float = 0.1, eps_tight:
     """Example 1's quantities (main_example): D1, D0, delta_-, the D1 window, delta_+, the D0 window
     at ``eps``, and the D1 window at ``eps_tight``."""
     _check_top(top, "proposition2_numbers")
-    lam = float(_check_lam(top, real("lam", lam)))
+    lam = float(check_lam(real("lam", lam), lam_thres=top.lambda_thres))
     eps, eps_tight = float(_check_eps(real("eps", eps))), float(_check_eps(real("eps_tight", eps_tight), "eps_tight"))
     bv = boundary_values(top, lam)
     return Proposition2Numbers(

@@ -26,7 +26,6 @@ from scipy.special import elliprf, elliprj
 from .dynamics import check_mu, simulate
 from .integrals import boundary_values, modified_energy, routh
 from .mett import (
-    MIRROR_HINT,
     a_param,
     b_param,
     beta_param,
@@ -38,7 +37,7 @@ from .mett import (
     z_min,
 )
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, ArgumentError, choice, integer, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, check_lam, choice, integer, real, reals
 from .validate import size as bounded_size
 
 __all__ = [
@@ -85,11 +84,6 @@ T_UPP_CONSTANT = 21.95
 # --------------------------------------------------------------------------- validation helpers
 def _first(x: FloatArray, mask: FloatArray) -> float:
     return float(np.asarray(x)[mask].flat[0])
-
-
-def _check_lam(lam: object) -> float:
-    """One lambda, 0 < lambda <= 1e50; a negative one is refused with the mirror symmetry as the way out."""
-    return real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True, hint=MIRROR_HINT)
 
 
 def _check_D_window(top: TippeTop, D: ArrayLike, lam: float, what: str) -> FloatArray:
@@ -326,7 +320,7 @@ def nutation_period(
     = V(z, D, lam) (see :func:`tippetop.potential`)."""
     check_top(top)
     choice("method", method, ("quadrature", "elliptic"))
-    lam = _check_lam(lam)
+    lam = check_lam(lam, scalar=True)
     if method == "elliptic":
         z1, z2, z3 = period_roots(top, E_tilde, D, lam)
         G1 = 0.5 * float(g_of_z(top, -1.0) - g_of_z(top, 1.0))
@@ -388,7 +382,7 @@ def T_max(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     Raises ``ValueError`` for a non-rational top, lam <= 0, or D outside (D1, D0)."""
     check_top(top)
     top.require_rational("T_max (Proposition 3)")
-    lam = _check_lam(lam)
+    lam = check_lam(lam, scalar=True)
     D = _check_D_window(top, D, lam, "T_max (Proposition 3)")
     return 2.0 * np.pi * _factor(top) / b_param(top, D, lam)
 
@@ -401,7 +395,7 @@ def T_upp(top: TippeTop, D: ArrayLike, lam: float, *, constant: float = T_UPP_CO
     hypotheses of Proposition 4 fail: w = a/b outside [-1 + 1e-4, 1 - 1e-4] or eps = 2 beta/b^2 >= 0.9."""
     check_top(top)
     top.require_rational("T_upp (Proposition 4)")
-    lam = _check_lam(lam)
+    lam = check_lam(lam, scalar=True)
     constant = real("constant", constant, 0.0, 1e6, lo_open=True)
     D = _check_D_window(top, D, lam, "T_upp (Proposition 4)")
     b = b_param(top, D, lam)

@@ -23,7 +23,8 @@ import numbers
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "ArgumentError", "choice", "integer", "real", "reals", "size"]
+__all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "MIRROR_HINT", "ArgumentError", "check_lam", "choice",
+           "integer", "real", "reals", "size"]
 
 FloatArray = NDArray[np.float64]
 
@@ -37,6 +38,9 @@ MAX_SAMPLES = 10_000_000
 #: units, and 1e50 keeps every square and product with parameters in [1e-20, 1e20] inside float64
 #: (max 1.8e308), so no finite input overflows to inf
 MAX_MAGNITUDE = 1e50
+
+#: appended to a refused lambda: the potential's mirror symmetry covers a top spun the other way
+MIRROR_HINT = "for a top spun the other way (lambda < 0) pass (-D, -lam): V(z, -D, -lam) = V(z, D, lam)"
 
 
 class ArgumentError(TypeError, ValueError):
@@ -164,3 +168,44 @@ def size(name: str, n: float, limit: int = MAX_SAMPLES, hint: str = "") -> int:
                             f"{name} asks for {n:.3g} values, more than the limit of {limit}{extra}")
     return int(n)
 
+
+
+def check_lam(lam: ArrayLike, *, scalar: bool = False, lam_thres: float | None = None,
+              hint: str | None = None) -> float | FloatArray:
+    """Jellett's integral lambda, checked: lambda > 0 (or lambda > ``lam_thres``) and at most
+    ``MAX_MAGNITUDE``.
+
+    Parameters
+    ----------
+    lam : float or array_like
+        Jellett's integral lambda (kg m^3/s), one value or, unless ``scalar``, an array of them.
+    scalar : bool, optional
+        If True, ``lam`` must be one number (:func:`real`) and a float is returned; else any
+        shape is accepted (:func:`reals`) and a float array is returned (0-d for a scalar).
+    lam_thres : float, optional
+        If given, the lower bound is this threshold instead of 0: Proposition 2 assumes
+        lambda > lambda_thres (``TippeTop.lambda_thres``), and the message says so.
+    hint : str, optional
+        Replaces the advice appended to the message (``""`` for none). By default it is
+        :data:`MIRROR_HINT`, or with ``lam_thres`` the hypothesis of Proposition 2 and the mirror
+        symmetry.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``lam`` as a float (``scalar``) or a float array.
+
+    Raises
+    ------
+    ArgumentError
+        (a ``ValueError``) naming ``lam``, the value received and the interval
+        (0, 1e50] or (lam_thres, 1e50], with the hint.
+    """
+    if lam_thres is None:
+        lo, default = 0.0, MIRROR_HINT
+    else:
+        lo = lam_thres
+        default = (f"Proposition 2 assumes lambda > lambda_thres = {lam_thres!r}; for lambda < 0 (a top spun the "
+                   "other way) use -lam and D -> -D (V(z, -D, -lam) = V(z, D, lam))")
+    check = real if scalar else reals
+    return check("lam", lam, lo, MAX_MAGNITUDE, lo_open=True, hint=default if hint is None else hint)
