@@ -120,6 +120,24 @@ def test_every_lambda_is_refused_by_the_one_check_lam(bad):
     assert _message(lambda: tt.delta_minus(EX1, 0.1, bad)) == prop2
 
 
+def test_the_simulators_share_one_run_sample_limit():
+    """The oscillation runs (and so the atlas) and the vector-form runs stop at the same MAX_RUN_SAMPLES
+    output samples; an explorer's runs have their own, lower limit."""
+    from tippetop.oscillation import check_run_settings
+    from tippetop.vector_model import check_start
+    from tippetop.widgets import MAX_WIDGET_RUN_SAMPLES
+
+    n = validate.MAX_RUN_SAMPLES
+    check_run_settings(1.0, 1.0 / (n - 10), 1e-10, 1e-12)
+    check_start(EX1, 0.1, 1.0, 1.0 / (n - 10), 1e-10, 1e-12, omega3_0=155.0)
+    limit = rf"^dt_out asks for .* values, more than the limit of {n};"
+    with pytest.raises(ArgumentError, match=limit):
+        check_run_settings(1.0, 1.0 / n, 1e-10, 1e-12)
+    with pytest.raises(ArgumentError, match=limit):
+        check_start(EX1, 0.1, 1.0, 1.0 / n, 1e-10, 1e-12, omega3_0=155.0)
+    assert MAX_WIDGET_RUN_SAMPLES < n
+
+
 def test_no_finite_input_in_range_overflows():
     """The claim behind MAX_MAGNITUDE and PARAMETER_RANGE: at every corner of the parameter box
     (m, g, R, I1, I3 each 1e-20 or 1e20), |D| and lambda at 1e-50 or 1e50 and z one float step from the

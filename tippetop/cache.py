@@ -118,7 +118,7 @@ class RunCache:
 
 #: the library's one run cache: at most 64 entries (runs and values derived from them) and 256 MiB
 #: (:func:`nbytes`: a run's samples, integrals and dense output); an explorer's run has at most
-#: MAX_RUN_SAMPLES = 10**5 samples
+#: tippetop.widgets.MAX_WIDGET_RUN_SAMPLES = 10**5 samples
 RUNS = RunCache(64, 256 * 2**20)
 
 

@@ -35,7 +35,7 @@ from .dynamics import RunSettings, SimulationError, Start, Trajectory, check_mu,
 from .integrals import boundary_values, routh
 from .mett import g_of_z, potential, potential_dz, turning_points, z_min
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
+from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, integer, real, reals
 
 __all__ = [
     "BAND_ROUNDOFF",
@@ -476,14 +476,11 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
 # --------------------------------------------------------------------------- runs
 
 
-#: the most output samples of one run of this module and of the atlas
-MAX_RUN_SAMPLES = 1_000_000
-
-
 def check_run_settings(t_end: float, dt_out: object, rtol: object, atol: object) -> tuple[float, float, float]:
     """(dt_out, rtol, atol) checked for a run of ``t_end`` seconds by the simulators' one set of checks
-    (:class:`tippetop.dynamics.RunSettings`): dt_out in (0, t_end] with at most ``MAX_RUN_SAMPLES`` =
-    10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine epsilons), atol in (0, 1e-3]."""
+    (:class:`tippetop.dynamics.RunSettings`): dt_out in (0, t_end] with at most
+    :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine
+    epsilons), atol in (0, 1e-3]."""
     run = RunSettings(t_end, dt_out, rtol, atol, max_samples=MAX_RUN_SAMPLES)
     return run.dt_out, run.rtol, run.atol
 

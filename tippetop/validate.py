@@ -23,7 +23,7 @@ import numbers
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["MAX_MAGNITUDE", "MAX_SAMPLES", "MIRROR_HINT", "ArgumentError", "check_lam", "choice",
+__all__ = ["MAX_MAGNITUDE", "MAX_RUN_SAMPLES", "MAX_SAMPLES", "MIRROR_HINT", "ArgumentError", "check_lam", "choice",
            "integer", "real", "reals", "size"]
 
 FloatArray = NDArray[np.float64]
@@ -32,6 +32,10 @@ FloatArray = NDArray[np.float64]
 #: each; a call holds a few such arrays at once). A simulated run holds more per sample and has its own
 #: bound in bytes, :data:`tippetop.dynamics.MAX_RUN_BYTES`
 MAX_SAMPLES = 10_000_000
+
+#: the most output samples of one run of the oscillation, vector-form and rolling simulators (and so of
+#: the atlas): a bound below :data:`tippetop.dynamics.MAX_RUN_OUTPUT`, which the run's bytes set
+MAX_RUN_SAMPLES = 1_000_000
 
 #: the largest magnitude accepted for a dimensional quantity that enters squared or multiplied by
 #: the top's parameters (D, lambda, E~, velocities, ...): a tippe top has |D|, |lambda| ~ 1e-4 in SI

@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times
 from .model import TippeTop, check_rigid_body, check_top
-from .validate import MAX_MAGNITUDE, ArgumentError, real, reals
+from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, real, reals
 
 __all__ = [
     "VECTOR_STATE_NAMES",
@@ -261,17 +261,13 @@ def simulate_vector(
         lambda t, y, info: VectorTrajectory.from_states(top, mu, t, y, info))
 
 
-#: the most output samples of one vector-form or rolling run (10 floats each)
-MAX_RUN_SAMPLES = 1_000_000
-
-
 def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol: float, atol: float,
                 **rates: float) -> tuple[float, float, float, float, float, list[float]]:
     """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run, by the one
     set of checks of every simulator (:class:`tippetop.dynamics.Start`, :class:`~tippetop.dynamics.RunSettings`):
     ``top`` a TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s (the SciPy path is slow), dt_out in
-    (0, t_end] with at most ``MAX_RUN_SAMPLES`` = 10**6 output samples, 100 eps <= rtol <= 1e-3,
-    0 < atol <= 1e-3, the named rates (``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s,
+    (0, t_end] with at most :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 output samples,
+    100 eps <= rtol <= 1e-3, 0 < atol <= 1e-3, the named rates (``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s,
     ``nu_x0``, ``nu_y0`` in [-1e3, 1e3] m/s); ``ArgumentError`` (a ``ValueError``) naming the parameter.
     A top that is no rigid body (I3 > 2 I1) is refused (:func:`tippetop.model.check_rigid_body`)."""
     check_rigid_body(top)

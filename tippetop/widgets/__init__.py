@@ -30,20 +30,22 @@ from ..model import TippeTop, check_top
 from ..plotting import png_text as _png_text
 from ..validate import ArgumentError, real, size
 
-__all__ = ["MAX_RUN_SAMPLES", "Explorer", "run_length"]
+__all__ = ["MAX_WIDGET_RUN_SAMPLES", "Explorer", "run_length"]
 
-#: the most output samples one simulating explorer's run may have (t_end / dt_out)
-MAX_RUN_SAMPLES = 100_000
+#: the most output samples one simulating explorer's run may have (t_end / dt_out): a tenth of the
+#: library's :data:`tippetop.validate.MAX_RUN_SAMPLES`, since every slider value is one cached run
+MAX_WIDGET_RUN_SAMPLES = 100_000
 
 
 def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, float]:
     """(t_end, dt_out) of a simulating explorer, checked: 0 < t_end <= ``t_end_max`` s,
-    1e-5 <= dt_out <= t_end, and at most ``MAX_RUN_SAMPLES`` = 10**5 samples per run (every slider
+    1e-5 <= dt_out <= t_end, and at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples per run (every slider
     value is one cached run: ``OscillationExplorer(t_end=1e7)`` asked for 15 GB)."""
     t_end = real("t_end", t_end, 0.0, t_end_max, lo_open=True)
     dt_out = real("dt_out", dt_out, 1e-5, t_end)
-    size("t_end", t_end / dt_out, MAX_RUN_SAMPLES, hint="an explorer caches every run it draws: raise dt_out or "
-         "lower t_end, or call tippetop.simulate for one long run")
+    size("t_end", t_end / dt_out, MAX_WIDGET_RUN_SAMPLES,
+         hint="an explorer caches every run it draws: raise dt_out or lower t_end, or call tippetop.simulate for one "
+              "long run")
     return t_end, dt_out
 
 

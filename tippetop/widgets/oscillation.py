@@ -35,7 +35,7 @@ class OscillationExplorer(Explorer):
     costs no simulation (it stays with this explorer: its settings are not the explorer's).
 
     A run that loses contact (g_n reaches 0) is drawn up to that moment and says so. ``t_end`` is at
-    most 120 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples (every run is cached);
+    most 120 s and ``t_end / dt_out`` at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples (every run is cached);
     constructor values outside a slider's range are refused as :meth:`~tippetop.widgets.Explorer.update` refuses them.
     The theta(0) slider ends below arccos(alpha) (:func:`theta0_max`), where lambda > 0 holds."""
 

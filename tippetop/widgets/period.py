@@ -88,7 +88,7 @@ class GlidingExplorer(Explorer):
     frozen-potential (rolling) period. Runs and their periods are kept in the library's run cache
     (:data:`tippetop.cache.RUNS`, keyed by the run's inputs); a change of mu re-runs only the gliding
     top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s). ``t_end`` is at
-    most 10 s and ``t_end / dt_out`` at most ``MAX_RUN_SAMPLES`` = 10**5 samples."""
+    most 10 s and ``t_end / dt_out`` at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples."""
 
     caption = ("Black: the gliding top; orange, dashed: the rolling top. T: the gliding run's measured nutation "
                "period | the smooth-plane period of its integrals | the rolling (frozen-potential) period.")
