@@ -1,9 +1,9 @@
 """Mutation testing of the numerical core: how many deliberate bugs does each module's own test file catch?
 
-For each module of the numerical core (``tippetop/model.py``, ``integrals.py``, ``potential.py``,
+For each module of the numerical core (``tippetop/model.py``, ``integrals.py``, ``mett.py``,
 ``minimum.py``, ``period.py``, ``oscillation.py``) this runs mutmut 3 with only that module mutated and
-only that module's tests selected: ``tests/test_<module>.py`` and, unless ``--without-mutant-tests``,
-``tests/test_mutants_<module>.py`` (the checks added to kill survivors). mutmut changes one thing at a
+only that module's tests selected: ``tests/test_<module>.py`` (which holds the checks added to kill
+survivors). mutmut changes one thing at a
 time (a constant, an operator, a comparison, a keyword argument, ...), runs the tests that cover the
 changed function, and calls the mutant *killed* when a test fails, *survived* when all pass, *timeout*
 when it ran past its CPU limit, *no tests* when no selected test calls the changed function. The score
@@ -45,8 +45,8 @@ import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-MODULES = ("model", "integrals", "potential", "minimum", "period", "oscillation")
-HELPERS = ("tops.py",)  # test helpers imported by the test files
+MODULES = ("model", "integrals", "mett", "minimum", "period", "oscillation")
+HELPERS = ("tops.py", "independent.py")  # test helpers imported by the test files
 # mutmut's exit codes (mutmut.stats.status_by_exit_code)
 STATUS = {1: "killed", 3: "killed", 0: "survived", 36: "timeout", -24: "timeout", 24: "timeout", 152: "timeout",
           255: "timeout", 33: "no tests", 5: "no tests", 34: "skipped", None: "not checked", -11: "segfault",
@@ -65,15 +65,13 @@ def _toml_list(values: list[str]) -> str:
     return "[" + ", ".join(json.dumps(v) for v in values) + "]"
 
 
-def prepare(module: str, workdir: Path, with_mutant_tests: bool, timeout_multiplier: float) -> list[str]:
+def prepare(module: str, workdir: Path, timeout_multiplier: float) -> list[str]:
     """Lay out the scratch project for ``module``; return the test files selected."""
     if workdir.exists():
         shutil.rmtree(workdir)
     (workdir / "tests").mkdir(parents=True)
     shutil.copytree(ROOT / "tippetop", workdir / "tippetop", ignore=shutil.ignore_patterns("__pycache__"))
     tests = [f"tests/test_{module}.py"]
-    if with_mutant_tests and (ROOT / f"tests/test_mutants_{module}.py").exists():
-        tests.append(f"tests/test_mutants_{module}.py")
     for name in [t.removeprefix("tests/") for t in tests] + list(HELPERS):
         shutil.copy2(ROOT / "tests" / name, workdir / "tests" / name)
     (workdir / "tests" / "conftest.py").write_text(HYPOTHESIS_PROFILE, encoding="utf-8")
@@ -139,15 +137,13 @@ def main() -> int:
     parser.add_argument("--max-children", type=int, default=1, help="mutants run in parallel (default 1)")
     parser.add_argument("--timeout-multiplier", type=float, default=5.0,
                         help="a mutant's CPU limit is 2 x this x (its tests' clean time + 2 s) (default 5)")
-    parser.add_argument("--without-mutant-tests", action="store_true",
-                        help="select only tests/test_<module>.py (the score before tests/test_mutants_*.py)")
     parser.add_argument("--workdir", type=Path, default=ROOT / "benchmarks" / "results" / "mutation")
     opts = parser.parse_args()
 
     summary = {}
     for module in opts.modules:
         workdir = opts.workdir / module
-        tests = prepare(module, workdir, not opts.without_mutant_tests, opts.timeout_multiplier)
+        tests = prepare(module, workdir, opts.timeout_multiplier)
         print(f"== tippetop/{module}.py against {' + '.join(tests)}", flush=True)
         start = time.monotonic()
         with open(workdir / "mutmut.log", "w", encoding="utf-8") as log:

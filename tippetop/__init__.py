@@ -6,7 +6,7 @@ a lower one, so the equations never depend on a figure. The layers, lowest first
 the table a test enforces):
 
 validate, model, motion, checks, ledger, notebook, datafile, symbolic, _numba_cache -> integrator,
-integrals -> dynamics -> potential, vector_model, rolling, engine -> minimum, period, oscillation,
+integrals -> dynamics -> mett, vector_model, rolling, engine -> minimum, period, oscillation,
 diagnostics, cache -> atlas -> plotting -> widgets
 """
 
@@ -22,7 +22,7 @@ from .minimum import *
 from .model import *
 from .oscillation import *
 from .period import *
-from .potential import *
+from .mett import *
 from .rolling import *
 from .vector_model import *
 
@@ -33,7 +33,7 @@ _LAYERS = (
     ("validate", "model", "motion", "checks", "ledger", "notebook", "datafile", "symbolic", "_numba_cache"),
     ("integrator", "integrals"),
     ("dynamics",),
-    ("potential", "vector_model", "rolling", "engine"),
+    ("mett", "vector_model", "rolling", "engine"),
     ("minimum", "period", "oscillation", "diagnostics", "cache"),
     ("atlas",),
     ("plotting",),

@@ -26,8 +26,8 @@ The measures of a run (one row of ``FIELDS``):
 The sweeps run over the machine's cores with joblib, with a tqdm progress bar, and unchanged on any
 joblib backend: on a Dask cluster through joblib's dask backend (``distributed`` is pinned), e.g.
 ``with distributed.Client("tcp://scheduler:8786"), joblib.parallel_config(backend="dask"): sweep(...)``,
-with the same results bit for bit (``tests/test_atlas_dask.py``: a two-process ``LocalCluster`` against
-the in-process sweep; the workers need the same pins and ``tippetop``). :func:`load_or_compute` caches the atlas in
+with the same results bit for bit (a two-process ``LocalCluster`` is compared with the in-process sweep
+in the test suite; the workers need the same pins and ``tippetop``). :func:`load_or_compute` caches the atlas in
 ``book/_data/atlas.npz`` together with the parameters, a hash of the code that made it and a checksum of
 its arrays (:mod:`tippetop.datafile`), and recomputes it when the file is absent, damaged, of the wrong
 shapes, or was made by other code or other parameters.
@@ -118,7 +118,7 @@ DEFAULT_SPEC: dict[str, Any] = {
 FAMILY_RANGE = {"m": (1e-4, 1e4), "R": (1e-4, 1e2), "I3_over_mR2": (1e-2, 1.0)}
 
 # the modules whose code determines the atlas; their source is hashed into the cache key
-_CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "potential", "period", "oscillation", "atlas")
+_CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "mett", "period", "oscillation", "atlas")
 
 
 def code_version() -> str:

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, real, reals
+from .validate import MAX_MAGNITUDE, check_lam, reals
 
 __all__ = [
     "BoundaryValues",
@@ -71,7 +71,7 @@ def modified_energy(
     top: TippeTop, theta: ArrayLike, theta_dot: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLike
 ) -> FloatArray:
     """The modified energy E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z, evaluated by the scalar
-    formula the paper prints in (modified_energy3) (``tests/test_integrals.py`` compares it with the
+    formula the paper prints in (modified_energy3) (the test suite compares it with the
     vector form built from omega, a and L; ``book/equations.md`` proves the two equal in SymPy)."""
     check_top(top)
     theta, theta_dot, phi_dot, omega3 = _finite(theta=theta, theta_dot=theta_dot, phi_dot=phi_dot, omega3=omega3)
@@ -130,8 +130,8 @@ def boundary_values(top: TippeTop, lam: float) -> BoundaryValues:
     0 < lam <= 1e50. A run with lambda < 0 (omega3(0) < 0) is the mirror image of one with -lambda:
     its D0 and D1 are those of -lambda with the sign changed, E~0 and E~1 are the same."""
     check_top(top)
-    lam = real("lam", lam, 0.0, MAX_MAGNITUDE, lo_open=True,
-               hint="for lambda < 0 (a top spun the other way) use -lam and change the sign of D0, D1")
+    lam = check_lam(lam, scalar=True,
+                    hint="for lambda < 0 (a top spun the other way) use -lam and change the sign of D0, D1")
     a, R = top.alpha, top.R
     d1 = float(d_of_z(top, 1.0))
     dm1 = float(d_of_z(top, -1.0))

@@ -8,7 +8,7 @@ with the coefficients as published in the authors' Fortran code ``dop853.f`` tha
 decimal strings below are those of ``dop853.f`` digit for digit (30 significant digits; SciPy's
 ``scipy.integrate._ivp.dop853_coefficients`` transcribes the same strings), so every float here is
 the double nearest to the published value and equals SciPy's array bit for bit
-(``tests/test_integrator.py`` checks it, together with the order conditions).
+(the test suite checks it, together with the order conditions).
 
 Layout (0-based stage indices, as SciPy's ``DOP853`` solver uses them):
 
@@ -439,7 +439,7 @@ def rk_step(law, p, y, h, A, K, y_new, ytmp):  # pragma: no cover - compiled
     """One DOP853 step of length h from y (K[0] = f(y)): y_new and its f in K[n_stages].
 
     y_new is the first-same-as-last stage, y + h sum_q A[12, q] K[q], the same floats as the
-    weights' sum (``B == A[12, :12]``; ``tests/test_integrator.py`` checks it)."""
+    weights' sum (``B == A[12, :12]``, checked by the test suite)."""
     stages(law, p, y, h, A, K, 1, _N_STAGES + 1, ytmp)
     for j in range(_N):
         y_new[j] = ytmp[j]

@@ -33,9 +33,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, Trajectory, check_mu, simulate
 from .integrals import boundary_values, routh
+from .mett import g_of_z, potential, potential_dz, turning_points, z_min
 from .model import TippeTop, check_top
-from .potential import g_of_z, potential, potential_dz, turning_points, z_min
-from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
+from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, integer, real, reals
 
 __all__ = [
     "BAND_ROUNDOFF",
@@ -450,8 +450,8 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
 
     Both signs of lambda: a run with omega3(0) < 0 (lambda < 0) is the mirror image of the run with
     omega3(0) > 0 and the same theta(t), so t_D0 is the first time -D(t) <= -D0 with D0 that of the
-    mirror's -lambda, and every time equals the mirror run's (``tests/test_validate.py`` checks it
-    to 1e-9 s)."""
+    mirror's -lambda, and every time equals the mirror run's (checked to 1e-9 s in the test
+    suite)."""
     _check_traj(traj, needs=("top", "jellett", "t", "theta", "routh", "extrema", "locate", "at"))
     margin = _check_margin(margin)
     t, th = traj.t, traj.theta
@@ -476,14 +476,11 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
 # --------------------------------------------------------------------------- runs
 
 
-#: the most output samples of one run of this module and of the atlas
-MAX_RUN_SAMPLES = 1_000_000
-
-
 def check_run_settings(t_end: float, dt_out: object, rtol: object, atol: object) -> tuple[float, float, float]:
     """(dt_out, rtol, atol) checked for a run of ``t_end`` seconds by the simulators' one set of checks
-    (:class:`tippetop.dynamics.RunSettings`): dt_out in (0, t_end] with at most ``MAX_RUN_SAMPLES`` =
-    10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine epsilons), atol in (0, 1e-3]."""
+    (:class:`tippetop.dynamics.RunSettings`): dt_out in (0, t_end] with at most
+    :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 samples, rtol in [2.2e-14, 1e-3] (100 machine
+    epsilons), atol in (0, 1e-3]."""
     run = RunSettings(t_end, dt_out, rtol, atol, max_samples=MAX_RUN_SAMPLES)
     return run.dt_out, run.rtol, run.atol
 

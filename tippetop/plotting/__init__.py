@@ -54,7 +54,7 @@ mpl.rcParams.update(STYLE)
 FRAME_PX = 1.5
 #: the least length (display pixels) of a curve's visible part, or extent of a patch, that shows data
 MIN_SHOWN_PX = 3.0
-#: the smallest text the site may show, in CSS pixels (tests/test_reading.py)
+#: the smallest text the site may show, in CSS pixels
 MIN_TEXT_PX = 9.0
 
 

@@ -204,9 +204,8 @@ def test_z_min_refuses_the_poles():
 def test_z_min_refuses_several_minima(monkeypatch):
     """For an algebraic top z_min first counts the minima; two minima give a ValueError (no such
     top turned up in the Proposition 1 sweep, so the count is faked here)."""
-    import importlib
+    import tippetop.mett as P
 
-    P = importlib.import_module("tippetop.potential")
     monkeypatch.setattr(P, "count_minima", lambda top, D, lam, n=1024: np.full(np.shape(D), 2))
     with pytest.raises(ValueError, match="unique minimum; for this algebraic top V.* has 2 local minima"):
         tt.z_min(COHEN, 1e-4, _lam(COHEN))
@@ -519,7 +518,7 @@ def test_count_minima_smallest_grid_is_8():
 def test_z_min_names_the_D_with_several_minima(monkeypatch):
     import importlib
 
-    P = importlib.import_module("tippetop.potential")
+    P = importlib.import_module("tippetop.mett")
     monkeypatch.setattr(P, "count_minima", lambda top, D, lam, n=1024: np.where(np.asarray(D) > 1.5e-4, 2, 1))
     lam = 2.0 * COHEN.lambda_thres
     with pytest.raises(ValueError, match=r"has 2 local minima at D=np.float64\(0.0002\)|has 2 local minima at D=0.0002"):
