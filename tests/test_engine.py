@@ -14,8 +14,8 @@ import pytest
 
 import tippetop
 from tippetop import SimulationError, TippeTop
-from tippetop.dynamics import Start
-from tippetop.engine import CONVERGED, initial_state, mjcf, paper_state, simulate_mujoco
+from tippetop.dynamics import RunSettings, Start
+from tippetop.engine import CONVERGED, ContactSettings, initial_state, mjcf, paper_state, simulate_mujoco
 from tippetop.integrals import energy, jellett
 from tippetop.validate import ArgumentError
 
@@ -347,3 +347,67 @@ def test_bad_input_to_mjcf_is_an_argument_error_naming_it(name, value):
     kw = {"top": EX1, "mu": 0.3, name: value}
     with pytest.raises(ArgumentError, match=rf"^{name}\b.*\b{name}="):
         mjcf(**kw)
+
+
+@pytest.mark.parametrize(("name", "value"), BAD_RUN[15:] + BAD_SETTINGS)
+def test_bad_contact_settings_are_an_argument_error_naming_the_field(name, value):
+    with pytest.raises(ValueError, match=rf"^{name}\b.*\b{name}="):
+        ContactSettings(**{name: value})
+
+
+# ------------------------------------------------------------- the run's inputs as objects
+def test_contact_settings_resolve_the_engines_defaults():
+    """solref defaults to (max(tau, 2 timestep), 1) with tau = CONVERGED["tau"], solreffriction to
+    solref; the object holds what the MJCF is written with."""
+    tau = CONVERGED["tau"]
+    assert ContactSettings(timestep=tau / 5).solref == (tau, 1.0)  # 2 timestep below tau
+    assert ContactSettings(timestep=tau).solref == (2 * tau, 1.0)  # 2 timestep above tau
+    own = ContactSettings(timestep=tau, solref=(3 * tau, 0.8))
+    assert own.solreffriction == own.solref == (3 * tau, 0.8)
+    assert ContactSettings().timestep == CONVERGED["timestep"]
+    kw = {"timestep": 2e-5, "solref": (1e-4, 0.8), "cone": "pyramidal", "iterations": 50}
+    assert mjcf(EX1, 0.3, contact=ContactSettings(**kw)) == mjcf(EX1, 0.3, **kw)
+    assert mjcf(EX1, 0.3, contact=ContactSettings()) == mjcf(EX1, 0.3)
+
+
+def test_a_start_and_settings_as_objects_give_the_spelled_out_run():
+    start = Start(0.1, 155.0, 1.0, -2.0, 0.0, 0.2)
+    objects = simulate_mujoco(EX1, 0.3, start=start, settings=RunSettings(0.05, 2e-3),
+                              contact=ContactSettings(timestep=1e-4, solref=(3e-4, 1.0)))
+    spelled = simulate_mujoco(EX1, 0.3, 0.1, 155.0, 0.05, 1.0, -2.0, 0.0, 0.2, dt_out=2e-3, timestep=1e-4,
+                              solref=(3e-4, 1.0))
+    assert objects.t.size == 26
+    for name in ("t", "theta", "phi", "omega3", "nu_x", "nu_y", "normal_force", "energy"):
+        np.testing.assert_array_equal(getattr(objects, name), getattr(spelled, name), err_msg=name)
+    assert objects.info["xml"] == spelled.info["xml"]
+
+
+CONFLICTS = [
+    ({"start": Start(0.1, 155.0), "theta0": 0.1, "t_end": 0.01}, r"^give start .* not both; got start and theta0$"),
+    ({"start": Start(0.1, 155.0), "nu_y0": 0.0, "t_end": 0.01}, r"got start and nu_y0$"),
+    ({"theta0": 0.1, "omega3_0": 155.0, "settings": RunSettings(0.01), "dt_out": 1e-3},
+     r"^give settings .* not both; got settings and dt_out$"),
+    ({"start": Start(0.1, 155.0), "t_end": 0.01, "contact": ContactSettings(), "timestep": 1e-4, "cone": "elliptic"},
+     r"^give contact .* not both; got contact and timestep, cone$"),
+    ({"t_end": 0.01}, r"^give start .*; got neither start nor theta0, omega3_0 \(theta0, omega3_0 missing\)$"),
+    ({"theta0": 0.1, "theta_dot0": 1.0, "t_end": 0.01}, r"got only theta0, theta_dot0 \(omega3_0 missing\)$"),
+    ({"start": Start(0.1, 155.0)}, r"^give settings .*; got neither settings nor t_end \(t_end missing\)$"),
+    ({"start": (0.1, 155.0), "t_end": 0.01}, r"^start must be a tippetop.dynamics.Start or None; got start=\(0.1, 155.0\)"),
+    ({"start": Start(0.1, 155.0), "settings": 0.01}, r"^settings must be a tippetop.dynamics.RunSettings or None"),
+    ({"start": Start(0.1, 155.0), "t_end": 0.01, "contact": {"timestep": 1e-4}}, r"^contact must be a tippetop.engine.ContactSettings or None"),
+    ({"start": Start(0.1, 155.0), "settings": RunSettings(300.0, 1.0)}, r"^t_end must .*got t_end=300.0.*MAX_STEPS"),
+]
+
+
+@pytest.mark.parametrize(("kw", "message"), CONFLICTS)
+def test_an_object_and_its_spelled_out_values_or_neither_are_refused_naming_them(kw, message, monkeypatch):
+    from tippetop import engine
+
+    monkeypatch.setattr(engine, "_import_mujoco", lambda: pytest.fail("work started"))
+    with pytest.raises(ValueError, match=message):
+        simulate_mujoco(EX1, 0.3, **kw)
+
+
+def test_mjcf_refuses_contact_settings_given_twice():
+    with pytest.raises(ValueError, match=r"got contact and solver$"):
+        mjcf(EX1, 0.3, contact=ContactSettings(), solver="CG")

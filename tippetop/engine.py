@@ -12,14 +12,17 @@ arguments, and returns a :class:`MujocoRun` in the paper's variables::
     ref = simulate(top, 0.3, 0.1, 155.0, 2.0, friction="coulomb")
     abs(run.theta - ref.theta).max()                        # the same sample times
 
-:data:`CONVERGED` holds the timestep and contact softness that a convergence study chose.
+A run's start and settings can be given as objects too, ``simulate_mujoco(top, 0.3, start=Start(0.1, 155.0),
+settings=RunSettings(2.0), contact=ContactSettings(timestep=2.5e-5))``; :class:`ContactSettings` holds
+the contact and solver settings with their defaults, and :data:`CONVERGED` the timestep and contact
+softness that a convergence study chose.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,7 +31,7 @@ from .dynamics import T_END_MAX, RunSettings, SimulationError, Start, check_mu, 
 from .model import TippeTop, check_positive, check_top
 from .validate import ArgumentError, choice, integer, real, reals
 
-__all__ = ["CONVERGED", "MAX_STEPS", "MAX_TURN_PER_STEP", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
+__all__ = ["CONVERGED", "MAX_STEPS", "MAX_TURN_PER_STEP", "ContactSettings", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
 FloatArray = NDArray[np.float64]
 
@@ -79,14 +82,7 @@ def _check_solref(name: str, solref, timestep: float) -> tuple[float, float]:
     return tau, zeta
 
 
-def _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
-                      tolerance, iterations, solreffriction=None):
-    """The checked contact and solver settings as a dict (the values written into the MJCF)."""
-    timestep = real("timestep", timestep, 0.0, TIMESTEP_MAX, lo_open=True, hint="the top spins at ~100 rad/s")
-    if solref is None:
-        solref = (max(CONVERGED["tau"], 2.0 * timestep), 1.0)
-    solref = _check_solref("solref", solref, timestep)
-    solreffriction = solref if solreffriction is None else _check_solref("solreffriction", solreffriction, timestep)
+def _check_solimp(solimp) -> tuple[float, ...]:
     imp = _numbers("solimp", solimp, 5, "(dmin, dmax, width, mid, power)")
     dmin, dmax, width, mid, power = imp
     if not (1e-4 <= dmin <= 0.9999 and 1e-4 <= dmax <= 0.9999):
@@ -95,68 +91,179 @@ def _contact_settings(timestep, solref, solimp, cone, solver, integrator, imprat
     if not (width > 0 and 0 < mid < 1 and power >= 1):
         raise ArgumentError("solimp", "(dmin, dmax, width, mid, power) with width > 0, 0 < mid < 1, power >= 1",
                             solimp)
-    return {
-        "timestep": timestep,
-        "solref": solref,
-        "solreffriction": solreffriction,
-        "solimp": imp,
-        "cone": choice("cone", cone, CONES),
-        "solver": choice("solver", solver, SOLVERS),
-        "integrator": choice("integrator", integrator, INTEGRATORS),
-        "impratio": check_positive("impratio", impratio),
-        "noslip_iterations": integer("noslip_iterations", noslip_iterations, 0, 10_000),
-        "tolerance": check_positive("tolerance", tolerance),
-        "iterations": integer("iterations", iterations, 1, 10_000),
-    }
+    return imp
+
+
+@dataclass(frozen=True)
+class ContactSettings:
+    """The contact and solver settings of the MuJoCo model, checked: the engine's defaults unless given.
+
+    Each field is checked when the object is made; a bad value is an
+    :class:`~tippetop.validate.ArgumentError` (a ``ValueError``) naming the field, the value and the
+    valid range. ``solref`` and ``solreffriction`` given as None are resolved here, so the object
+    holds the values written into the MJCF.
+
+    Parameters
+    ----------
+    timestep : float
+        MuJoCo's step in s, in (0, 1e-3]; default ``CONVERGED["timestep"]`` = 5e-5 s.
+    solref : tuple of 2 floats or None
+        (timeconst in s, dampratio) of the contact's reference dynamics, timeconst >= 2 timestep and
+        dampratio > 0. None: (max(``CONVERGED["tau"]`` = 1e-4 s, 2 timestep), 1), critical damping.
+    solreffriction : tuple of 2 floats or None
+        The same for the friction rows; None: ``solref``.
+    solimp : tuple of 5 floats
+        The impedance (dmin, dmax, width in m, mid, power), dmin and dmax in [1e-4, 0.9999],
+        width > 0, 0 < mid < 1, power >= 1; default d = 0.9999 throughout.
+    cone : {"elliptic", "pyramidal"}
+        The friction cone.
+    solver : {"Newton", "CG", "PGS"}
+        The constraint solver.
+    integrator : {"RK4", "Euler", "implicit", "implicitfast"}
+        MuJoCo's integrator.
+    impratio : float
+        The ratio of frictional to normal impedance, > 0.
+    noslip_iterations : int
+        Iterations of the no-slip solver, in [0, 10000].
+    tolerance : float
+        The solver's tolerance, > 0.
+    iterations : int
+        The solver's iterations, in [1, 10000].
+    """
+
+    timestep: float = CONVERGED["timestep"]
+    solref: tuple[float, float] | None = None
+    solreffriction: tuple[float, float] | None = None
+    solimp: tuple[float, ...] = _DEFAULT_SOLIMP
+    cone: str = "elliptic"
+    solver: str = "Newton"
+    integrator: str = "RK4"
+    impratio: float = 1.0
+    noslip_iterations: int = 0
+    tolerance: float = 1e-12
+    iterations: int = 100
+
+    def __post_init__(self) -> None:
+        timestep = real("timestep", self.timestep, 0.0, TIMESTEP_MAX, lo_open=True, hint="the top spins at ~100 rad/s")
+        solref = (max(CONVERGED["tau"], 2.0 * timestep), 1.0) if self.solref is None else self.solref
+        solref = _check_solref("solref", solref, timestep)
+        solreffriction = (solref if self.solreffriction is None
+                          else _check_solref("solreffriction", self.solreffriction, timestep))
+        checked = {
+            "timestep": timestep,
+            "solref": solref,
+            "solreffriction": solreffriction,
+            "solimp": _check_solimp(self.solimp),
+            "cone": choice("cone", self.cone, CONES),
+            "solver": choice("solver", self.solver, SOLVERS),
+            "integrator": choice("integrator", self.integrator, INTEGRATORS),
+            "impratio": check_positive("impratio", self.impratio),
+            "noslip_iterations": integer("noslip_iterations", self.noslip_iterations, 0, 10_000),
+            "tolerance": check_positive("tolerance", self.tolerance),
+            "iterations": integer("iterations", self.iterations, 1, 10_000),
+        }
+        for name, value in checked.items():
+            object.__setattr__(self, name, value)
+
+
+def _resolve(name: str, given, cls: type, spelled: dict, required: tuple[str, ...] = ()):
+    """``given``, an instance of ``cls`` passed as ``name``, or ``cls`` made from the spelled-out
+    values of ``spelled`` that are not None: exactly one of the two forms.
+
+    ``given`` of another type is an ArgumentError naming ``name``; ``given`` together with a
+    spelled-out value, or neither ``given`` nor all of ``required``, is an ArgumentError naming
+    what was given."""
+    named = [k for k, v in spelled.items() if v is not None]
+    kind = f"a {cls.__module__}.{cls.__qualname__}"
+    if given is not None:
+        if not isinstance(given, cls):
+            raise ArgumentError(name, f"{kind} or None", given)
+        if named:
+            raise ArgumentError(name, "", given, message=(
+                f"give {name} ({kind}) or the spelled-out {', '.join(spelled)}, not both; got {name} and "
+                f"{', '.join(named)}"))
+        return given
+    missing = [k for k in required if spelled[k] is None]
+    if missing:
+        got = f"only {', '.join(named)}" if named else f"neither {name} nor {', '.join(required)}"
+        raise ArgumentError(missing[0], "", None, message=(
+            f"give {name} ({kind}) or {' and '.join(required)}; got {got} ({', '.join(missing)} missing)"))
+    return cls(**{k: spelled[k] for k in named})
 
 
 def mjcf(
     top: TippeTop,
     mu: float,
     *,
-    timestep: float = CONVERGED["timestep"],
+    timestep: float | None = None,
     solref: tuple[float, float] | None = None,
     solreffriction: tuple[float, float] | None = None,
-    solimp: tuple[float, ...] = _DEFAULT_SOLIMP,
-    cone: str = "elliptic",
-    solver: str = "Newton",
-    integrator: str = "RK4",
-    impratio: float = 1.0,
-    noslip_iterations: int = 0,
-    tolerance: float = 1e-12,
-    iterations: int = 100,
+    solimp: tuple[float, ...] | None = None,
+    cone: str | None = None,
+    solver: str | None = None,
+    integrator: str | None = None,
+    impratio: float | None = None,
+    noslip_iterations: int | None = None,
+    tolerance: float | None = None,
+    iterations: int | None = None,
+    contact: ContactSettings | None = None,
 ) -> str:
-    """The MJCF (MuJoCo XML) model of ``top`` on a plane with Coulomb friction ``mu`` (Section 2's
-    sphere, CM alpha R below the centre O along 3-hat, a = R (alpha 3-hat - z-hat)).
+    """The MJCF (MuJoCo XML) model of ``top`` on a plane with Coulomb friction ``mu``.
 
-    One free body of mass m with principal moments (I1, I1, I3) about CM (``<inertial>``, no inertia
+    Section 2's sphere, CM alpha R below the centre O along 3-hat, a = R (alpha 3-hat - z-hat):
+    one free body of mass m with principal moments (I1, I1, I3) about CM (``<inertial>``, no inertia
     from the geometry), a sphere of radius R, and the plane z = 0 with one explicit contact ``<pair>``:
     ``condim=3`` and friction (mu, mu), Coulomb's |F_t| <= mu g_n with no torsional or rolling friction
     (``condim=1`` for mu = 0). The body frame, and so the free joint's reference point, sits at O:
     MuJoCo's contact leaves out the term J' qvel of the contact point's acceleration, which for a sphere
     on a plane is zero for the reference point O but not for CM, where a rolling contact would slip.
-    The contact is soft: ``solref`` defaults to (max(1e-4 s, 2 timestep), 1) and ``solreffriction``
-    (the friction rows' own reference dynamics) to ``solref``, ``solimp`` to d = 0.9999, with the
-    elliptic cone, the Newton solver and RK4. Raises :class:`~tippetop.validate.ArgumentError` for a
-    bad top, mu or setting."""
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        The Coulomb friction coefficient, in [0, 1e6].
+    timestep, solref, solreffriction, solimp, cone, solver, integrator, impratio, noslip_iterations, tolerance, iterations
+        The contact and solver settings, as the fields of :class:`ContactSettings` (None: its default).
+    contact : ContactSettings or None
+        The same settings as one object; not together with any of the keywords above.
+
+    Returns
+    -------
+    str
+        The MJCF text.
+
+    Raises
+    ------
+    ~tippetop.validate.ArgumentError
+        For a bad top, mu or setting.
+    """
     check_top(top)
     mu = check_mu(mu)
-    return _write_mjcf(top, mu, _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio,
-                                                  noslip_iterations, tolerance, iterations, solreffriction))
+    return _write_mjcf(top, mu, _contact(contact, timestep=timestep, solref=solref, solreffriction=solreffriction,
+                                         solimp=solimp, cone=cone, solver=solver, integrator=integrator,
+                                         impratio=impratio, noslip_iterations=noslip_iterations, tolerance=tolerance,
+                                         iterations=iterations))
 
 
-def _write_mjcf(top: TippeTop, mu: float, s: dict) -> str:
+def _contact(contact: ContactSettings | None, **spelled) -> ContactSettings:
+    """The run's contact settings: ``contact`` or the keywords of :func:`mjcf` (their defaults if neither)."""
+    return _resolve("contact", contact, ContactSettings, spelled)
+
+
+def _write_mjcf(top: TippeTop, mu: float, s: ContactSettings) -> str:
     """The MJCF text of checked inputs (see :func:`mjcf`)."""
     R, a = top.R, top.alpha
     condim = 1 if mu == 0 else 3
-    solref_s = " ".join(repr(v) for v in s["solref"])
-    solreffriction_s = " ".join(repr(v) for v in s["solreffriction"])
-    solimp_s = " ".join(repr(v) for v in s["solimp"])
+    solref_s = " ".join(repr(v) for v in s.solref)
+    solreffriction_s = " ".join(repr(v) for v in s.solreffriction)
+    solimp_s = " ".join(repr(v) for v in s.solimp)
     return f"""<mujoco model="tippetop">
   <compiler inertiafromgeom="false" angle="radian"/>
-  <option timestep="{s['timestep']!r}" gravity="0 0 {-top.g!r}" integrator="{s['integrator']}" cone="{s['cone']}"
-          solver="{s['solver']}" impratio="{s['impratio']!r}" noslip_iterations="{s['noslip_iterations']}"
-          tolerance="{s['tolerance']!r}" iterations="{s['iterations']}">
+  <option timestep="{s.timestep!r}" gravity="0 0 {-top.g!r}" integrator="{s.integrator}" cone="{s.cone}"
+          solver="{s.solver}" impratio="{s.impratio!r}" noslip_iterations="{s.noslip_iterations}"
+          tolerance="{s.tolerance!r}" iterations="{s.iterations}">
     <flag energy="enable"/>
   </option>
   <worldbody>
@@ -306,7 +413,7 @@ def _check_warnings(mujoco, data, t: float) -> None:
 
 
 def _record(mujoco, model, data, force6):
-    """(qpos, qvel, g_n, penetration, energy) of the current state; recomputes the forward dynamics
+    """(qpos, qvel, g_n, |F_t|, penetration, energy) of the current state; recomputes the forward dynamics
     so that the contact force is that of this state."""
     mujoco.mj_forward(model, data)
     gn = 0.0
@@ -323,107 +430,185 @@ def _record(mujoco, model, data, force6):
 def simulate_mujoco(
     top: TippeTop,
     mu: float,
-    theta0: float,
-    omega3_0: float,
-    t_end: float,
-    theta_dot0: float = 0.0,
-    phi_dot0: float = 0.0,
-    nu_x0: float = 0.0,
-    nu_y0: float = 0.0,
+    theta0: float | None = None,
+    omega3_0: float | None = None,
+    t_end: float | None = None,
+    theta_dot0: float | None = None,
+    phi_dot0: float | None = None,
+    nu_x0: float | None = None,
+    nu_y0: float | None = None,
     *,
-    timestep: float = CONVERGED["timestep"],
-    dt_out: float = 1e-3,
+    start: Start | None = None,
+    settings: RunSettings | None = None,
+    dt_out: float | None = None,
+    contact: ContactSettings | None = None,
+    timestep: float | None = None,
     solref: tuple[float, float] | None = None,
     solreffriction: tuple[float, float] | None = None,
-    solimp: tuple[float, ...] = _DEFAULT_SOLIMP,
-    cone: str = "elliptic",
-    solver: str = "Newton",
-    integrator: str = "RK4",
-    impratio: float = 1.0,
-    noslip_iterations: int = 0,
-    tolerance: float = 1e-12,
-    iterations: int = 100,
+    solimp: tuple[float, ...] | None = None,
+    cone: str | None = None,
+    solver: str | None = None,
+    integrator: str | None = None,
+    impratio: float | None = None,
+    noslip_iterations: int | None = None,
+    tolerance: float | None = None,
+    iterations: int | None = None,
 ) -> MujocoRun:
-    """Run the MJCF model of ``top`` (:func:`mjcf`, settings passed on) from the initial state of
-    :func:`tippetop.dynamics.simulate` (same arguments) to ``t_end``, sampled every ``dt_out``
-    (a whole multiple of ``timestep``; ``t_end`` too) and at ``t_end``: the same times as
-    :func:`~tippetop.dynamics.simulate`. ``inversion_time`` is located at one-step resolution by
-    replaying, from MuJoCo's saved state, the sampling interval in which theta passes pi/2.
-    Raises :class:`~tippetop.validate.ArgumentError` for bad input (before any work: t_end is
-    bounded by the step budget :data:`MAX_STEPS`, each start rate by :data:`MAX_TURN_PER_STEP` / timestep)
-    and :class:`~tippetop.dynamics.SimulationError` if MuJoCo meets a bad acceleration or state (it
-    would otherwise reset the run silently) or theta lands exactly on a pole. Unlike
-    ``simulate``, a run goes on through a lift-off: the normal force is then 0."""
+    """Run the MJCF model of ``top`` (:func:`mjcf`) from the initial state of
+    :func:`tippetop.dynamics.simulate` (the same arguments) and sample it at the same times.
+
+    The samples are every ``dt_out`` (a whole multiple of the timestep; ``t_end`` too) and at
+    ``t_end``. ``inversion_time`` is located at one-step resolution by replaying, from MuJoCo's
+    saved state, the sampling interval in which theta passes pi/2. Unlike ``simulate``, a run goes
+    on through a lift-off: the normal force is then 0.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        The Coulomb friction coefficient, in [0, 1e6].
+    theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0 : float or None
+        The start spelled out, as the fields of :class:`~tippetop.dynamics.Start` (theta0 and
+        omega3_0 required, the others 0 when None); not together with ``start``.
+    t_end : float or None
+        The end of the run in s, at most :data:`MAX_STEPS` timesteps; not together with ``settings``.
+    start : ~tippetop.dynamics.Start or None
+        The start as one object.
+    settings : ~tippetop.dynamics.RunSettings or None
+        ``t_end`` and ``dt_out`` as one object (its rtol and atol do not apply: MuJoCo steps at a
+        fixed timestep).
+    dt_out : float or None
+        The sampling interval in s (None: 1e-3 s); not together with ``settings``.
+    contact : ContactSettings or None
+        The contact and solver settings as one object; not together with the keywords below.
+    timestep, solref, solreffriction, solimp, cone, solver, integrator, impratio, noslip_iterations, tolerance, iterations
+        The contact and solver settings spelled out, as the fields of :class:`ContactSettings`
+        (None: its default).
+
+    Returns
+    -------
+    MujocoRun
+        The run in the paper's variables, at the times of :func:`~tippetop.dynamics.output_times`.
+
+    Raises
+    ------
+    ~tippetop.validate.ArgumentError
+        For bad input, before any work: each start rate is bounded by :data:`MAX_TURN_PER_STEP` /
+        timestep; a start, run settings or contact settings given both as an object and spelled
+        out, or a start or t_end given in neither form.
+    ~tippetop.dynamics.SimulationError
+        If MuJoCo meets a bad acceleration or state (it would otherwise reset the run silently), or
+        theta lands exactly on a pole.
+    """
     check_top(top)
     mu = check_mu(mu)
-    settings = _contact_settings(timestep, solref, solimp, cone, solver, integrator, impratio, noslip_iterations,
-                                 tolerance, iterations, solreffriction)
-    timestep = settings["timestep"]
-    # the simulators' bounds on t_end and the samples, and the step budget, before any work
-    real("t_end", t_end, 0.0, min(T_END_MAX, MAX_STEPS * timestep), lo_open=True,
-         hint=f"the step budget is tippetop.engine.MAX_STEPS = {MAX_STEPS} steps of timestep={timestep!r} s")
-    run = RunSettings(t_end, dt_out)
-    t_end, dt_out = run.t_end, run.dt_out
-    per = round(dt_out / timestep)
-    if per < 1 or abs(per * timestep - dt_out) > 1e-9 * dt_out:
-        raise ArgumentError("dt_out", f"a whole multiple of timestep = {timestep!r} s", dt_out)
-    n_steps = round(t_end / timestep)
-    if abs(n_steps * timestep - t_end) > 1e-9 * t_end or n_steps < 1:
-        raise ArgumentError("t_end", f"a whole multiple of timestep = {timestep!r} s", t_end)
-    start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
+    contact = _contact(contact, timestep=timestep, solref=solref, solreffriction=solreffriction, solimp=solimp,
+                       cone=cone, solver=solver, integrator=integrator, impratio=impratio,
+                       noslip_iterations=noslip_iterations, tolerance=tolerance, iterations=iterations)
+    run = _run_settings(settings, t_end, dt_out, contact.timestep)
+    per, n_steps = _steps(run, contact.timestep)
+    start = _resolve("start", start, Start, {"theta0": theta0, "omega3_0": omega3_0, "theta_dot0": theta_dot0,
+                                             "phi_dot0": phi_dot0, "nu_x0": nu_x0, "nu_y0": nu_y0},
+                     ("theta0", "omega3_0"))
+    _check_turn(start, contact.timestep)
+    mujoco = _import_mujoco()
+    xml, model, data = _build(mujoco, top, mu, contact, start)
+    marks = list(range(0, n_steps, per)) + [n_steps]
+    rows, inversion_step = _step(mujoco, model, data, marks, contact.timestep, start.theta0 < math.pi / 2)
+    info = {"engine": f"MuJoCo {mujoco.__version__}", "settings": asdict(contact), "nsteps": n_steps, "xml": xml}
+    return _assemble(top, mu, run, rows, inversion_step, contact.timestep, info)
+
+
+def _run_settings(settings: RunSettings | None, t_end, dt_out, timestep: float) -> RunSettings:
+    """The run's t_end and dt_out, ``settings`` or spelled out, with t_end bounded by the step budget
+    (checked first: t_end = 1e6 s is refused for the budget, not for its number of samples)."""
+    budget = min(T_END_MAX, MAX_STEPS * timestep)
+    hint = f"the step budget is tippetop.engine.MAX_STEPS = {MAX_STEPS} steps of timestep={timestep!r} s"
+    if settings is None and t_end is not None:
+        t_end = real("t_end", t_end, 0.0, budget, lo_open=True, hint=hint)
+    run = _resolve("settings", settings, RunSettings, {"t_end": t_end, "dt_out": dt_out}, ("t_end",))
+    real("t_end", run.t_end, 0.0, budget, lo_open=True, hint=hint)
+    return run
+
+
+def _steps(run: RunSettings, timestep: float) -> tuple[int, int]:
+    """(MuJoCo steps per sample, steps in all): dt_out and t_end must be whole multiples of timestep."""
+    per = round(run.dt_out / timestep)
+    if per < 1 or abs(per * timestep - run.dt_out) > 1e-9 * run.dt_out:
+        raise ArgumentError("dt_out", f"a whole multiple of timestep = {timestep!r} s", run.dt_out)
+    n_steps = round(run.t_end / timestep)
+    if abs(n_steps * timestep - run.t_end) > 1e-9 * run.t_end or n_steps < 1:
+        raise ArgumentError("t_end", f"a whole multiple of timestep = {timestep!r} s", run.t_end)
+    return per, n_steps
+
+
+def _check_turn(start: Start, timestep: float) -> None:
+    """Each start rate turns the top by at most :data:`MAX_TURN_PER_STEP` per step."""
     turn = MAX_TURN_PER_STEP / timestep
     for name in ("omega3_0", "theta_dot0", "phi_dot0"):
         real(name, getattr(start, name), -turn, turn,
              hint=f"at most {MAX_TURN_PER_STEP} rad per MuJoCo step of timestep={timestep!r} s; lower the timestep")
-    mujoco = _import_mujoco()
-    xml = _write_mjcf(top, mu, settings)
+
+
+def _build(mujoco, top: TippeTop, mu: float, contact: ContactSettings, start: Start):
+    """(xml, MjModel, MjData) of the model, the data at the initial state."""
+    xml = _write_mjcf(top, mu, contact)
     qpos0, qvel0 = initial_state(top, **start.kwargs())
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
     data.qpos[:] = qpos0
     data.qvel[:] = qvel0
+    return xml, model, data
+
+
+def _step(mujoco, model, data, marks: list[int], timestep: float, watch: bool):
+    """Step from each mark to the next, recording the state at each (:func:`_record`); while ``watch``,
+    find the first step with theta >= pi/2 by replaying its interval. Returns (rows, that step or None)."""
     force6 = np.zeros(6)
     spec = mujoco.mjtState.mjSTATE_INTEGRATION
     saved = np.empty(mujoco.mj_stateSize(model, spec))
-    marks = list(range(0, n_steps, per)) + [n_steps]
     rows = [_record(mujoco, model, data, force6)]
     inversion_step = None
-    watch = float(theta0) < math.pi / 2  # look for the first step with theta >= pi/2
     for k0, k1 in itertools.pairwise(marks):
         if watch:
             mujoco.mj_getState(model, data, saved, spec)
         mujoco.mj_step(model, data, k1 - k0)
         _check_warnings(mujoco, data, k1 * timestep)
         if watch and _inverted(data.qpos):
-            # replay the chunk one step at a time from MuJoCo's saved state (deterministic)
             mujoco.mj_setState(model, data, saved, spec)
-            for j in range(k0, k1):
-                mujoco.mj_step(model, data, 1)
-                if _inverted(data.qpos):
-                    inversion_step = j + 1
-                    mujoco.mj_step(model, data, k1 - j - 1)
-                    break
+            inversion_step = _replay(mujoco, model, data, k0, k1)
             watch = False
         rows.append(_record(mujoco, model, data, force6))
+    return rows, inversion_step
+
+
+def _replay(mujoco, model, data, k0: int, k1: int) -> int | None:
+    """From the state at step ``k0``, step one at a time to the first step with theta >= pi/2, then on
+    to ``k1`` (MuJoCo is deterministic: the same states as one call); that step, or None."""
+    for j in range(k0, k1):
+        mujoco.mj_step(model, data, 1)
+        if _inverted(data.qpos):
+            mujoco.mj_step(model, data, k1 - j - 1)
+            return j + 1
+    return None
+
+
+def _assemble(top: TippeTop, mu: float, run: RunSettings, rows: list, inversion_step: int | None,
+              timestep: float, info: dict) -> MujocoRun:
+    """The :class:`MujocoRun` of the recorded rows (:func:`_record`) on the library's output grid."""
     qpos = np.array([r[0] for r in rows])
     qvel = np.array([r[1] for r in rows])
-    t = output_times(t_end, dt_out)  # the library's grid: k dt_out (= MuJoCo's k per timestep up to rounding)
-    if t.size != len(marks):  # pragma: no cover - guarded by the whole-multiple checks above
-        raise RuntimeError(f"output grid mismatch: {t.size} times, {len(marks)} samples")
+    t = output_times(run.t_end, run.dt_out)  # the library's grid: k dt_out (= MuJoCo's k per timestep up to rounding)
+    if t.size != len(rows):  # pragma: no cover - guarded by the whole-multiple checks
+        raise RuntimeError(f"output grid mismatch: {t.size} times, {len(rows)} samples")
     if not (np.all(np.isfinite(qpos)) and np.all(np.isfinite(qvel))):  # pragma: no cover - _check_warnings stops first
         raise SimulationError("MuJoCo's state became non-finite", float(t[np.argmax(~np.isfinite(qpos).all(1))]))
     try:
         st = paper_state(top, qpos, qvel)
     except ArgumentError as exc:  # theta reached 0 or pi exactly: the paper's phi_dot is undefined there
-        raise SimulationError(f"theta reached 0 or pi, where the Euler angles are singular ({exc})", t_end) from None
-    info = {
-        "engine": f"MuJoCo {mujoco.__version__}",
-        "settings": settings,
-        "nsteps": n_steps,
-        "xml": xml,
-        "qpos": qpos,
-        "qvel": qvel,
-    }
+        raise SimulationError(f"theta reached 0 or pi, where the Euler angles are singular ({exc})",
+                              run.t_end) from None
     return MujocoRun(
         top=top,
         mu=mu,
@@ -434,5 +619,5 @@ def simulate_mujoco(
         penetration=np.array([r[4] for r in rows]),
         energy=np.array([r[5] for r in rows]),
         inversion_time=None if inversion_step is None else inversion_step * timestep,
-        info=info,
+        info={**info, "qpos": qpos, "qvel": qvel},
     )
