@@ -181,13 +181,7 @@ def precompute(explorer: Any, grid: Mapping[str, Sequence] | None = None, *, cac
         raise ArgumentError("explorer", "a tippetop.widgets.Explorer", explorer)
     quality = integer("quality", quality, 50, 100)
     start = explorer.values()
-    grid = default_grid(explorer) if grid is None else {k: list(v) for k, v in grid.items()}
-    if set(grid) != set(start):
-        raise ArgumentError("grid", f"values for each control {sorted(start)}", sorted(grid))
-    for name, values in grid.items():
-        if start[name] not in values:
-            raise ArgumentError("grid", f"a grid whose {name!r} values include the start value {start[name]!r}",
-                                values)
+    grid = _checked_grid(explorer, grid, start)
     size = math.prod(len(v) for v in grid.values())
     if mode is None:
         mode = "product" if size <= MAX_PRODUCT else "axes"
@@ -201,10 +195,41 @@ def precompute(explorer: Any, grid: Mapping[str, Sequence] | None = None, *, cac
         return LiveFrames(key, directory, json.loads(manifest_path.read_text(encoding="utf-8")))
     tmp = directory.with_name(directory.name + f".tmp{os.getpid()}")
     tmp.mkdir(parents=True, exist_ok=True)
-    controls = {**explorer.controls, **_choices(explorer)}
+    t0, w0 = time.process_time(), time.perf_counter()
+    frames, width, height = _draw_frames(explorer, grid, start, mode, quality, tmp)
+    manifest = {
+        "controls": _manifest_controls(explorer, grid, start),
+        "mode": mode, "frames": frames, "width": width, "height": height,
+        "seconds": round(time.process_time() - t0, 3), "wall_seconds": round(time.perf_counter() - w0, 3),
+    }
+    (tmp / "manifest.json").write_text(json.dumps(manifest, indent=1), encoding="utf-8")
+    if directory.exists():  # made meanwhile by another process: keep that one
+        import shutil
+
+        shutil.rmtree(tmp, ignore_errors=True)
+        return LiveFrames(key, directory, json.loads(manifest_path.read_text(encoding="utf-8")))
+    tmp.replace(directory)
+    return LiveFrames(key, directory, manifest)
+
+
+def _checked_grid(explorer: Any, grid: Mapping[str, Sequence] | None, start: dict) -> dict[str, list]:
+    """``grid`` (default :func:`default_grid`) as lists, one for each control, each holding its start value."""
+    grid = default_grid(explorer) if grid is None else {k: list(v) for k, v in grid.items()}
+    if set(grid) != set(start):
+        raise ArgumentError("grid", f"values for each control {sorted(start)}", sorted(grid))
+    for name, values in grid.items():
+        if start[name] not in values:
+            raise ArgumentError("grid", f"a grid whose {name!r} values include the start value {start[name]!r}",
+                                values)
+    return grid
+
+
+def _draw_frames(explorer: Any, grid: dict[str, list], start: dict, mode: str, quality: int,
+                 tmp: Path) -> tuple[dict[str, str], int, int]:
+    """Draw the explorer at each combination and write its WebP into ``tmp``: (frames, width, height),
+    frames mapping the comma-joined grid indices to file names; the explorer is drawn back at ``start``."""
     names = list(grid)
     frames: dict[str, str] = {}
-    t0, w0 = time.process_time(), time.perf_counter()
     width = height = 0
     try:
         for combo in _combinations(grid, start, mode):
@@ -217,23 +242,17 @@ def precompute(explorer: Any, grid: Mapping[str, Sequence] | None = None, *, cac
             frames[idx] = name
     finally:
         explorer.update(**start)
-    manifest = {
-        "controls": [{"name": n, "label": str(getattr(controls[n], "description", n) or n),
-                      "kind": "choice" if n in _choices(explorer) else "slider",
-                      "values": grid[n], "labels": [_label(controls.get(n) if n not in _choices(explorer) else None, v)
-                                                    for v in grid[n]],
-                      "default": grid[n].index(start[n])} for n in names],
-        "mode": mode, "frames": frames, "width": width, "height": height,
-        "seconds": round(time.process_time() - t0, 3), "wall_seconds": round(time.perf_counter() - w0, 3),
-    }
-    (tmp / "manifest.json").write_text(json.dumps(manifest, indent=1), encoding="utf-8")
-    if directory.exists():  # made meanwhile by another process: keep that one
-        import shutil
+    return frames, width, height
 
-        shutil.rmtree(tmp, ignore_errors=True)
-        return LiveFrames(key, directory, json.loads(manifest_path.read_text(encoding="utf-8")))
-    tmp.replace(directory)
-    return LiveFrames(key, directory, manifest)
+
+def _manifest_controls(explorer: Any, grid: dict[str, list], start: dict) -> list[dict]:
+    """The manifest's entry of each control: name, label, kind, grid values and their labels, default index."""
+    controls = {**explorer.controls, **_choices(explorer)}
+    choices = _choices(explorer)
+    return [{"name": n, "label": str(getattr(controls[n], "description", n) or n),
+             "kind": "choice" if n in choices else "slider",
+             "values": grid[n], "labels": [_label(controls.get(n) if n not in choices else None, v) for v in grid[n]],
+             "default": grid[n].index(start[n])} for n in grid]
 
 
 def _note(manifest: dict) -> str:
