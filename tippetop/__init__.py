@@ -18,11 +18,11 @@ from .checks import *
 from .diagnostics import *
 from .dynamics import *
 from .integrals import *
+from .mett import *
 from .minimum import *
 from .model import *
 from .oscillation import *
 from .period import *
-from .mett import *
 from .rolling import *
 from .vector_model import *
 

@@ -27,13 +27,13 @@ import enum
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import integrator as _int
 from .integrals import energy, jellett, modified_energy, routh
-from .integrator import DOP853 as _dop
 from .model import TippeTop, check_finite, check_rigid_body, check_top
 from .motion import (
     COULOMB,
@@ -65,6 +65,7 @@ __all__ = [
     "check_mu",
     "normal_force",
     "nu_at_rest",
+    "resolve_run",
     "rhs",
     "simulate",
     "simulate_reference",
@@ -435,8 +436,9 @@ class Start:
     """A validated initial state of the top (phi(0) = 0), the one set of checks of every simulator:
     ``theta0`` in (0, pi); ``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s;
     ``nu_x0``, ``nu_y0`` (the contact point's gliding velocity) in [-1e3, 1e3] m/s. A bad value is an
-    :class:`~tippetop.validate.ArgumentError` naming it. ``simulate(top, mu, **start.kwargs(), t_end=...)``
-    runs from it; :meth:`spun_in_place` is the start of a top spun with its centre of mass at rest."""
+    :class:`~tippetop.validate.ArgumentError` naming it. Every simulator runs from it,
+    ``simulate(top, mu, start=start, t_end=...)`` (or ``**start.kwargs()``); :meth:`spun_in_place` is the
+    start of a top spun with its centre of mass at rest."""
 
     theta0: float
     omega3_0: float
@@ -475,7 +477,9 @@ class RunSettings:
     """Validated settings of a run, the one set of checks of every simulator: ``t_end`` in
     (0, ``max_t_end``] s (default 1e6); ``dt_out`` in (0, t_end] with at most ``max_samples`` output
     samples (default ``MAX_RUN_OUTPUT``, about 3.06e6, so that a run peaks below ``MAX_RUN_BYTES`` = 1 GiB;
-    a simulator whose samples cost more lowers it); ``rtol`` in [100 machine epsilons, 1e-3]; ``atol`` in (0, 1e-3]."""
+    a simulator whose samples cost more lowers it); ``rtol`` in [100 machine epsilons, 1e-3]; ``atol`` in (0, 1e-3].
+    Every simulator takes it, ``simulate(top, mu, theta0, omega3_0, settings=settings)``, and checks it
+    again under its own bounds (:func:`resolve_run`)."""
 
     t_end: float
     dt_out: float = 1e-3
@@ -504,11 +508,121 @@ def check_mu(mu: object) -> float:
     return real("mu", mu, 0.0, MU_MAX)
 
 
-def _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol):
+#: the spelled-out form of a :class:`Start` and of a :class:`RunSettings` (the simulators' parameters)
+_START_FIELDS = ("theta0", "omega3_0", "theta_dot0", "phi_dot0", "nu_x0", "nu_y0")
+_SETTINGS_FIELDS = ("t_end", "dt_out", "rtol", "atol")
+
+
+def _given(names: Sequence[str], values: Sequence[object]) -> str:
+    return ", ".join(f"{n}={v!r}" for n, v in zip(names, values, strict=True) if v is not None)
+
+
+def resolve_run(
+    start: Start | None = None,
+    settings: RunSettings | None = None,
+    *,
+    theta0: float | None = None,
+    omega3_0: float | None = None,
+    theta_dot0: float | None = None,
+    phi_dot0: float | None = None,
+    nu_x0: float | None = None,
+    nu_y0: float | None = None,
+    t_end: float | None = None,
+    dt_out: float | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    default_rtol: float = 1e-10,
+    default_atol: float = 1e-12,
+    max_samples: int = MAX_RUN_OUTPUT,
+    max_t_end: float = T_END_MAX,
+) -> tuple[Start, RunSettings]:
+    """The checked start and settings of a run, given as objects or spelled out: the one rule of every
+    simulator's ``start=``/``settings=`` and its spelled-out parameters.
+
+    The start is either ``start`` or the spelled-out ``theta0``, ``omega3_0`` (both needed) and the
+    optional rates and gliding velocities; the settings are either ``settings`` or the spelled-out
+    ``t_end`` (needed) and the optional ``dt_out``, ``rtol``, ``atol``. None means "not given"; the
+    two groups are independent (a ``Start`` with a spelled-out ``t_end`` is a run). A spelled-out
+    value left out takes :class:`Start`'s default (0) or, for the settings, ``dt_out`` = 1e-3 s and the
+    simulator's ``default_rtol``, ``default_atol``. A given ``settings`` is checked again under the
+    simulator's bounds, the smaller of its own and ``max_samples`` (output samples), ``max_t_end`` (s).
+
+    Parameters
+    ----------
+    start : Start or None
+        The initial state, or None to spell it out.
+    settings : RunSettings or None
+        The run's settings, or None to spell them out.
+    theta0, omega3_0, theta_dot0, phi_dot0 : float or None
+        Initial inclination (rad, in (0, pi)), spin and rates (rad/s, in [-1e6, 1e6]).
+    nu_x0, nu_y0 : float or None
+        Initial gliding velocity of the contact point (m/s, in [-1e3, 1e3]).
+    t_end, dt_out : float or None
+        End time and output interval (s).
+    rtol, atol : float or None
+        Relative and absolute tolerances of the integrator.
+    default_rtol, default_atol : float
+        The simulator's tolerances when neither ``settings`` nor ``rtol``, ``atol`` are given.
+    max_samples : int
+        The simulator's bound on the output samples, in [1, ``MAX_RUN_OUTPUT``].
+    max_t_end : float
+        The simulator's bound on ``t_end`` (s), in (0, 1e6].
+
+    Returns
+    -------
+    tuple of (Start, RunSettings)
+        The validated start and settings (a given ``Start`` itself; ``settings`` re-checked).
+
+    Raises
+    ------
+    ArgumentError
+        A ``ValueError`` (and ``TypeError``): ``start`` or ``settings`` not of their class or None; a
+        ``Start`` together with a spelled-out start value, or a ``RunSettings`` with a spelled-out
+        setting (the message names both); ``theta0``, ``omega3_0`` or ``t_end`` missing with no object
+        to take it from; a bad value, named as :class:`Start` and :class:`RunSettings` name it.
+    """
+    spelled_start = (theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
+    spelled_run = (t_end, dt_out, rtol, atol)
+    max_samples = integer("max_samples", max_samples, 1, MAX_RUN_OUTPUT)
+    max_t_end = real("max_t_end", max_t_end, 0.0, T_END_MAX, lo_open=True)
+    default_rtol = real("default_rtol", default_rtol, _RTOL_MIN, TOL_MAX)
+    default_atol = real("default_atol", default_atol, 0.0, TOL_MAX, lo_open=True)
+    if start is not None and not isinstance(start, Start):
+        raise ArgumentError("start", "a tippetop.Start or None (the initial state then spelled out)", start)
+    if settings is not None and not isinstance(settings, RunSettings):
+        raise ArgumentError("settings", "a tippetop.RunSettings or None (the settings then spelled out)", settings)
+    if start is not None and any(v is not None for v in spelled_start):
+        raise ArgumentError("start", "", start, message=(
+            f"the start is given either as start=Start(...) or spelled out ({', '.join(_START_FIELDS)}), not both; "
+            f"got start={start!r} and {_given(_START_FIELDS, spelled_start)}"))
+    if settings is not None and any(v is not None for v in spelled_run):
+        raise ArgumentError("settings", "", settings, message=(
+            f"the settings are given either as settings=RunSettings(...) or spelled out ({', '.join(_SETTINGS_FIELDS)}), "
+            f"not both; got settings={settings!r} and {_given(_SETTINGS_FIELDS, spelled_run)}"))
+    if start is None:
+        for name, value in (("theta0", theta0), ("omega3_0", omega3_0)):
+            if value is None:
+                raise ArgumentError(name, "given (theta0 and omega3_0 are needed), or the whole start as "
+                                    "start=tippetop.Start(theta0, omega3_0, ...)", value)
+        start = Start(*(0.0 if v is None else v for v in spelled_start))
+    if settings is None:
+        if t_end is None:
+            raise ArgumentError("t_end", "given, or the run's settings as settings=tippetop.RunSettings(t_end, ...)",
+                                t_end)
+        settings = RunSettings(t_end, 1e-3 if dt_out is None else dt_out, default_rtol if rtol is None else rtol,
+                               default_atol if atol is None else atol, max_samples=max_samples, max_t_end=max_t_end)
+    elif max_samples < settings.max_samples or max_t_end < settings.max_t_end:
+        settings = RunSettings(settings.t_end, settings.dt_out, settings.rtol, settings.atol,
+                               max_samples=min(max_samples, settings.max_samples),
+                               max_t_end=min(max_t_end, settings.max_t_end))
+    return start, settings
+
+
+def _check_inputs(top, mu, start, settings, spelled):
+    """(mu, Start, RunSettings) of :func:`simulate` and :func:`simulate_reference` (see :func:`resolve_run`)."""
     check_rigid_body(top)
     mu = check_mu(mu)
-    start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
-    return mu, start, RunSettings(t_end, dt_out, rtol, atol)
+    return (mu, *resolve_run(start, settings, **spelled))
 
 
 def output_times(t_end: float, dt_out: float) -> FloatArray:
@@ -544,17 +658,19 @@ def _stop(reason: StopReason, t: float, trajectory: Trajectory | None = None) ->
 def simulate(
     top: TippeTop,
     mu: float,
-    theta0: float,
-    omega3_0: float,
-    t_end: float,
-    theta_dot0: float = 0.0,
-    phi_dot0: float = 0.0,
-    nu_x0: float = 0.0,
-    nu_y0: float = 0.0,
+    theta0: float | None = None,
+    omega3_0: float | None = None,
+    t_end: float | None = None,
+    theta_dot0: float | None = None,
+    phi_dot0: float | None = None,
+    nu_x0: float | None = None,
+    nu_y0: float | None = None,
     *,
-    dt_out: float = 1e-3,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    start: Start | None = None,
+    settings: RunSettings | None = None,
+    dt_out: float | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
     dense: bool = True,
     friction: str = "viscous",
     stop_theta: float | None = None,
@@ -562,10 +678,12 @@ def simulate(
 ) -> Trajectory:
     """Integrate (ddth3)-(nu_y3) with g_n from (equ_for_g_n) from t = 0 to ``t_end``.
 
-    Initial values are theta(0) = ``theta0`` in (0, pi), omega3(0) = ``omega3_0`` and the optional
-    theta_dot, phi_dot, nu_x, nu_y; phi(0) = 0. Output is sampled every ``dt_out`` seconds (and at
-    ``t_end``). Raises :class:`SimulationError` if the top loses contact (g_n <= 0), theta reaches
-    0 or pi, or the integrator fails; ``ValueError`` for bad input.
+    The start is ``start`` (a :class:`Start`) or spelled out, theta(0) = ``theta0``, omega3(0) =
+    ``omega3_0`` and the optional theta_dot, phi_dot, nu_x, nu_y; phi(0) = 0. The settings are
+    ``settings`` (a :class:`RunSettings`) or spelled out, ``t_end`` and the optional ``dt_out``,
+    ``rtol``, ``atol``; giving an object and a spelled-out value of its group is an error
+    (:func:`resolve_run` states the rule). Output is sampled every ``dt_out`` seconds (and at
+    ``t_end``).
 
     The integrator is a numba-compiled Dormand-Prince 8(5,3) (SciPy's DOP853 algorithm) with a
     compiled right-hand side; ``info`` records the method, the number of right-hand-side
@@ -579,16 +697,66 @@ def simulate(
     switches at events: when |v_A| falls to :data:`SLIP_STOP` (1e-9 m/s) v_A is set to 0 and the top
     rolls; when the rolling force reaches the cone it glides again. ``info["phases"]`` lists the
     stretches as (t_start, t_end, "gliding" | "rolling"); at mu = 0 no switch exists and the run is
-    the viscous law's. A run that needs more than ``max_switches`` switches (an integer in
-    [0, 1e7]) stops with :class:`SimulationError` of reason ``StopReason.SWITCH_LIMIT``. With ``stop_theta`` the run ends where theta first rises through it (an event
-    located on the dense output; the last sample is that point, ``info["stopped"]`` says so)."""
+    the viscous law's.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top (a rigid body: I3 <= 2 I1).
+    mu : float
+        Friction coefficient in [0, 1e6] (s/m for the viscous law, none for Coulomb's).
+    theta0 : float, optional
+        Initial inclination theta(0) in (0, pi), rad; needed unless ``start`` is given.
+    omega3_0 : float, optional
+        Initial spin omega3(0) in [-1e6, 1e6], rad/s; needed unless ``start`` is given.
+    t_end : float, optional
+        End time in (0, 1e6], s; needed unless ``settings`` is given.
+    theta_dot0, phi_dot0 : float, optional
+        Initial rates in [-1e6, 1e6], rad/s (default 0).
+    nu_x0, nu_y0 : float, optional
+        Initial gliding velocity of the contact point in [-1e3, 1e3], m/s (default 0).
+    start : Start, optional
+        The whole initial state, instead of ``theta0`` ... ``nu_y0``.
+    settings : RunSettings, optional
+        The whole settings, instead of ``t_end``, ``dt_out``, ``rtol``, ``atol``.
+    dt_out : float, optional
+        Output interval in (0, t_end], s (default 1e-3), at most ``MAX_RUN_OUTPUT`` samples.
+    rtol : float, optional
+        Relative tolerance in [100 machine epsilons, 1e-3] (default 1e-10).
+    atol : float, optional
+        Absolute tolerance in (0, 1e-3] (default 1e-12).
+    dense : bool
+        Keep the dense output (default True).
+    friction : str
+        ``"viscous"`` (default) or ``"coulomb"``.
+    stop_theta : float, optional
+        End the run where theta first rises through this level in (theta0, pi), rad (an event located
+        on the dense output; the last sample is that point, ``info["stopped"]`` says so).
+    max_switches : int
+        The most stick-slip switches of a Coulomb run, in [0, 1e7] (default ``MAX_SWITCHES``).
+
+    Returns
+    -------
+    Trajectory
+        The run, sampled at :func:`output_times`.
+
+    Raises
+    ------
+    SimulationError
+        The top loses contact (g_n <= 0), theta reaches 0 or pi, the integrator fails, or a Coulomb
+        run needs more than ``max_switches`` switches (``StopReason.SWITCH_LIMIT``).
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     law = check_friction(friction)
-    mu, start, run = _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol)
+    mu, start, run = _check_inputs(top, mu, start, settings, {
+        "theta0": theta0, "omega3_0": omega3_0, "theta_dot0": theta_dot0, "phi_dot0": phi_dot0, "nu_x0": nu_x0,
+        "nu_y0": nu_y0, "t_end": t_end, "dt_out": dt_out, "rtol": rtol, "atol": atol})
     if not isinstance(dense, bool | np.bool_):
         raise ArgumentError("dense", "True or False", dense)
-    theta0, t_end, rtol, atol = start.theta0, run.t_end, run.rtol, run.atol
+    theta0 = start.theta0
     y0 = start.state()
-    t_eval = output_times(t_end, run.dt_out)
+    t_eval = output_times(run.t_end, run.dt_out)
     if stop_theta is not None:
         stop_theta = check_finite("stop_theta", stop_theta)
         if not theta0 < stop_theta < math.pi:
@@ -598,28 +766,26 @@ def simulate(
         raise _stop(StopReason.NO_CONTACT, 0.0)
     max_switches = integer("max_switches", max_switches, 0, 10**7)
     events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())
-    Ys, n, status, what, t_stop, info, dense_out = _run(law, p, y0, t_eval, t_end, rtol, atol, events,
-                                                       law == COULOMB and mu > 0, DENSE_MAX_STEPS if dense else 0,
-                                                       max_switches)
-    steps_kept = info.pop("dense_steps")
-    info["dense"] = ("kept" if dense_out is not None else "not requested" if not dense else
-                     "no step taken" if steps_kept == 0 else
+    r = _run(law, p, y0, t_eval, run, events, switching=law == COULOMB and mu > 0,
+             dense_max=DENSE_MAX_STEPS if dense else 0, max_switches=max_switches)
+    info, t_stop, Ys, n, status = r.info, r.t_stop, r.states, r.n, r.status
+    info["dense"] = ("kept" if r.dense is not None else "not requested" if not dense else
+                     "no step taken" if r.dense_steps == 0 else
                      f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps")
     t_out = t_eval[:n]
-    if status == _int.EVENT and what is _Switch.THETA:  # a requested stop: the run ends at it
+    if status == _int.EVENT and r.what is _Switch.THETA:  # a requested stop: the run ends at it
         info["stopped"] = f"theta reached stop_theta = {stop_theta!r} at t = {t_stop!r} s"
-        t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, info.pop("y_stop")[:, None]])
+        t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, r.y_stop[:, None]])
         n, status = n + 1, _int.OK
-    y_stop = info.pop("y_stop", None)
-    traj = Trajectory.from_states(top, mu, t_out, Ys, info, dense_out, friction) if n else None
+    traj = Trajectory.from_states(top, mu, t_out, Ys, info, r.dense, friction) if n else None
     if status == _int.EVENT:
-        raise _stop(what, t_stop, traj)
+        raise _stop(r.what, t_stop, traj)
     if status == _SWITCHES:
         raise SimulationError(f"more than max_switches = {max_switches} stick-slip switches (the top keeps "
                               "sticking and slipping; raise max_switches to follow it further)",
                               t_stop, traj, reason=StopReason.SWITCH_LIMIT)
     if status != _int.OK:
-        theta_stop = None if y_stop is None else float(y_stop[0])
+        theta_stop = None if r.y_stop is None else float(r.y_stop[0])
         raise SimulationError(_FAILURES[int(status)] + _near_pole(theta_stop), t_stop, traj, reason=StopReason.FAILURE)
     return traj
 
@@ -644,26 +810,43 @@ def _mode(law: int, p: FloatArray, y: FloatArray) -> str:
     return "gliding"
 
 
-def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max, max_switches=MAX_SWITCHES):
+class _RunResult(NamedTuple):
+    """What :func:`_run` returns: the states at ``t_eval[:n]``, how the run ended and its record."""
+
+    states: FloatArray  #: (7, n) states at t_eval[:n]
+    n: int  #: the number of output samples reached
+    status: int  #: integrator.OK, integrator.EVENT, a failure code or _SWITCHES
+    what: StopReason | _Switch | None  #: what the last event meant (None when no event ended the run)
+    t_stop: float  #: where the run ended (s)
+    y_stop: FloatArray  #: the state at t_stop
+    info: dict  #: method, nfev, nsteps, tolerances, phases, switch_events
+    dense: DenseOutput | None  #: the dense output, None when not kept
+    dense_steps: int  #: the steps of dense output kept (-1: more than dense_max)
+
+
+def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSettings, events: tuple, *,
+         switching: bool, dense_max: int, max_switches: int = MAX_SWITCHES) -> _RunResult:
     """Integrate phase by phase: with ``switching`` (Coulomb, mu > 0) each phase adds its switching
     event (:data:`_SWITCH_EVENTS`) to ``events``; a switch ends the phase and the next starts from
     the state there (with v_A = 0 after the gliding stops); a stop event or a failure ends the run.
-    Returns (states at t_eval[:n], n, status, what the last event meant, t_stop, info, dense output)."""
+    ``run`` gives t_end and the tolerances; the dense output is kept for at most ``dense_max`` steps."""
     t0, y, k0, mode = 0.0, y0, 0, _mode(law, p, y0)
     Ys, dense_parts, phases = [], [], []
     nfev = nsteps = nd_total = switches = 0
     while True:
         phase_events = events + (_SWITCH_EVENTS[mode] if switching else ())
-        codes = np.array([e[0] for e in phase_events], dtype=np.int64)
-        directions = np.array([e[1] for e in phase_events], dtype=np.int64)
-        Y, n, status, hit, t_stop, y_stop, nf, ns, (DT, DH, DY, DF), nd = _int.integrate(
-            law, p, y, t0, t_eval[k0:], t_end, rtol, atol, _MAX_STEPS - nsteps, codes, directions,
-            _dop.A, _dop.B, _dop.E3, _dop.E5, _dop.D, max(dense_max - nd_total, 0) if nd_total >= 0 else 0)
-        nfev, nsteps = nfev + nf, nsteps + ns
-        t_stop = float(t_stop)
-        Ys.append(Y[:, :n])
+        out = _int.integrate(
+            law, p, y, t0, t_eval[k0:], run.t_end, rtol=run.rtol, atol=run.atol, max_steps=_MAX_STEPS - nsteps,
+            codes=np.array([e[0] for e in phase_events], dtype=np.int64),
+            directions=np.array([e[1] for e in phase_events], dtype=np.int64),
+            dense_max=max(dense_max - nd_total, 0) if nd_total >= 0 else 0)
+        n, status, nd = out.n_out, out.status, out.n_dense
+        nfev, nsteps = nfev + out.nfev, nsteps + out.nsteps
+        t_stop = float(out.t_stop)
+        Ys.append(out.Y[:, :n])
         k0 += n
         if nd > 0 and nd_total >= 0:
+            DT, DH, DY, DF = out.dense
             t_last = t_stop if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
             # copies of the used rows: the store is allocated with room to grow (16384 steps at first), and
             # views would keep all of it alive for as long as the run is kept (several MB for a short run)
@@ -676,7 +859,7 @@ def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max, ma
             phases[-1] = (phases[-1][0], t_stop, mode)
         else:
             phases.append((t0, t_stop, mode))
-        what = phase_events[hit][2] if status == _int.EVENT else None
+        what = phase_events[out.event][2] if status == _int.EVENT else None
         switch = what in (_Switch.ROLL, _Switch.GLIDE)
         if not switch:
             break
@@ -684,47 +867,95 @@ def _run(law, p, y0, t_eval, t_end, rtol, atol, events, switching, dense_max, ma
         if switches > max_switches:
             status = _SWITCHES
             break
-        y = np.array(y_stop)
+        y = np.array(out.y_stop)
         y[5] = y[6] = 0.0  # v_A = 0 at a switch (the interpolant's is 1e-9 m/s or less)
         # after the gliding stops, it rolls if the cone allows; past the cone, it glides (even where
         # round-off puts the force at the restart just inside)
         mode = _mode(law, p, y) if what is _Switch.ROLL else "gliding"
         t0 = t_stop
-    info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": rtol, "atol": atol,
-            "phases": tuple(phases), "switch_events": switches, "dense_steps": nd_total, "y_stop": np.array(y_stop)}
+    info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": run.rtol, "atol": run.atol,
+            "phases": tuple(phases), "switch_events": switches}
     dense_out = None
     if dense_parts and nd_total > 0:
         dense_out = dense_parts[0] if len(dense_parts) == 1 else DenseOutput.join(dense_parts)
-    return np.hstack(Ys), k0, int(status), what, t_stop, info, dense_out
+    return _RunResult(np.hstack(Ys), k0, int(status), what, t_stop, np.array(out.y_stop), info, dense_out, nd_total)
 
 
 def simulate_reference(
     top: TippeTop,
     mu: float,
-    theta0: float,
-    omega3_0: float,
-    t_end: float,
-    theta_dot0: float = 0.0,
-    phi_dot0: float = 0.0,
-    nu_x0: float = 0.0,
-    nu_y0: float = 0.0,
+    theta0: float | None = None,
+    omega3_0: float | None = None,
+    t_end: float | None = None,
+    theta_dot0: float | None = None,
+    phi_dot0: float | None = None,
+    nu_x0: float | None = None,
+    nu_y0: float | None = None,
     *,
-    dt_out: float = 1e-3,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    start: Start | None = None,
+    settings: RunSettings | None = None,
+    dt_out: float | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
     method: str = "DOP853",
     friction: str = "viscous",
 ) -> Trajectory:
     """The same run as :func:`simulate`, integrated by SciPy's ``solve_ivp(method=method)`` with the
     plain-Python :func:`rhs`: the slow reference the compiled path is checked and timed against.
 
-    Same inputs, errors and events as :func:`simulate`; ``method`` is an explicit solve_ivp method
-    (``"DOP853"``, ``"RK45"``, ``"RK23"``); ``friction`` as in :func:`simulate`."""
+    Same inputs, errors and events as :func:`simulate` (the start and settings as objects or spelled
+    out, :func:`resolve_run`), for the paper's viscous law only.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top (a rigid body: I3 <= 2 I1).
+    mu : float
+        Friction coefficient in [0, 1e6], s/m.
+    theta0 : float, optional
+        Initial inclination in (0, pi), rad; needed unless ``start`` is given.
+    omega3_0 : float, optional
+        Initial spin in [-1e6, 1e6], rad/s; needed unless ``start`` is given.
+    t_end : float, optional
+        End time in (0, 1e6], s; needed unless ``settings`` is given.
+    theta_dot0, phi_dot0 : float, optional
+        Initial rates in [-1e6, 1e6], rad/s (default 0).
+    nu_x0, nu_y0 : float, optional
+        Initial gliding velocity of the contact point in [-1e3, 1e3], m/s (default 0).
+    start : Start, optional
+        The whole initial state, instead of ``theta0`` ... ``nu_y0``.
+    settings : RunSettings, optional
+        The whole settings, instead of ``t_end``, ``dt_out``, ``rtol``, ``atol``.
+    dt_out : float, optional
+        Output interval in (0, t_end], s (default 1e-3).
+    rtol : float, optional
+        Relative tolerance in [100 machine epsilons, 1e-3] (default 1e-10).
+    atol : float, optional
+        Absolute tolerance in (0, 1e-3] (default 1e-12).
+    method : str
+        An explicit solve_ivp method: ``"DOP853"`` (default), ``"RK45"`` or ``"RK23"``.
+    friction : str
+        ``"viscous"`` (the only law here; ``"coulomb"`` is refused: it needs :func:`simulate`'s switching).
+
+    Returns
+    -------
+    Trajectory
+        The run, without dense output.
+
+    Raises
+    ------
+    SimulationError
+        The top loses contact, theta reaches 0 or pi, or the integrator fails.
+    ValueError
+        Bad input, named.
+    """
     choice("method", method, ("DOP853", "RK45", "RK23"))
     if check_friction(friction) == COULOMB:
         raise ValueError("simulate_reference integrates the paper's viscous law only (friction='viscous'); "
                          "got friction='coulomb', which needs the switching of simulate")
-    mu, start, run = _check_inputs(top, mu, theta0, omega3_0, t_end, theta_dot0, phi_dot0, nu_x0, nu_y0, dt_out, rtol, atol)
+    mu, start, run = _check_inputs(top, mu, start, settings, {
+        "theta0": theta0, "omega3_0": omega3_0, "theta_dot0": theta_dot0, "phi_dot0": phi_dot0, "nu_x0": nu_x0,
+        "nu_y0": nu_y0, "t_end": t_end, "dt_out": dt_out, "rtol": rtol, "atol": atol})
     t_end, rtol, atol = run.t_end, run.rtol, run.atol
     y0 = start.state()
     t_eval = output_times(t_end, run.dt_out)

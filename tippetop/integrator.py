@@ -31,6 +31,7 @@ import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -697,12 +698,34 @@ def first_values(law, p, y, f, codes, g):  # pragma: no cover - compiled
     evaluate_events(codes, law, p, y, g)
 
 
-def integrate(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D, dense_max):
+class Integration(NamedTuple):
+    """What :func:`integrate` returns (the tuple of :func:`run`, by name)."""
+
+    Y: FloatArray  #: (7, len(t_eval)); columns :n_out hold the states at t_eval[:n_out]
+    n_out: int  #: the output samples reached
+    status: int  #: OK, EVENT, TOO_SMALL, TOO_MANY or NONFINITE
+    event: int  #: the index in ``codes`` of the event that stopped the run (-1: none)
+    t_stop: float  #: where the run ended
+    y_stop: FloatArray  #: the state at t_stop
+    nfev: int  #: right-hand-side evaluations
+    nsteps: int  #: accepted steps
+    dense: tuple[FloatArray, FloatArray, FloatArray, FloatArray]  #: (T0, H, Y0, F), rows :n_dense used
+    n_dense: int  #: steps of dense output kept (-1: more than dense_max, 0: none asked)
+
+
+def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatArray, t_end: float, *,
+              rtol: float, atol: float, max_steps: int, codes: NDArray[np.int64], directions: NDArray[np.int64],
+              dense_max: int, tableau: RungeKuttaTableau = DOP853) -> Integration:
     """:func:`run` for the friction law ``law`` (a code of :data:`tippetop.motion.FRICTION_LAWS`),
     through that law's compiled entry (:data:`_ENTRIES`), which is compiled, or loaded from numba's
-    cache, on its first call: a process that runs the viscous law only never compiles the Coulomb loop."""
-    return _ENTRIES[law](p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-                         dense_max)
+    cache, on its first call: a process that runs the viscous law only never compiles the Coulomb loop.
+
+    The arguments are :func:`run`'s, by name, with the method's coefficients as one ``tableau``; the
+    compiled entries keep their flat signature of arrays and numbers (one compiled specialisation,
+    no record types for numba to unpack in the loop)."""
+    t = tableau
+    return Integration(*_ENTRIES[law](p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+                                      t.A, t.B, t.E3, t.E5, t.D, dense_max))
 
 
 @numba.njit(**_JIT)

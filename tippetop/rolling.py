@@ -26,10 +26,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .dynamics import RunSettings, Start
 from .integrals import modified_energy, routh
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, reals
-from .vector_model import check_start, euler_from_vector_state, integrate_until_contact_lost, vector_state_from_euler
+from .validate import MAX_MAGNITUDE, ArgumentError, reals
+from .vector_model import euler_from_vector_state, integrate_until_contact_lost, vector_run, vector_state_from_euler
 
 __all__ = ["RollingTrajectory", "rolling_rhs", "simulate_rolling"]
 
@@ -120,26 +121,72 @@ class RollingTrajectory:
 
 def simulate_rolling(
     top: TippeTop,
-    theta0: float,
-    omega3_0: float,
-    t_end: float,
-    theta_dot0: float = 0.0,
-    phi_dot0: float = 0.0,
+    theta0: float | None = None,
+    omega3_0: float | None = None,
+    t_end: float | None = None,
+    theta_dot0: float | None = None,
+    phi_dot0: float | None = None,
     *,
-    dt_out: float = 1e-3,
-    rtol: float = 1e-11,
-    atol: float = 1e-13,
+    start: Start | None = None,
+    settings: RunSettings | None = None,
+    dt_out: float | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
 ) -> RollingTrajectory:
     """Integrate the rolling top (module docstring) from t = 0 to ``t_end``, starting at inclination
-    ``theta0`` in (0, pi), spin ``omega3_0`` and rates ``theta_dot0``, ``phi_dot0``, with the contact point
+    ``theta0``, spin ``omega3_0`` and rates ``theta_dot0``, ``phi_dot0``, with the contact point
     at rest (nu = 0, as in the paper's Fig. 3 runs at t = 0). Output every ``dt_out`` s and at
     ``t_end``; SciPy's DOP853 with ``rtol``, ``atol``.
 
-    Raises :class:`tippetop.SimulationError` if the normal force reaches 0 (the top would jump) or
-    the integrator fails, ``ValueError`` for bad input."""
-    theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0) = check_start(
-        top, theta0, t_end, dt_out, rtol, atol, omega3_0=omega3_0, theta_dot0=theta_dot0, phi_dot0=phi_dot0)
-    y0 = vector_state_from_euler(top, theta0, 0.0, thd0, phd0, w30, 0.0, 0.0)[:6]
+    The start and settings are objects or spelled out, as for :func:`tippetop.simulate`
+    (:func:`tippetop.dynamics.resolve_run`). The rolling top has no friction coefficient and its
+    contact point does not glide, so a ``start`` must have ``nu_x0 = nu_y0 = 0`` (a top spun in place,
+    :meth:`~tippetop.dynamics.Start.spun_in_place`, glides: run it with :func:`tippetop.simulate`).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top (a rigid body: I3 <= 2 I1).
+    theta0 : float, optional
+        Initial inclination in (0, pi), rad; needed unless ``start`` is given.
+    omega3_0 : float, optional
+        Initial spin in [-1e6, 1e6], rad/s; needed unless ``start`` is given.
+    t_end : float, optional
+        End time in (0, 1e4], s; needed unless ``settings`` is given.
+    theta_dot0, phi_dot0 : float, optional
+        Initial rates in [-1e6, 1e6], rad/s (default 0).
+    start : Start, optional
+        The whole initial state, with ``nu_x0 = nu_y0 = 0`` m/s, instead of ``theta0`` ... ``phi_dot0``.
+    settings : RunSettings, optional
+        The whole settings, instead of ``t_end``, ``dt_out``, ``rtol``, ``atol`` (checked again under
+        this simulator's bounds; its own tolerances, not this simulator's defaults, apply).
+    dt_out : float, optional
+        Output interval in (0, t_end], s (default 1e-3), at most
+        :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 samples.
+    rtol : float, optional
+        Relative tolerance in [100 machine epsilons, 1e-3] (default 1e-11).
+    atol : float, optional
+        Absolute tolerance in (0, 1e-3] (default 1e-13).
+
+    Returns
+    -------
+    RollingTrajectory
+        The run, sampled at :func:`tippetop.dynamics.output_times`.
+
+    Raises
+    ------
+    SimulationError
+        The normal force reaches 0 (the top would jump) or the integrator fails.
+    ValueError
+        Bad input, named; a ``start`` whose contact point glides (nu_x0 or nu_y0 not 0).
+    """
+    start, run = vector_run(top, start, settings, default_rtol=1e-11, default_atol=1e-13, theta0=theta0,
+                            omega3_0=omega3_0, theta_dot0=theta_dot0, phi_dot0=phi_dot0, t_end=t_end, dt_out=dt_out,
+                            rtol=rtol, atol=atol)
+    if start.nu_x0 != 0.0 or start.nu_y0 != 0.0:
+        raise ArgumentError("start", "a Start with nu_x0 = nu_y0 = 0 (the rolling top's contact point does not "
+                            "glide; a top that glides, e.g. Start.spun_in_place, runs with tippetop.simulate)", start)
+    y0 = vector_state_from_euler(top, start.theta0, 0.0, start.theta_dot0, start.phi_dot0, start.omega3_0, 0.0, 0.0)[:6]
     return integrate_until_contact_lost(
-        lambda y: _rhs(top, y), y0, t_end, dt_out, rtol, atol, "scipy DOP853 (rolling, vector form)",
+        lambda y: _rhs(top, y), y0, run.t_end, run.dt_out, run.rtol, run.atol, "scipy DOP853 (rolling, vector form)",
         lambda t, y, info: RollingTrajectory.from_states(top, t, y, info))

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times
+from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times, resolve_run
 from .model import TippeTop, check_rigid_body, check_top
 from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, real, reals
 
@@ -232,47 +232,103 @@ class VectorTrajectory:
 def simulate_vector(
     top: TippeTop,
     mu: float,
-    theta0: float,
-    omega3_0: float,
-    t_end: float,
-    theta_dot0: float = 0.0,
-    phi_dot0: float = 0.0,
-    nu_x0: float = 0.0,
-    nu_y0: float = 0.0,
+    theta0: float | None = None,
+    omega3_0: float | None = None,
+    t_end: float | None = None,
+    theta_dot0: float | None = None,
+    phi_dot0: float | None = None,
+    nu_x0: float | None = None,
+    nu_y0: float | None = None,
     *,
-    dt_out: float = 1e-3,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    start: Start | None = None,
+    settings: RunSettings | None = None,
+    dt_out: float | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
 ) -> VectorTrajectory:
     """Integrate the vector form of (TT_equ) (see the module docstring) from t = 0 to ``t_end``.
 
     The arguments mean what they mean for :func:`tippetop.simulate` (same initial state, phi(0) = 0,
-    r(0) = 0; output every ``dt_out`` s and at ``t_end``; DOP853 with ``rtol``, ``atol``), so the two
-    runs can be compared sample by sample. Raises :class:`tippetop.SimulationError` if the top loses
-    contact (g_n <= 0) or the integrator fails, ``ValueError`` for bad input. The vector form has no
-    singularity at theta = 0 or pi."""
+    r(0) = 0; the start and settings as objects or spelled out, :func:`tippetop.dynamics.resolve_run`;
+    output every ``dt_out`` s and at ``t_end``; SciPy's DOP853 with ``rtol``, ``atol``), so the two
+    runs can be compared sample by sample. The vector form has no singularity at theta = 0 or pi.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top (a rigid body: I3 <= 2 I1).
+    mu : float
+        Friction coefficient in [0, 1e6], s/m.
+    theta0 : float, optional
+        Initial inclination in (0, pi), rad; needed unless ``start`` is given.
+    omega3_0 : float, optional
+        Initial spin in [-1e6, 1e6], rad/s; needed unless ``start`` is given.
+    t_end : float, optional
+        End time in (0, 1e4], s (the SciPy path is slow); needed unless ``settings`` is given.
+    theta_dot0, phi_dot0 : float, optional
+        Initial rates in [-1e6, 1e6], rad/s (default 0).
+    nu_x0, nu_y0 : float, optional
+        Initial gliding velocity of the contact point in [-1e3, 1e3], m/s (default 0).
+    start : Start, optional
+        The whole initial state, instead of ``theta0`` ... ``nu_y0``.
+    settings : RunSettings, optional
+        The whole settings, instead of ``t_end``, ``dt_out``, ``rtol``, ``atol`` (checked again under
+        this simulator's bounds).
+    dt_out : float, optional
+        Output interval in (0, t_end], s (default 1e-3), at most
+        :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 samples.
+    rtol : float, optional
+        Relative tolerance in [100 machine epsilons, 1e-3] (default 1e-10).
+    atol : float, optional
+        Absolute tolerance in (0, 1e-3] (default 1e-12).
+
+    Returns
+    -------
+    VectorTrajectory
+        The run, sampled at :func:`tippetop.dynamics.output_times`.
+
+    Raises
+    ------
+    SimulationError
+        The top loses contact (g_n <= 0) or the integrator fails.
+    ValueError
+        Bad input, named.
+    """
     mu = check_mu(mu)
-    theta0, t_end, dt_out, rtol, atol, (w30, thd0, phd0, nx0, ny0) = check_start(
-        top, theta0, t_end, dt_out, rtol, atol, omega3_0=omega3_0, theta_dot0=theta_dot0, phi_dot0=phi_dot0,
-        nu_x0=nu_x0, nu_y0=nu_y0)
-    y0 = vector_state_from_euler(top, theta0, 0.0, thd0, phd0, w30, nx0, ny0)
+    start, run = vector_run(top, start, settings, theta0=theta0, omega3_0=omega3_0, theta_dot0=theta_dot0,
+                            phi_dot0=phi_dot0, nu_x0=nu_x0, nu_y0=nu_y0, t_end=t_end, dt_out=dt_out, rtol=rtol,
+                            atol=atol)
+    y0 = vector_state_from_euler(top, start.theta0, 0.0, start.theta_dot0, start.phi_dot0, start.omega3_0,
+                                 start.nu_x0, start.nu_y0)
     return integrate_until_contact_lost(
-        lambda y: _rhs(top, mu, y), y0, t_end, dt_out, rtol, atol, "scipy DOP853 (vector form)",
+        lambda y: _rhs(top, mu, y), y0, run.t_end, run.dt_out, run.rtol, run.atol, "scipy DOP853 (vector form)",
         lambda t, y, info: VectorTrajectory.from_states(top, mu, t, y, info))
+
+
+_T_END_MAX = 1e4  # the longest run of the vector-form and rolling simulators (s): their SciPy path is slow
+
+
+def vector_run(top: TippeTop, start: Start | None, settings: RunSettings | None, *, default_rtol: float = 1e-10,
+               default_atol: float = 1e-12, **spelled: float | None) -> tuple[Start, RunSettings]:
+    """The checked :class:`~tippetop.dynamics.Start` and :class:`~tippetop.dynamics.RunSettings` of a
+    vector-form run, by the one rule and set of checks of every simulator
+    (:func:`tippetop.dynamics.resolve_run`, to which ``start``, ``settings``, the tolerances' defaults and
+    the spelled-out values go) under this path's bounds: 0 < t_end <= 1e4 s, at most
+    :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 output samples. A top that is no rigid body
+    (I3 > 2 I1) is refused (:func:`tippetop.model.check_rigid_body`)."""
+    check_rigid_body(top)
+    return resolve_run(start, settings, default_rtol=default_rtol, default_atol=default_atol,
+                       max_samples=MAX_RUN_SAMPLES, max_t_end=_T_END_MAX, **spelled)
 
 
 def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol: float, atol: float,
                 **rates: float) -> tuple[float, float, float, float, float, list[float]]:
-    """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run, by the one
-    set of checks of every simulator (:class:`tippetop.dynamics.Start`, :class:`~tippetop.dynamics.RunSettings`):
-    ``top`` a TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s (the SciPy path is slow), dt_out in
-    (0, t_end] with at most :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 output samples,
-    100 eps <= rtol <= 1e-3, 0 < atol <= 1e-3, the named rates (``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s,
-    ``nu_x0``, ``nu_y0`` in [-1e3, 1e3] m/s); ``ArgumentError`` (a ``ValueError``) naming the parameter.
-    A top that is no rigid body (I3 > 2 I1) is refused (:func:`tippetop.model.check_rigid_body`)."""
-    check_rigid_body(top)
-    start = Start(theta0, **rates)
-    run = RunSettings(t_end, dt_out, rtol, atol, max_samples=MAX_RUN_SAMPLES, max_t_end=1e4)
+    """The checked (theta0, t_end, dt_out, rtol, atol, [rates...]) of a vector-form run (:func:`vector_run`):
+    ``top`` a TippeTop, 0 < theta0 < pi, 0 < t_end <= 1e4 s, dt_out in (0, t_end] with at most
+    :data:`~tippetop.validate.MAX_RUN_SAMPLES` = 10**6 output samples, 100 eps <= rtol <= 1e-3,
+    0 < atol <= 1e-3, the named rates (``omega3_0``, ``theta_dot0``, ``phi_dot0`` in [-1e6, 1e6] rad/s,
+    ``nu_x0``, ``nu_y0`` in [-1e3, 1e3] m/s); ``ArgumentError`` (a ``ValueError``) naming the parameter."""
+    start, run = vector_run(top, None, None, theta0=theta0, t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol, **rates)
     return start.theta0, run.t_end, run.dt_out, run.rtol, run.atol, [getattr(start, n) for n in rates]
 
 
