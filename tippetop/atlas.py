@@ -78,6 +78,7 @@ __all__ = [
     "check_spec",
     "code_version",
     "compute_atlas",
+    "family_rational_gamma",
     "family_top",
     "load_or_compute",
     "run_point",
@@ -145,7 +146,24 @@ def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_
     return TippeTop(m=m, R=R, alpha=float(alpha), I1=gamma * I3, I3=I3)
 
 
-def _rational_gamma(alpha: FloatArray, I3_over_mR2: float) -> FloatArray:
+def family_rational_gamma(alpha: ArrayLike, I3_over_mR2: float = 0.4) -> FloatArray:
+    """gamma = I1/I3 on the rational curve of the family of :func:`family_top` (Section 3.1).
+
+    Parameters
+    ----------
+    alpha : float or array_like
+        The centre-of-mass offset alpha = a/R, each in (0, 1).
+    I3_over_mR2 : float, optional
+        I3 / (m R^2) of the family, in [0.01, 1] (``FAMILY_RANGE``).
+
+    Returns
+    -------
+    numpy.ndarray
+        gamma = (1 + sigma (1 - alpha^2)) / (1 + sigma), sigma = 1/``I3_over_mR2``, of the shape of
+        ``alpha`` (1 - 5 alpha^2 / 7 for the default).
+    """
+    alpha = reals("alpha", alpha, 0.0, 1.0, lo_open=True, hi_open=True)
+    I3_over_mR2 = real("I3_over_mR2", I3_over_mR2, *FAMILY_RANGE["I3_over_mR2"])
     sigma = 1.0 / I3_over_mR2
     return (1.0 + sigma * (1.0 - alpha**2)) / (1.0 + sigma)
 

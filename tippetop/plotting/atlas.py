@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from matplotlib.ticker import LogFormatter, NullFormatter
 
-from ..atlas import Atlas, _rational_gamma
+from ..atlas import Atlas, family_rational_gamma
 
 __all__ = ["STATUS_COLOURS", "STATUS_SHORT", "plot_map", "plot_rational_curve"]
 
@@ -96,7 +96,7 @@ def plot_map(atlas: Atlas, grid: str) -> Figure:
         _colorbar(fig, m3, a3, "rad")
         a3.set_title(r"(d) largest $\theta$ reached")
         a = np.linspace(atlas.alpha.min(), atlas.alpha.max(), 50)
-        g = _rational_gamma(a, atlas.spec["family"]["I3_over_mR2"])
+        g = family_rational_gamma(a, atlas.spec["family"]["I3_over_mR2"])
         for ax in axes.ravel():
             ax.plot(g, a, "w--", lw=1.2)
     for ax in axes[1]:
