@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 
 from ..dynamics import Trajectory
 from ..integrals import boundary_values
-from ..oscillation import InversionRow, Orbit, figure3_runs, nutational_band
+from ..oscillation import InversionRow, Orbit, nutational_band
 from . import smallest_text_px
 
 __all__ = [
@@ -41,16 +41,15 @@ def _new(figsize: tuple[float, float], dpi: int = 100) -> Figure:
 
 
 def _check_runs(runs) -> tuple[Trajectory, Trajectory]:
-    if runs is None:
-        return figure3_runs()
-    if len(runs) != 2 or not all(isinstance(r, Trajectory) for r in runs):
+    if runs is None or len(runs) != 2 or not all(isinstance(r, Trajectory) for r in runs):
         raise ValueError(f"runs must be a pair of Trajectory objects (Example 1, Cohen); got runs={runs!r}")
     return runs[0], runs[1]
 
 
-def figure3(runs: Sequence[Trajectory] | None = None) -> Figure:
+def figure3(runs: Sequence[Trajectory]) -> Figure:
     """Fig. 3 (quadplot) as a new Figure: (t, theta(t)) left and (theta, theta_dot) right, for
-    Example 1's top (a, b) and Cohen's (c, d). ``runs`` defaults to :func:`figure3_runs`."""
+    Example 1's top (a, b) and Cohen's (c, d): ``runs`` is that pair of runs, as
+    :func:`tippetop.oscillation.figure3_runs` returns it."""
     ex1, coh = _check_runs(runs)
     fig = _new((9.0, 6.4))
     axs = fig.subplots(2, 2)
