@@ -39,6 +39,7 @@ parts:
           - file: book/api/integrator
           - file: book/api/cache
           - file: book/api/atlas
+          - file: book/api/laws
           - file: book/api/validate
           - file: book/api/ledger
           - file: book/api/engine

@@ -1,5 +1,6 @@
-"""Tests of the "Beyond the paper" chapter's code: tippetop.plotting.beyond (runs, scans, their cache,
-figures) and tippetop.widgets.beyond.FrictionLawExplorer (refusing bad values, redrawing)."""
+"""Tests of the "Beyond the paper" chapter's code: tippetop.laws (runs, scans, their cache),
+tippetop.plotting.beyond (figures) and tippetop.widgets.beyond.FrictionLawExplorer (refusing bad values,
+redrawing)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import numpy as np
 import pytest
 
 import tippetop as tt
+from tippetop import laws
 from tippetop.plotting import beyond as bp
 from tippetop.plotting import data_summary
 from tippetop.validate import ArgumentError
@@ -26,27 +28,27 @@ def explorer() -> FrictionLawExplorer:
 def test_viscous_run_inverts_at_the_time_of_the_precise_run():
     """law_run (rtol 1e-8, stop event) times the viscous inversion of Fig. 3 a as the oscillation chapter's
     12 s run at rtol 1e-10 does (inversion_times on its dense output), to 1e-3 s."""
-    r = bp.law_run(EX1, "viscous", 0.3, 155.0, "rolling")
+    r = laws.law_run(EX1, "viscous", 0.3, 155.0, "rolling")
     ref = tt.inversion_times(tt.figure3_runs()[0]).t_inverted
     assert r.outcome == "inverted"
     assert abs(r.t_inverted - ref) < 1e-3
-    assert r.traj.theta[-1] >= math.pi - bp.MARGIN  # the run ends just past the level
+    assert r.traj.theta[-1] >= math.pi - laws.MARGIN  # the run ends just past the level
 
 
 def test_coulomb_rolling_start_rolls_and_in_place_start_glides_first():
     """At mu = 0.3 Fig. 3's rolling start rolls from t = 0 to 12 s; spun in place the top glides first
     (its contact moves at R omega3 sin theta(0)) and rolls from t_roll > 0 on."""
-    r = bp.law_run(EX1, "coulomb", 0.3, 155.0, "rolling")
+    r = laws.law_run(EX1, "coulomb", 0.3, 155.0, "rolling")
     assert r.outcome == "not inverted" and r.t_roll == 0.0 and r.rolling_time() == pytest.approx(12.0, abs=1e-9)
-    p = bp.law_run(EX1, "coulomb", 0.3, 155.0, "in place")
+    p = laws.law_run(EX1, "coulomb", 0.3, 155.0, "in place")
     assert p.phases[0][2] == "gliding" and 0.0 < p.t_roll < 0.1
-    nx, ny = bp.start_velocity(EX1, 0.1, 155.0, "in place")
+    nx, ny = laws.start_velocity(EX1, 0.1, 155.0, "in place")
     assert nx == 0.0 and ny == pytest.approx(EX1.R * 155.0 * math.sin(0.1), rel=1e-12)
 
 
 def test_small_mu_coulomb_glides_and_inverts():
     """Below the friction rolling needs at the start (about 0.024 g_n) the top glides and inverts."""
-    r = bp.law_run(EX1, "coulomb", 0.01, 155.0, "rolling", t_end=60.0)
+    r = laws.law_run(EX1, "coulomb", 0.01, 155.0, "rolling", t_end=60.0)
     assert r.outcome == "inverted" and math.isnan(r.t_roll) and 20.0 < r.t_inverted < 60.0
 
 
@@ -55,40 +57,40 @@ def test_small_mu_coulomb_glides_and_inverts():
 def test_law_run_refuses_bad_input(kw, name):
     args = {"friction": "coulomb", "mu": 0.3, "omega3_0": 155.0, "start": "rolling", **kw}
     with pytest.raises(ValueError, match=name):
-        bp.law_run(EX1, args["friction"], args["mu"], args["omega3_0"], args["start"])
+        laws.law_run(EX1, args["friction"], args["mu"], args["omega3_0"], args["start"])
 
 
 def test_scan_matches_single_runs():
     """Each cell of law_scan is the law_run of its (mu, omega3(0)): outcome and located inversion time."""
-    s = bp.law_scan(EX1, "coulomb", [0.01, 0.3], [155.0], "rolling", t_max=40.0)
+    s = laws.law_scan(EX1, "coulomb", [0.01, 0.3], [155.0], "rolling", t_max=40.0)
     for i, mu in enumerate(s.mu):
-        r = bp.law_run(EX1, "coulomb", float(mu), 155.0, "rolling", t_end=40.0, dt_out=0.05)
-        assert bp.OUTCOMES[s.outcome[i, 0]] == r.outcome
+        r = laws.law_run(EX1, "coulomb", float(mu), 155.0, "rolling", t_end=40.0, dt_out=0.05)
+        assert laws.OUTCOMES[s.outcome[i, 0]] == r.outcome
         assert (math.isnan(r.t_inverted) and math.isnan(s.t_inverted[i, 0])) or s.t_inverted[i, 0] == r.t_inverted
     assert s.count("inverted") == 1 and s.count("not inverted") == 1
 
 
 def test_scan_cache_is_read_back_and_keyed(tmp_path, monkeypatch):
     """load_or_compute_scans saves the scans and reads them back without computing; another spec recomputes."""
-    spec = {**bp.SCAN_SPEC, "mu": [0.3], "omega3_0": [155.0], "t_max": 2.0}
-    monkeypatch.setattr(bp, "SCAN_SPEC", spec)
+    spec = {**laws.SCAN_SPEC, "mu": [0.3], "omega3_0": [155.0], "t_max": 2.0}
+    monkeypatch.setattr(laws, "SCAN_SPEC", spec)
     path = tmp_path / "scans.npz"
-    first = bp.load_or_compute_scans(path=path)
+    first = laws.load_or_compute_scans(path=path)
     assert path.exists()
 
     def boom(*_a, **_k):
         raise AssertionError("recomputed although the cache matches")
 
-    monkeypatch.setattr(bp, "law_scan", boom)
-    again = bp.load_or_compute_scans(path=path)
-    for st in bp.STARTS:
+    monkeypatch.setattr(laws, "law_scan", boom)
+    again = laws.load_or_compute_scans(path=path)
+    for st in laws.STARTS:
         np.testing.assert_array_equal(first[st].outcome, again[st].outcome)
         np.testing.assert_array_equal(first[st].t_roll, again[st].t_roll)
-    monkeypatch.setattr(bp, "SCAN_SPEC", {**spec, "t_max": 3.0})
+    monkeypatch.setattr(laws, "SCAN_SPEC", {**spec, "t_max": 3.0})
     with pytest.raises(AssertionError, match="recomputed"):
-        bp.load_or_compute_scans(path=path)
+        laws.load_or_compute_scans(path=path)
     with pytest.raises(ValueError, match="Example 1"):
-        bp.load_or_compute_scans(tt.TippeTop.cohen(), path=path)
+        laws.load_or_compute_scans(tt.TippeTop.cohen(), path=path)
 
 
 # --------------------------------------------------------------------------- figures
@@ -97,7 +99,7 @@ def test_figures_are_not_empty():
     cou = tt.simulate(EX1, 0.3, 0.1, 155.0, 12.0, friction="coulomb")
     fig = bp.figure_three_models([("a", vis, cou, None)])
     assert data_summary(fig) == "axes=1 empty=0"
-    s = bp.law_scan(EX1, "coulomb", [0.01, 0.3], [120.0, 155.0], "rolling", t_max=5.0)
+    s = laws.law_scan(EX1, "coulomb", [0.01, 0.3], [120.0, 155.0], "rolling", t_max=5.0)
     assert data_summary(bp.figure_coulomb_map([s, s])) == "axes=2 empty=0"
 
 
@@ -150,14 +152,14 @@ def test_sampled_phases_follow_the_state_and_agree_with_the_located_switches():
     glides until the located switch (to one output step) and rolls after; for a run that rolls first and
     glides later (mu = 0.025, 120 rad/s) the recorded switch to gliding is the sampled one (to one output
     step) and phases_consistent holds (it failed before the cone event used the uncapped rolling force)."""
-    p = bp.law_run(EX1, "coulomb", 0.3, 155.0, "in place", dt_out=0.01)
-    ph = bp.sampled_phases(p.traj)
+    p = laws.law_run(EX1, "coulomb", 0.3, 155.0, "in place", dt_out=0.01)
+    ph = laws.sampled_phases(p.traj)
     assert [m for *_, m in ph] == ["gliding", "rolling"]
     assert abs(ph[0][1] - p.t_roll) <= 0.01 and ph[-1][1] == p.traj.t[-1]
     assert p.phases_consistent() and p.glide_after_roll() == 0.0
-    late = bp.law_run(EX1, "coulomb", 0.025, 120.0, "rolling", t_end=20.0)
+    late = laws.law_run(EX1, "coulomb", 0.025, 120.0, "rolling", t_end=20.0)
     assert late.phases_consistent() and late.glide_after_roll() > 0.1
-    sampled, recorded = bp.sampled_phases(late.traj), late.phases
+    sampled, recorded = laws.sampled_phases(late.traj), late.phases
     assert [m for *_, m in sampled[:2]] == [m for *_, m in recorded[:2]] == ["rolling", "gliding"]
     assert abs(sampled[0][1] - recorded[0][1]) <= late.traj.t[1] - late.traj.t[0]
 
@@ -168,8 +170,8 @@ LG_START = tt.Start.spun_in_place(LG, 0.1, 180.0 * math.cos(0.1), 0.0, 180.0)
 
 
 @pytest.fixture(scope="module")
-def lg_coulomb() -> bp.LawRun:
-    return bp.start_run(LG, "coulomb", 0.3, LG_START, t_end=3.0, dt_out=0.01)
+def lg_coulomb() -> laws.LawRun:
+    return laws.start_run(LG, "coulomb", 0.3, LG_START, t_end=3.0, dt_out=0.01)
 
 
 def test_published_top_passes_half_and_rolls_at_an_intermediate_angle(lg_coulomb):
@@ -184,20 +186,20 @@ def test_published_top_passes_half_and_rolls_at_an_intermediate_angle(lg_coulomb
     lo, hi = r.roll_band
     last = r.traj.t >= r.phases[-1][0]
     samples = r.traj.theta[last]
-    assert math.pi / 2 < lo <= samples.min() and samples.max() <= hi < math.pi - bp.MARGIN
+    assert math.pi / 2 < lo <= samples.min() and samples.max() <= hi < math.pi - laws.MARGIN
     assert samples.min() - lo < 1e-3 and hi - samples.max() < 1e-3
 
 
 def test_the_category_needs_the_rolling_end_and_the_pass():
     """A run that rolls below pi/2 (Fig. 3's rolling start, mu = 0.3) and one that inverts are not in it."""
-    assert bp.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=2.0).outcome == "not inverted"
-    r = bp.start_run(LG, "viscous", 0.3, LG_START, t_end=3.0)
+    assert laws.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=2.0).outcome == "not inverted"
+    r = laws.start_run(LG, "viscous", 0.3, LG_START, t_end=3.0)
     assert r.outcome == "not inverted" and math.isnan(r.roll_band[0])  # gliding throughout: no rolling band
 
 
 def test_start_run_refuses_a_start_that_is_not_a_start():
     with pytest.raises(ArgumentError, match="^start "):
-        bp.start_run(LG, "coulomb", 0.3, (0.1, 180.0))
+        laws.start_run(LG, "coulomb", 0.3, (0.1, 180.0))
 
 
 def test_chapter_figures_have_no_text_below_9_points():
@@ -205,9 +207,9 @@ def test_chapter_figures_have_no_text_below_9_points():
     so no text is below 9 px."""
     from matplotlib.text import Text
 
-    scans = bp.load_or_compute_scans()
-    run = bp.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=1.0)
-    vis = bp.law_run(EX1, "viscous", 0.3, 155.0, "rolling", t_end=1.0)
+    scans = laws.load_or_compute_scans()
+    run = laws.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=1.0)
+    vis = laws.law_run(EX1, "viscous", 0.3, 155.0, "rolling", t_end=1.0)
     for fig in (bp.figure_coulomb_map(scans.values()), bp.figure_three_models([("t", vis.traj, run.traj, None)])):
         fig.canvas.draw()
         sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_text()]

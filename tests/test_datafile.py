@@ -204,7 +204,7 @@ def test_the_books_atlas_file_is_a_valid_data_file():
 @pytest.mark.parametrize("damage", ["zero-length", "truncated to half", "missing member", ".npy renamed to .npz"])
 def test_a_damaged_scan_file_is_recomputed(tmp_path, monkeypatch, damage):
     """The Coulomb scans of the Beyond chapter go through the same loader."""
-    import tippetop.plotting.beyond as bp
+    import tippetop.laws as bp
 
     spec = {**bp.SCAN_SPEC, "mu": [0.3, 0.5], "omega3_0": [155.0]}
     monkeypatch.setattr(bp, "SCAN_SPEC", spec)

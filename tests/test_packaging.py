@@ -27,8 +27,8 @@ DISTRIBUTION = {
 }
 
 #: the extra of each unit (top-level module or subpackage) that needs more than ``dependencies``
-EXTRA_OF = {"engine": "engine", "atlas": "atlas", "plotting": "plotting", "widgets": "widgets", "ledger": "book",
-            "notebook": "book"}
+EXTRA_OF = {"engine": "engine", "atlas": "atlas", "laws": "atlas", "plotting": "plotting", "widgets": "widgets",
+            "ledger": "book", "notebook": "book"}
 
 
 def _name(requirement: str) -> tuple[str, set[str]]:

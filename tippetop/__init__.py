@@ -7,7 +7,7 @@ the table a test enforces):
 
 validate, model, motion, checks, ledger, notebook, datafile, symbolic, _numba_cache -> integrator,
 integrals -> dynamics -> mett, vector_model, rolling, engine -> minimum, period, oscillation,
-diagnostics, cache -> atlas -> plotting -> widgets
+diagnostics, cache -> atlas, laws -> plotting -> widgets
 """
 
 from . import _numba_cache
@@ -18,11 +18,11 @@ from .checks import *
 from .diagnostics import *
 from .dynamics import *
 from .integrals import *
+from .mett import *
 from .minimum import *
 from .model import *
 from .oscillation import *
 from .period import *
-from .mett import *
 from .rolling import *
 from .vector_model import *
 
@@ -35,17 +35,19 @@ _LAYERS = (
     ("dynamics",),
     ("mett", "vector_model", "rolling", "engine"),
     ("minimum", "period", "oscillation", "diagnostics", "cache"),
-    ("atlas",),
+    ("atlas", "laws"),
     ("plotting",),
     ("widgets",),
 )
 
 # loaded on first use, so that ``import tippetop`` loads neither matplotlib nor joblib
-_LAZY = {"atlas": ("tippetop.atlas", None), "figure3": ("tippetop.plotting.oscillation", "figure3")}
+_LAZY = {"atlas": ("tippetop.atlas", None), "laws": ("tippetop.laws", None),
+         "figure3": ("tippetop.plotting.oscillation", "figure3")}
 
 
 def __getattr__(name: str):
-    """``tippetop.atlas`` (the sweeps module) and ``tippetop.figure3`` (Fig. 3), imported on first use."""
+    """``tippetop.atlas`` (the sweeps module), ``tippetop.laws`` (the friction laws' runs and scans) and
+    ``tippetop.figure3`` (Fig. 3), imported on first use."""
     if name not in _LAZY:
         raise AttributeError(f"module 'tippetop' has no attribute {name!r}")
     import importlib

@@ -9,9 +9,10 @@ import math
 import ipywidgets
 
 from ..cache import RUNS
+from ..laws import STARTS, LawRun, law_run, sampled_phases
 from ..model import TippeTop
 from ..motion import FRICTION_LAWS
-from ..plotting.beyond import STARTS, LawRun, draw_phases, law_run, sampled_phases
+from ..plotting.beyond import draw_phases
 from ..validate import choice
 from . import Explorer
 
@@ -26,7 +27,7 @@ RANGES = {"mu": (10 ** _LOG_MU[0], 10 ** _LOG_MU[1]), "omega3_0": (80.0, 250.0),
 
 class FrictionLawExplorer(Explorer):
     """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
-    :func:`tippetop.plotting.beyond.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
+    :func:`tippetop.laws.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
     theta >= pi - 0.1 or t_end) and redraws theta(t). The runs use rtol 1e-6, atol 1e-8, so that the
     longest move (200 s of a top rolling at 250 rad/s, about 1e5 steps) stays under a second (measured
     0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are

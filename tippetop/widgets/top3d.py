@@ -4,7 +4,7 @@ Two runs of Example 1's top from Fig. 3's start (theta(0) = 0.1 rad, theta_dot =
 the paper's viscous friction at mu = 0.3, omega3(0) = 155 rad/s, and Coulomb friction
 (``friction="coulomb"``) at mu = 0.025, omega3(0) = 120 rad/s (a Coulomb top at mu = 0.3 rolls without
 inverting; this one inverts, as in the "Beyond the paper" chapter). Each run stops when theta reaches
-pi - 0.1 (:func:`tippetop.plotting.beyond.law_run`); the slider ``progress`` moves through the run
+pi - 0.1 (:func:`tippetop.laws.law_run`); the slider ``progress`` moves through the run
 (0 its start, 1 its end), the title says the time and theta.
 """
 
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import ipywidgets
 
+from ..laws import LawRun, law_run
 from ..model import TippeTop
-from ..plotting.beyond import LawRun, law_run
 from ..plotting.top3d import ContactTrack, contact_track, draw_top3d
 from . import Explorer
 
