@@ -160,3 +160,154 @@ def test_only_the_symbolic_package_uses_sympy():
     users = sorted(str(p.relative_to(PKG)) for p in SOURCES if _unit(p) != "symbolic" and _imports_sympy(p))
     assert not users, f"move the SymPy code of {users} to tippetop/symbolic/<topic>.py"
     assert _imports_sympy(PKG / "symbolic" / "oscillation.py")  # the checker sees a SymPy import
+
+
+# ----------------------------------------------------------------- a figure never hides a computation
+#: the modules that run the equations of motion; their functions named ``simulate*`` or ``integrate*``
+#: are the simulators
+RUNNERS = ("integrator", "dynamics", "engine", "vector_model", "rolling", "motion")
+SIMULATOR_PREFIXES = ("simulate", "integrate")
+
+
+def _key(path: Path, pkg: Path) -> str:
+    """``dynamics`` for tippetop/dynamics.py, ``plotting/beyond`` for tippetop/plotting/beyond.py,
+    ``plotting`` for tippetop/plotting/__init__.py."""
+    rel = path.relative_to(pkg).with_suffix("")
+    parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
+    return "/".join(parts)
+
+
+def _bindings(tree: ast.Module, path: Path, pkg: Path) -> dict[str, tuple[str, str | None]]:
+    """Local name -> (module key, name in that module, or None for the module itself) of the
+    tippetop imports of a source file (anywhere in it, also inside functions)."""
+    package = list(path.relative_to(pkg).parts[:-1])  # the package the file is in, relative to tippetop/
+    out: dict[str, tuple[str, str | None]] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                mod = alias.name.split(".")
+                if mod[0] == "tippetop" and len(mod) > 1 and alias.asname:
+                    out[alias.asname] = ("/".join(mod[1:]), None)
+            continue
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level:
+            if node.level - 1 > len(package):
+                continue
+            mod = package[: len(package) - (node.level - 1)] + (node.module.split(".") if node.module else [])
+        elif node.module and node.module.split(".")[0] == "tippetop":
+            mod = node.module.split(".")[1:]
+        else:
+            continue
+        for alias in node.names:
+            sub = pkg.joinpath(*mod, alias.name)
+            is_module = sub.with_suffix(".py").exists() or (sub / "__init__.py").exists()
+            out[alias.asname or alias.name] = ("/".join([*mod, alias.name]), None) if is_module else ("/".join(mod),
+                                                                                                        alias.name)
+    return out
+
+
+def _definitions(tree: ast.Module) -> dict[str, ast.AST]:
+    """The module-level functions and classes of a source file, by name."""
+    return {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef)}
+
+
+def _references(node: ast.AST, tree_defs: dict[str, ast.AST], binds: dict, key: str) -> set[tuple[str, str]]:
+    """(module key, name) of every tippetop function or class a definition refers to (calls it, or passes
+    it on, as ``delayed(run_point)`` does): local names, imported names and ``module.name``."""
+    found = set()
+    for sub in ast.walk(node):
+        if isinstance(sub, ast.Name):
+            if sub.id in binds and binds[sub.id][1] is not None:
+                found.add(binds[sub.id])
+            elif sub.id in tree_defs:
+                found.add((key, sub.id))
+        elif isinstance(sub, ast.Attribute) and isinstance(sub.value, ast.Name):
+            target = binds.get(sub.value.id)
+            if target is not None and target[1] is None:
+                found.add((target[0], sub.attr))
+    return found
+
+
+def running_definitions(pkg: Path = PKG) -> dict[tuple[str, str], tuple[str, str]]:
+    """(module key, name) -> the simulator it reaches, for every module-level function or class of
+    ``pkg`` that runs a simulator, directly or through other functions of the package."""
+    graph: dict[tuple[str, str], set[tuple[str, str]]] = {}
+    for path in sorted(pkg.rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        key, defs, binds = _key(path, pkg), _definitions(tree), _bindings(tree, path, pkg)
+        for name, node in defs.items():
+            graph[(key, name)] = _references(node, defs, binds, key) - {(key, name)}
+    runs = {d: d for d in graph if d[0] in RUNNERS and d[1].startswith(SIMULATOR_PREFIXES)}
+    changed = True
+    while changed:
+        changed = False
+        for d, refs in graph.items():
+            if d not in runs:
+                hit = next((runs[r] for r in sorted(refs) if r in runs), None)
+                if hit is not None:
+                    runs[d] = hit
+                    changed = True
+    return runs
+
+
+def figure_violations(pkg: Path = PKG) -> list[str]:
+    """What in ``pkg/plotting/`` runs a simulation: a function (or class) that reaches a simulator,
+    or a function or module imported from the modules that run the equations of motion (from those,
+    a figure takes result types and constants only)."""
+    runs = running_definitions(pkg)
+    bad = []
+    for path in sorted((pkg / "plotting").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        key = _key(path, pkg)
+        for (mod, name), sim in sorted(runs.items()):
+            if mod == key:
+                bad.append(f"{key}.{name} runs {sim[0]}.{sim[1]}")
+        for mod, name in sorted(set(_bindings(tree, path, pkg).values()), key=str):
+            if mod.split("/")[0] not in RUNNERS:
+                continue
+            if name is None:
+                bad.append(f"{key} imports the module {mod}")
+                continue
+            source = pkg / f"{mod}.py"
+            node = _definitions(ast.parse(source.read_text(encoding="utf-8"))).get(name)
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                bad.append(f"{key} imports the function {mod}.{name}")
+    return bad
+
+
+def test_no_figure_runs_a_simulation():
+    """A figure draws the results it is given: no function of ``tippetop/plotting/`` calls a simulator
+    (``simulate``, ``simulate_until_inverted``, ``law_scan``, ... of the library, followed through every
+    function of the package they call), and plotting imports no function of the modules that run the
+    equations of motion (their result types and constants only). The runs and scans a figure draws are
+    the library's (``tippetop.laws``, ``tippetop.atlas``, ``tippetop.oscillation``)."""
+    assert figure_violations() == []
+
+
+def test_the_simulation_checker_sees_runs():
+    """The call graph finds runs through other modules and through names passed on rather than called,
+    and a plotting module that ran one would be reported (else the test above would pass vacuously)."""
+    runs = running_definitions()
+    assert runs[("dynamics", "simulate")] == ("dynamics", "simulate")
+    for reached in (("oscillation", "figure3_runs"), ("laws", "law_scan"), ("laws", "load_or_compute_scans"),
+                    ("atlas", "sweep"), ("atlas", "run_point"), ("cache", "cached_run")):
+        assert reached in runs, reached
+    for pure in (("laws", "sampled_phases"), ("oscillation", "inversion_times"), ("period", "T_upp"),
+                 ("dynamics", "Trajectory"), ("plotting/beyond", "figure_three_models")):
+        assert pure not in runs, pure
+
+
+def test_the_simulation_checker_fails_a_figure_that_runs(tmp_path):
+    """A copy of the package with one figure that calls ``simulate`` (through a helper of its module)
+    and one that imports a simulator fails the check, naming both."""
+    import shutil
+
+    copy = tmp_path / "tippetop"
+    shutil.copytree(PKG, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    (copy / "plotting" / "bad.py").write_text(
+        "from ..oscillation import figure3_runs\nfrom ..rolling import simulate_rolling\n\n\n"
+        "def _runs():\n    return figure3_runs()\n\n\ndef figure():\n    return _runs()\n", encoding="utf-8")
+    found = figure_violations(copy)
+    assert "plotting/bad.figure runs dynamics.simulate" in found
+    assert "plotting/bad imports the function rolling.simulate_rolling" in found
