@@ -186,8 +186,8 @@ def _bindings(tree: ast.Module, path: Path, pkg: Path) -> dict[str, tuple[str, s
         if isinstance(node, ast.Import):
             for alias in node.names:
                 mod = alias.name.split(".")
-                if mod[0] == "tippetop" and len(mod) > 1 and alias.asname:
-                    out[alias.asname] = ("/".join(mod[1:]), None)
+                if mod[0] == "tippetop" and (alias.asname or len(mod) == 1):
+                    out[alias.asname or "tippetop"] = ("/".join(mod[1:]), None)  # "" is the package root
             continue
         if not isinstance(node, ast.ImportFrom):
             continue
@@ -238,6 +238,11 @@ def running_definitions(pkg: Path = PKG) -> dict[tuple[str, str], tuple[str, str
         key, defs, binds = _key(path, pkg), _definitions(tree), _bindings(tree, path, pkg)
         for name, node in defs.items():
             graph[(key, name)] = _references(node, defs, binds, key) - {(key, name)}
+        for star in (n for n in tree.body if isinstance(n, ast.ImportFrom) and n.module and n.names[0].name == "*"):
+            source = pkg.joinpath(*[*path.relative_to(pkg).parts[:-1], *star.module.split(".")]).with_suffix(".py")
+            for name in _definitions(ast.parse(source.read_text(encoding="utf-8"))):  # the root's re-exports
+                graph.setdefault((key, name), set()).add(("/".join([*key.split("/"), star.module] if key else
+                                                                    [star.module]), name))
     runs = {d: d for d in graph if d[0] in RUNNERS and d[1].startswith(SIMULATOR_PREFIXES)}
     changed = True
     while changed:
@@ -306,8 +311,10 @@ def test_the_simulation_checker_fails_a_figure_that_runs(tmp_path):
     copy = tmp_path / "tippetop"
     shutil.copytree(PKG, copy, ignore=shutil.ignore_patterns("__pycache__"))
     (copy / "plotting" / "bad.py").write_text(
-        "from ..oscillation import figure3_runs\nfrom ..rolling import simulate_rolling\n\n\n"
-        "def _runs():\n    return figure3_runs()\n\n\ndef figure():\n    return _runs()\n", encoding="utf-8")
+        "import tippetop as tt\n\nfrom ..oscillation import figure3_runs\nfrom ..rolling import simulate_rolling\n\n\n"
+        "def _runs():\n    return figure3_runs()\n\n\ndef figure():\n    return _runs()\n\n\n"
+        "def other(top):\n    return tt.simulate_vector(top, 0.3, 0.1, 155.0, 1.0)\n", encoding="utf-8")
     found = figure_violations(copy)
     assert "plotting/bad.figure runs dynamics.simulate" in found
     assert "plotting/bad imports the function rolling.simulate_rolling" in found
+    assert "plotting/bad.other runs vector_model.simulate_vector" in found  # through the package root
