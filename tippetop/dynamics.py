@@ -655,6 +655,15 @@ def _stop(reason: StopReason, t: float, trajectory: Trajectory | None = None) ->
     return SimulationError(_MESSAGES[reason], t, trajectory, reason=reason)
 
 
+def _dense_note(r: _RunResult, dense: bool) -> str:
+    """What became of a run's dense output, for ``info["dense"]``."""
+    if r.dense is not None:
+        return "kept"
+    if not dense:
+        return "not requested"
+    return "no step taken" if r.dense_steps == 0 else f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps"
+
+
 def simulate(
     top: TippeTop,
     mu: float,
@@ -769,9 +778,7 @@ def simulate(
     r = _run(law, p, y0, t_eval, run, events, switching=law == COULOMB and mu > 0,
              dense_max=DENSE_MAX_STEPS if dense else 0, max_switches=max_switches)
     info, t_stop, Ys, n, status = r.info, r.t_stop, r.states, r.n, r.status
-    info["dense"] = ("kept" if r.dense is not None else "not requested" if not dense else
-                     "no step taken" if r.dense_steps == 0 else
-                     f"dropped: more than DENSE_MAX_STEPS = {DENSE_MAX_STEPS} steps")
+    info["dense"] = _dense_note(r, dense)
     t_out = t_eval[:n]
     if status == _int.EVENT and r.what is _Switch.THETA:  # a requested stop: the run ends at it
         info["stopped"] = f"theta reached stop_theta = {stop_theta!r} at t = {t_stop!r} s"
