@@ -12,10 +12,19 @@ And what a reader gets with no extra step: README command 1 installs the small J
 browser opens it as a notebook (jupytext) while ``README.md`` keeps the text editor, and once the
 chapter's cells have run, the numbers its prose takes from them (``{glue:text}``, which JupyterLab shows
 raw) are printed under the cells that compute them. And the numba cache is warm after command 1.
+
+The same extension shows the MyST roles of a chapter's rendered Markdown readably: ``{doc}`model``` as a
+link that opens ``book/model.md`` as a notebook, ``{paper}`ddth3``` as the paper's number, ``{cite}`` as
+``[key]``, ``{glue:text}`` as the glued value formatted as the book formats it. The JupyterLab started
+here loads the extension from ``.ci/jupyterlab-chapters`` itself (``JUPYTER_PATH``, searched before the
+environment), so it tests the source; ``test_command_1_installs_the_chapter_extension`` checks that the
+environment's copy is the same. And a kernel of a Jupyter server says in one line when the numba cache
+is cold (the first simulation then compiles for some 20 s), and says nothing when it is warm.
 """
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import re
@@ -29,11 +38,14 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import sync_playwright
 from site_helpers import REPO, chromium, free_port, watch
 
 CHAPTER = REPO / "book" / "model.md"
 DOUBLE_CLICKED = REPO / "book" / "period.md"
+WITH_ROLES = REPO / "book" / "intro.md"  # {doc}, {ref}, {paper}, {eq}, {numref}, {cite}, {py:func} in its prose
+PAPER_NUMBERS = REPO / "book" / "_data" / "paper_numbers.json"
 TEXT = REPO / "README.md"  # other Markdown: a double-click opens it in the editor, as JupyterLab always did
 EXTENSION = REPO / ".ci" / "jupyterlab-chapters"  # README command 1 installs it into the environment:
 INSTALLED = Path(sys.prefix) / "share" / "jupyter" / "labextensions" / "tippetop-chapters"
@@ -45,17 +57,21 @@ FACTORY = "Jupytext Notebook"  # jupytext's "Open With" entry for text notebooks
 def lab(tmp_path_factory):
     """A running JupyterLab serving a temporary copy of the chapter; yields (base URL, token)."""
     root = tmp_path_factory.mktemp("lab")
-    (root / "book").mkdir()
-    for chapter in (CHAPTER, DOUBLE_CLICKED):
+    (root / "book" / "_data").mkdir(parents=True)
+    for chapter in (REPO / "book").glob("*.md"):  # every chapter: the targets of the roles' links
         shutil.copy2(chapter, root / "book" / chapter.name)
+    shutil.copy2(PAPER_NUMBERS, root / "book" / "_data" / PAPER_NUMBERS.name)
     shutil.copy2(TEXT, root / TEXT.name)
+    extensions = root / ".jupyter-path" / "labextensions"  # the extension's source, found before the installed copy
+    shutil.copytree(EXTENSION, extensions / INSTALLED.name)
     settings = root / ".settings"  # a clean user-settings dir: no news pop-up, nothing from ~/.jupyter
     (settings / "@jupyterlab" / "apputils-extension").mkdir(parents=True)
     (settings / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings").write_text(
         json.dumps({"fetchNews": "false", "checkForUpdates": False}))
     token, port = secrets.token_hex(16), free_port()
     env = dict(os.environ, JUPYTERLAB_SETTINGS_DIR=str(settings),
-               JUPYTERLAB_WORKSPACES_DIR=str(root / ".workspaces"), JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
+               JUPYTERLAB_WORKSPACES_DIR=str(root / ".workspaces"), JUPYTER_RUNTIME_DIR=str(root / ".runtime"),
+               JUPYTER_PATH=os.pathsep.join(filter(None, [str(extensions.parent), os.environ.get("JUPYTER_PATH")])))
     jupyter = Path(sys.executable).with_name("jupyter")
     log = open(root / "lab.log", "w")  # noqa: SIM115 - closed below
     proc = subprocess.Popen(
@@ -111,6 +127,46 @@ def _run_all(page, timeout: int) -> None:
         const cells = [...nb.content.widgets].filter(c => c.model.type === 'code');
         return cells.length > 0 && cells.every(c => c.model.executionCount !== null);
     }""", timeout=timeout, polling=250)
+
+
+# the roles of the chapters' prose; none may show raw in rendered Markdown
+RAW_ROLE = re.compile(r"\{(?:doc|ref|numref|eq|paper|cite|glue(?::[a-z]+)?|prf:ref|py:[a-z]+)\}")
+PROSE = """() => [...window.jupyterapp.shell.currentWidget.node.querySelectorAll('.jp-RenderedMarkdown')].map(md => {
+    const copy = md.cloneNode(true);  // the prose only: a code block may show a directive's {name}
+    copy.querySelectorAll('pre').forEach(pre => pre.remove());
+    return copy.textContent;
+}).join('\\n')"""
+# the current notebook's prose once its rendered Markdown shows roles rewritten and none raw, else false
+SETTLED = f"""() => {{
+    const nb = window.jupyterapp.shell.currentWidget;
+    if (!nb || !nb.node.querySelector('.jp-RenderedMarkdown .tippetop-role')) return false;
+    const prose = ({PROSE})();
+    return new RegExp({json.dumps(RAW_ROLE.pattern)}).test(prose) ? false : prose;
+}}"""
+
+
+def _title(chapter: Path) -> str:
+    """A chapter's title: its first level-1 heading."""
+    return next(line[2:].strip() for line in chapter.read_text(encoding="utf-8").splitlines() if line.startswith("# "))
+
+
+def _open_chapter(page, chapter: Path) -> None:
+    """Open book/<chapter> as a notebook (Open With -> Jupytext Notebook) and wait until its roles are rewritten."""
+    page.evaluate(f"() => window.jupyterapp.commands.execute('docmanager:open', "
+                  f"{{path: 'book/{chapter.name}', factory: '{FACTORY}'}})")
+    page.locator(".jp-NotebookPanel").first.wait_for(state="visible")
+    _wait_settled(page, chapter)
+
+
+def _wait_settled(page, chapter: Path) -> str:
+    """Wait until the current notebook's rendered Markdown shows no raw role and return its prose; fail naming the
+    roles that stay raw (JupyterLab may render a cell again, e.g. when the kernel starts: the extension's next pass
+    rewrites it)."""
+    try:
+        return page.wait_for_function(SETTLED, timeout=30_000, polling=250).json_value()
+    except PlaywrightTimeout:
+        raw = RAW_ROLE.findall(page.evaluate(PROSE))
+        pytest.fail(f"{chapter.name} as a notebook: its roles are not rewritten; raw in its rendered Markdown: {raw[:12]}")
 
 
 def test_slider_moves_the_model_figure(lab):
@@ -197,6 +253,9 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
         page.wait_for_function("() => window.jupyterapp.shell.currentWidget.sessionContext.session"
                                " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel")
         page.wait_for_function("() => document.querySelectorAll('.jp-NotebookPanel .jp-Cell').length > 5")
+        # Before the run the prose says where its numbers come from, not the raw role.
+        prose = _wait_settled(page, DOUBLE_CLICKED)
+        assert "(see the output of the cell that computes eps_max)" in prose
         _run_all(page, timeout=600_000)
         errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
         assert errors.count() == 0, "a cell raised:\n" + "\n".join(errors.all_inner_texts())[:2000]
@@ -209,9 +268,109 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
         missing = sorted(set(glued) - set(shown))
         assert not missing, f"glued numbers of the prose not shown in the notebook: {missing}"
         float(shown["eps_max"])  # a number, not a placeholder
+        # And the prose shows each glued value as the book does: MyST-NB's format of the glued text/plain.
+        _wait_settled(page, DOUBLE_CLICKED)
+        page.wait_for_function("() => !document.querySelector('.jp-NotebookPanel .tippetop-glue-pending')",
+                               timeout=10_000, polling=250)
+        pasted = page.evaluate("""() => {
+            const glued = {};
+            for (const cell of window.jupyterapp.shell.currentWidget.content.model.cells) {
+                for (let j = 0; cell.outputs && j < cell.outputs.length; j++) {
+                    const out = cell.outputs.get(j), scrap = out.metadata && out.metadata.scrapbook;
+                    if (scrap) glued[scrap.name] = out.data[(scrap.mime_prefix || '') + 'text/plain'];
+                }
+            }
+            return [...document.querySelectorAll('.jp-NotebookPanel .tippetop-glue')].map(node =>
+                [node.dataset.glueName, node.dataset.glueSpec, node.textContent, glued[node.dataset.glueName]]);
+        }""")
+        assert len(pasted) >= len(glued), (len(pasted), len(glued))
+        wrong = []
+        for name, spec, text, plain in pasted:
+            value = ast.literal_eval(plain)  # as myst_nb.core.variables.format_plain_text reads it
+            expected = str(value) if spec in ("", "s") else format(
+                int(value) if spec[-1] == "d" else float(value) if spec[-1] in "efg%" else value, spec)
+            if text != expected:
+                wrong.append((name, spec, plain, text, expected))
+        assert not wrong, f"glued values shown unlike the book (name, spec, glued, shown, book's): {wrong[:10]}"
         problems = [m for m in log.problems() if "request leaving" in m or "uncaught" in m]
         assert not problems, "\n".join(problems)
         context.close()
+
+
+def test_a_chapter_shows_its_roles_readably_and_its_links_open_chapters(lab):
+    """intro.md's prose, with {doc}, {ref}, {paper}, {eq}, {numref}, {cite} and {py:*} roles, reads as text and links:
+    the paper's numbers from book/_data/paper_numbers.json, the chapters' titles, and a {doc} link opens its chapter
+    as a notebook."""
+    base, token = lab
+    source = WITH_ROLES.read_text(encoding="utf-8")
+    assert {"doc", "ref", "paper", "cite"} <= set(re.findall(r"\{([a-z:]+)\}`", source)), "intro.md lost its roles"
+    numbers = json.loads(PAPER_NUMBERS.read_text(encoding="utf-8"))
+    with sync_playwright() as p, chromium(p) as browser:
+        context, page, log = _open_lab(browser, base, token)
+        _open_chapter(page, WITH_ROLES)
+        try:  # intro.md has no code, hence no kernel: say so if JupyterLab asks for one
+            page.locator(".jp-Dialog button", has_text="No Kernel").click(timeout=10_000)
+        except PlaywrightTimeout:
+            pass
+        paper = f"such as {numbers['ddth3']}"  # the source's words around {paper}`ddth3`
+        try:
+            page.wait_for_function(f"() => ({PROSE})().includes({json.dumps(paper)})", timeout=15_000, polling=250)
+        except PlaywrightTimeout:
+            prose = _wait_settled(page, WITH_ROLES)
+            pytest.fail(f"{{paper}}`ddth3` is not the paper's number {numbers['ddth3']}: "
+                        f"{prose[max(0, prose.find('such as') - 50):][:200]!r}")
+        model_link = page.locator(f".jp-NotebookPanel a[data-tippetop-open='book/{CHAPTER.name}']").first
+        page.wait_for_function("([el, t]) => el.textContent === t", arg=[model_link.element_handle(), _title(CHAPTER)],
+                               timeout=15_000)  # {doc}`model`: the chapter's title, once read
+        prose = _wait_settled(page, WITH_ROLES)
+        assert paper in prose
+        assert not re.search(r"^\([^()\s]+\)=$", prose, re.MULTILINE), "a MyST target line (label)= shows"
+        for key in re.findall(r"\{cite\}`([^`]+)`", source):
+            assert f"[{key}]" in prose, f"{{cite}}`{key}` not shown as [{key}]"
+        errata = page.locator(".jp-NotebookPanel a[data-tippetop-open='book/errata.md']")
+        assert errata.count() >= 2, "{doc}`errata` and {ref}`errata` are not links to the errata chapter"
+        assert _title(REPO / "book" / "errata.md") in errata.all_text_contents()
+
+        model_link.scroll_into_view_if_needed()
+        model_link.click()
+        page.wait_for_function(f"""() => {{
+            const w = window.jupyterapp.shell.currentWidget;
+            return w && w.context && w.context.path === 'book/{CHAPTER.name}' && w.node.classList.contains('jp-NotebookPanel')
+                && w.node.querySelectorAll('.jp-Cell').length > 5;
+        }}""", timeout=30_000)
+        assert page.locator(".jp-FileEditor").count() == 0, "the link opened the chapter in the text editor"
+        _wait_settled(page, CHAPTER)  # and the chapter it opened shows its roles readably too
+        problems = [m for m in log.problems() if "request leaving" in m or "uncaught" in m or "console error" in m]
+        assert not problems, "\n".join(problems)
+        context.close()
+
+
+COLD_NOTE = "import tippetop.notebook"
+
+
+def _kernel_import(cache: Path | None) -> str:
+    """What importing tippetop.notebook prints in a Jupyter server's kernel (JPY_SESSION_NAME set), with numba's
+    cache in ``cache`` (None: where README command 1 warmed it)."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    env["JPY_SESSION_NAME"] = "chapter.md"
+    if cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(cache)
+    done = subprocess.run([sys.executable, "-c", COLD_NOTE], capture_output=True, text=True, env=env, cwd=REPO,
+                          check=True, timeout=120)
+    return done.stdout
+
+
+def test_a_kernel_says_when_the_numba_cache_is_cold(tmp_path):
+    """A chapter's first cell (it imports tippetop.notebook) says that the first simulation compiles, only when the
+    numba cache is cold: an empty cache directory here, and nothing where README command 1 warmed the cache."""
+    from tippetop.motion import FRICTION_LAWS
+
+    cold = _kernel_import(tmp_path)
+    assert "cache" in cold and "cold" in cold and " s of CPU" in cold, f"no note on a cold numba cache: {cold!r}"
+    assert all(law in cold for law in FRICTION_LAWS), cold
+    assert len(cold.strip().splitlines()) == 1, cold
+    warm = _kernel_import(None)
+    assert warm == "", f"a note on a cold cache where README command 1 warmed it (is it warm?): {warm!r}"
 
 
 WARM = """
