@@ -15,7 +15,8 @@ raw) are printed under the cells that compute them. And the numba cache is warm 
 
 The same extension shows the MyST roles of a chapter's rendered Markdown readably: ``{doc}`model``` as a
 link that opens ``book/model.md`` as a notebook, ``{paper}`ddth3``` as the paper's number, ``{cite}`` as
-``[key]``, ``{glue:text}`` as the glued value formatted as the book formats it. The JupyterLab started
+``[key]``, ``{glue:text}`` as the glued value formatted as the book formats it, and a display equation
+labelled with a paper label shows the paper's number beside it. The JupyterLab started
 here loads the extension from ``.ci/jupyterlab-chapters`` itself (``JUPYTER_PATH``, searched before the
 environment), so it tests the source; ``test_command_1_installs_the_chapter_extension`` checks that the
 environment's copy is the same. And a kernel of a Jupyter server says in one line when the numba cache
@@ -255,6 +256,18 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
         page.wait_for_function("() => document.querySelectorAll('.jp-NotebookPanel .jp-Cell').length > 5")
         # Before the run the prose says where its numbers come from, not the raw role.
         prose = _wait_settled(page, DOUBLE_CLICKED)
+        # A display equation labelled with a paper label shows the paper's number beside it, not the label.
+        numbers = json.loads(PAPER_NUMBERS.read_text(encoding="utf-8"))
+        labelled = re.findall(r"\$\$[ \t]*\(([^()\s]+)\)[ \t]*$", DOUBLE_CLICKED.read_text(encoding="utf-8"), re.MULTILINE)
+        assert any(label in numbers for label in labelled), labelled
+        expected = [numbers.get(label, f"({label})") for label in labelled]
+        script = ("e => JSON.stringify([...document.querySelectorAll('.jp-NotebookPanel .tippetop-eq-label')]"
+                  ".map(n => n.textContent)) === JSON.stringify(e)")
+        try:
+            page.wait_for_function(script, arg=expected, timeout=20_000, polling=250)
+        except PlaywrightTimeout:
+            shown = page.locator(".jp-NotebookPanel .tippetop-eq-label").all_text_contents()
+            pytest.fail(f"equation numbers beside the displays: {shown}, not the paper's {expected}")
         assert "(see the output of the cell that computes eps_max)" in prose
         _run_all(page, timeout=600_000)
         errors = page.locator(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")

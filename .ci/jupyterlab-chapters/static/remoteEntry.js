@@ -24,7 +24,8 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
   //                                      the book formats it, else "(see the output of the cell that computes name)";
   //   {cite}`key`                        [key];
   //   {py:func}`text <target>` etc.      the text (or target, "~a.b.c" as "c") as inline code;
-  //   (label)=                           a line of its own before a heading or paragraph: the target is dropped.
+  //   (label)=                           a line of its own before a heading or paragraph: the target is dropped;
+  //   $$ ... $$ (label)                  the label after a display equation: the paper's number, "(3)", if it has one.
   // A pass changes only pairs it has not changed yet (the "{name}" text is gone afterwards), so it is idempotent;
   // when JupyterLab renders a cell again (after an edit) the new pair is rewritten by the next pass. Files are
   // read through the Jupyter contents API, each once, and only after the listing of its folder shows it, so a
@@ -36,6 +37,7 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
     var indexes = new Map();   // folder -> Promise<Map label -> {path, title}>
     var ROLE = /\{([a-z]+(?::[a-z]+)*)\}$/;  // a role's name at the end of the text before <code>
     var TARGET = /^\([^()\s]+\)=[ \t]*(?:\n|$)/;  // a MyST target line, "(label)=", starting a paragraph
+    var EQ_LABEL = /^\s*\(([^()\s]+)\)/;  // "(label)" right after a display equation typeset by MathJax
 
     function dirname(path) { return path.indexOf("/") < 0 ? "" : path.slice(0, path.lastIndexOf("/")); }
     function basename(path) { return path.slice(path.lastIndexOf("/") + 1); }
@@ -235,6 +237,16 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
             first.data = first.data.slice(match[0].length);
             if (!par.textContent.trim() && !par.querySelector("img")) par.style.display = "none";
           });
+          widget.node.querySelectorAll(".jp-RenderedMarkdown mjx-container[display='true']").forEach(function (math) {
+            var after = math.nextSibling, match = after && after.nodeType === 3 && EQ_LABEL.exec(after.data);
+            if (!match) return;
+            after.data = after.data.slice(match[0].length);
+            var label = span("(" + match[1] + ")", "tippetop-eq-label");
+            after.parentNode.insertBefore(label, after);
+            paperNumbers(dirname(file)).then(function (numbers) {
+              if (numbers[match[1]]) label.textContent = numbers[match[1]];
+            });
+          });
           var pending = widget.node.querySelectorAll(".tippetop-glue");
           if (pending.length) {
             var values = glued(widget);
@@ -257,7 +269,8 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
       app.commands.execute("docmanager:open", {path: link.getAttribute("data-tippetop-open"), factory: FACTORY});
     }, true);
     var style = document.createElement("style");
-    style.textContent = ".tippetop-glue-pending { font-style: italic; color: var(--jp-content-font-color2); }";
+    style.textContent = ".tippetop-glue-pending { font-style: italic; color: var(--jp-content-font-color2); }\n"
+      + ".tippetop-eq-label { display: block; text-align: right; }";  // an equation's number, as the book sets it
     document.head.appendChild(style);
   }
 
