@@ -167,7 +167,8 @@ def _wait_settled(page, chapter: Path) -> str:
         return page.wait_for_function(SETTLED, timeout=30_000, polling=250).json_value()
     except PlaywrightTimeout:
         raw = RAW_ROLE.findall(page.evaluate(PROSE))
-        pytest.fail(f"{chapter.name} as a notebook: its roles are not rewritten; raw in its rendered Markdown: {raw[:12]}")
+        pytest.fail(f"{chapter.name} as a notebook: its roles are not rewritten; raw in its rendered Markdown: "
+                    f"{raw[:12]}")
 
 
 def test_slider_moves_the_model_figure(lab):
@@ -258,7 +259,8 @@ def test_double_click_opens_a_chapter_as_a_notebook_showing_its_numbers(lab):
         prose = _wait_settled(page, DOUBLE_CLICKED)
         # A display equation labelled with a paper label shows the paper's number beside it, not the label.
         numbers = json.loads(PAPER_NUMBERS.read_text(encoding="utf-8"))
-        labelled = re.findall(r"\$\$[ \t]*\(([^()\s]+)\)[ \t]*$", DOUBLE_CLICKED.read_text(encoding="utf-8"), re.MULTILINE)
+        labelled = re.findall(r"\$\$[ \t]*\(([^()\s]+)\)[ \t]*$", DOUBLE_CLICKED.read_text(encoding="utf-8"),
+                              re.MULTILINE)
         assert any(label in numbers for label in labelled), labelled
         expected = [numbers.get(label, f"({label})") for label in labelled]
         script = ("e => JSON.stringify([...document.querySelectorAll('.jp-NotebookPanel .tippetop-eq-label')]"
@@ -348,7 +350,8 @@ def test_a_chapter_shows_its_roles_readably_and_its_links_open_chapters(lab):
         model_link.click()
         page.wait_for_function(f"""() => {{
             const w = window.jupyterapp.shell.currentWidget;
-            return w && w.context && w.context.path === 'book/{CHAPTER.name}' && w.node.classList.contains('jp-NotebookPanel')
+            return w && w.context && w.context.path === 'book/{CHAPTER.name}'
+                && w.node.classList.contains('jp-NotebookPanel')
                 && w.node.querySelectorAll('.jp-Cell').length > 5;
         }}""", timeout=30_000)
         assert page.locator(".jp-FileEditor").count() == 0, "the link opened the chapter in the text editor"

@@ -159,7 +159,8 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
         return node;
       }
       if (role === "cite") {
-        return span("[" + content.split(",").map(function (key) { return key.trim(); }).join("; ") + "]", "tippetop-cite");
+        var keys = content.split(",").map(function (key) { return key.trim(); });
+        return span("[" + keys.join("; ") + "]", "tippetop-cite");
       }
       node = document.createElement("code");  // {py:func} and any other role: its text as inline code
       node.className = "tippetop-role";
@@ -182,7 +183,8 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
         var tie = long.indexOf(".") >= 0 && /^50*(e|$)/.test(long.slice(at));
         var even = "02468".indexOf(long.charAt(digits ? at - 1 : at - 2)) >= 0;
         if (!tie || !even) return y[how](digits);  // JavaScript rounds a tie away from zero
-        return long.slice(0, digits ? at : at - 1) + long.slice(long.indexOf("e") < 0 ? long.length : long.indexOf("e"));
+        var exponent = long.indexOf("e") < 0 ? "" : long.slice(long.indexOf("e"));
+        return long.slice(0, digits ? at : at - 1) + exponent;
       };
       if (type === "f") out = round(x, p, "toFixed");
       else if (type === "%") out = round(100 * x, p, "toFixed") + "%";
@@ -259,7 +261,7 @@ _JUPYTERLAB["tippetop-chapters"] = (function () {
     var scheduled = false;
     new MutationObserver(function () {
       if (!scheduled) { scheduled = true; setTimeout(pass, 150); }
-    }).observe(document.body, {childList: true, subtree: true, characterData: true});
+    }).observe(document.body, {childList: true, subtree: true});  // a cell rendered (again), an output, typeset math
 
     document.addEventListener("click", function (event) {  // a role's link opens its chapter as a notebook
       var link = event.target.closest && event.target.closest("a[data-tippetop-open]");
