@@ -75,6 +75,11 @@ sphinx:
       main_example: example 1
     tippetop_paper_counts: {proposition: 4, example: 2, remark: 1}   # Example 2 (Sec. 5) has no label
     nitpicky: true
+    # numpydoc type descriptions are words, not classes: "float, optional", "array_like", "2 floats", and value
+    # sets such as {"RK4", "Euler"} (napoleon hands each comma-separated piece to Sphinx as a class name)
+    nitpick_ignore_regex:
+      - [py:class, 'optional|array_like|\d+ floats']
+      - [py:class, '[{"''].*|.*[}"'']']
     suppress_warnings: []
     bibtex_reference_style: author_year
     bibtex_default_style: author_year   # the list labelled as the text cites ("[Cohen, 1977]"): _ext/tippetop_site.py

@@ -747,7 +747,7 @@ def simulate(
     Returns
     -------
     Trajectory
-        The run, sampled at :func:`output_times`.
+        The run, sampled at the times of ``output_times(t_end, dt_out)`` (0, dt_out, 2 dt_out, ..., t_end).
 
     Raises
     ------

@@ -489,7 +489,7 @@ def simulate_mujoco(
     Returns
     -------
     MujocoRun
-        The run in the paper's variables, at the times of :func:`~tippetop.dynamics.output_times`.
+        The run in the paper's variables, at the times of ``tippetop.dynamics.output_times(t_end, dt_out)``.
 
     Raises
     ------

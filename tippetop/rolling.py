@@ -171,7 +171,7 @@ def simulate_rolling(
     Returns
     -------
     RollingTrajectory
-        The run, sampled at :func:`tippetop.dynamics.output_times`.
+        The run, sampled at ``tippetop.dynamics.output_times(t_end, dt_out)``.
 
     Raises
     ------

@@ -285,7 +285,7 @@ def simulate_vector(
     Returns
     -------
     VectorTrajectory
-        The run, sampled at :func:`tippetop.dynamics.output_times`.
+        The run, sampled at ``tippetop.dynamics.output_times(t_end, dt_out)``.
 
     Raises
     ------
@@ -335,7 +335,7 @@ def check_start(top: TippeTop, theta0: float, t_end: float, dt_out: float, rtol:
 def integrate_until_contact_lost(rhs_gn: Callable[[list], tuple], y0: FloatArray, t_end: float, dt_out: float,
                                  rtol: float, atol: float, method: str, build: Callable[[FloatArray, FloatArray, dict], Any]):
     """Integrate ``rhs_gn(y) -> (dy/dt, g_n)`` (on a list of floats) with SciPy's DOP853 from ``y0`` at
-    t = 0 to ``t_end``, output at :func:`tippetop.dynamics.output_times`, stopping where g_n falls to
+    t = 0 to ``t_end``, output at ``tippetop.dynamics.output_times(t_end, dt_out)``, stopping where g_n falls to
     0; the run is ``build(t, y, info)``. Raises :class:`tippetop.SimulationError` (with the run so far)
     if g_n <= 0 at the start, reaches 0, or the integrator fails."""
 
