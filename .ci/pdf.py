@@ -54,7 +54,7 @@ PRINT_CSS = """
 html { font-size: 14px; }
 body { background: white !important; }
 figure, img, .MathJax, mjx-container[display="true"], table, .cell_output img { break-inside: avoid; }
-h1, h2, h3 { break-after: avoid; }
+h1, h2, h3, h4 { break-after: avoid; break-inside: avoid; }  /* a heading never split by a page break */
 mjx-container[display="true"] { overflow: visible !important; }
 .pst-scrollable-table-container, div.highlight, .cell_output .output { overflow: visible !important; }
 table { max-width: none !important; }

@@ -5,8 +5,8 @@ Its modules form layers and data flows one way: a module imports only modules of
 a lower one, so the equations never depend on a figure. The layers, lowest first (``_LAYERS`` is
 the table a test enforces):
 
-validate, model, motion, checks, ledger, notebook, datafile, symbolic, _numba_cache -> integrator,
-integrals -> dynamics -> mett, vector_model, rolling, engine -> minimum, period, oscillation,
+validate, model, motion, checks, ledger, datafile, symbolic, _numba_cache -> integrator, integrals,
+notebook -> dynamics -> mett, vector_model, rolling, engine -> minimum, period, oscillation,
 diagnostics, cache -> atlas, laws -> plotting -> widgets
 """
 
@@ -30,8 +30,8 @@ __version__ = "0.1.0"
 
 #: the package's layers, lowest first: each module or subpackage may import its own layer or a lower one
 _LAYERS = (
-    ("validate", "model", "motion", "checks", "ledger", "notebook", "datafile", "symbolic", "_numba_cache"),
-    ("integrator", "integrals"),
+    ("validate", "model", "motion", "checks", "ledger", "datafile", "symbolic", "_numba_cache"),
+    ("integrator", "integrals", "notebook"),  # notebook reads the integrator's numba cache
     ("dynamics",),
     ("mett", "vector_model", "rolling", "engine"),
     ("minimum", "period", "oscillation", "diagnostics", "cache"),

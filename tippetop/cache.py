@@ -116,9 +116,9 @@ class RunCache:
         self.hits = self.misses = 0
 
 
-#: the library's one run cache: at most 64 entries (runs and values derived from them) and 256 MiB
-#: (:func:`nbytes`: a run's samples, integrals and dense output); an explorer's run has at most
-#: tippetop.widgets.MAX_WIDGET_RUN_SAMPLES = 10**5 samples
+#: the library's one run cache: at most 64 entries (runs and values derived from them) and 256 MiB.
+#: A run's size is :func:`nbytes` (its samples, integrals and dense output); an explorer's run has at
+#: most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples (:mod:`tippetop.widgets`).
 RUNS = RunCache(64, 256 * 2**20)
 
 
