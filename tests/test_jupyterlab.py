@@ -371,8 +371,13 @@ def _kernel_import(cache: Path | None) -> str:
     env["JPY_SESSION_NAME"] = "chapter.md"
     if cache is not None:
         env["NUMBA_CACHE_DIR"] = str(cache)
+    def cpu_limit() -> None:  # the child's own CPU seconds, not wall time: a loaded machine does not fail it
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_CPU, (120, 125))
+
     done = subprocess.run([sys.executable, "-c", COLD_NOTE], capture_output=True, text=True, env=env, cwd=REPO,
-                          check=True, timeout=120)
+                          check=True, preexec_fn=cpu_limit)
     return done.stdout
 
 
