@@ -516,23 +516,16 @@ _IMG_SRC = re.compile(r'\bsrc="([^"]+)"')
 
 
 def png_text_chunks(data: bytes) -> dict[str, str]:
-    """The ``tEXt`` chunks of a PNG (keyword -> text, Latin-1), read up to its first image data; {} for
-    bytes that are not a PNG."""
-    import struct
+    """The text chunks of a PNG (keyword -> text) as Pillow reads them; {} for bytes that are not a PNG."""
+    import io
 
-    out: dict[str, str] = {}
-    if not data.startswith(b"\x89PNG\r\n\x1a\n"):
-        return out
-    pos = 8
-    while pos + 8 <= len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        if kind == b"tEXt":
-            key, _, text = data[pos + 8:pos + 8 + length].partition(b"\0")
-            out[key.decode("latin-1")] = text.decode("latin-1")
-        if kind in (b"IDAT", b"IEND"):
-            break
-        pos += 12 + length
-    return out
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(io.BytesIO(data)) as im:
+            return {k: v for k, v in im.info.items() if isinstance(v, str)} if im.format == "PNG" else {}
+    except UnidentifiedImageError:
+        return {}
 
 
 def _png_bytes(page: Path, src: str) -> bytes | None:
