@@ -42,9 +42,9 @@ from .motion import (
     EVENT_SLIP_STOP,
     EVENT_STICK_LIMIT,
     EVENT_THETA,
+    FRICTION_LAWS,
     check_friction,
     normal_force_many,
-    normal_force_nb,
     rhs_nb,
     rolling_force,
 )
@@ -771,8 +771,6 @@ def simulate(
         if not theta0 < stop_theta < math.pi:
             raise ValueError(f"stop_theta must lie in (theta0, pi) = ({theta0!r}, pi); got stop_theta={stop_theta!r}")
     p = _params(top, mu, math.pi if stop_theta is None else stop_theta)  # pi: a level theta never reaches
-    if normal_force_nb(law, p, y0) <= 0:
-        raise _stop(StopReason.NO_CONTACT, 0.0)
     max_switches = integer("max_switches", max_switches, 0, 10**7)
     events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())
     r = _run(law, p, y0, t_eval, run, events, switching=law == COULOMB and mu > 0,
@@ -785,6 +783,8 @@ def simulate(
         t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, r.y_stop[:, None]])
         n, status = n + 1, _int.OK
     traj = Trajectory.from_states(top, mu, t_out, Ys, info, r.dense, friction) if n else None
+    if status == _int.NO_CONTACT:  # g_n <= 0 where a phase starts: at t = 0, or at a stick-slip switch
+        raise _stop(StopReason.NO_CONTACT if t_stop == 0.0 else StopReason.CONTACT, t_stop, traj)
     if status == _int.EVENT:
         raise _stop(r.what, t_stop, traj)
     if status == _SWITCHES:
@@ -831,6 +831,14 @@ class _RunResult(NamedTuple):
     dense_steps: int  #: the steps of dense output kept (-1: more than dense_max)
 
 
+# The dense store of a run starts with room for 5/4 of the steps the last run of its friction law kept
+# (256 to 16384), and grows 4 times at a time. The run keeps views of the store when it fills half of it
+# or more, else copies of the rows it used: so a trajectory holds at most twice the memory its dense
+# output needs, and a run like the last one is neither copied nor grown (copying a Fig. 3 run's dense
+# output at rtol 1e-12 into fresh memory cost a quarter of the run). The results do not depend on it.
+_DENSE_ROOM = dict.fromkeys(FRICTION_LAWS.values(), 16384)
+
+
 def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSettings, events: tuple, *,
          switching: bool, dense_max: int, max_switches: int = MAX_SWITCHES) -> _RunResult:
     """Integrate phase by phase: with ``switching`` (Coulomb, mu > 0) each phase adds its switching
@@ -846,19 +854,19 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
             law, p, y, t0, t_eval[k0:], run.t_end, rtol=run.rtol, atol=run.atol, max_steps=_MAX_STEPS - nsteps,
             codes=np.array([e[0] for e in phase_events], dtype=np.int64),
             directions=np.array([e[1] for e in phase_events], dtype=np.int64),
-            dense_max=max(dense_max - nd_total, 0) if nd_total >= 0 else 0)
+            dense_max=max(dense_max - nd_total, 0) if nd_total >= 0 else 0,
+            dense_cap=min(max(_DENSE_ROOM[law] * 5 // 4, 256), 16384))
         n, status, nd = out.n_out, out.status, out.n_dense
         nfev, nsteps = nfev + out.nfev, nsteps + out.nsteps
         t_stop = float(out.t_stop)
         Ys.append(out.Y[:, :n])
         k0 += n
         if nd > 0 and nd_total >= 0:
+            _DENSE_ROOM[law] = nd
             DT, DH, DY, DF = out.dense
             t_last = t_stop if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
-            # copies of the used rows: the store is allocated with room to grow (16384 steps at first), and
-            # views would keep all of it alive for as long as the run is kept (several MB for a short run)
-            dense_parts.append(DenseOutput(DT[:nd].copy(), DH[:nd].copy(), DY[:nd].copy(), DF[:nd].copy(), t_last,
-                                           p, law))
+            rows = [a[:nd] if 2 * nd >= DT.shape[0] else a[:nd].copy() for a in out.dense]
+            dense_parts.append(DenseOutput(*rows, t_last, p, law))
             nd_total += nd
         elif nd < 0:
             nd_total = -1

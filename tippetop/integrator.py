@@ -376,9 +376,25 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # integrate): a viscous run compiles no Coulomb loop.
 _KERNEL = _JIT | {"inline": "always"}
 
-#: status codes of :func:`run` (an event stop is ``EVENT``, with the index of the event)
-OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE = 0, 1, 3, 4, 5
+#: status codes of :func:`run` (an event stop is ``EVENT``, with the index of the event; NO_CONTACT:
+#: g_n <= 0 at the start, or not a number, and no step was taken)
+OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE, NO_CONTACT = 0, 1, 3, 4, 5, 6
 _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
+
+
+# What runs once per run or once per event calls the right-hand side and the events through these
+# compiled calls (about 25 ns each) rather than inlined copies: every inlined copy is compiled again,
+# seconds each in a first run.
+@numba.njit(**_JIT)
+def rhs_once(law, p, y, out):  # pragma: no cover - compiled
+    """:func:`tippetop.motion.rhs_nb` as a compiled call."""
+    return rhs_nb(law, p, y, out)
+
+
+@numba.njit(**_JIT)
+def event_once(code, law, p, y):  # pragma: no cover - compiled
+    """:func:`tippetop.motion.event_nb` as a compiled call."""
+    return event_nb(code, law, p, y)
 
 
 @numba.njit(**_JIT)
@@ -399,7 +415,7 @@ def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compile
     h0 = min(h0, t_end)
     for j in range(_N):
         ytmp[j] = y[j] + h0 * f[j]
-    rhs_nb(law, p, ytmp, ybuf)
+    rhs_once(law, p, ytmp, ybuf)
     d2 = 0.0
     for j in range(_N):
         d2 += ((ybuf[j] - f[j]) / scale[j]) ** 2
@@ -423,48 +439,57 @@ def stages(law, p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compile
     independent chains the processor runs side by side, and the zero entries of A are skipped
     (adding a zero product changes no sum)."""
     for s in range(first, last):
-        for j in range(_N):
-            ytmp[j] = 0.0
+        s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
         for q in range(s):
             a = A[s, q]
             if a != 0.0:
-                for j in range(_N):
-                    ytmp[j] += K[q, j] * a
-        for j in range(_N):
-            ytmp[j] = y[j] + ytmp[j] * h
+                s0 += K[q, 0] * a
+                s1 += K[q, 1] * a
+                s2 += K[q, 2] * a
+                s3 += K[q, 3] * a
+                s4 += K[q, 4] * a
+                s5 += K[q, 5] * a
+                s6 += K[q, 6] * a
+        ytmp[0] = y[0] + s0 * h
+        ytmp[1] = y[1] + s1 * h
+        ytmp[2] = y[2] + s2 * h
+        ytmp[3] = y[3] + s3 * h
+        ytmp[4] = y[4] + s4 * h
+        ytmp[5] = y[5] + s5 * h
+        ytmp[6] = y[6] + s6 * h
         rhs_nb(law, p, ytmp, K[s])
-
-
-@numba.njit(**_KERNEL)
-def rk_step(law, p, y, h, A, K, y_new, ytmp):  # pragma: no cover - compiled
-    """One DOP853 step of length h from y (K[0] = f(y)): y_new and its f in K[n_stages].
-
-    y_new is the first-same-as-last stage, y + h sum_q A[12, q] K[q], the same floats as the
-    weights' sum (``B == A[12, :12]``, checked by the test suite)."""
-    stages(law, p, y, h, A, K, 1, _N_STAGES + 1, ytmp)
-    for j in range(_N):
-        y_new[j] = ytmp[j]
 
 
 @numba.njit(**_KERNEL)
 def error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc):  # pragma: no cover - compiled
     """SciPy's DOP853 error norm of a step (the 5th- and 3rd-order estimators combined); ``acc`` (2, 7)
     is room for the two estimators."""
-    a5, a3 = acc[0], acc[1]
-    for j in range(_N):
-        a5[j] = 0.0
-        a3[j] = 0.0
-    for q in range(_N_STAGES + 1):  # over q outside, over the components inside (see stages)
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = 0.0  # the 5th-order estimator, in registers (see stages)
+    b0 = b1 = b2 = b3 = b4 = b5 = b6 = 0.0  # the 3rd-order one
+    for q in range(_N_STAGES + 1):
         w5, w3 = E5[q], E3[q]
-        for j in range(_N):
-            a5[j] += K[q, j] * w5
-            a3[j] += K[q, j] * w3
+        a0 += K[q, 0] * w5
+        a1 += K[q, 1] * w5
+        a2 += K[q, 2] * w5
+        a3 += K[q, 3] * w5
+        a4 += K[q, 4] * w5
+        a5 += K[q, 5] * w5
+        a6 += K[q, 6] * w5
+        b0 += K[q, 0] * w3
+        b1 += K[q, 1] * w3
+        b2 += K[q, 2] * w3
+        b3 += K[q, 3] * w3
+        b4 += K[q, 4] * w3
+        b5 += K[q, 5] * w3
+        b6 += K[q, 6] * w3
+    acc[0, 0], acc[0, 1], acc[0, 2], acc[0, 3], acc[0, 4], acc[0, 5], acc[0, 6] = a0, a1, a2, a3, a4, a5, a6
+    acc[1, 0], acc[1, 1], acc[1, 2], acc[1, 3], acc[1, 4], acc[1, 5], acc[1, 6] = b0, b1, b2, b3, b4, b5, b6
     e5 = 0.0
     e3 = 0.0
     for j in range(_N):
         sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
-        e5 += (a5[j] / sc) ** 2
-        e3 += (a3[j] / sc) ** 2
+        e5 += (acc[0, j] / sc) ** 2
+        e3 += (acc[1, j] / sc) ** 2
     if e5 == 0.0 and e3 == 0.0:
         return 0.0
     return h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * _N)
@@ -484,44 +509,64 @@ def step_factor(err, rejected):  # pragma: no cover - compiled
 
 
 @numba.njit(**_KERNEL)
-def dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp):  # pragma: no cover - compiled
-    """The step's 7th-order interpolant into F (7, 7) (SciPy's ``DOP853._dense_output_impl``);
-    K[12] is f(y_new); evaluates the dense-output stages 13-15 (three right-hand sides)."""
+def dense_coefficients(K, y, y_new, h, D, F):  # pragma: no cover - compiled
+    """The step's 7th-order interpolant into F (7, 7) (SciPy's ``DOP853._dense_output_impl``) from
+    the stages in K, the dense-output stages 13-15 included; K[12] is f(y_new)."""
     n_fsal = _N_STAGES
-    stages(law, p, y, h, A, K, n_fsal + 1, _N_EXT, ytmp)
     for j in range(_N):
         dy = y_new[j] - y[j]
         F[0, j] = dy
         F[1, j] = h * K[0, j] - dy
         F[2, j] = 2 * dy - h * (K[n_fsal, j] + K[0, j])
-    for r in range(4):  # sums over q in increasing order, q outside (see stages), zero entries skipped
-        for j in range(_N):
-            F[3 + r, j] = 0.0
+    for r in range(4):  # sums over q in increasing order, zero entries skipped, in registers (see stages)
+        s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
         for q in range(_N_EXT):
             d = D[r, q]
             if d != 0.0:
-                for j in range(_N):
-                    F[3 + r, j] += d * K[q, j]
-        for j in range(_N):
-            F[3 + r, j] = h * F[3 + r, j]
+                s0 += d * K[q, 0]
+                s1 += d * K[q, 1]
+                s2 += d * K[q, 2]
+                s3 += d * K[q, 3]
+                s4 += d * K[q, 4]
+                s5 += d * K[q, 5]
+                s6 += d * K[q, 6]
+        F[3 + r, 0] = h * s0
+        F[3 + r, 1] = h * s1
+        F[3 + r, 2] = h * s2
+        F[3 + r, 3] = h * s3
+        F[3 + r, 4] = h * s4
+        F[3 + r, 5] = h * s5
+        F[3 + r, 6] = h * s6
 
 
 @numba.njit(**_KERNEL)
 def dense_eval(F, y_old, x, out):  # pragma: no cover - compiled
     """DOP853 dense output at fraction x of the step (SciPy's Dop853DenseOutput)."""
-    npow = F.shape[0]
-    for j in range(_N):
-        out[j] = 0.0
-    for i in range(npow):
-        f = F[npow - 1 - i]
-        for j in range(_N):
-            out[j] += f[j]
-            if i % 2 == 0:
-                out[j] *= x
-            else:
-                out[j] *= 1.0 - x
-    for j in range(_N):
-        out[j] += y_old[j]
+    o0 = o1 = o2 = o3 = o4 = o5 = o6 = 0.0  # in registers (see stages)
+    for i in range(7):  # Horner in x and 1 - x alternately, from the highest coefficient row
+        f = F[6 - i]
+        o0 += f[0]
+        o1 += f[1]
+        o2 += f[2]
+        o3 += f[3]
+        o4 += f[4]
+        o5 += f[5]
+        o6 += f[6]
+        w = x if i % 2 == 0 else 1.0 - x
+        o0 *= w
+        o1 *= w
+        o2 *= w
+        o3 *= w
+        o4 *= w
+        o5 *= w
+        o6 *= w
+    out[0] = o0 + y_old[0]
+    out[1] = o1 + y_old[1]
+    out[2] = o2 + y_old[2]
+    out[3] = o3 + y_old[3]
+    out[4] = o4 + y_old[4]
+    out[5] = o5 + y_old[5]
+    out[6] = o6 + y_old[6]
 
 
 @numba.njit(**_JIT)
@@ -620,7 +665,7 @@ def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no co
         if (hi - lo) * abs(h) <= 4 * 2.220446049250313e-16 * max(1.0, abs(t_old)):
             break
         dense_eval(F, y_old, mid, ybuf)
-        g = event_nb(code, law, p, ybuf)
+        g = event_once(code, law, p, ybuf)
         if (g > 0) if down else (g < 0):
             lo = mid
         else:
@@ -693,9 +738,12 @@ def _finite(y):  # pragma: no cover - compiled
 
 @numba.njit(**_JIT)
 def first_values(law, p, y, f, codes, g):  # pragma: no cover - compiled
-    """f(y) into ``f`` and the values of the events ``codes`` at y into ``g``, once per run."""
-    rhs_nb(law, p, y, f)
-    evaluate_events(codes, law, p, y, g)
+    """f(y) into ``f`` and the values of the events ``codes`` at y into ``g``, once per run; returns
+    g_n at y."""
+    gn = rhs_once(law, p, y, f)
+    for i in range(codes.shape[0]):
+        g[i] = event_once(codes[i], law, p, y)
+    return gn
 
 
 class Integration(NamedTuple):
@@ -715,7 +763,7 @@ class Integration(NamedTuple):
 
 def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatArray, t_end: float, *,
               rtol: float, atol: float, max_steps: int, codes: NDArray[np.int64], directions: NDArray[np.int64],
-              dense_max: int, tableau: RungeKuttaTableau = DOP853) -> Integration:
+              dense_max: int, dense_cap: int = 16384, tableau: RungeKuttaTableau = DOP853) -> Integration:
     """:func:`run` for the friction law ``law`` (a code of :data:`tippetop.motion.FRICTION_LAWS`),
     through that law's compiled entry (:data:`_ENTRIES`), which is compiled, or loaded from numba's
     cache, on its first call: a process that runs the viscous law only never compiles the Coulomb loop.
@@ -725,12 +773,12 @@ def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatA
     no record types for numba to unpack in the loop)."""
     t = tableau
     return Integration(*_ENTRIES[law](p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                                      t.A, t.B, t.E3, t.E5, t.D, dense_max))
+                                      t.A, t.B, t.E3, t.E5, t.D, dense_max, dense_cap))
 
 
 @numba.njit(**_JIT)
 def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-        A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+        A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
     """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
     events ``codes`` crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop,
     y_stop, nfev, nsteps, (T0, H, Y0, F), n_dense).
@@ -739,7 +787,8 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     the state at t_stop, where the run ended; status is OK, EVENT (event ``codes[index]``
     at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
     dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
-    when the run took more, 0 when dense_max = 0). ``B`` is not read: the step's weights are the
+    when the run took more, 0 when dense_max = 0), in a store with room for ``dense_cap`` steps at
+    first and 4 times more at each growth. ``B`` is not read: the step's weights are the
     first-same-as-last row of ``A``.
 
     The friction law is a compile-time constant (``numba.literally``; each law's entry in
@@ -747,10 +796,9 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     the branches on the law in the right-hand side fold away (a branch on the law inside the stage
     loop would cost 40 % of a viscous run, measured on Fig. 3's run)."""
     numba.literally(law)
-    # Room for the dense output of 16384 steps at first, 4 times more at each growth: untouched memory
-    # costs nothing, while every page written for the first time costs a page fault (about 3 us here;
-    # growing 256 rows at a time by doubling made a third of a Fig. 3 run's time).
-    cap = min(16384, dense_max) if dense_max > 0 else 1
+    # Untouched memory costs nothing, while every page written for the first time costs a page fault
+    # (about 3 us here; growing 256 rows at a time by doubling made a third of a Fig. 3 run's time).
+    cap = max(1, min(dense_cap, dense_max)) if dense_max > 0 else 1
     DT, DH, DY, DF = np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
     nd = 0
     n_st, n_ext = _N_STAGES, _N_EXT
@@ -761,7 +809,8 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     y, y_new, ytmp = y0.copy(), np.empty(_N), np.empty(_N)
     g_old, g_new = np.empty(codes.shape[0]), np.empty(codes.shape[0])
     t = t0
-    first_values(law, p, y, K[0], codes, g_old)
+    if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
+        return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
     h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
     nfev = 2
     k = 0
@@ -773,24 +822,32 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     while t < t_end:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
         h_abs = max(h_abs, min_step)
-        accepted, rejected = False, False
+        rejected = False
         h, t_new = 0.0, t
-        while not accepted:
-            if h_abs < min_step:
-                return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
-            t_new = min(t + h_abs, t_end)
-            h = t_new - t
-            h_abs = abs(h)
-            rk_step(law, p, y, h, A, K, y_new, ytmp)
+        first = 1  # the step's stages 1-12 until a step is accepted, then the dense-output stages 13-15
+        while True:  # one call of stages, so that one copy of the right-hand side is compiled into it
+            if first == 1:
+                if h_abs < min_step:
+                    return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
+                t_new = min(t + h_abs, t_end)
+                h = t_new - t
+                h_abs = abs(h)
+            stages(law, p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
+            if first > 1:
+                nfev += n_ext - n_st - 1
+                break
             nfev += n_st
+            for j in range(_N):  # y_new: the first-same-as-last stage, y + h sum_q A[12, q] K[q]
+                y_new[j] = ytmp[j]
             accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc), rejected)
             h_abs *= factor
             rejected = rejected or not accepted
-        nsteps += 1
-        if not _finite(y_new):
-            return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
-        dense_coefficients(law, p, K, y, y_new, h, A, D, F, ytmp)
-        nfev += n_ext - n_st - 1
+            if accepted:
+                nsteps += 1
+                if not _finite(y_new):
+                    return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
+                first = n_st + 1
+        dense_coefficients(K, y, y_new, h, D, F)
         if dense_max > 0 and nd >= 0:
             if nd == dense_max:
                 nd = -1  # too many steps to keep: the run is returned without its dense output
@@ -818,16 +875,16 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
 
 @numba.njit(**_JIT)
 def _integrate_viscous(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                       A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+                       A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
     return run(VISCOUS, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-               dense_max)
+               dense_max, dense_cap)
 
 
 @numba.njit(**_JIT)
 def _integrate_coulomb(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                       A, B, E3, E5, D, dense_max):  # pragma: no cover - compiled
+                       A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
     return run(COULOMB, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-               dense_max)
+               dense_max, dense_cap)
 
 
 #: the compiled entry of :func:`run` for each friction law (a new law adds one)

@@ -209,7 +209,9 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
 
 @numba.njit(**_JIT)
 def normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
-    """g_n at the states ``Y`` (7, n) into ``out`` (n,)."""
+    """g_n at the states ``Y`` (7, n) into ``out`` (n,). Compiled once per friction law (``law`` is a
+    compile-time constant), so that the viscous law's compiles no Coulomb code."""
+    numba.literally(law)
     y = np.empty(7)
     for i in range(Y.shape[1]):
         for j in range(7):
