@@ -1,16 +1,26 @@
 """The library's one run cache (tippetop/cache.py): a hit is the same object, keys are the run's inputs
 (so different inputs never share an entry, whatever ``id()`` a freed run had), the size is bounded, and
-the simulating explorers share it."""
+the simulating explorers share it. And the key of the data computed from the code
+(``source_digest``): docstring, comment and blank-line edits keep it, a code edit changes it, and it is
+the same on each Python the machine has."""
 
 from __future__ import annotations
 
+import glob
+import inspect
 import itertools
+import re
+import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import tippetop as tt
-from tippetop.cache import RUNS, RunCache, cached_run, run_key
+from tippetop import cache
+from tippetop.cache import RUNS, RunCache, cached_run, run_key, source_digest
+
+PACKAGE = Path(tt.__file__).resolve().parent
 
 EX1 = tt.TippeTop.example1()
 SETTINGS = {"dt_out": 1e-3, "rtol": 1e-8, "atol": 1e-10}
@@ -111,3 +121,122 @@ def test_the_explorers_share_the_library_cache():
     assert {gkey, rkey, ("period_ratios", gkey, rkey), ("rolling_ratio", rkey)} <= set(RUNS._data)
     assert GlidingExplorer(t_end=0.05, mu=1.0).ratios is g.ratios
     assert len(RUNS) <= RUNS.maxsize == 64
+
+
+MODULE = '''"""A module.
+
+Its docstring has lines."""
+
+# a comment on a line of its own
+import math
+
+
+class Top:
+    """A class."""
+
+    def spin(self, w):
+        """A method,
+        on two lines."""
+        x = w * 2  # a comment after code
+        "a string that is not a docstring"
+        return math.sqrt(x)
+
+
+async def later():
+    r"""An async function."""
+    return 1
+'''
+
+
+def _digest(tmp_path, text, name="m.py"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return source_digest([path])
+
+
+@pytest.mark.parametrize(("old", "new"), [
+    ("Its docstring has lines.", "Its docstring has\nmore lines, (ddth3) cited."),  # module docstring
+    ('"""A class."""', '"""A class\n    whose docstring grew."""'),
+    ("on two lines.", "on three\n        lines."),  # method docstring
+    ('r"""An async function."""', "'An async function, quoted otherwise.'"),
+    ("# a comment on a line of its own", "#: another comment\n    # indented"),
+    ("\n\nclass Top", "\n\n\n\nclass Top"),  # blank lines
+    ("return 1\n", "return 1   \n"),  # trailing whitespace
+])
+def test_docstring_comment_and_blank_line_edits_keep_the_digest(tmp_path, old, new):
+    assert old in MODULE
+    assert _digest(tmp_path, MODULE.replace(old, new, 1)) == _digest(tmp_path, MODULE)
+
+
+@pytest.mark.parametrize(("old", "new"), [
+    ("w * 2", "w * 3"),
+    ("a string that is not a docstring", "a string that is not a docstrinG"),
+    ("# a comment after code", "# a comment after code!"),
+    ("    return 1", "    return 1;"),
+])
+def test_a_one_character_code_edit_changes_the_digest(tmp_path, old, new):
+    assert old in MODULE
+    assert _digest(tmp_path, MODULE.replace(old, new, 1)) != _digest(tmp_path, MODULE)
+
+
+def test_a_docstring_sharing_its_line_with_code_is_kept(tmp_path):
+    one_line = "def f(): 'doc'; return 1\n"
+    assert _digest(tmp_path, one_line) != _digest(tmp_path, one_line.replace("return 1", "return 2"))
+    assert _digest(tmp_path, one_line) != _digest(tmp_path, one_line.replace("'doc'", "'Doc'"))
+
+
+def test_the_digest_of_a_real_module_ignores_its_docstrings(tmp_path):
+    text = (PACKAGE / "atlas.py").read_text(encoding="utf-8")
+    doc = '"""SHA-256 (first 16 hex digits) of the code of the modules that compute the atlas.'
+    assert doc in text
+    edited = text.replace(doc, doc + '\n\n    A paragraph more.\n', 1).replace("\n# ", "\n#  ", 1)
+    assert _digest(tmp_path, edited, "atlas.py") == source_digest([PACKAGE / "atlas.py"])
+    assert _digest(tmp_path, text.replace("[:16]", "[:15]", 1), "atlas.py") != source_digest([PACKAGE / "atlas.py"])
+
+
+def test_a_file_is_named_by_its_path_below_root(tmp_path):
+    (tmp_path / "sub").mkdir()
+    for name in ("a.py", "sub/a.py"):
+        (tmp_path / name).write_text("x = 1\n", encoding="utf-8")
+    assert source_digest([tmp_path / "a.py"]) == source_digest([tmp_path / "sub" / "a.py"])
+    assert (source_digest([tmp_path / "a.py"], tmp_path) != source_digest([tmp_path / "sub" / "a.py"], tmp_path))
+    with pytest.raises(ValueError, match="paths"):
+        source_digest([tmp_path / "a.py"], tmp_path / "sub")
+
+
+def test_the_code_versions_are_16_hex_digits_of_the_digest():
+    from tippetop import atlas, laws
+    from tippetop.widgets import static
+
+    assert atlas.code_version() == source_digest(PACKAGE / f"{m}.py" for m in atlas._CODE_MODULES)[:16]
+    assert laws.scan_code_version() == source_digest(PACKAGE / m for m in laws._CODE_FILES)[:16]
+    assert static.code_version() == source_digest(sorted(PACKAGE.rglob("*.py")), PACKAGE)[:16]
+    for version in (atlas.code_version(), laws.scan_code_version(), static.code_version()):
+        assert re.fullmatch(r"[0-9a-f]{16}", version)
+
+
+#: other Pythons the package supports, where the machine has them
+OTHER_PYTHONS = [p for p in ["/usr/bin/python3.11", *sorted(glob.glob("/root/.pyenv/versions/3.1[1-9]*/bin/python"))]
+                 if Path(p).exists()]
+
+
+def _standalone() -> str:
+    """The digest's code alone (no NumPy, no package), for a Python without the package's dependencies."""
+    prelude = ("from __future__ import annotations\nimport ast, hashlib, sys\nfrom collections.abc import Iterable\n"
+               "from pathlib import Path\n\n\nclass ArgumentError(ValueError):\n"
+               "    def __init__(self, *args):\n        super().__init__(*args)\n\n\n")
+    main = ("\n\nroot = Path(sys.argv[1])\nprint(sys.version_info[:2], source_digest(sorted(root.rglob('*.py')), root),"
+            " source_digest([root / 'atlas.py', root / 'model.py']))\n")
+    return prelude + inspect.getsource(cache._code_text) + "\n\n" + inspect.getsource(source_digest) + main
+
+
+@pytest.mark.skipif(not OTHER_PYTHONS, reason="no other Python on this machine")
+@pytest.mark.parametrize("python", OTHER_PYTHONS)
+def test_the_digest_of_the_package_is_the_same_on_other_pythons(tmp_path, python):
+    script = tmp_path / "digest.py"
+    script.write_text(_standalone(), encoding="utf-8")
+    out = subprocess.run([python, "-I", str(script), str(PACKAGE)], capture_output=True, text=True, timeout=120,
+                         check=True).stdout.split()
+    here = [source_digest(sorted(PACKAGE.rglob("*.py")), PACKAGE), source_digest([PACKAGE / "atlas.py",
+                                                                                  PACKAGE / "model.py"])]
+    assert out[-2:] == here, f"{python} ({' '.join(out[:-2])}) gives another digest"

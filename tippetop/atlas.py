@@ -35,7 +35,6 @@ shapes, or was made by other code or other parameters.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import numbers
@@ -52,6 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
 from . import datafile
+from .cache import source_digest
 from .checks import Table
 from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
@@ -118,18 +118,23 @@ DEFAULT_SPEC: dict[str, Any] = {
 #: the ranges of the family's parameters (:func:`family_top`), checked up front by :func:`check_spec`
 FAMILY_RANGE = {"m": (1e-4, 1e4), "R": (1e-4, 1e2), "I3_over_mR2": (1e-2, 1.0)}
 
-# the modules whose code determines the atlas; their source is hashed into the cache key
+# the modules whose code determines the atlas; their code (cache.source_digest) is hashed into the cache key
 _CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "mett", "period", "oscillation", "atlas")
 
 
 def code_version() -> str:
-    """SHA-256 (first 16 hex digits) of the source of the modules that compute the atlas."""
-    h = hashlib.sha256()
+    """SHA-256 (first 16 hex digits) of the code of the modules that compute the atlas.
+
+    The code is the source without docstrings, comments and blank lines (:func:`tippetop.cache.source_digest`):
+    editing the documentation keeps the stored atlas current.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     here = Path(__file__).resolve().parent
-    for name in _CODE_MODULES:
-        h.update(name.encode())
-        h.update((here / f"{name}.py").read_bytes())
-    return h.hexdigest()[:16]
+    return source_digest(here / f"{name}.py" for name in _CODE_MODULES)[:16]
 
 
 def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_over_mR2: float = 0.4) -> TippeTop:

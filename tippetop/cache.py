@@ -9,13 +9,20 @@ settings), floats as they are (exact: rtol 1e-13 and 1e-14 are two keys), compar
 object, so an ``id()``-keyed memo can hand back another run's result. Values derived from a run (its
 nutational band, its measured periods) are cached under the run's key with a name prepended, so they
 go when the cache is full like the runs do.
+
+:func:`source_digest` is the key of the data computed from the library's code (the atlas, the scans,
+the explorers' precomputed frames): a hash of the code of the modules, their docstrings, comments and
+blank lines left out, so that editing the documentation does not recompute the data.
 """
 
 from __future__ import annotations
 
+import ast
 import dataclasses
+import hashlib
 from collections import OrderedDict
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -25,12 +32,93 @@ from .model import TippeTop, check_top
 from .rolling import RollingTrajectory, simulate_rolling
 from .validate import ArgumentError, choice, integer
 
-__all__ = ["RUNS", "RunCache", "cached_run", "nbytes", "run_key"]
+__all__ = ["RUNS", "RunCache", "cached_run", "nbytes", "run_key", "source_digest"]
 
 #: the laws :func:`cached_run` runs: the gliding top of :func:`tippetop.simulate` (viscous friction
 #: ``mu``) and the purely rolling top of :func:`tippetop.simulate_rolling` (``mu`` unused, None in the key)
 RUN_KINDS = ("gliding", "rolling")
 
+
+def _code_text(source: str) -> str:
+    """The code of a Python module's source: its module, class and function docstrings, whole-line
+    comments and blank lines left out, trailing whitespace stripped.
+
+    A docstring is the first statement of the body of a module, class or (async) function when it is a
+    string constant; its lines (``lineno`` to ``end_lineno`` of the ast, the same on every Python the package supports)
+    are left out when it stands on lines of its own. A docstring that shares a line with code (``def
+    f(): "doc"``) is kept, so that the code on its line stays in the digest. Comments after code on a
+    line are kept.
+
+    Parameters
+    ----------
+    source : str
+        The text of the module (any line endings).
+
+    Returns
+    -------
+    str
+        The lines of code, joined by newlines.
+
+    Raises
+    ------
+    SyntaxError
+        If ``source`` is not valid Python.
+    """
+    lines = source.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    drop: set[int] = set()
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef) or not node.body:
+            continue
+        doc = node.body[0]
+        if not (isinstance(doc, ast.Expr) and isinstance(doc.value, ast.Constant) and isinstance(doc.value.value, str)):
+            continue
+        first = lines[doc.lineno - 1].encode("utf-8")[:doc.col_offset]
+        last = lines[doc.end_lineno - 1].encode("utf-8")[doc.end_col_offset:]
+        if not first.strip() and not last.strip():
+            drop.update(range(doc.lineno - 1, doc.end_lineno))
+    kept = (line.rstrip() for i, line in enumerate(lines) if i not in drop)
+    return "\n".join(line for line in kept if line and not line.lstrip().startswith("#"))
+
+
+def source_digest(paths: Iterable[str | Path], root: str | Path | None = None) -> str:
+    """SHA-256 (64 hex digits) of the code of the Python files ``paths``, in their order.
+
+    Each file counts by its name (its path relative to ``root``, with ``/``, or its file name when
+    ``root`` is None) and its code: its text without module, class and function docstrings, whole-line
+    comments and blank lines, trailing whitespace stripped. Editing a docstring or a comment, or adding
+    blank lines, leaves the digest as it is; editing the code changes it. The digest is the same on every
+    Python the package supports, 3.11 to 3.13 (it hashes text, not the ast or the tokens).
+
+    Parameters
+    ----------
+    paths : collections.abc.Iterable of str or pathlib.Path
+        The Python files, read as UTF-8.
+    root : str or pathlib.Path, optional
+        The folder the files' names are relative to (every file must be below it); default: each
+        file is named by its file name alone.
+
+    Returns
+    -------
+    str
+        The hex digest.
+
+    Raises
+    ------
+    SyntaxError
+        If a file is not valid Python.
+    ValueError
+        If a file is not below ``root``.
+    """
+    base = None if root is None else Path(root).resolve()
+    h = hashlib.sha256()
+    for path in paths:
+        path = Path(path)
+        if base is not None and not path.resolve().is_relative_to(base):
+            raise ArgumentError("paths", f"files below root={str(base)!r}", str(path))
+        name = path.name if base is None else path.resolve().relative_to(base).as_posix()
+        h.update(name.encode("utf-8") + b"\0")
+        h.update(_code_text(path.read_text(encoding="utf-8")).encode("utf-8") + b"\0")
+    return h.hexdigest()
 
 
 def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:

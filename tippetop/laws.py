@@ -23,7 +23,6 @@ Example
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +31,7 @@ import numpy as np
 
 from . import datafile
 from .atlas import _t_upp_along
+from .cache import source_digest
 from .dynamics import SimulationError, Start, Trajectory, check_mu, nu_at_rest, simulate
 from .model import TippeTop, check_positive
 from .motion import FRICTION_LAWS
@@ -265,7 +265,7 @@ SCAN_SPEC = {"friction": "coulomb", "theta0": 0.1, "t_max": 200.0, "dt_out": 0.0
              "omega3_0": [80.0, 100.0, 120.0, 155.0, 200.0, 250.0], "starts": list(STARTS)}
 #: where :func:`load_or_compute_scans` keeps them (the book's data folder)
 SCAN_PATH = Path(__file__).resolve().parents[1] / "book" / "_data" / "beyond_scans.npz"
-# the modules whose code determines the scans; their source is hashed into the cache key
+# the modules whose code determines the scans; their code (cache.source_digest) is hashed into the cache key
 _CODE_FILES = ("model.py", "motion.py", "integrator.py", "integrals.py", "dynamics.py", "mett.py", "period.py",
                "oscillation.py", "atlas.py", "laws.py")
 _ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rolling_time", "T_inv", "n_osc", "T_upp",
@@ -273,13 +273,18 @@ _ARRAYS = ("mu", "omega3_0", "outcome", "t_inverted", "t_end", "t_roll", "rollin
 
 
 def scan_code_version() -> str:
-    """SHA-256 (first 16 hex digits) of the source of the modules that compute the scans."""
-    h = hashlib.sha256()
+    """SHA-256 (first 16 hex digits) of the code of the modules that compute the scans.
+
+    The code is the source without docstrings, comments and blank lines (:func:`tippetop.cache.source_digest`):
+    editing the documentation keeps the stored scans current.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     here = Path(__file__).resolve().parent
-    for name in _CODE_FILES:
-        h.update(name.encode())
-        h.update((here / name).read_bytes())
-    return h.hexdigest()[:16]
+    return source_digest(here / name for name in _CODE_FILES)[:16]
 
 
 def load_or_compute_scans(top: TippeTop | None = None, path: str | Path | None = None, *,

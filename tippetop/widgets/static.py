@@ -35,6 +35,7 @@ import ipywidgets
 import numpy as np
 import PIL.Image
 
+from ..cache import source_digest
 from ..validate import ArgumentError, integer
 
 __all__ = ["CACHE_ENV", "LiveFrames", "code_version", "default_grid", "live_html", "precompute"]
@@ -50,14 +51,19 @@ URL_PREFIX = "@tt-live/"
 
 
 def code_version() -> str:
-    """SHA-256 (first 16 hex digits) of every module of the ``tippetop`` package (the frames depend on
-    the computation, the plotting and the explorers alike)."""
-    h = hashlib.sha256()
+    """SHA-256 (first 16 hex digits) of the code of every module of the ``tippetop`` package (the frames
+    depend on the computation, the plotting and the explorers alike).
+
+    The code is the source without docstrings, comments and blank lines (:func:`tippetop.cache.source_digest`):
+    editing the documentation keeps the cached frames current.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     root = Path(__file__).resolve().parents[1]
-    for path in sorted(root.rglob("*.py")):
-        h.update(str(path.relative_to(root)).encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()[:16]
+    return source_digest(sorted(root.rglob("*.py")), root)[:16]
 
 
 def _choices(explorer: Any) -> dict[str, ipywidgets.ValueWidget]:
