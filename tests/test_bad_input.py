@@ -101,7 +101,7 @@ OVERRIDES = {
     "paper_state": {"qpos": [[0.0, 0.0, 0.014, 0.99875, 0.0, 0.04998, 0.0]], "qvel": [[0.0, 0.0, 0.0, 0.0, 0.0, 155.0]]},
 }
 #: callables documented to return NaN (a measure that does not apply) or +inf (no root) for some valid input
-NAN_OK = {"run_point", "sweep", "compute_atlas", "load_or_compute", "run_periods", "inversion_scan", "band_crossing"}
+NAN_OK = {"max_T_upp_along", "run_point", "sweep", "compute_atlas", "load_or_compute", "run_periods", "inversion_scan", "band_crossing"}
 INF_OK = {"delta_plus_sharp", "delta_by_bisection", "delta_minus_sharp"}
 #: the slow callables get fewer examples (each runs a simulation or a sweep)
 SLOW = {"simulate_mujoco", "simulate_reference", "run_point", "sweep", "compute_atlas", "load_or_compute", "inversion_scan", "simulate_until_inverted",

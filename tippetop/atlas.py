@@ -53,7 +53,7 @@ from tqdm import tqdm
 from . import datafile
 from .cache import source_digest
 from .checks import Table
-from .dynamics import SimulationError, StopReason, simulate
+from .dynamics import SimulationError, StopReason, Trajectory, simulate
 from .integrals import boundary_values
 from .model import TippeTop, check_open_interval, check_top
 from .oscillation import (
@@ -67,7 +67,7 @@ from .oscillation import (
     theta_dot_zeros,
 )
 from .period import DELTA_PROP4, EPS_MAX_PROP4, T_upp, eps_param, w_param
-from .validate import ArgumentError, integer, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 
 __all__ = [
     "ATLAS_PATH",
@@ -81,6 +81,7 @@ __all__ = [
     "family_rational_gamma",
     "family_top",
     "load_or_compute",
+    "max_T_upp_along",
     "run_point",
     "sweep",
 ]
@@ -179,10 +180,51 @@ def _omega3_for(top: TippeTop, lam_ratio: float, theta0: float) -> float:
 
 
 # --------------------------------------------------------------------------- one run
-def _t_upp_along(traj, lam: float, t0: float, t1: float) -> tuple[float, float]:
-    """(max T_upp over the samples of [t0, t1] where Prop. 4's hypotheses hold, their fraction).
+def max_T_upp_along(traj: Trajectory, lam: float,
+                    t_span: tuple[float, float] | None = None) -> tuple[float, float]:
+    """(max T_upp over the samples of ``t_span`` where Prop. 4's hypotheses hold, their fraction).
 
-    A run with lambda < 0 is measured as its mirror image, (D, lambda) -> (-D, -lambda)."""
+    At each sample of the run with t0 <= t <= t1 whose Routh value D is in (D1, D0), the bound
+    T_upp of Proposition 4 (T_upp) is evaluated where its hypotheses hold: w = a/b (k2_est3) in
+    [-1 + delta, 1 - delta] and epsilon = 2 beta/b^2 (epsilon_estimate) below its bound
+    (:func:`tippetop.T_upp`). A run with lambda < 0 is measured as its mirror image,
+    (D, lambda) -> (-D, -lambda).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run (:func:`tippetop.simulate`); its top must be rational (Section 3.1) for a bound.
+    lam : float
+        Jellett's integral lambda of the run (kg m^3/s), finite and nonzero, at most 1e50 in size.
+    t_span : tuple of float, optional
+        The interval (t0, t1) in s, finite, t0 <= t1; default the whole run.
+
+    Returns
+    -------
+    T_upp : float
+        The largest T_upp (s) over the samples where the hypotheses hold; NaN if the top is not
+        rational or no sample of ``t_span`` satisfies them.
+    coverage : float
+        The fraction, in [0, 1], of the samples of ``t_span`` where they hold (0 with a NaN bound).
+
+    Raises
+    ------
+    ValueError
+        If ``traj`` is not a Trajectory, ``lam`` is zero, not finite or larger than 1e50 in size, or
+        ``t_span`` is not a pair of finite times with t0 <= t1.
+    """
+    if not isinstance(traj, Trajectory):
+        raise ArgumentError("traj", "a Trajectory (tippetop.simulate)", traj)
+    lam = real("lam", lam, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+    if lam == 0.0:
+        raise ArgumentError("lam", "a nonzero finite real (Jellett's integral lambda, kg m^3/s)", lam)
+    if t_span is None:
+        t0, t1 = float(traj.t[0]), float(traj.t[-1])
+    else:
+        span = reals("t_span", t_span, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+        if span.shape != (2,) or not span[0] <= span[1]:
+            raise ArgumentError("t_span", "a pair (t0, t1) with t0 <= t1", t_span)
+        t0, t1 = float(span[0]), float(span[1])
     top = traj.top
     if not top.is_rational:
         return math.nan, 0.0
@@ -267,7 +309,7 @@ def _measure(traj, margin: float, out: FloatArray) -> None:
     times = inversion_times(traj, margin)
     zeros = theta_dot_zeros(traj, (times.t_min, times.t_inverted))
     lam = float(traj.jellett[0])
-    t_upp, cover = _t_upp_along(traj, lam, times.t_min, times.t_inverted) if lam != 0 else (math.nan, 0.0)
+    t_upp, cover = max_T_upp_along(traj, lam, (times.t_min, times.t_inverted)) if lam != 0 else (math.nan, 0.0)
     out[_F["t_min"]] = times.t_min
     out[_F["t_inverted"]] = times.t_inverted
     out[_F["T_inv"]] = times.duration

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from . import datafile
-from .atlas import _t_upp_along
+from .atlas import max_T_upp_along
 from .cache import source_digest
 from .dynamics import SimulationError, Start, Trajectory, check_mu, nu_at_rest, simulate
 from .model import TippeTop, check_positive
@@ -255,7 +255,7 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
                 f["T_inv"][i, j] = it.duration
                 f["n_osc"][i, j] = theta_dot_sign_changes(r.traj, (it.t_min, it.t_inverted))
                 lam = float(r.traj.jellett[0])
-                f["T_upp"][i, j] = _t_upp_along(r.traj, lam, it.t_min, it.t_inverted)[0]
+                f["T_upp"][i, j] = max_T_upp_along(r.traj, lam, (it.t_min, it.t_inverted))[0]
     return LawScan(friction, start, t_max, mus, omegas, outcome, **f)
 
 
