@@ -19,18 +19,24 @@ def bisect(f: Callable[[float], float], lo: float, hi: float, n: int = 200) -> f
     return 0.5 * (lo + hi)
 
 
-def V_printed(top, z, D, lam):
-    """V(z, D, lambda) of the Main Equation (MErTT3) as printed, in mpmath at the caller's precision:
+def V_formula(m, R, a, I1, I3, g, z, D, lam, sqrt=mp.sqrt):
+    """V(z, D, lambda) of the Main Equation (MErTT3) as printed, in the arithmetic of its arguments
+    (mpmath numbers, or SymPy symbols with ``sqrt=sympy.sqrt``):
     m g R (1 - alpha z) + (lambda sqrt(d(z)) + R D (alpha - z))^2 / (2 I3 R^2 gamma^2 (1 - z^2))
     + (R^2 D^2 - sigma lambda^2) / (2 R^2 I1), with d(z) = gamma + sigma (alpha - z)^2 + sigma gamma (1 - z^2),
-    gamma = I1/I3, sigma = m R^2/I3, built from the top's raw parameters (m, R, alpha, I1, I3, g)."""
-    m, R, a, I1, I3, g = (mp.mpf(x) for x in (top.m, top.R, top.alpha, top.I1, top.I3, top.g))
-    z, D, lam = mp.mpf(z), mp.mpf(D), mp.mpf(lam)
+    gamma = I1/I3, sigma = m R^2/I3, built from the raw parameters (m, R, alpha = ``a``, I1, I3, g)."""
     gam, sig = I1 / I3, m * R**2 / I3
     d = gam + sig * (a - z) ** 2 + sig * gam * (1 - z * z)
-    N = lam * mp.sqrt(d) + R * D * (a - z)
+    N = lam * sqrt(d) + R * D * (a - z)
     return m * g * R * (1 - a * z) + N**2 / (2 * I3 * R**2 * gam**2 * (1 - z * z)) + (R**2 * D**2 - sig * lam**2) / (
         2 * R**2 * I1)
+
+
+def V_printed(top, z, D, lam):
+    """:func:`V_formula` (the printed V of (MErTT3)) for the top's raw parameters, in mpmath at the
+    caller's precision."""
+    m, R, a, I1, I3, g = (mp.mpf(x) for x in (top.m, top.R, top.alpha, top.I1, top.I3, top.g))
+    return V_formula(m, R, a, I1, I3, g, mp.mpf(z), mp.mpf(D), mp.mpf(lam))
 
 
 def dV_printed(top, z, D, lam):

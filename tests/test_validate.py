@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
+from independent import V_formula
 
 import tippetop as tt
 from tippetop import atlas, validate
@@ -282,17 +283,14 @@ def test_inversion_scan_records_a_run_that_does_not_invert_and_goes_on():
 
 # ----------------------------------------------------------------------------- lambda < 0: the mirror
 def test_potential_is_even_in_D_and_lambda_jointly():
-    """V(z, D, lambda) of (MErTT3), typed from the paper: m g R (1 - alpha z) + (lambda sqrt(d) + R D (alpha - z))^2
-    / (2 I3 R^2 gamma^2 (1 - z^2)) + (R^2 D^2 - sigma lambda^2)/(2 R^2 I1); V(z, -D, -lambda) - V(z, D, lambda)
-    simplifies to 0. So a run with lambda < 0 is the mirror of one with (-D, -lambda): the library's
-    refusal of lam <= 0 (with the hint to pass -D, -lam) loses nothing."""
+    """V(z, D, lambda) of (MErTT3) as printed (tests/independent.py: m g R (1 - alpha z) + (lambda sqrt(d)
+    + R D (alpha - z))^2 / (2 I3 R^2 gamma^2 (1 - z^2)) + (R^2 D^2 - sigma lambda^2)/(2 R^2 I1)) in SymPy:
+    V(z, -D, -lambda) - V(z, D, lambda) simplifies to 0. So a run with lambda < 0 is the mirror of one
+    with (-D, -lambda): the library's refusal of lam <= 0 (with the hint to pass -D, -lam) loses nothing."""
     z, D, lam, m, g, R, al, I1, I3 = sp.symbols("z D lambda m g R alpha I_1 I_3", real=True)
-    gam, sig = I1 / I3, m * R**2 / I3
-    d = gam + sig * (al - z) ** 2 + sig * gam * (1 - z**2)
 
     def V(D_, lam_):
-        return (m * g * R * (1 - al * z) + (lam_ * sp.sqrt(d) + R * D_ * (al - z)) ** 2 / (2 * I3 * R**2 * gam**2 * (1 - z**2))
-                + (R**2 * D_**2 - sig * lam_**2) / (2 * R**2 * I1))
+        return V_formula(m, R, al, I1, I3, g, z, D_, lam_, sqrt=sp.sqrt)
 
     assert sp.simplify(V(-D, -lam) - V(D, lam)) == 0
     # and the library's V is the paper's at a point (an independent evaluation, not the same code path)
