@@ -144,7 +144,31 @@ def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_
     sigma = 1/``I3_over_mR2`` (gamma = 1 - 5 alpha^2 / 7 for the default, Example 1 at alpha = 0.3).
     Ranges: alpha in (0, 1), gamma in [1/2, 2] (gamma >= 1/2 is I3 <= 2 I1, which the principal
     moments of a rigid body satisfy), m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1]
-    (``FAMILY_RANGE``)."""
+    (``FAMILY_RANGE``).
+
+    Parameters
+    ----------
+    alpha : float
+        Centre-of-mass offset alpha; a finite real number in (0, 1).
+    gamma : float
+        gamma = I1/I3; a finite real number in [0.5, 2].
+    m : float, optional
+        Mass (kg); a finite real number in [0.0001, 10000].
+    R : float, optional
+        Radius (m); a finite real number in [0.0001, 100].
+    I3_over_mR2 : float, optional
+        I3 / (m R^2); a finite real number in [0.01, 1].
+
+    Returns
+    -------
+    TippeTop
+        The top.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     alpha = check_open_interval("alpha", alpha, 0.0, 1.0)
     gamma = real("gamma", gamma, 0.5, 2.0, hint="gamma = I1/I3 < 1/2 is I3 > 2 I1, which no rigid body has")
     m, R = real("m", m, *FAMILY_RANGE["m"]), real("R", R, *FAMILY_RANGE["R"])
@@ -263,7 +287,39 @@ def run_point(
 
     Bad input raises ``ValueError`` (from :func:`tippetop.simulate` and the checks here). omega3_0 of
     either sign: a run with omega3(0) < 0 (lambda < 0) is measured as its mirror image (``lam_ratio``
-    keeps its sign; the times are those of the mirror run, see :func:`tippetop.inversion_times`)."""
+    keeps its sign; the times are those of the mirror run, see :func:`tippetop.inversion_times`).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Viscous friction coefficient (s/m); a finite real number in [0, 1e6].
+    omega3_0 : float
+        Initial spin omega3(0) (rad/s); a finite real number in [-1e6, 1e6].
+    theta0 : float, optional
+        Initial inclination theta(0) (rad); a finite real number in (0, pi).
+    t_max : float, optional
+        Longest time simulated (s); a finite real number in (0, 10000].
+    margin : float, optional
+        theta counts as inverted from pi - margin on (rad); a finite real number in [1e-9, pi/2).
+    dt_out : float, optional
+        Output interval (s); a finite real number in (0, 8].
+    rtol : float, optional
+        Relative tolerance of the integrator; a finite real number in [100 machine epsilons, 1e-3].
+    atol : float, optional
+        Absolute tolerance of the integrator; a finite real number in (0, 1e-3].
+
+    Returns
+    -------
+    numpy.ndarray
+        The measures, shape (len(FIELDS),), NaN where one does not apply.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     mu, theta0, omega3_0 = check_start_values(mu, theta0, omega3_0)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
@@ -335,7 +391,37 @@ def sweep(
     joblib; the active ``joblib.parallel_config`` backend is used, e.g. ``backend="dask"`` with a
     ``distributed.Client`` for a Dask cluster, where ``n_jobs=-1`` means every worker thread) with a
     tqdm progress bar. The runs are independent and deterministic, so every backend gives the same array.
-    At most ``MAX_RUNS`` = 10**4 runs; every argument is checked before the first run."""
+    At most ``MAX_RUNS`` = 10**4 runs; every argument is checked before the first run.
+
+    Parameters
+    ----------
+    tops : TippeTop or collections.abc.Sequence of TippeTop
+        The top or tops.
+    mus : array_like
+        Viscous friction coefficients (s/m); finite real number(s) in [0, 1e6].
+    omega3_0s : array_like
+        Initial spins omega3(0) (rad/s); finite real number(s) in [-1e6, 1e6].
+    theta0 : float, optional
+        Initial inclination theta(0) (rad); a finite real number in (0, pi).
+    n_jobs : int, optional
+        Parallel jobs (joblib's convention: -1 all CPUs); a nonzero integer in [-1024, 1024].
+    progress : bool, optional
+        Show a progress bar.
+    desc : str, optional
+        The progress bar's label.
+    **run_kw : dict
+        Passed on to :func:`run_point` (``t_max``, ``margin``, ``dt_out``, ``rtol``, ``atol``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The measures, shape broadcast_shape + (len(FIELDS),).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_n_jobs(n_jobs)
     mus = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
     omega3_0s = reals("omega3_0s", omega3_0s, -1e6, 1e6, max_size=MAX_RUNS)
@@ -376,7 +462,41 @@ def _grid(spec: Sequence[float], log: bool) -> FloatArray:
 @dataclass
 class Atlas:
     """The computed atlas: grids, the measures (arrays ``(..., len(FIELDS))``), the spec and code
-    version that made them, and how long it took (``seconds``, ``n_runs``)."""
+    version that made them, and how long it took (``seconds``, ``n_runs``).
+
+    Parameters
+    ----------
+    spec : dict
+        The spec that made it (:func:`check_spec`).
+    version : str
+        The :func:`code_version` that made it.
+    mu : numpy.ndarray
+        The mu values of the mu_omega grid (s/m).
+    omega3_0 : numpy.ndarray
+        The omega3(0) values of the mu_omega grid (rad/s).
+    mu_omega : numpy.ndarray
+        The measures over (mu, omega3(0)), shape (len(mu), len(omega3_0), len(FIELDS)).
+    alpha : numpy.ndarray
+        The alpha values of the alpha_gamma grid.
+    s : numpy.ndarray
+        The s values of the alpha_gamma grid, gamma = 1 + s alpha.
+    gamma : numpy.ndarray
+        gamma = I1/I3 over the alpha_gamma grid.
+    alpha_gamma : numpy.ndarray
+        The measures over (alpha, s), shape (len(alpha), len(s), len(FIELDS)).
+    rational_alpha : numpy.ndarray
+        The alpha values of the rational grid.
+    rational_gamma : numpy.ndarray
+        gamma of the rational top at each of them.
+    rational : numpy.ndarray
+        The measures along the rational curve, shape (len(rational_alpha), len(FIELDS)).
+    seconds : float
+        Wall time of the computation (s).
+    n_runs : int
+        Number of runs.
+    source : str, optional
+        Where it came from: "computed" or "cached in <file>".
+    """
 
     spec: dict
     version: str
@@ -395,7 +515,25 @@ class Atlas:
     source: str = field(default="computed")
 
     def get(self, grid: str, name: str) -> FloatArray:
-        """The measure ``name`` (one of FIELDS) over ``grid`` ("mu_omega", "alpha_gamma", "rational")."""
+        """The measure ``name`` (one of FIELDS) over ``grid`` ("mu_omega", "alpha_gamma", "rational").
+
+        Parameters
+        ----------
+        grid : {"mu_omega", "alpha_gamma", "rational"}
+            The grid: "mu_omega", "alpha_gamma" or "rational".
+        name : str
+            The measure, one of ``FIELDS``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The measure over the grid.
+
+        Raises
+        ------
+        ValueError
+            If ``grid`` or ``name`` is not one of its values.
+        """
         if grid not in ("mu_omega", "alpha_gamma", "rational"):
             raise ValueError(f"grid must be one of 'mu_omega', 'alpha_gamma', 'rational'; got grid={grid!r}")
         if name not in _F:
@@ -404,7 +542,13 @@ class Atlas:
 
     def summary(self) -> Table:
         """A table (:class:`tippetop.checks.Table`): for each grid, the number of runs and of runs with
-        each outcome of ``STATUS`` that occurs."""
+        each outcome of ``STATUS`` that occurs.
+
+        Returns
+        -------
+        Table
+            The table.
+        """
         grids = {"mu_omega": "$(\\mu, \\omega_3(0))$", "alpha_gamma": "$(\\gamma, \\alpha)$",
                  "rational": "rational curve"}
         status = {g: self.get(g, "status").astype(int) for g in grids}
@@ -416,7 +560,18 @@ class Atlas:
         return table
 
     def criterion(self, grid: str) -> FloatArray:
-        """1.0 where T_inv > 10 T_upp, 0.0 where not, NaN where T_upp is not defined or no inversion."""
+        """1.0 where T_inv > 10 T_upp, 0.0 where not, NaN where T_upp is not defined or no inversion.
+
+        Parameters
+        ----------
+        grid : {"mu_omega", "alpha_gamma", "rational"}
+            The grid: "mu_omega", "alpha_gamma" or "rational".
+
+        Returns
+        -------
+        numpy.ndarray
+            1.0, 0.0 or NaN over the grid.
+        """
         t_inv, t_upp = self.get(grid, "T_inv"), self.get(grid, "T_upp")
         return np.where(np.isfinite(t_inv) & np.isfinite(t_upp), (t_inv > 10.0 * t_upp).astype(float), np.nan)
 
@@ -448,7 +603,23 @@ def check_spec(spec: object) -> dict:
     mu in (0, 1e6]; omega3_0 in (0, 1e6] rad/s; alpha in (0, 1); s in (-1, 1); lam_ratio in (0, 100];
     family m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1] (``FAMILY_RANGE``, as
     :func:`family_top`); the alpha_gamma grid must keep gamma = 1 + s alpha >= 1/2 (I3 <= 2 I1) at its
-    corners. NumPy scalars are accepted and returned as Python numbers."""
+    corners. NumPy scalars are accepted and returned as Python numbers.
+
+    Parameters
+    ----------
+    spec : dict
+        The specification; a dict like DEFAULT_SPEC.
+
+    Returns
+    -------
+    dict
+        ``spec`` as a plain dict.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     if not isinstance(spec, dict):
         raise ArgumentError("spec", "a dict like DEFAULT_SPEC", spec)
     missing = sorted(set(DEFAULT_SPEC) - set(spec))
@@ -488,7 +659,27 @@ def check_spec(spec: object) -> dict:
 
 def compute_atlas(spec: dict | None = None, *, n_jobs: int = -1, progress: bool = True) -> Atlas:
     """Run the three sweeps of ``spec`` (``DEFAULT_SPEC`` if None, checked by :func:`check_spec`
-    before any run) and return the :class:`Atlas`."""
+    before any run) and return the :class:`Atlas`.
+
+    Parameters
+    ----------
+    spec : dict, optional
+        The specification (default ``DEFAULT_SPEC``); a dict like DEFAULT_SPEC.
+    n_jobs : int, optional
+        Parallel jobs (joblib's convention: -1 all CPUs); a nonzero integer in [-1024, 1024].
+    progress : bool, optional
+        Show a progress bar.
+
+    Returns
+    -------
+    Atlas
+        The atlas.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     _check_n_jobs(n_jobs)
     run_kw = {k: spec[k] for k in ("t_max", "margin", "dt_out", "rtol", "atol")}
@@ -574,7 +765,31 @@ def load_or_compute(path: str | Path | None = None, spec: dict | None = None, *,
     read-only: then the atlas is returned computed, with a ``DataFileWarning``). ``force=True`` always
     recomputes. A damaged file is recomputed, never an exception.
 
-    ``path`` (a ``.npz`` file, not a directory) and ``spec`` are checked before anything is computed."""
+    ``path`` (a ``.npz`` file, not a directory) and ``spec`` are checked before anything is computed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        The data file (default ``ATLAS_PATH``); the path of a .npz file (not a directory).
+    spec : dict, optional
+        The specification (default ``DEFAULT_SPEC``); a dict like DEFAULT_SPEC.
+    force : bool, optional
+        Compute even if the stored data are current.
+    n_jobs : int, optional
+        Parallel jobs (joblib's convention: -1 all CPUs); a nonzero integer in [-1024, 1024].
+    progress : bool, optional
+        Show a progress bar.
+
+    Returns
+    -------
+    Atlas
+        The atlas, its ``source`` saying where it came from.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     path = _check_path(ATLAS_PATH if path is None else path)
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     _check_n_jobs(n_jobs)

@@ -124,7 +124,18 @@ def source_digest(paths: Iterable[str | Path], root: str | Path | None = None) -
 def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:
     """The bytes of the NumPy arrays inside ``value`` (through tuples, lists, dicts, dataclasses and
     objects' ``__dict__``, e.g. a run, its ``info`` and its dense output), each array's buffer counted
-    once (a view counts its base's whole buffer, which it keeps alive), plus 64 bytes per object."""
+    once (a view counts its base's whole buffer, which it keeps alive), plus 64 bytes per object.
+
+    Parameters
+    ----------
+    value : object
+        The object to measure.
+
+    Returns
+    -------
+    int
+        The bytes.
+    """
     seen = set() if _seen is None else _seen
     if id(value) in seen or _depth > 8:
         return 0
@@ -158,7 +169,20 @@ class RunCache:
     all (1 MB <= maxbytes <= 64 GB, each value measured once by :func:`nbytes` when it is stored). :meth:`get`
     returns the cached value (the same object) or computes, stores and returns it; the oldest unused
     entries are dropped until both bounds hold. A value larger than ``maxbytes`` alone is returned and
-    not stored."""
+    not stored.
+
+    Parameters
+    ----------
+    maxsize : int, optional
+        The most entries, in [1, 10**6].
+    maxbytes : int, optional
+        The most bytes in all, in [2**20, 64 * 2**30].
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
 
     def __init__(self, maxsize: int = 64, maxbytes: int = 512 * 2**20) -> None:
         self.maxsize = integer("maxsize", maxsize, 1, 10**6)
@@ -170,7 +194,20 @@ class RunCache:
         self.misses = 0
 
     def get(self, key: Hashable, compute: Callable[[], Any]) -> Any:
-        """The value stored under ``key``, else ``compute()`` stored under it (an exception is not stored)."""
+        """The value stored under ``key``, else ``compute()`` stored under it (an exception is not stored).
+
+        Parameters
+        ----------
+        key : collections.abc.Hashable
+            The key.
+        compute : collections.abc.Callable
+            Called with no arguments on a miss.
+
+        Returns
+        -------
+        object
+            The value.
+        """
         try:
             value = self._data[key]
         except KeyError:
@@ -218,7 +255,39 @@ def _r(x: float | None) -> float | None:
 def run_key(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3_0: float, t_end: float, *,
             dt_out: float, rtol: float, atol: float) -> tuple:
     """The cache key of a run: ``(kind, top, mu, theta0, omega3_0, t_end, dt_out, rtol, atol)``, floats
-    exact (their own value, not rounded), ``mu`` None for the rolling top (which has no friction)."""
+    exact (their own value, not rounded), ``mu`` None for the rolling top (which has no friction).
+
+    Parameters
+    ----------
+    kind : {"gliding", "rolling"}
+        The law: "gliding" (:func:`tippetop.simulate`) or "rolling" (:func:`tippetop.simulate_rolling`).
+    top : TippeTop
+        The top.
+    mu : float or None
+        Viscous friction coefficient (s/m); None for the rolling top.
+    theta0 : float
+        Initial inclination theta(0) (rad).
+    omega3_0 : float
+        Initial spin omega3(0) (rad/s).
+    t_end : float
+        End time (s).
+    dt_out : float
+        Output interval (s).
+    rtol : float
+        Relative tolerance of the integrator.
+    atol : float
+        Absolute tolerance of the integrator.
+
+    Returns
+    -------
+    tuple
+        The key.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     kind = choice("kind", kind, RUN_KINDS)
     return (kind, check_top(top), None if kind == "rolling" else _r(mu), _r(theta0), _r(omega3_0), _r(t_end),
             _r(dt_out), _r(rtol), _r(atol))
@@ -232,7 +301,43 @@ def cached_run(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3
     ``omega3_0`` (the other start values 0), over ``t_end`` s with the given settings, computed on a miss.
     A run that stops early (:class:`tippetop.SimulationError`) is cached as its trajectory up to there
     (None if it stopped at once) with ``message`` saying when and why; else ``message`` is ''.
-    ``cache`` must be None or a :class:`RunCache`."""
+    ``cache`` must be None or a :class:`RunCache`.
+
+    Parameters
+    ----------
+    kind : {"gliding", "rolling"}
+        The law: "gliding" (:func:`tippetop.simulate`) or "rolling" (:func:`tippetop.simulate_rolling`).
+    top : TippeTop
+        The top.
+    mu : float or None
+        Viscous friction coefficient (s/m); unused (None) for the rolling top.
+    theta0 : float
+        Initial inclination theta(0) (rad).
+    omega3_0 : float
+        Initial spin omega3(0) (rad/s).
+    t_end : float
+        End time (s).
+    dt_out : float
+        Output interval (s).
+    rtol : float
+        Relative tolerance of the integrator.
+    atol : float
+        Absolute tolerance of the integrator.
+    cache : RunCache, optional
+        The cache (default ``RUNS``).
+
+    Returns
+    -------
+    run : Trajectory or RollingTrajectory or None
+        The run, up to where it stopped; None if it stopped at once.
+    message : str
+        Why it stopped early, or ''.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     if cache is not None and not isinstance(cache, RunCache):
         raise ArgumentError("cache", "None (the library's RUNS) or a RunCache", cache)
     key = run_key(kind, top, mu, theta0, omega3_0, t_end, dt_out=dt_out, rtol=rtol, atol=atol)

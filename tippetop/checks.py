@@ -30,12 +30,46 @@ def _decimal(printed: str) -> Decimal:
 
 
 def printed_tolerance(printed: str) -> float:
-    """Half a unit in the last printed place of ``printed`` (``"6.88e-6"`` -> 5e-9)."""
+    """Half a unit in the last printed place of ``printed`` (``"6.88e-6"`` -> 5e-9).
+
+    Parameters
+    ----------
+    printed : str
+        The printed number; a string with the digits the paper prints, such as '6.88e-6'.
+
+    Returns
+    -------
+    float
+        The tolerance.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     return float(Decimal(5).scaleb(_decimal(printed).as_tuple().exponent - 1))
 
 
 def agrees(value: float, printed: str) -> bool:
-    """True when ``value`` lies within half a unit in the last place of the number ``printed``."""
+    """True when ``value`` lies within half a unit in the last place of the number ``printed``.
+
+    Parameters
+    ----------
+    value : float
+        The computed value; a finite real number.
+    printed : str
+        The printed number; a string with the digits the paper prints, such as '6.88e-6'.
+
+    Returns
+    -------
+    bool
+        Whether it agrees.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     value = real("value", value)
     return abs(float(value) - float(_decimal(printed))) <= printed_tolerance(printed) * (1 + 1e-12)
 
@@ -45,7 +79,15 @@ class Comparison:
     """Rows of (quantity, what the paper prints, what the book computes, verdict).
 
     ``add`` computes the verdict from the printed digits unless one is given; ``all_agree``
-    is what a chapter asserts; displayed in a notebook it renders as a table."""
+    is what a chapter asserts; displayed in a notebook it renders as a table.
+
+    Parameters
+    ----------
+    title : str, optional
+        The table's title.
+    rows : list of tuple, optional
+        The rows (quantity, printed, computed, verdict, note).
+    """
 
     title: str = ""
     rows: list[tuple[str, str, str, str, bool]] = field(default_factory=list)
@@ -53,7 +95,28 @@ class Comparison:
     def add(self, quantity: str, printed: str | None, value: float | str, *, fmt: str = ".6g",
             verdict: bool | None = None, note: str = "") -> bool:
         """Add one row. With ``printed`` a number and no ``verdict``, agreement to the printed digits
-        is computed. ``printed=None`` marks a value the paper does not print. Returns the verdict."""
+        is computed. ``printed=None`` marks a value the paper does not print. Returns the verdict.
+
+        Parameters
+        ----------
+        quantity : str
+            What is compared.
+        printed : str or None
+            The paper's digits, or None for a value it does not print.
+        value : float or str
+            The book's value (a number, formatted with ``fmt``, or text).
+        fmt : str, optional
+            Format of a number.
+        verdict : bool, optional
+            The verdict, instead of the one computed from the digits.
+        note : str, optional
+            A note on the row.
+
+        Returns
+        -------
+        bool
+            The verdict.
+        """
         shown = value if isinstance(value, str) else format(float(value), fmt)
         if verdict is None:
             verdict = True if printed is None else agrees(float(value), printed)
@@ -70,7 +133,13 @@ class Comparison:
         return all(r[4] for r in self.rows)
 
     def failures(self) -> list[str]:
-        """The quantities whose verdict is False."""
+        """The quantities whose verdict is False.
+
+        Returns
+        -------
+        list of str
+            The quantities.
+        """
         return [r[0] for r in self.rows if not r[4]]
 
     def _repr_markdown_(self) -> str:
@@ -93,7 +162,19 @@ class Table:
     """A small result table for a chapter: a title, column headers and rows of cells.
 
     Cells are strings (MyST: ``$math$`` is typeset) or numbers, formatted with ``fmt``; displayed
-    in a notebook it renders as a Markdown table, so a result reads as a table, not as a dict."""
+    in a notebook it renders as a Markdown table, so a result reads as a table, not as a dict.
+
+    Parameters
+    ----------
+    title : str
+        The title.
+    columns : list of str
+        The column headers.
+    rows : list of list, optional
+        The rows of cells.
+    fmt : str, optional
+        Format of a number cell.
+    """
 
     title: str
     columns: list[str]
@@ -101,7 +182,23 @@ class Table:
     fmt: str = ".6g"
 
     def add(self, *cells: object) -> Table:
-        """Append one row (as many cells as columns); returns the table, so calls can be chained."""
+        """Append one row (as many cells as columns); returns the table, so calls can be chained.
+
+        Parameters
+        ----------
+        *cells : object
+            One cell per column (str or number).
+
+        Returns
+        -------
+        Table
+            The table.
+
+        Raises
+        ------
+        ValueError
+            If the number of cells is not that of the columns.
+        """
         if len(cells) != len(self.columns):
             raise ValueError(f"a row has {len(self.columns)} cells ({', '.join(self.columns)}); got {len(cells)}")
         self.rows.append([c if isinstance(c, str) else format(float(c), self.fmt) for c in cells])  # type: ignore[arg-type]

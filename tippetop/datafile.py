@@ -52,7 +52,18 @@ class DataFileWarning(UserWarning):
 
 
 def checksum(arrays: Mapping[str, np.ndarray]) -> str:
-    """SHA-256 (hex) of the arrays' names, dtypes, shapes and bytes, in name order."""
+    """SHA-256 (hex) of the arrays' names, dtypes, shapes and bytes, in name order.
+
+    Parameters
+    ----------
+    arrays : collections.abc.Mapping
+        name -> array.
+
+    Returns
+    -------
+    str
+        The hex digest.
+    """
     h = hashlib.sha256()
     for name in sorted(arrays):
         a = np.ascontiguousarray(arrays[name])
@@ -64,7 +75,18 @@ def checksum(arrays: Mapping[str, np.ndarray]) -> str:
 
 
 def plain(x: Any) -> Any:
-    """``x`` with NumPy scalars and arrays made plain Python (for JSON)."""
+    """``x`` with NumPy scalars and arrays made plain Python (for JSON).
+
+    Parameters
+    ----------
+    x : object
+        The value.
+
+    Returns
+    -------
+    object
+        ``x`` in plain Python types.
+    """
     if isinstance(x, dict):
         return {str(k): plain(v) for k, v in x.items()}
     if isinstance(x, list | tuple):
@@ -82,7 +104,24 @@ def _canonical(key: Any) -> str:
 
 def write(path: str | Path, arrays: Mapping[str, np.ndarray], key: Any) -> None:
     """Write ``arrays`` and ``key`` (JSON-able: dicts, lists, strings, numbers) to ``path`` atomically:
-    a unique temporary file in the same directory, then ``os.replace``. ``OSError`` if it cannot."""
+    a unique temporary file in the same directory, then ``os.replace``. ``OSError`` if it cannot.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The data file.
+    arrays : collections.abc.Mapping
+        name -> array.
+    key : object
+        What the data were made with (JSON-able).
+
+    Raises
+    ------
+    ValueError
+        If an array has the name of the file's own metadata member.
+    OSError
+        If the file cannot be written.
+    """
     path = Path(path)
     arrays = {name: np.asarray(a) for name, a in arrays.items()}
     if _META in arrays:
@@ -110,7 +149,24 @@ _READ_ERRORS = (OSError, EOFError, ValueError, KeyError, TypeError, zipfile.BadZ
 
 def read(path: str | Path, key: Any, schema: Schema) -> tuple[dict[str, np.ndarray] | None, str]:
     """``(arrays, '')`` if ``path`` holds a valid data file made with ``key`` whose arrays fit
-    ``schema`` (see the module docstring), else ``(None, why)``. Never raises for a bad file."""
+    ``schema`` (see the module docstring), else ``(None, why)``. Never raises for a bad file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The data file.
+    key : object
+        What the data must have been made with.
+    schema : dict
+        The arrays' names, dtypes and shapes the file must have.
+
+    Returns
+    -------
+    arrays : dict or None
+        name -> array, or None if the file is not valid.
+    why : str
+        Why not, or ''.
+    """
     path = Path(path)
     if not path.is_file():
         return None, f"{path.name} does not exist"
@@ -168,7 +224,30 @@ def load_or_compute(path: str | Path, key: Any, schema: Schema,
     """``(arrays, source)``: the arrays of ``path`` when :func:`read` accepts them (``source`` "cached
     in <name>"), else ``compute()`` (``source`` "computed"), saved by :func:`write` unless the file or
     its directory is read-only or the write fails, in which case a :class:`DataFileWarning` says the
-    result is in memory only. ``force`` skips reading. ``what`` names the data in the warning."""
+    result is in memory only. ``force`` skips reading. ``what`` names the data in the warning.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The data file.
+    key : object
+        What the data were made with (JSON-able); a file with another key is recomputed.
+    schema : dict
+        The arrays' names, dtypes and shapes the file must have.
+    compute : collections.abc.Callable
+        Called with no arguments to compute the arrays.
+    force : bool, optional
+        Compute even if the file is current.
+    what : str, optional
+        What the data are, for the messages.
+
+    Returns
+    -------
+    arrays : dict
+        name -> array.
+    source : str
+        "cached in <name>" or "computed".
+    """
     path = Path(path)
     why = "force=True"
     if not force:

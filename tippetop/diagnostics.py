@@ -36,7 +36,23 @@ def _check_run(traj: object, needs: tuple[str, ...] = _RUN_FIELDS) -> None:
 def mett_residual(traj: Trajectory) -> FloatArray:
     """E~(t) - g(cos theta) theta_dot^2 - V(cos theta, D(t), lambda(t)) along a run (the METT of Section 3),
     each sample with its own D(t) = routh and lambda(t) = jellett. A run with lambda < 0 (omega3(0) < 0)
-    is evaluated through the mirror symmetry V(z, -D, -lambda) = V(z, D, lambda) (see :func:`potential`)."""
+    is evaluated through the mirror symmetry V(z, -D, -lambda) = V(z, D, lambda) (see :func:`potential`).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run; a Trajectory (a run of tippetop.simulate).
+
+    Returns
+    -------
+    numpy.ndarray
+        The residual (J) at each sample.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_run(traj)
     z = np.cos(traj.theta)
     top = traj.top
@@ -48,7 +64,25 @@ def mett_residual(traj: Trajectory) -> FloatArray:
 def printed_rates(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     """The right-hand sides the paper prints for d/dt D and d/dt E~ (Section 3), along a run:
     gamma m R sin(theta)/sqrt(d(cos theta)) (phi_dot nu_x + nu_y') and m v_A'.(omega x a), with nu_x',
-    nu_y' from (nu_x3), (nu_y3) and v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat."""
+    nu_y' from (nu_x3), (nu_y3) and v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run; a Trajectory (a run of tippetop.simulate).
+
+    Returns
+    -------
+    dD_dt : numpy.ndarray
+        The printed dD/dt at each sample (kg m^2/s^2).
+    dE_dt : numpy.ndarray
+        The printed dE~/dt at each sample (W).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_run(traj)
     top = traj.top
     Y = traj.state
@@ -72,7 +106,19 @@ class RateCheck:
     (:func:`printed_rates`): ``deriv_*`` compares a five-point central difference of the samples
     with the printed rate (relative to max |rate|); ``integral_*`` compares D(t) - D(0) and
     E~(t) - E~(0) with the cumulative Simpson integral of the printed rate (relative to the range of
-    D and E~). Both are limited by the sampling step h: O(h^4) errors."""
+    D and E~). Both are limited by the sampling step h: O(h^4) errors.
+
+    Parameters
+    ----------
+    deriv_D : float
+        Central differences of D vs the printed dD/dt, relative.
+    deriv_E : float
+        Central differences of E~ vs the printed dE~/dt, relative.
+    integral_D : float
+        D(t) - D(0) vs the integral of the printed rate, relative.
+    integral_E : float
+        E~(t) - E~(0) vs the integral of the printed rate, relative.
+    """
 
     deriv_D: float
     deriv_E: float
@@ -82,7 +128,26 @@ class RateCheck:
 
 def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = None) -> RateCheck:
     """:class:`RateCheck` of a run sampled at a uniform step (``simulate``'s ``dt_out``), for the printed
-    rates or for the given ``rates`` (dD/dt, dE~/dt) arrays (e.g. a deliberately wrong formula)."""
+    rates or for the given ``rates`` (dD/dt, dE~/dt) arrays (e.g. a deliberately wrong formula).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run; a Trajectory (a run of tippetop.simulate).
+    rates : tuple of numpy.ndarray, optional
+        (dD/dt, dE~/dt) arrays of the run's length (default the printed rates); None or a pair (dD/dt, dE~/dt)
+        of arrays of the run's length.
+
+    Returns
+    -------
+    RateCheck
+        The discrepancies.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     from scipy.integrate import cumulative_simpson
 
     _check_run(traj, ("t", "routh", "modified_energy") if rates is not None else _RUN_FIELDS)

@@ -38,14 +38,54 @@ def d_of_z(top: TippeTop, z: ArrayLike) -> FloatArray:
     """d(z) = gamma + sigma (alpha - z)^2 + sigma gamma (1 - z^2), Routh's integral (Section 3).
 
     Defined for z = cos(theta) in [-1, 1] (the poles included: D0 and D1 use d(+-1)); other z,
-    or NaN, raise ``ArgumentError``."""
+    or NaN, raise ``ArgumentError``.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in [-1, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        d(z), the shape of ``z``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     z = reals("z", z, -1.0, 1.0)
     return top.gamma + top.sigma * (top.alpha - z) ** 2 + top.sigma * top.gamma * (1.0 - z * z)
 
 
 def jellett(top: TippeTop, theta: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLike) -> FloatArray:
-    """Jellett's integral lambda = -L.a = R I1 phi_dot sin^2(theta) - R I3 omega3 (alpha - cos theta)."""
+    """Jellett's integral lambda = -L.a = R I1 phi_dot sin^2(theta) - R I3 omega3 (alpha - cos theta).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination theta (rad); finite real number(s) in [-1e50, 1e50].
+    phi_dot : array_like
+        Rate phi_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    omega3 : array_like
+        Spin omega3 about the symmetry axis (rad/s); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        lambda (kg m^3/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     theta, phi_dot, omega3 = _finite(theta=theta, phi_dot=phi_dot, omega3=omega3)
     s, c = np.sin(theta), np.cos(theta)
@@ -53,7 +93,27 @@ def jellett(top: TippeTop, theta: ArrayLike, phi_dot: ArrayLike, omega3: ArrayLi
 
 
 def routh(top: TippeTop, theta: ArrayLike, omega3: ArrayLike) -> FloatArray:
-    """Routh's function D = I3 omega3 sqrt(d(cos theta)) (Section 3)."""
+    """Routh's function D = I3 omega3 sqrt(d(cos theta)) (Section 3).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination theta (rad); finite real number(s) in [-1e50, 1e50].
+    omega3 : array_like
+        Spin omega3 about the symmetry axis (rad/s); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        D (kg m^2/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     theta, omega3 = _finite(theta=theta, omega3=omega3)
     return top.I3 * omega3 * np.sqrt(d_of_z(top, np.cos(theta)))
@@ -72,7 +132,31 @@ def modified_energy(
 ) -> FloatArray:
     """The modified energy E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z, evaluated by the scalar
     formula the paper prints in (modified_energy3) (the test suite compares it with the
-    vector form built from omega, a and L; ``book/equations.md`` proves the two equal in SymPy)."""
+    vector form built from omega, a and L; ``book/equations.md`` proves the two equal in SymPy).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination theta (rad); finite real number(s) in [-1e50, 1e50].
+    theta_dot : array_like
+        Rate theta_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    phi_dot : array_like
+        Rate phi_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    omega3 : array_like
+        Spin omega3 about the symmetry axis (rad/s); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        E~ (J), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     theta, theta_dot, phi_dot, omega3 = _finite(theta=theta, theta_dot=theta_dot, phi_dot=phi_dot, omega3=omega3)
     s, c = np.sin(theta), np.cos(theta)
@@ -98,7 +182,35 @@ def energy(
     nu_y: ArrayLike,
 ) -> FloatArray:
     """The total energy E = 1/2 m (v_A - omega x a)^2 + 1/2 omega.L + m g s.z (Section 3), gliding
-    included; it equals (Energy3) when v_A = 0."""
+    included; it equals (Energy3) when v_A = 0.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination theta (rad); finite real number(s) in [-1e50, 1e50].
+    theta_dot : array_like
+        Rate theta_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    phi_dot : array_like
+        Rate phi_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    omega3 : array_like
+        Spin omega3 about the symmetry axis (rad/s); finite real number(s) in [-1e50, 1e50].
+    nu_x : array_like
+        Gliding velocity of the contact point along x-hat (m/s); finite real number(s) in [-1e50, 1e50].
+    nu_y : array_like
+        Gliding velocity of the contact point along y-hat (m/s); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        E (J), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     theta, theta_dot, phi_dot, omega3, nu_x, nu_y = _finite(
         theta=theta, theta_dot=theta_dot, phi_dot=phi_dot, omega3=omega3, nu_x=nu_x, nu_y=nu_y
@@ -114,7 +226,21 @@ def energy(
 @dataclass(frozen=True)
 class BoundaryValues:
     """D0, D1, E~0 (``E0``) and E~1 (``E1``): the values of D and E~ in the upright (theta = 0)
-    and inverted (theta = pi) spinning states with the same Jellett integral lambda (Section 3)."""
+    and inverted (theta = pi) spinning states with the same Jellett integral lambda (Section 3).
+
+    Parameters
+    ----------
+    lam : float
+        Jellett's integral lambda (kg m^3/s).
+    D0 : float
+        D of the upright spinning state (kg m^2/s).
+    D1 : float
+        D of the inverted spinning state (kg m^2/s).
+    E0 : float
+        E~0, E~ of the upright spinning state (J).
+    E1 : float
+        E~1, E~ of the inverted spinning state (J).
+    """
 
     lam: float
     D0: float
@@ -128,7 +254,25 @@ def boundary_values(top: TippeTop, lam: float) -> BoundaryValues:
     E~0 = lam^2/(2 R^2 I3 (1-alpha)^2) + m g R (1-alpha), E~1 = lam^2/(2 R^2 I3 (1+alpha)^2) + m g R (1+alpha).
 
     0 < lam <= 1e50. A run with lambda < 0 (omega3(0) < 0) is the mirror image of one with -lambda:
-    its D0 and D1 are those of -lambda with the sign changed, E~0 and E~1 are the same."""
+    its D0 and D1 are those of -lambda with the sign changed, E~0 and E~1 are the same.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+
+    Returns
+    -------
+    BoundaryValues
+        D0, D1, E~0 and E~1 for this lambda.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     lam = check_lam(lam, scalar=True,
                     hint="for lambda < 0 (a top spun the other way) use -lam and change the sign of D0, D1")

@@ -68,7 +68,31 @@ def _check_law(friction: str) -> str:
 
 def start_velocity(top: TippeTop, theta0: float, omega3_0: float, start: str) -> tuple[float, float]:
     """(nu_x(0), nu_y(0)) of a start: (0, 0) for Fig. 3's "rolling" start, :func:`tippetop.nu_at_rest`
-    for a top spun "in place" (theta_dot = phi_dot = 0)."""
+    for a top spun "in place" (theta_dot = phi_dot = 0).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta0 : float
+        Initial inclination theta(0) (rad).
+    omega3_0 : float
+        Initial spin omega3(0) (rad/s).
+    start : {"rolling", "in place"}
+        The start: "rolling" (v_A = 0) or "in place" (theta_dot = phi_dot = 0).
+
+    Returns
+    -------
+    nu_x0 : float
+        nu_x(0) (m/s).
+    nu_y0 : float
+        nu_y(0) (m/s).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     if _check_start(start) == "rolling":
         return 0.0, 0.0
     return nu_at_rest(top, theta0, omega3_0)
@@ -81,7 +105,33 @@ class LawRun:
     ``t_roll`` (end of the first gliding phase, when the top starts to roll; NaN if it never rolls)
     and the run ``traj`` (up to a loss of contact). ``t_half`` is the first time theta rises
     through pi/2 and ``roll_band`` the (lowest, highest) located extrema of theta over the last
-    rolling phase (NaN where there is none), both from the dense output."""
+    rolling phase (NaN where there is none), both from the dense output.
+
+    Parameters
+    ----------
+    friction : {"viscous", "coulomb"}
+        The friction law, "viscous" or "coulomb".
+    mu : float
+        Friction coefficient (s/m for the viscous law, none for Coulomb's).
+    omega3_0 : float
+        Initial spin omega3(0) (rad/s).
+    start : str
+        The start's name.
+    outcome : str
+        What the run did, one of ``OUTCOMES``.
+    t_inverted : float
+        When theta first reached pi - MARGIN (s); NaN if never.
+    t_end : float
+        Where the run ended (s).
+    t_roll : float
+        End of the first gliding phase (s); NaN if it never rolls.
+    traj : Trajectory or None
+        The run (None if it stopped at once).
+    t_half : float, optional
+        When theta first reached pi/2 (s); NaN if never.
+    roll_band : tuple of float, optional
+        (lowest, highest) theta while rolling (rad); NaN if it never rolls.
+    """
 
     friction: str
     mu: float
@@ -103,12 +153,24 @@ class LawRun:
         return tuple(self.traj.info.get("phases", ((0.0, self.t_end, "gliding"),)))
 
     def rolling_time(self) -> float:
-        """Total time spent rolling (s), from the recorded (event-located) phases."""
+        """Total time spent rolling (s), from the recorded (event-located) phases.
+
+        Returns
+        -------
+        float
+            Seconds spent rolling.
+        """
         return float(sum(b - a for a, b, m in self.phases if m == "rolling"))
 
     def glide_after_roll(self) -> float:
         """Largest |v_A| (m/s) on the samples after the top first rolls (0 when it rolls from then to the
-        end; NaN if it never rolls): read from the state, not from the recorded phases."""
+        end; NaN if it never rolls): read from the state, not from the recorded phases.
+
+        Returns
+        -------
+        float
+            The largest |v_A| after the first rolling (m/s).
+        """
         if self.traj is None or math.isnan(self.t_roll):
             return math.nan
         after = self.traj.t >= self.t_roll
@@ -116,7 +178,13 @@ class LawRun:
 
     def phases_consistent(self) -> bool:
         """True when the recorded phases agree with the state: v_A = 0 exactly on every sample inside a
-        "rolling" phase and v_A != 0 on every sample inside a "gliding" one (phase ends excluded)."""
+        "rolling" phase and v_A != 0 on every sample inside a "gliding" one (phase ends excluded).
+
+        Returns
+        -------
+        bool
+            Whether the phases agree with the state.
+        """
         if self.traj is None:
             return True
         t, v = self.traj.t, np.hypot(self.traj.nu_x, self.traj.nu_y)
@@ -130,7 +198,18 @@ class LawRun:
 def sampled_phases(traj: Trajectory) -> tuple[tuple[float, float, str], ...]:
     """(t0, t1, "gliding" | "rolling") stretches read from the samples (rolling where v_A = 0 exactly, as
     the rolling top keeps it), for drawing at the samples' resolution; the chapter checks that they agree
-    with the event-located ``info["phases"]``."""
+    with the event-located ``info["phases"]``.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+
+    Returns
+    -------
+    tuple
+        (t0, t1, phase) stretches, in time order.
+    """
     rolling = (traj.nu_x == 0.0) & (traj.nu_y == 0.0)
     edges = np.flatnonzero(np.diff(rolling.astype(np.int8))) + 1
     starts = np.concatenate([[0], edges])
@@ -146,7 +225,41 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     ``start`` velocity (:func:`start_velocity`) until theta rises through pi - MARGIN (the event
     ``stop_theta``, set 1e-6 rad past it so that :func:`tippetop.inversion_times` locates the
     crossing on the dense output) or ``t_end``; a loss of contact (g_n = 0) ends the run with outcome "lost contact",
-    more than MAX_SWITCHES stick-slip switches with "stick-slip" (:func:`start_run` for any start)."""
+    more than MAX_SWITCHES stick-slip switches with "stick-slip" (:func:`start_run` for any start).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    friction : {"viscous", "coulomb"}
+        The friction law, "viscous" or "coulomb".
+    mu : float
+        Friction coefficient in [0, 1e6] (s/m for the viscous law, none for Coulomb's).
+    omega3_0 : float
+        Initial spin omega3(0), > 0 (rad/s).
+    start : {"rolling", "in place"}, optional
+        The start: "rolling" (v_A = 0) or "in place" (theta_dot = phi_dot = 0).
+    t_end : float, optional
+        End time (s), as :func:`tippetop.simulate` accepts it.
+    theta0 : float, optional
+        Initial inclination theta(0) in (0, pi) (rad).
+    dt_out : float, optional
+        Output interval (s).
+    rtol : float, optional
+        Relative tolerance of the integrator.
+    atol : float, optional
+        Absolute tolerance of the integrator.
+
+    Returns
+    -------
+    LawRun
+        The run and what it did.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     friction = _check_law(friction)
     mu = check_mu(mu)
     omega3_0 = check_positive("omega3_0", omega3_0)
@@ -165,7 +278,39 @@ def _roll_band(tr: Trajectory, a: float, b: float) -> tuple[float, float]:
 
 def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: float = 12.0, dt_out: float = 0.01,
               rtol: float = 1e-8, atol: float = 1e-10, label: str = "given") -> LawRun:
-    """:func:`law_run` from any :class:`~tippetop.dynamics.Start` (``label`` names it in the result)."""
+    """:func:`law_run` from any :class:`~tippetop.dynamics.Start` (``label`` names it in the result).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    friction : {"viscous", "coulomb"}
+        The friction law, "viscous" or "coulomb".
+    mu : float
+        Friction coefficient in [0, 1e6] (s/m for the viscous law, none for Coulomb's).
+    start : Start
+        The initial state.
+    t_end : float, optional
+        End time (s).
+    dt_out : float, optional
+        Output interval (s).
+    rtol : float, optional
+        Relative tolerance of the integrator.
+    atol : float, optional
+        Absolute tolerance of the integrator.
+    label : str, optional
+        The start's name in the result.
+
+    Returns
+    -------
+    LawRun
+        The run and what it did.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     friction = _check_law(friction)
     mu = check_mu(mu)
     if not isinstance(start, Start):
@@ -204,7 +349,47 @@ class LawScan:
     and ``T_upp`` (largest T_upp(D(t)) of Proposition 4 over that window, NaN where undefined);
     ``glide_after_roll`` and ``consistent`` (1.0 or 0.0) as :meth:`LawRun.glide_after_roll` and
     :meth:`LawRun.phases_consistent`; ``t_half``, ``roll_lo`` and ``roll_hi`` as :attr:`LawRun.t_half`
-    and :attr:`LawRun.roll_band`."""
+    and :attr:`LawRun.roll_band`.
+
+    Parameters
+    ----------
+    friction : {"viscous", "coulomb"}
+        The friction law, "viscous" or "coulomb".
+    start : str
+        The start's name.
+    t_max : float
+        Longest time of each run (s).
+    mu : numpy.ndarray
+        The mu of the rows.
+    omega3_0 : numpy.ndarray
+        The omega3(0) of the columns (rad/s).
+    outcome : numpy.ndarray
+        Outcome codes, shape (len(mu), len(omega3_0)).
+    t_inverted : numpy.ndarray
+        Inversion times (s), NaN if none.
+    t_end : numpy.ndarray
+        End times (s).
+    t_roll : numpy.ndarray
+        First rolling (s), NaN if never.
+    rolling_time : numpy.ndarray
+        Seconds spent rolling.
+    T_inv : numpy.ndarray
+        Inversion durations (s), NaN if no inversion.
+    n_osc : numpy.ndarray
+        Sign changes of theta_dot while inverting.
+    T_upp : numpy.ndarray
+        Largest bound T_upp of Proposition 4 along each inversion (s), NaN if none.
+    glide_after_roll : numpy.ndarray
+        Largest |v_A| after the first rolling (m/s).
+    consistent : numpy.ndarray
+        1.0 where the phases agree with the state.
+    t_half : numpy.ndarray
+        When theta first reached pi/2 (s).
+    roll_lo : numpy.ndarray
+        Lowest theta while rolling (rad).
+    roll_hi : numpy.ndarray
+        Highest theta while rolling (rad).
+    """
 
     friction: str
     start: str
@@ -226,14 +411,55 @@ class LawScan:
     roll_hi: np.ndarray
 
     def count(self, outcome: str) -> int:
-        """How many runs had ``outcome``."""
+        """How many runs had ``outcome``.
+
+        Parameters
+        ----------
+        outcome : str
+            One of ``OUTCOMES``.
+
+        Returns
+        -------
+        int
+            The number of runs.
+        """
         return int(np.count_nonzero(self.outcome == OUTCOMES.index(outcome)))
 
 
 def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", *, t_max: float = 200.0,
              theta0: float = 0.1, dt_out: float = 0.05) -> LawScan:
     """:func:`law_run` over every (mu, omega3(0)) pair, to ``t_max`` s (light settings: rtol 1e-8,
-    output every ``dt_out``; times are located on the dense output, T_upp is maximised over the samples)."""
+    output every ``dt_out``; times are located on the dense output, T_upp is maximised over the samples).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    friction : {"viscous", "coulomb"}
+        The friction law, "viscous" or "coulomb".
+    mus : array_like
+        Friction coefficients in [0, 1e6] (the rows).
+    omegas : array_like
+        Initial spins omega3(0) > 0 (rad/s), the columns.
+    start : {"rolling", "in place"}, optional
+        The start: "rolling" (v_A = 0) or "in place" (theta_dot = phi_dot = 0).
+    t_max : float, optional
+        Longest time of each run, > 0 (s).
+    theta0 : float, optional
+        Initial inclination theta(0) in (0, pi) (rad).
+    dt_out : float, optional
+        Output interval (s).
+
+    Returns
+    -------
+    LawScan
+        The scan.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     mus = np.asarray(mus, dtype=float)
     omegas = np.asarray(omegas, dtype=float)
     t_max = check_positive("t_max", t_max)
@@ -291,7 +517,27 @@ def load_or_compute_scans(top: TippeTop | None = None, path: str | Path | None =
                           force: bool = False) -> dict[str, LawScan]:
     """The :data:`SCAN_SPEC` scans of Example 1's top by start: read from ``path`` (:data:`SCAN_PATH`)
     when it was made with the same spec and :func:`scan_code_version`, else computed by
-    :func:`law_scan` (about 30 s) and saved there."""
+    :func:`law_scan` (about 30 s) and saved there.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    path : str or pathlib.Path, optional
+        The data file (default ``SCAN_PATH``).
+    force : bool, optional
+        Compute even if the file is current.
+
+    Returns
+    -------
+    dict
+        start -> its scan.
+
+    Raises
+    ------
+    ValueError
+        If ``top`` is not Example 1's top (use :func:`law_scan` for another).
+    """
     top = TippeTop.example1() if top is None else top
     if top != TippeTop.example1():
         raise ValueError("load_or_compute_scans caches Example 1's top only; call law_scan for another top")

@@ -88,7 +88,18 @@ def _strip_comments(tex: str) -> str:
 
 def paper_labels(tex: str) -> list[str]:
     """The active ``\\label{...}`` names of a LaTeX source, in order: labels on commented-out
-    lines or after a ``%`` on their line are not counted."""
+    lines or after a ``%`` on their line are not counted.
+
+    Parameters
+    ----------
+    tex : str
+        The LaTeX source text.
+
+    Returns
+    -------
+    list of str
+        The labels in order.
+    """
     return _LABEL.findall(_strip_comments(tex))
 
 
@@ -105,7 +116,23 @@ def paper_numbers_from_tex(tex: str) -> dict[str, str]:
     without ``\\nonumber`` takes the next number of one counter through the whole paper (the
     ``article`` class, which ``sigma.cls`` loads without ``\\numberwithin``), printed ``"(3)"``.
     Figures, propositions, examples and remarks each count on their own: ``"Fig. 1"``,
-    ``"Proposition 2"``. Starred environments are unnumbered."""
+    ``"Proposition 2"``. Starred environments are unnumbered.
+
+    Parameters
+    ----------
+    tex : str
+        The LaTeX source text.
+
+    Returns
+    -------
+    dict
+        label -> printed number.
+
+    Raises
+    ------
+    ValueError
+        If a label is outside any numbered environment.
+    """
     text = _strip_comments(tex)
     eq = 0
     counters: dict[str, int] = {}
@@ -153,13 +180,25 @@ def paper_numbers_from_tex(tex: str) -> dict[str, str]:
 
 
 def paper_numbers() -> dict[str, str]:
-    """The stored map from every label of the paper to its printed number (``book/_data/paper_numbers.json``)."""
+    """The stored map from every label of the paper to its printed number (``book/_data/paper_numbers.json``).
+
+    Returns
+    -------
+    dict
+        label -> printed number.
+    """
     return json.loads((_DATA / "paper_numbers.json").read_text(encoding="utf-8"))
 
 
 def checks_dir() -> Path:
     """Where chapters record their checks: ``$TIPPETOP_CHECKS_DIR``, else ``_checks`` in the working
-    directory (``book/_checks`` when the book is built or tested: notebooks run in ``book/``)."""
+    directory (``book/_checks`` when the book is built or tested: notebooks run in ``book/``).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+    """
     return Path(os.environ.get("TIPPETOP_CHECKS_DIR", Path.cwd() / "_checks"))
 
 
@@ -170,7 +209,18 @@ def chapter_hash(source: Path | str) -> str:
     """The hash of a MyST text notebook's code cells (their options and source, in order), 16 hex digits.
 
     Only code cells count: they are what a check runs, and what the execution cache keys on, so an
-    edit of the prose alone leaves the chapter's recorded rows current."""
+    edit of the prose alone leaves the chapter's recorded rows current.
+
+    Parameters
+    ----------
+    source : str or pathlib.Path
+        The MyST file.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     text = Path(source).read_text(encoding="utf-8")
     h = hashlib.sha256()
     for match in _CODE_CELL.finditer(text):
@@ -180,7 +230,18 @@ def chapter_hash(source: Path | str) -> str:
 
 def library_hash(package: Path | str | None = None) -> str:
     """The hash of the library's source: every ``*.py`` file of the ``tippetop`` package (its path and
-    content, in sorted order), 16 hex digits."""
+    content, in sorted order), 16 hex digits.
+
+    Parameters
+    ----------
+    package : str or pathlib.Path, optional
+        The package's folder (default this package).
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     root = Path(package) if package is not None else _PACKAGE
     h = hashlib.sha256()
     for file in sorted(root.rglob("*.py")):
@@ -192,7 +253,18 @@ def library_hash(package: Path | str | None = None) -> str:
 
 def chapter_source(chapter: str) -> Path | None:
     """The MyST source of a chapter: ``<chapter>.md`` in the working directory (where a notebook runs),
-    else in the book's folder beside the package; None if neither exists."""
+    else in the book's folder beside the package; None if neither exists.
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter (docname stem).
+
+    Returns
+    -------
+    pathlib.Path or None
+        The file, or None.
+    """
     for folder in (Path.cwd(), _BOOK):
         path = folder / f"{chapter}.md"
         if path.is_file():
@@ -206,7 +278,39 @@ class CheckRow:
     reader sees for the item, the claim, the method, the measured value, the tolerance, the outcome,
     the erratum (for "differs"), and the chapter and anchor of the cell that ran it; ``id`` is the
     label, with ``#2``, ``#3`` for a label's later checks in the chapter, and ``chapter_hash`` and
-    ``library_hash`` say which code recorded the row."""
+    ``library_hash`` say which code recorded the row.
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter (docname stem).
+    label : str
+        The paper's label, or the book's id of a printed claim.
+    item : str
+        The text a reader sees for the item.
+    claim : str
+        The claim.
+    method : str
+        How it is checked.
+    value : str
+        The measured value.
+    tolerance : str
+        The tolerance.
+    outcome : str
+        The outcome, one of ``OUTCOMES``.
+    erratum : str
+        The erratum's target (``erratum-N``) of a differing row, else ''.
+    anchor : str
+        The target in the chapter where the check is.
+    order : int
+        Its place in the chapter.
+    id : str, optional
+        The check's id.
+    chapter_hash : str, optional
+        The chapter's :func:`chapter_hash` when it was recorded.
+    library_hash : str, optional
+        The :func:`library_hash` when it was recorded.
+    """
 
     chapter: str
     label: str
@@ -235,7 +339,22 @@ class Ledger:
     """A chapter's checks. Creating it clears the chapter's recorded rows; :meth:`check` asserts and records.
 
     ``source`` is the chapter's MyST file (default :func:`chapter_source`); its code cells' hash and the
-    library's hash are recorded with every row, so that the ledger can tell a row of an earlier run."""
+    library's hash are recorded with every row, so that the ledger can tell a row of an earlier run.
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter (docname stem).
+    directory : str or pathlib.Path, optional
+        The folder of the recorded rows (default :func:`checks_dir`).
+    source : str or pathlib.Path, optional
+        The chapter's MyST file (default :func:`chapter_source`).
+
+    Raises
+    ------
+    ValueError
+        If ``chapter`` is not a page name such as 'period'.
+    """
 
     def __init__(self, chapter: str, directory: Path | str | None = None, *, source: Path | str | None = None
                  ) -> None:
@@ -264,7 +383,46 @@ class Ledger:
         the computed evidence of the difference and ``erratum`` the target name of its erratum).
         ``anchor`` (default ``check-<label>``) is the MyST target placed before the checking cell.
         The row's id is the label, or ``label#k`` for the chapter's k-th check of that label: the
-        ids the chapter's manifest lists."""
+        ids the chapter's manifest lists.
+
+        Parameters
+        ----------
+        label : str
+            The paper's label, or the book's id of a printed number or claim.
+        claim : str
+            The claim.
+        method : str
+            How it is checked.
+        passed : bool
+            The check's own computed outcome.
+        value : str, optional
+            The measured value.
+        tolerance : str, optional
+            The tolerance.
+        anchor : str, optional
+            The target in the chapter (default made from ``label``).
+        outcome : str, optional
+            The outcome, one of ``OUTCOMES``.
+        erratum : str, optional
+            The erratum's target of a differing row.
+        item : str, optional
+            The text a reader sees for the item (default made from ``label``).
+
+        Returns
+        -------
+        CheckRow
+            The recorded row.
+
+        Raises
+        ------
+        ValueError
+            If ``outcome``, ``erratum`` or ``label`` is not valid (a differing row names its erratum, and
+            only such a row does).
+        TypeError
+            If ``passed`` is not a bool.
+        AssertionError
+            If ``passed`` is False: the check failed.
+        """
         if not isinstance(passed, (bool,)) and type(passed).__name__ != "bool_":
             raise TypeError(f"passed must be a bool computed by the check; got {type(passed).__name__}")
         if outcome not in OUTCOMES:
@@ -295,7 +453,18 @@ class Ledger:
 
 
 def recorded_rows(directory: Path | str | None = None) -> list[CheckRow]:
-    """Every row recorded by the chapters' :class:`Ledger` objects in ``directory`` (default :func:`checks_dir`)."""
+    """Every row recorded by the chapters' :class:`Ledger` objects in ``directory`` (default :func:`checks_dir`).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path, optional
+        The folder of the recorded rows (default :func:`checks_dir`).
+
+    Returns
+    -------
+    list of CheckRow
+        The rows.
+    """
     path = Path(directory) if directory is not None else checks_dir()
     rows: list[CheckRow] = []
     for file in sorted(path.glob("*.jsonl")):
@@ -312,7 +481,19 @@ CONFIGURATION = "configuration"
 @dataclass(frozen=True)
 class Manifest:
     """The checks a chapter must record: their ids in order, and the ids that are configuration
-    (a check that reads a configured constant or an input back, not counted as a verified number)."""
+    (a check that reads a configured constant or an input back, not counted as a verified number).
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter (docname stem).
+    ids : tuple of str
+        The check ids in order.
+    configuration : frozenset of str, optional
+        The ids that are configuration.
+    path : str, optional
+        The file it was read from.
+    """
 
     chapter: str
     ids: tuple[str, ...]
@@ -326,13 +507,35 @@ class Manifest:
 
 
 def manifests_dir() -> Path:
-    """Where the manifests are kept: ``book/_manifests`` beside the chapters."""
+    """Where the manifests are kept: ``book/_manifests`` beside the chapters.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+    """
     return _BOOK / "_manifests"
 
 
 def read_manifest(path: Path | str) -> Manifest:
     """Read ``<chapter>.checks``: one check id a line, optionally followed by ``configuration``;
-    lines starting with ``#`` and blank lines are comments."""
+    lines starting with ``#`` and blank lines are comments.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The ``<chapter>.checks`` file.
+
+    Returns
+    -------
+    Manifest
+        The manifest.
+
+    Raises
+    ------
+    ValueError
+        If a line is neither an id nor an id followed by ``configuration``.
+    """
     path = Path(path)
     ids: list[str] = []
     config: set[str] = set()
@@ -352,7 +555,18 @@ def read_manifest(path: Path | str) -> Manifest:
 
 
 def manifests(directory: Path | str | None = None) -> dict[str, Manifest]:
-    """Every chapter's manifest in ``directory`` (default :func:`manifests_dir`), by chapter."""
+    """Every chapter's manifest in ``directory`` (default :func:`manifests_dir`), by chapter.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path, optional
+        The manifests' folder (default :func:`manifests_dir`).
+
+    Returns
+    -------
+    dict
+        chapter -> manifest.
+    """
     path = Path(directory) if directory is not None else manifests_dir()
     return {m.chapter: m for m in map(read_manifest, sorted(path.glob("*.checks")))}
 
@@ -369,7 +583,20 @@ _MANIFEST_HEADER = """\
 
 def write_manifests(rows: list[CheckRow], directory: Path | str | None = None) -> list[Path]:
     """Write ``<chapter>.checks`` for every chapter of ``rows`` (the rows of a current run), keeping
-    the ``configuration`` marks of the manifests already there. Returns the files written."""
+    the ``configuration`` marks of the manifests already there. Returns the files written.
+
+    Parameters
+    ----------
+    rows : list of CheckRow
+        The rows of a current run.
+    directory : str or pathlib.Path, optional
+        The manifests' folder (default :func:`manifests_dir`).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     path = Path(directory) if directory is not None else manifests_dir()
     path.mkdir(parents=True, exist_ok=True)
     old = manifests(path)
@@ -409,7 +636,20 @@ def _row_id(r: CheckRow) -> str:
 
 
 def is_configuration(row: CheckRow, manifests: dict[str, Manifest] | None) -> bool:
-    """True when the chapter's manifest marks the row as configuration."""
+    """True when the chapter's manifest marks the row as configuration.
+
+    Parameters
+    ----------
+    row : CheckRow
+        The row.
+    manifests : dict
+        chapter -> its manifest (default :func:`manifests`).
+
+    Returns
+    -------
+    bool
+        Whether it is configuration.
+    """
     return bool(manifests) and row.chapter in manifests and _row_id(row) in manifests[row.chapter].configuration
 
 
@@ -422,7 +662,28 @@ def problems(rows: list[CheckRow], labels: list[str], manifests: dict[str, Manif
     check of a manifest with no row (skipped or deleted), a check recorded more often than listed
     (duplicated), a check not in its manifest, a chapter without a manifest. With ``chapter_hashes``
     (chapter -> :func:`chapter_hash` of its current source) and ``library`` (:func:`library_hash`
-    now): rows recorded by other code (stale)."""
+    now): rows recorded by other code (stale).
+
+    Parameters
+    ----------
+    rows : list of CheckRow
+        Recorded rows (:func:`recorded_rows`).
+    labels : list of str
+        The paper's labels (:func:`paper_labels`).
+    manifests : dict, optional
+        chapter -> its manifest (default :func:`manifests`).
+    chapter_hashes : dict, optional
+        chapter -> its current hash (:func:`current_chapter_hashes`); None: not checked.
+    library : str, optional
+        The current :func:`library_hash`; None: not checked.
+    errata_targets : set of str, optional
+        The errata page's targets; None: not checked.
+
+    Returns
+    -------
+    list of str
+        The problems, empty if none.
+    """
     checked = {r.label for r in rows}
     verified = {r.label for r in rows if not is_configuration(r, manifests)}
     out = []
@@ -476,14 +737,40 @@ def problems(rows: list[CheckRow], labels: list[str], manifests: dict[str, Manif
 
 
 def current_chapter_hashes(chapters: list[str] | set[str], book: Path | str | None = None) -> dict[str, str]:
-    """:func:`chapter_hash` of every chapter's source in ``book`` (default: the book's folder), where it exists."""
+    """:func:`chapter_hash` of every chapter's source in ``book`` (default: the book's folder), where it exists.
+
+    Parameters
+    ----------
+    chapters : list of str
+        The chapters (docname stems).
+    book : str or pathlib.Path, optional
+        The book's folder (default: the ``book`` folder beside the package).
+
+    Returns
+    -------
+    dict
+        chapter -> hash.
+    """
     folder = Path(book) if book is not None else _BOOK
     return {c: chapter_hash(folder / f"{c}.md") for c in sorted(chapters) if (folder / f"{c}.md").is_file()}
 
 
 def audit(directory: Path | str | None = None, *, book: Path | str | None = None) -> list[str]:
     """:func:`problems` of the rows in ``directory`` (default :func:`checks_dir`) against everything the
-    book has now: the paper's labels, the manifests, the chapters' code, the library, the errata page."""
+    book has now: the paper's labels, the manifests, the chapters' code, the library, the errata page.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path, optional
+        The folder of the recorded rows (default :func:`checks_dir`).
+    book : str or pathlib.Path, optional
+        The book's folder (default: the ``book`` folder beside the package).
+
+    Returns
+    -------
+    list of str
+        The problems, empty if none.
+    """
     folder = Path(book) if book is not None else _BOOK
     rows = recorded_rows(directory)
     labels = (folder / "_data" / "paper_labels.txt").read_text(encoding="utf-8").split()
@@ -497,7 +784,19 @@ def audit(directory: Path | str | None = None, *, book: Path | str | None = None
 @dataclass(frozen=True)
 class Erratum:
     """An entry of the errata page: its number, its target name (``erratum-N``), its title and its
-    kind (the heading of the errata page's section it stands in)."""
+    kind (the heading of the errata page's section it stands in).
+
+    Parameters
+    ----------
+    number : int
+        Its number N.
+    target : str
+        Its target name, ``erratum-N``.
+    title : str
+        Its title.
+    kind : str
+        The heading of its section of the errata page.
+    """
 
     number: int
     target: str
@@ -511,7 +810,23 @@ _ERRATUM = re.compile(r"^\((erratum-(\d+))\)=[ \t]*\n:{3,}\{admonition\}[ \t]*Er
 
 def errata(source: Path | str | None = None) -> list[Erratum]:
     """The entries of the errata page (default ``book/errata.md``), in order: each is a target
-    ``(erratum-N)=`` followed by an admonition titled "Erratum N — ...", numbered 1, 2, ... in order."""
+    ``(erratum-N)=`` followed by an admonition titled "Erratum N — ...", numbered 1, 2, ... in order.
+
+    Parameters
+    ----------
+    source : str or pathlib.Path, optional
+        The errata page (default ``book/errata.md``).
+
+    Returns
+    -------
+    list of Erratum
+        The entries in order.
+
+    Raises
+    ------
+    ValueError
+        If the entries are not numbered 1, 2, ... in order.
+    """
     path = Path(source) if source is not None else _BOOK / "errata.md"
     kind = ""
     out: list[Erratum] = []
@@ -543,7 +858,24 @@ def _titles(chapters: list[tuple[str, str]]) -> dict[str, str]:
 def summary_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters: list[tuple[str, str]],
                      manifests: dict[str, Manifest] | None = None) -> str:
     """The opening of the ledger page: the counts, and one line per erratum of the errata page with
-    the checks that record its difference (MyST)."""
+    the checks that record its difference (MyST).
+
+    Parameters
+    ----------
+    rows : list of CheckRow
+        Recorded rows (:func:`recorded_rows`).
+    errata_list : list of Erratum
+        The errata (:func:`errata`).
+    chapters : list of tuple
+        (docname stem, title) of the chapters in reading order (:func:`book_chapters`).
+    manifests : dict, optional
+        chapter -> its manifest (default :func:`manifests`).
+
+    Returns
+    -------
+    str
+        The MyST text.
+    """
     titles = _titles(chapters)
     n_config = sum(is_configuration(r, manifests) for r in rows)
     differs = [r for r in rows if r.outcome == "differs"]
@@ -574,7 +906,24 @@ def ledger_markdown(rows: list[CheckRow], chapters: list[tuple[str, str]], label
                     manifests: dict[str, Manifest] | None = None) -> str:
     """The ledger as MyST: one folded table per chapter (``chapters`` gives (docname stem, title) in
     reading order), the paper's labelled items in the paper's order first, then the printed claims;
-    the rows that differ are marked and link to their erratum, configuration rows are marked."""
+    the rows that differ are marked and link to their erratum, configuration rows are marked.
+
+    Parameters
+    ----------
+    rows : list of CheckRow
+        Recorded rows (:func:`recorded_rows`).
+    chapters : list of tuple
+        (docname stem, title) of the chapters in reading order (:func:`book_chapters`).
+    labels : list of str
+        The paper's labels in order (:func:`paper_labels`).
+    manifests : dict, optional
+        chapter -> its manifest (default :func:`manifests`).
+
+    Returns
+    -------
+    str
+        The MyST text.
+    """
     order = {lab: i for i, lab in enumerate(labels)}
     out: list[str] = []
     for stem, title in chapters:
@@ -614,7 +963,26 @@ _STATEMENT = re.compile(rf"^({'|'.join(_STATEMENT_KINDS)}) (\d+)$")
 def glance_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters: list[tuple[str, str]],
                     parts: list[tuple[str, list[str]]], manifests: dict[str, Manifest] | None = None) -> str:
     """The introduction's "results at a glance" (MyST): which of the paper's statements hold, how many
-    errata of which kind, what holds beyond the paper; every count from the recorded ``rows``."""
+    errata of which kind, what holds beyond the paper; every count from the recorded ``rows``.
+
+    Parameters
+    ----------
+    rows : list of CheckRow
+        Recorded rows (:func:`recorded_rows`).
+    errata_list : list of Erratum
+        The errata (:func:`errata`).
+    chapters : list
+        (docname stem, title) of the chapters in reading order (:func:`book_chapters`).
+    parts : list of tuple
+        (caption, docname stems) of the parts (:func:`book_parts`).
+    manifests : dict, optional
+        chapter -> its manifest (default :func:`manifests`).
+
+    Returns
+    -------
+    str
+        The MyST text.
+    """
     statements: dict[str, list[CheckRow]] = {}
     for r in rows:
         if _STATEMENT.match(r.item):
@@ -651,7 +1019,18 @@ def glance_markdown(rows: list[CheckRow], errata_list: list[Erratum], chapters: 
 
 
 def book_parts(toc: Path | str) -> list[tuple[str, list[str]]]:
-    """(caption, [docname stems]) of every part of a Jupyter Book ``_toc.yml``, in reading order."""
+    """(caption, [docname stems]) of every part of a Jupyter Book ``_toc.yml``, in reading order.
+
+    Parameters
+    ----------
+    toc : str or pathlib.Path
+        The ``_toc.yml`` file.
+
+    Returns
+    -------
+    list
+        (caption, docname stems) of each part.
+    """
     import yaml
 
     data = yaml.safe_load(Path(toc).read_text(encoding="utf-8"))
@@ -662,7 +1041,18 @@ def book_parts(toc: Path | str) -> list[tuple[str, list[str]]]:
 def book_chapters(toc: Path | str) -> list[tuple[str, str]]:
     """(docname stem, title) of every chapter of a Jupyter Book ``_toc.yml`` (the pages in the root page's
     folder, not the API reference's pages in a folder below it, whose stems repeat the chapters'), in
-    reading order; the title is the first heading of the page (a line starting with "# ")."""
+    reading order; the title is the first heading of the page (a line starting with "# ").
+
+    Parameters
+    ----------
+    toc : str or pathlib.Path
+        The ``_toc.yml`` file.
+
+    Returns
+    -------
+    list
+        (docname stem, title) of each chapter.
+    """
     import yaml
 
     toc = Path(toc)

@@ -71,7 +71,25 @@ def _check_D(D: ArrayLike, name: str = "D") -> FloatArray:
 def g_of_z(top: TippeTop, z: ArrayLike) -> FloatArray:
     """g(z) = 1/2 I3 (sigma ((alpha - z)^2 + 1 - z^2) + gamma), the coefficient of theta_dot^2 in (MErTT3).
 
-    A polynomial, so the poles z = +-1 are allowed: z must lie in [-1, 1]."""
+    A polynomial, so the poles z = +-1 are allowed: z must lie in [-1, 1].
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in [-1, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        g(z) (kg m^2), the shape of ``z``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     z = _check_z_closed(z)
     return 0.5 * top.I3 * (top.sigma * ((top.alpha - z) ** 2 + 1.0 - z * z) + top.gamma)
@@ -124,7 +142,29 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
     Mirror symmetry: N = lam sqrt(d) + R D (alpha - z) is linear in (D, lam) jointly and the last
     term has D^2 and lam^2, so V(z, -D, -lam) = V(z, D, lam) (and so are z_min, turning points and
     periods): a top spun the other way (lambda < 0, from omega3(0) < 0) is handled by passing
-    (-D, -lam); the test suite checks it symbolically."""
+    (-D, -lam); the test suite checks it symbolically.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in (-1, 1).
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        V (J), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     N = _N(top, z, D, lam)
@@ -136,7 +176,29 @@ def potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> Floa
 
 
 def potential_dz(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
-    """dV/dz of (MErTT3): -m g R alpha + (2 N N' (1 - z^2) + 2 z N^2) / (2 I3 R^2 gamma^2 (1 - z^2)^2)."""
+    """dV/dz of (MErTT3): -m g R alpha + (2 N N' (1 - z^2) + 2 z N^2) / (2 I3 R^2 gamma^2 (1 - z^2)^2).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in (-1, 1).
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        dV/dz (J), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     N, Np = _N(top, z, D, lam), _N_dz(top, z, D, lam)
@@ -168,7 +230,27 @@ def u_d2z_scaled(top: TippeTop, z: ArrayLike, t: ArrayLike) -> FloatArray:
 
     V'' = lambda^2 u_t''(z) / (2 I3 R^2 gamma^2) (the gravity term of V is linear in z), so the
     convexity of V(z, D, lambda) depends on the top only through (alpha, gamma, sigma) and on
-    D and lambda only through t = R D / lambda. Vectorised over z in (-1, 1) and finite t."""
+    D and lambda only through t = R D / lambda. Vectorised over z in (-1, 1) and finite t.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in (-1, 1).
+    t : array_like
+        t = R D / lambda, one value or an array; finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        u_t''(z), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     z, t = _check_z(z), _check_D(t, "t")
     num, _ = _u_d2z_terms(top, z, t)
@@ -177,7 +259,29 @@ def u_d2z_scaled(top: TippeTop, z: ArrayLike, t: ArrayLike) -> FloatArray:
 
 def potential_d2z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
     """d^2V/dz^2 of (MErTT3) for the algebraic potential (for a rational top it is the second
-    derivative of (rational_pot)): lam^2 u_t''(z) / (2 I3 R^2 gamma^2) with t = R D / lam."""
+    derivative of (rational_pot)): lam^2 u_t''(z) / (2 I3 R^2 gamma^2) with t = R D / lam.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in (-1, 1).
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        d^2V/dz^2 (J), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
     # lam^2 u_t''(z) is a quadratic form in (lam, R D): evaluated so (N, N', N'' times lam), never
@@ -194,7 +298,29 @@ def potential_d2z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> 
 
 
 def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike) -> FloatArray:
-    """V(z, D, lambda) in the rational form (rational_pot); needs a rational top (Section 3.1)."""
+    """V(z, D, lambda) in the rational form (rational_pot); needs a rational top (Section 3.1).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in (-1, 1).
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        V (J), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     top.require_rational("rational_potential")
     z, D, lam = _check_z(z), _check_D(D), check_lam(lam)
@@ -208,7 +334,27 @@ def rational_potential(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: ArrayLike
 
 
 def a_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
-    """a = -(1 - gamma) lam - R D sqrt(gamma + alpha^2 - 1), eq. (a_def); needs a rational top."""
+    """a = -(1 - gamma) lam - R D sqrt(gamma + alpha^2 - 1), eq. (a_def); needs a rational top.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        a (kg m^3/s), the shape of ``D``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     top.require_rational("a (a_def)")
     D, lam = _check_D(D), check_lam(lam, scalar=True)
@@ -216,7 +362,27 @@ def a_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
 
 
 def b_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
-    """b = alpha lam + alpha R D sqrt(gamma + alpha^2 - 1), eq. (b_def); needs a rational top."""
+    """b = alpha lam + alpha R D sqrt(gamma + alpha^2 - 1), eq. (b_def); needs a rational top.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        b (kg m^3/s), the shape of ``D``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     top.require_rational("b (b_def)")
     D, lam = _check_D(D), check_lam(lam, scalar=True)
@@ -224,14 +390,52 @@ def b_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
 
 
 def beta_param(top: TippeTop) -> float:
-    """beta = 2 m g R^3 alpha I3 gamma^2 (gamma + alpha^2 - 1), eq. (beta_def); needs a rational top."""
+    """beta = 2 m g R^3 alpha I3 gamma^2 (gamma + alpha^2 - 1), eq. (beta_def); needs a rational top.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+
+    Returns
+    -------
+    float
+        beta.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     top.require_rational("beta (beta_def)")
     return 2 * top.m * top.g * top.R**3 * top.alpha * top.I3 * top.gamma**2 * top.kappa
 
 
 def f_of_z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: float) -> FloatArray:
-    """f(z) = -beta z + (a z + b)^2 / (1 - z^2), eq. (defn_of_fz); needs a rational top."""
+    """f(z) = -beta z + (a z + b)^2 / (1 - z^2), eq. (defn_of_fz); needs a rational top.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in (-1, 1).
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        f(z), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     z = _check_z(z)
     a, b = a_param(top, D, lam), b_param(top, D, lam)
     return -beta_param(top) * z + (a * z + b) ** 2 / ((1 - z) * (1 + z))
@@ -265,7 +469,27 @@ def z_min(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     loses no digits near the poles. Raises ``ValueError`` at D = D0 or D = D1, where the minimum
     sits on the pole itself. Uniqueness is Proposition 1 for a rational top; for an algebraic
     top, where the paper proves nothing, the sign changes of dV/dz are first counted on a grid
-    (:func:`count_minima`) and a ``ValueError`` is raised if V has more than one local minimum."""
+    (:func:`count_minima`) and a ``ValueError`` is raised if V has more than one local minimum.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        z_min, the shape of ``D``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     D, lam = _check_D(D), check_lam(lam, scalar=True)
     bv = boundary_values(top, lam)
@@ -292,7 +516,31 @@ def turning_points(
     top: TippeTop, E_tilde: ArrayLike, D: ArrayLike, lam: float
 ) -> tuple[FloatArray, FloatArray]:
     """The turning points z1 < z2 with V(z_{1,2}, D, lambda) = E~ (Sections 5 and 5.1),
-    vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lambda)."""
+    vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lambda).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    E_tilde : array_like
+        The modified energy E~ (J), one value or an array; finite real number(s) in [-1e50, 1e50].
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+
+    Returns
+    -------
+    z1 : numpy.ndarray
+        The lower turning point, the arguments broadcast.
+    z2 : numpy.ndarray
+        The upper turning point.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     D, lam = _check_D(D), check_lam(lam, scalar=True)
     E = _check_D(E_tilde, "E_tilde")
@@ -323,7 +571,27 @@ def turning_points(
 
 def convexity_q(a: ArrayLike, b: ArrayLike, z: ArrayLike) -> FloatArray:
     """q(z) = 2ab z^3 + 3(a^2 + b^2) z^2 + 6ab z + a^2 + b^2 of the proof of Proposition 1
-    (rational_convex): d^2/dz^2 (az + b)^2/(1 - z^2) = 2 q(z)/(1 - z^2)^3. z in [-1, 1]; a, b finite."""
+    (rational_convex): d^2/dz^2 (az + b)^2/(1 - z^2) = 2 q(z)/(1 - z^2)^3. z in [-1, 1]; a, b finite.
+
+    Parameters
+    ----------
+    a : array_like
+        The coefficient a of az + b; finite real number(s) in [-1e50, 1e50].
+    b : array_like
+        The coefficient b of az + b; finite real number(s) in [-1e50, 1e50].
+    z : array_like
+        z = cos(theta), one value or an array; finite real number(s) in [-1, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        q(z), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     z, a, b = _check_z_closed(z), _check_D(a, "a"), _check_D(b, "b")
     return 2 * a * b * z**3 + 3 * (a * a + b * b) * z**2 + 6 * a * b * z + a * a + b * b
 
@@ -338,7 +606,29 @@ def count_minima(top: TippeTop, D: ArrayLike, lam: float, n: int = 1024) -> NDAr
     (1 - z^2)^2 dV/dz on ``n`` points z = cos(theta), theta uniform in (0, pi), with the pole
     values -2 N(-1)^2 and 2 N(1)^2 added at the ends. Vectorised over D (one lambda), in blocks of
     D of at most 2**20 grid values each, so memory stays bounded (about 50 MB) for any number of D
-    values (at most MAX_SAMPLES = 10**7); n in [8, 10**6]."""
+    values (at most MAX_SAMPLES = 10**7); n in [8, 10**6].
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    D : array_like
+        Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+    n : int, optional
+        Number of grid points z; an integer in [8, 1000000].
+
+    Returns
+    -------
+    numpy.ndarray
+        The number of local minima at each D, the shape of ``D``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     D, lam = _check_D(D), check_lam(lam, scalar=True)
     n = integer("n", n, 8, 10**6)
@@ -362,7 +652,37 @@ class ConvexityScan:
     point (both False: undecided at this resolution). ``worst_t``, ``worst_z`` locate the minimum
     (t = R D / lambda), ``worst_D_fraction`` is (D0 - D)/(D0 - D1) there. ``max_minima`` is the
     largest number of local minima of V over the D grid for lambda = ``lam``; ``unique_min`` is
-    True when it is 1."""
+    True when it is 1.
+
+    Parameters
+    ----------
+    alpha : float
+        alpha of the top.
+    gamma : float
+        gamma = I1/I3 of the top.
+    sigma : float
+        sigma = m R^2/I3 of the top.
+    lam : float
+        Jellett's integral lambda of the scan (kg m^3/s).
+    min_curvature : float
+        min over the grid of u_t''(z).
+    roundoff : float
+        Bound of the rounding error of u_t'' on the grid.
+    worst_t : float
+        t = R D/lambda where the minimum is.
+    worst_z : float
+        z where the minimum is.
+    worst_D_fraction : float
+        (D - D1)/(D0 - D1) where the minimum is, in [0, 1].
+    convex : bool
+        u_t'' > roundoff at every grid point.
+    nonconvex : bool
+        u_t'' < -roundoff at some grid point.
+    max_minima : int
+        The most local minima of V at one D of the grid.
+    unique_min : bool
+        V has one local minimum at every D of the grid.
+    """
 
     alpha: float
     gamma: float
@@ -385,7 +705,29 @@ def convexity_scan(top: TippeTop, lam: float, n_D: int = 81, n_z: int = 1024) ->
     (the inversion range) times ``n_z`` values z = cos(theta), and the number of local minima of V.
 
     A grid scan, not a proof: it can miss a non-convex spot between grid points.
-    n_D in [2, 10**5], n_z in [8, 10**6], n_D n_z <= MAX_SAMPLES = 10**7."""
+    n_D in [2, 10**5], n_z in [8, 10**6], n_D n_z <= MAX_SAMPLES = 10**7.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+    n_D : int, optional
+        Number of values of D from D1 to D0; an integer in [2, 100000].
+    n_z : int, optional
+        Number of values of z = cos(theta); an integer in [8, 1000000].
+
+    Returns
+    -------
+    ConvexityScan
+        The scan's minimum curvature, its place and the counts of minima.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     lam = check_lam(lam, scalar=True)
     n_D, n_z = integer("n_D", n_D, 2, 10**5), integer("n_z", n_z, 8, 10**6)
@@ -418,7 +760,33 @@ def convexity_sweep(
     """:func:`convexity_scan` for a family of tops: each alpha in ``alphas`` (in (0, 1)), each
     gamma = 1 - alpha + 2 alpha s for s in ``gamma_fractions`` (in (0, 1), so 1 - alpha < gamma <
     1 + alpha), the given sigma = m R^2 / I3, and lambda = ``lam_over_thres`` * lambda_thres.
-    The tops have Example 1's m and R (convexity depends only on alpha, gamma, sigma, R D/lambda)."""
+    The tops have Example 1's m and R (convexity depends only on alpha, gamma, sigma, R D/lambda).
+
+    Parameters
+    ----------
+    alphas : array_like
+        The values of alpha; finite real number(s) in (0, 1).
+    gamma_fractions : array_like
+        The values of s, gamma = 1 - alpha + 2 alpha s; finite real number(s) in (0, 1).
+    sigma : float
+        sigma = m R^2/I3 of every top; a finite real number in [1e-6, 1e6].
+    lam_over_thres : float, optional
+        lambda / lambda_thres of every top; a finite real number in (0, 1e6].
+    n_D : int, optional
+        Number of values of D per top; an integer in [2, 100000].
+    n_z : int, optional
+        Number of values of z per top; an integer in [8, 1000000].
+
+    Returns
+    -------
+    list
+        One scan per (alpha, s), alpha varying slowest.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     n_D, n_z = integer("n_D", n_D, 2, 10**5), integer("n_z", n_z, 8, 10**6)
     sigma = real("sigma", sigma, 1e-6, 1e6)
     c = real("lam_over_thres", lam_over_thres, 0.0, 1e6, lo_open=True)
@@ -441,7 +809,23 @@ def upright_curvature_D0(top: TippeTop) -> float:
     """lim_{z -> 1} u_t''(z) at D = D0 (t = R D0/lambda): N'(1)(N'(1)/2 - N''(1)) with lambda = 1, the
     curvature of the algebraic V at the upright pole up to the factor lambda^2/(2 I3 R^2 gamma^2).
     Zero N'' for a rational top makes it N'(1)^2/2 > 0; where it is negative, V is not convex
-    near z = 1 for D close to D0 (Proposition 1 chapter, beyond the paper)."""
+    near z = 1 for D close to D0 (Proposition 1 chapter, beyond the paper).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+
+    Returns
+    -------
+    float
+        The limit (dimensionless).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     a, s, gam = top.alpha, top.sigma, top.gamma
     d1 = float(d_of_z(top, 1.0))

@@ -140,7 +140,28 @@ def delta_minus(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
 
     For 0 < delta < delta_- the minimum of V lies in [-1, -1 + eps] for D = D1 +- delta/(R(1+alpha)k).
     The right-hand side of (delta-1-1) is positive for lam > lambda_thres (gamma_alpha_estimate) and
-    the left-hand side has positive coefficients, so the root exists and is unique."""
+    the left-hand side has positive coefficients, so the root exists and is unique.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = -1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        delta_- (kg m^3/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     e, lam_ = _prepare(top, eps, lam, "delta_minus (Proposition 2)")
     A, B, C = _coefficients_minus(top, e, lam_, +1)
     if np.any(~(C > 0)):  # cannot happen for lam > lambda_thres; kept as the stated hypothesis
@@ -149,7 +170,26 @@ def delta_minus(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
 
 
 def delta_one(top: TippeTop, lam: ArrayLike) -> FloatArray:
-    """delta_1 = gamma (1 + alpha) lambda of Proposition 2(ii)."""
+    """delta_1 = gamma (1 + alpha) lambda of Proposition 2(ii).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        delta_1 (kg m^3/s), the shape of ``lam``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_top(top, "delta_one (Proposition 2)")
     lam_ = check_lam(lam, lam_thres=top.lambda_thres)
     return _out(top.gamma * (1.0 + top.alpha) * lam_)
@@ -158,7 +198,28 @@ def delta_one(top: TippeTop, lam: ArrayLike) -> FloatArray:
 def delta_two(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
     """delta_2, the positive root of the equality in eq. (delta-plus-1) (the paper's delta+1),
     Proposition 2(ii); where the quadratic has two positive roots (eps not small) the smaller one,
-    below which (delta+1) holds. Raises ``ValueError`` where no positive root exists."""
+    below which (delta+1) holds. Raises ``ValueError`` where no positive root exists.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = 1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        delta_2 (kg m^3/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     e, lam_ = _prepare(top, eps, lam, "delta_two (Proposition 2)")
     A, B, C = _coefficients_plus(top, e, lam_, +1)
     root = _smallest_positive_root(A, B, C)
@@ -175,7 +236,28 @@ def delta_two(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
 def delta_plus(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
     """delta_+(eps, lambda) = min(delta_1, delta_2) of Proposition 2(ii), eq. (delta-plus-1).
 
-    For 0 < delta < delta_+ the minimum of V lies in [1 - eps, 1] for D = D0 -+ delta/(R(1-alpha)k)."""
+    For 0 < delta < delta_+ the minimum of V lies in [1 - eps, 1] for D = D0 -+ delta/(R(1-alpha)k).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = 1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        delta_+ (kg m^3/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     return _out(np.minimum(np.asarray(delta_one(top, lam)), np.asarray(delta_two(top, eps, lam))))
 
 
@@ -184,7 +266,30 @@ def delta_minus_sharp(top: TippeTop, eps: ArrayLike, lam: ArrayLike, sign: int =
     D = D1 + sign delta/(R(1+alpha)k): the positive root of p(-1 + eps) = 0 (delta-1 with equality).
 
     For sign=+1 this is delta_- of (delta-1-1) itself (the bound is sharp); for sign=-1 the linear
-    term of (delta-1) changes sign and the root is larger than delta_-."""
+    term of (delta-1) changes sign and the root is larger than delta_-.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = -1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+    sign : {1, -1}, optional
+        +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
+
+    Returns
+    -------
+    numpy.ndarray
+        delta (kg m^3/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     sign = _check_sign(sign)
     e, lam_ = _prepare(top, eps, lam, "delta_minus_sharp (Proposition 2)")
     A, B, C = _coefficients_minus(top, e, lam_, sign)
@@ -196,7 +301,30 @@ def delta_plus_sharp(top: TippeTop, eps: ArrayLike, lam: ArrayLike, sign: int = 
     D = D0 - sign delta/(R(1-alpha)k): the smallest positive root of p(1 - eps) = 0 (delta+1 with
     equality); +inf when p(1 - eps) < 0 for every delta > 0 (possible for sign=-1 when eps is not small).
 
-    For sign=+1 this is delta_2 (and delta_+ = delta_2, see the chapter)."""
+    For sign=+1 this is delta_2 (and delta_+ = delta_2, see the chapter).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = 1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+    sign : {1, -1}, optional
+        +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
+
+    Returns
+    -------
+    numpy.ndarray
+        delta (kg m^3/s), +inf where there is no positive root; the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     sign = _check_sign(sign)
     e, lam_ = _prepare(top, eps, lam, "delta_plus_sharp (Proposition 2)")
     A, B, C = _coefficients_plus(top, e, lam_, sign)
@@ -209,7 +337,29 @@ def _k(top: TippeTop) -> float:
 
 
 def D_near_D1(top: TippeTop, lam: float, delta: ArrayLike, sign: int = 1) -> FloatArray:
-    """D = D1 + sign delta / (R (1 + alpha) sqrt(gamma + alpha^2 - 1)), Proposition 2(i)."""
+    """D = D1 + sign delta / (R (1 + alpha) sqrt(gamma + alpha^2 - 1)), Proposition 2(i).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+    delta : array_like
+        The distance delta (kg m^3/s), one value or an array; finite real number(s) in [0, 1e50].
+    sign : {1, -1}
+        +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
+
+    Returns
+    -------
+    numpy.ndarray
+        D (kg m^2/s), the shape of ``delta``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_top(top, "D_near_D1 (Proposition 2)")
     sign, d = _check_sign(sign), _check_delta(delta)
     bv = boundary_values(top, lam)
@@ -217,7 +367,29 @@ def D_near_D1(top: TippeTop, lam: float, delta: ArrayLike, sign: int = 1) -> Flo
 
 
 def D_near_D0(top: TippeTop, lam: float, delta: ArrayLike, sign: int = 1) -> FloatArray:
-    """D = D0 - sign delta / (R (1 - alpha) sqrt(gamma + alpha^2 - 1)), Proposition 2(ii)."""
+    """D = D0 - sign delta / (R (1 - alpha) sqrt(gamma + alpha^2 - 1)), Proposition 2(ii).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+    delta : array_like
+        The distance delta (kg m^3/s), one value or an array; finite real number(s) in [0, 1e50].
+    sign : {1, -1}
+        +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
+
+    Returns
+    -------
+    numpy.ndarray
+        D (kg m^2/s), the shape of ``delta``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_top(top, "D_near_D0 (Proposition 2)")
     sign, d = _check_sign(sign), _check_delta(delta)
     bv = boundary_values(top, lam)
@@ -226,13 +398,55 @@ def D_near_D0(top: TippeTop, lam: float, delta: ArrayLike, sign: int = 1) -> Flo
 
 def window_D1(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
     """Half-width delta_- / (R (1 + alpha) sqrt(gamma + alpha^2 - 1)) of the D window around D1,
-    in units of D (kg m^2 s^-1): for |D - D1| below it, z_min lies in [-1, -1 + eps] (main_example)."""
+    in units of D (kg m^2 s^-1): for |D - D1| below it, z_min lies in [-1, -1 + eps] (main_example).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = -1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        The half-width (kg m^2/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     return _out(np.asarray(delta_minus(top, eps, lam)) / (top.R * (1.0 + top.alpha) * _k(top)))
 
 
 def window_D0(top: TippeTop, eps: ArrayLike, lam: ArrayLike) -> FloatArray:
     """Half-width delta_+ / (R (1 - alpha) sqrt(gamma + alpha^2 - 1)) of the D window around D0,
-    in units of D: for |D - D0| below it, z_min lies in [1 - eps, 1] (Proposition 2(ii))."""
+    in units of D: for |D - D0| below it, z_min lies in [1 - eps, 1] (Proposition 2(ii)).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at z = 1, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in
+        (lambda_thres, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        The half-width (kg m^2/s), the arguments broadcast.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     return _out(np.asarray(delta_plus(top, eps, lam)) / (top.R * (1.0 - top.alpha) * _k(top)))
 
 
@@ -247,7 +461,31 @@ def delta_by_bisection(top: TippeTop, eps: ArrayLike, lam: float, pole: str = "D
     found by bisection in delta; +inf when the minimum stays inside up to delta = 2^64 gamma lambda.
 
     For sign=+1 the bracket is (0, the delta at which D reaches the other pole); for sign=-1 it is
-    grown by doubling from gamma lambda. Resolution 2^-45 of the bracket. Vectorised over eps."""
+    grown by doubling from gamma lambda. Resolution 2^-45 of the bracket. Vectorised over eps.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : array_like
+        Width eps of the interval at the pole, one value or an array; finite real number(s) in [1e-15, 1).
+    lam : float
+        Jellett's integral lambda (kg m^3/s); finite real number(s) in (lambda_thres, 1e50].
+    pole : {"D1", "D0"}, optional
+        The pole: "D1" (z near -1) or "D0" (z near 1); one of 'D1', 'D0'.
+    sign : {1, -1}, optional
+        +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
+
+    Returns
+    -------
+    numpy.ndarray
+        delta (kg m^3/s), +inf where the minimum stays in the interval; the shape of ``eps``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     choice("pole", pole, ("D1", "D0"))
     sign = _check_sign(sign)
     e, lam_ = _prepare(top, eps, lam, "delta_by_bisection (Proposition 2)")
@@ -290,7 +528,23 @@ def delta_by_bisection(top: TippeTop, eps: ArrayLike, lam: float, pole: str = "D
 def rho(top: TippeTop) -> float:
     """rho(alpha, gamma) = (gamma + alpha^2 - 1)(1 + alpha - gamma)/(alpha^2 (1 + alpha)^2) of
     eq. (gamma_alpha_estimate); < 1/4 on the rational range. The r.h.s. of (delta-1) is positive
-    exactly when lambda > sqrt(rho) (2 - eps) lambda_thres."""
+    exactly when lambda > sqrt(rho) (2 - eps) lambda_thres.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+
+    Returns
+    -------
+    float
+        rho (dimensionless).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_top(top, "rho (gamma_alpha_estimate)")
     al, ga = top.alpha, top.gamma
     return float(top.kappa * (1 + al - ga) / (al**2 * (1 + al) ** 2))
@@ -298,7 +552,27 @@ def rho(top: TippeTop) -> float:
 
 def g_for_lambda(top: TippeTop, lam: ArrayLike, C: float = 2.0) -> FloatArray:
     """The gravity g for which C lambda_thres equals ``lam`` (lambda_thres is proportional to sqrt(g)),
-    the other parameters of ``top`` fixed: g = top.g (lam / (C lambda_thres))^2."""
+    the other parameters of ``top`` fixed: g = top.g (lam / (C lambda_thres))^2.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : array_like
+        Jellett's integral lambda (kg m^3/s), one value or an array; finite real number(s) in (0, 1e50].
+    C : float, optional
+        The ratio lambda / lambda_thres; a finite real number in [1e-6, 1e6].
+
+    Returns
+    -------
+    numpy.ndarray
+        g (m/s^2), the shape of ``lam``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     C = real("C", C, 1e-6, 1e6)
     x = check_lam(lam, hint="")
@@ -307,7 +581,33 @@ def g_for_lambda(top: TippeTop, lam: ArrayLike, C: float = 2.0) -> FloatArray:
 
 @dataclass(frozen=True)
 class Proposition2Numbers:
-    """The numbers Example 1 (main_example) prints or implies, for one top, lambda and eps."""
+    """The numbers Example 1 (main_example) prints or implies, for one top, lambda and eps.
+
+    Parameters
+    ----------
+    lam : float
+        Jellett's integral lambda (kg m^3/s).
+    C : float
+        lambda / lambda_thres.
+    D1 : float
+        D1 (kg m^2/s).
+    D0 : float
+        D0 (kg m^2/s).
+    eps : float
+        The eps of the windows.
+    delta_minus : float
+        delta_-(eps, lambda) (kg m^3/s).
+    window_D1 : float
+        Half-width of the D window around D1 (kg m^2/s).
+    delta_plus : float
+        delta_+(eps, lambda) (kg m^3/s).
+    window_D0 : float
+        Half-width of the D window around D0 (kg m^2/s).
+    eps_tight : float
+        The smaller eps.
+    window_D1_tight : float
+        Half-width of the D window around D1 at ``eps_tight`` (kg m^2/s).
+    """
 
     lam: float
     C: float
@@ -329,7 +629,29 @@ class Proposition2Numbers:
 
 def proposition2_numbers(top: TippeTop, lam: float, eps: float = 0.1, eps_tight: float = 0.01) -> Proposition2Numbers:
     """Example 1's quantities (main_example): D1, D0, delta_-, the D1 window, delta_+, the D0 window
-    at ``eps``, and the D1 window at ``eps_tight``."""
+    at ``eps``, and the D1 window at ``eps_tight``.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda (kg m^3/s), above lambda_thres; a finite real number.
+    eps : float, optional
+        The eps of the windows, in (0, 1); a finite real number.
+    eps_tight : float, optional
+        The smaller eps of the tight D1 window, in (0, 1); a finite real number.
+
+    Returns
+    -------
+    Proposition2Numbers
+        The numbers.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_top(top, "proposition2_numbers")
     lam = float(check_lam(real("lam", lam), lam_thres=top.lambda_thres))
     eps, eps_tight = float(_check_eps(real("eps", eps))), float(_check_eps(real("eps_tight", eps_tight), "eps_tight"))

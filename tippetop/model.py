@@ -23,22 +23,98 @@ PARAMETER_RANGE = (1e-20, 1e20)
 
 def check_positive(name: str, value: float) -> float:
     """Return ``value`` as a float, or raise ``ArgumentError`` (a ``ValueError``) unless it is a real
-    number, finite and > 0 (:func:`tippetop.validate.real`)."""
+    number, finite and > 0 (:func:`tippetop.validate.real`).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : float
+        The value to check.
+
+    Returns
+    -------
+    float
+        ``value`` as a float.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real number > 0.
+    """
     return real(name, value, 0.0, math.inf, lo_open=True)
 
 
 def check_finite(name: str, value: float) -> float:
-    """Return ``value`` as a float, or raise ``ArgumentError`` unless it is a finite real number."""
+    """Return ``value`` as a float, or raise ``ArgumentError`` unless it is a finite real number.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : float
+        The value to check.
+
+    Returns
+    -------
+    float
+        ``value`` as a float.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real number.
+    """
     return real(name, value)
 
 
 def check_open_interval(name: str, value: float, lo: float, hi: float) -> float:
-    """Return ``value`` as a float, or raise ``ArgumentError`` unless it is real and lo < value < hi."""
+    """Return ``value`` as a float, or raise ``ArgumentError`` unless it is real and lo < value < hi.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : float
+        The value to check.
+    lo : float
+        Lower end, excluded.
+    hi : float
+        Upper end, excluded.
+
+    Returns
+    -------
+    float
+        ``value`` as a float.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a real number in (lo, hi).
+    """
     return real(name, value, lo, hi, lo_open=True, hi_open=True)
 
 
 def check_top(top: object, name: str = "top") -> TippeTop:
-    """``top`` if it is a :class:`TippeTop`, else an ``ArgumentError`` naming the argument."""
+    """``top`` if it is a :class:`TippeTop`, else an ``ArgumentError`` naming the argument.
+
+    Parameters
+    ----------
+    top : object
+        The value to check.
+    name : str, optional
+        The argument's name, used in the message.
+
+    Returns
+    -------
+    TippeTop
+        ``top``.
+
+    Raises
+    ------
+    ValueError
+        If ``top`` is not a TippeTop.
+    """
     if not isinstance(top, TippeTop):
         raise ArgumentError(name, "a TippeTop (e.g. TippeTop.example1())", top)
     return top
@@ -46,7 +122,25 @@ def check_top(top: object, name: str = "top") -> TippeTop:
 
 def check_rigid_body(top: object, name: str = "top") -> TippeTop:
     """``top`` if it is a :class:`TippeTop` whose moments a rigid body can have (:attr:`TippeTop.is_rigid_body`),
-    else an ``ArgumentError`` saying why: the simulators (the physics) need one; the formulas do not."""
+    else an ``ArgumentError`` saying why: the simulators (the physics) need one; the formulas do not.
+
+    Parameters
+    ----------
+    top : object
+        The value to check.
+    name : str, optional
+        The argument's name, used in the message.
+
+    Returns
+    -------
+    TippeTop
+        ``top``.
+
+    Raises
+    ------
+    ValueError
+        If ``top`` is not a TippeTop or no rigid body has its moments.
+    """
     top = check_top(top, name)
     if not top.is_rigid_body:
         raise ArgumentError(name, "a top with I3 <= 2 I1 (gamma = I1/I3 >= 1/2)", top,
@@ -79,6 +173,26 @@ class TippeTop:
     with I3 > m R^2 (sigma < 1, e.g. I3 = 1e3 m R^2) has mass farther than R from its axis, which
     would touch the plane when the axis lies flat (theta = pi/2): it is a mathematical case for an
     inverting top (:attr:`rolls_on_its_sphere` says so), simulated as the model's equations say.
+
+    Parameters
+    ----------
+    m : float
+        Mass (kg); a finite real number in [1e-20, 1e20].
+    R : float
+        Radius (m); a finite real number in [1e-20, 1e20].
+    alpha : float
+        Centre-of-mass offset: the CM is alpha R from the centre; a finite real number in (0, 1).
+    I1 : float
+        Principal moment I1 = I2 about the CM (kg m^2); a finite real number in [1e-20, 1e20].
+    I3 : float
+        Principal moment I3 about the CM (kg m^2); a finite real number in [1e-20, 1e20].
+    g : float, optional
+        Gravitational acceleration (m/s^2); a finite real number in [1e-20, 1e20].
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
     """
 
     m: float
@@ -98,7 +212,31 @@ class TippeTop:
     def rational(cls, m: float, R: float, alpha: float, I3: float, g: float = 9.81) -> TippeTop:
         """The top whose I1 makes the effective potential rational (Section 3.1):
         ``I1 = (I3**2 + m R**2 I3 (1 - alpha**2)) / (I3 + m R**2)``, i.e.
-        ``sigma = (1 - gamma)/(gamma + alpha**2 - 1)``."""
+        ``sigma = (1 - gamma)/(gamma + alpha**2 - 1)``.
+
+        Parameters
+        ----------
+        m : float
+            Mass (kg), in [1e-20, 1e20].
+        R : float
+            Radius (m), in [1e-20, 1e20].
+        alpha : float
+            Centre-of-mass offset, in (0, 1).
+        I3 : float
+            Principal moment I3 (kg m^2), in [1e-20, 1e20].
+        g : float, optional
+            Gravitational acceleration (m/s^2), in [1e-20, 1e20].
+
+        Returns
+        -------
+        TippeTop
+            The rational top.
+
+        Raises
+        ------
+        ValueError
+            If an argument is out of its range; the message names it, its value and the valid range.
+        """
         m = _check_parameter("m", m)
         R = _check_parameter("R", R)
         I3 = _check_parameter("I3", I3)
@@ -110,14 +248,26 @@ class TippeTop:
     @classmethod
     def example1(cls) -> TippeTop:
         """Example 1 (main_example): m = 0.02 kg, R = 0.02 m, alpha = 0.3, I3 = 2/5 m R^2,
-        I1 chosen so that the potential is rational (gamma = 131/140)."""
+        I1 chosen so that the potential is rational (gamma = 131/140).
+
+        Returns
+        -------
+        TippeTop
+            Example 1's top.
+        """
         m, R = 0.02, 0.02
         return cls.rational(m=m, R=R, alpha=0.3, I3=0.4 * m * R * R)
 
     @classmethod
     def cohen(cls) -> TippeTop:
         """Cohen's parameters, Fig. 3 c-d (quadplot): m = 0.015 kg, R = 0.025 m, alpha = 0.2,
-        I1 = I3 = 2/5 m R^2 (an algebraic, not rational, potential)."""
+        I1 = I3 = 2/5 m R^2 (an algebraic, not rational, potential).
+
+        Returns
+        -------
+        TippeTop
+            Cohen's top.
+        """
         m, R = 0.015, 0.025
         I = 0.4 * m * R * R
         return cls(m=m, R=R, alpha=0.2, I1=I, I3=I)
@@ -126,7 +276,13 @@ class TippeTop:
     def leine_glocker(cls) -> TippeTop:
         """The tippe top of Leine & Glocker (2003, Eur. J. Mech. A/Solids 22): m = 0.006 kg, R = 0.015 m,
         alpha = 0.2 (CM 3 mm from the centre), I1 = 8e-7 kg m^2, I3 = 7e-7 kg m^2 (gamma = 8/7, not
-        rational; 1 - alpha < gamma < 1 + alpha, so it can invert)."""
+        rational; 1 - alpha < gamma < 1 + alpha, so it can invert).
+
+        Returns
+        -------
+        TippeTop
+            Leine and Glocker's top.
+        """
         return cls(m=0.006, R=0.015, alpha=0.2, I1=8e-7, I3=7e-7)
 
     # ------------------------------------------------------------ derived values
@@ -191,7 +347,18 @@ class TippeTop:
         return math.sqrt(m * g * R**3 * I3 * a) * (1.0 + a) ** 2 / math.sqrt(1.0 + a - self.gamma)
 
     def require_rational(self, what: str = "this formula") -> None:
-        """Raise ``ValueError`` unless the top is rational (Section 3.1)."""
+        """Raise ``ValueError`` unless the top is rational (Section 3.1).
+
+        Parameters
+        ----------
+        what : str, optional
+            What needs it, for the message.
+
+        Raises
+        ------
+        ValueError
+            If the top is not rational.
+        """
         if not self.is_rational:
             raise ValueError(
                 f"{what} needs a rational top, sigma = (1-gamma)/(gamma+alpha^2-1) with "
@@ -200,7 +367,18 @@ class TippeTop:
             )
 
     def require_invertible(self, what: str = "this") -> None:
-        """Raise ``ValueError`` unless 1 - alpha < gamma < 1 + alpha."""
+        """Raise ``ValueError`` unless 1 - alpha < gamma < 1 + alpha.
+
+        Parameters
+        ----------
+        what : str, optional
+            What needs it, for the message.
+
+        Raises
+        ------
+        ValueError
+            If gamma is outside (1 - alpha, 1 + alpha).
+        """
         if not self.can_invert:
             raise ValueError(
                 f"{what} needs a top that can invert, 1-alpha < gamma < 1+alpha = "

@@ -69,7 +69,27 @@ def _rhs(top: TippeTop, y):
 
 def rolling_rhs(top: TippeTop, y: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """d/dt (3-hat, omega) of the rolling top (module docstring) and its normal force g_n, for a state
-    ``y`` of shape (6,) or (6, n) (3-hat, then omega). Returns shapes (6, ...) and (...)."""
+    ``y`` of shape (6,) or (6, n) (3-hat, then omega). Returns shapes (6, ...) and (...).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    y : array_like
+        A state (6,) or states (6, n): 3-hat, then omega (rad/s); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    dy_dt : numpy.ndarray
+        d/dt of the state, shape (6, ...).
+    g_n : numpy.ndarray
+        The normal force (N), shape (...).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (6,) or y.ndim > 2:
@@ -84,7 +104,39 @@ class RollingTrajectory:
     (theta, phi, theta_dot, phi_dot, omega3), the normal force, Jellett's ``jellett`` = -L.a, Routh's
     ``routh`` = D(theta, omega3), the energy ``energy`` (from the vector state) and the modified energy
     ``modified_energy`` = E~ (eq. (modified_energy3), from the Euler quantities). The attribute names
-    are those of :class:`tippetop.Trajectory`, so :func:`tippetop.run_periods` takes either."""
+    are those of :class:`tippetop.Trajectory`, so :func:`tippetop.run_periods` takes either.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    t : numpy.ndarray
+        Sample times (s), shape (n,).
+    y : numpy.ndarray
+        States (6, n): 3-hat, then omega.
+    theta : numpy.ndarray
+        theta (rad) at each sample.
+    phi : numpy.ndarray
+        phi (rad) at each sample.
+    theta_dot : numpy.ndarray
+        theta_dot (rad/s) at each sample.
+    phi_dot : numpy.ndarray
+        phi_dot (rad/s) at each sample.
+    omega3 : numpy.ndarray
+        omega3 (rad/s) at each sample.
+    normal_force : numpy.ndarray
+        Normal force g_n (N) at each sample.
+    jellett : numpy.ndarray
+        Jellett's integral lambda (kg m^3/s) at each sample.
+    routh : numpy.ndarray
+        Routh's integral D (kg m^2/s) at each sample.
+    energy : numpy.ndarray
+        Energy E (J) at each sample.
+    modified_energy : numpy.ndarray
+        Modified energy E~ (J) at each sample.
+    info : dict, optional
+        The run's settings and diagnostics.
+    """
 
     top: TippeTop
     t: FloatArray
@@ -103,7 +155,24 @@ class RollingTrajectory:
 
     @classmethod
     def from_states(cls, top: TippeTop, t: FloatArray, y: FloatArray, info: dict | None = None) -> RollingTrajectory:
-        """Build a trajectory from times ``t`` (n,) and states ``y`` (6, n)."""
+        """Build a trajectory from times ``t`` (n,) and states ``y`` (6, n).
+
+        Parameters
+        ----------
+        top : TippeTop
+            The top.
+        t : numpy.ndarray
+            Sample times (s), shape (n,).
+        y : numpy.ndarray
+            States (6, n): 3-hat, then omega.
+        info : dict, optional
+            The run's settings and diagnostics (default empty).
+
+        Returns
+        -------
+        RollingTrajectory
+            The trajectory, its quantities computed from the states.
+        """
         y = np.asarray(y, dtype=float)
         w = y[3:6]
         # the vector-model state with the CM velocity of rolling, s_dot = -omega x a (horizontal part)

@@ -51,7 +51,21 @@ class ArgumentError(TypeError, ValueError):
     """A bad argument: the message names it, the value received and what is valid.
 
     A subclass of both ``TypeError`` and ``ValueError``: a wrong type and a wrong value are one
-    kind of mistake for the caller, and either ``except`` clause catches it."""
+    kind of mistake for the caller, and either ``except`` clause catches it.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name.
+    expected : str
+        What it must be ("a finite real number in (0, 1]").
+    value : object
+        The value received.
+    message : str, optional
+        The whole message, instead of the one made from ``name``, ``expected`` and ``value``.
+    hint : str, optional
+        Added to the message: how to get a valid value.
+    """
 
     def __init__(self, name: str, expected: str, value: object, message: str | None = None, hint: str = "") -> None:
         text = message or f"{name} must be {expected}; got {name}={_show(value)}"
@@ -88,7 +102,35 @@ def real(name: str, value: object, lo: float = -math.inf, hi: float = math.inf, 
 
     Accepts Python and NumPy reals and 0-d or 1-element arrays of them; refuses ``bool``, ``None``,
     strings, complex numbers and sequences (``ArgumentError``), NaN, infinities and values outside
-    the interval. ``hint`` is appended to the message (e.g. how to get what was wanted)."""
+    the interval. ``hint`` is appended to the message (e.g. how to get what was wanted).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : object
+        The value to check.
+    lo : float, optional
+        Lower end of the interval.
+    hi : float, optional
+        Upper end of the interval.
+    lo_open : bool, optional
+        Exclude ``lo``.
+    hi_open : bool, optional
+        Exclude ``hi``.
+    hint : str, optional
+        Added to the message: how to get a valid value.
+
+    Returns
+    -------
+    float
+        ``value`` as a float.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real in the interval.
+    """
     expected = "a finite real number"
     if lo > -math.inf or hi < math.inf:
         expected += f" in {_interval(lo, hi, lo_open, hi_open)}"
@@ -114,7 +156,37 @@ def reals(name: str, value: ArrayLike, lo: float = -math.inf, hi: float = math.i
     """``value`` as a float array (any shape, a scalar gives a 0-d array) whose every element is a
     finite real in the interval (see :func:`real`); the first bad element is named in the message.
 
-    Refuses non-numeric and complex arrays, ragged sequences and more than ``max_size`` elements."""
+    Refuses non-numeric and complex arrays, ragged sequences and more than ``max_size`` elements.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : array_like
+        The values to check (a number or an array).
+    lo : float, optional
+        Lower end of the interval.
+    hi : float, optional
+        Upper end of the interval.
+    lo_open : bool, optional
+        Exclude ``lo``.
+    hi_open : bool, optional
+        Exclude ``hi``.
+    max_size : int, optional
+        The most elements.
+    hint : str, optional
+        Added to the message: how to get a valid value.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``value`` as a float array.
+
+    Raises
+    ------
+    ValueError
+        If an element is not a finite real in the interval, or there are more than ``max_size``.
+    """
     expected = f"finite real number(s) in {_interval(lo, hi, lo_open, hi_open)}"
     if value is None or isinstance(value, str | bytes | bool | np.bool_):
         raise ArgumentError(name, expected, value, hint=hint)
@@ -138,7 +210,29 @@ def reals(name: str, value: ArrayLike, lo: float = -math.inf, hi: float = math.i
 
 
 def integer(name: str, value: object, lo: int, hi: int) -> int:
-    """``value`` as a Python int in the closed range [lo, hi]; refuses bools, floats and the rest."""
+    """``value`` as a Python int in the closed range [lo, hi]; refuses bools, floats and the rest.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : object
+        The value to check.
+    lo : int
+        Smallest valid value.
+    hi : int
+        Largest valid value.
+
+    Returns
+    -------
+    int
+        ``value`` as an int.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an integer in [lo, hi].
+    """
     expected = f"an integer in [{lo}, {hi}]"
     if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
         raise ArgumentError(name, expected, value)
@@ -149,7 +243,27 @@ def integer(name: str, value: object, lo: int, hi: int) -> int:
 
 
 def choice(name: str, value: object, choices: tuple | list) -> object:
-    """``value`` if it is one of ``choices``, else an ``ArgumentError`` listing them."""
+    """``value`` if it is one of ``choices``, else an ``ArgumentError`` listing them.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    value : object
+        The value to check.
+    choices : tuple or list
+        The valid values.
+
+    Returns
+    -------
+    object
+        ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not one of ``choices``.
+    """
     options = tuple(choices)
     try:
         ok = value in options
@@ -163,7 +277,29 @@ def choice(name: str, value: object, choices: tuple | list) -> object:
 def size(name: str, n: float, limit: int = MAX_SAMPLES, hint: str = "") -> int:
     """The number of elements ``n`` that an argument asks for, as an int, if it is at most ``limit``;
     else an ``ArgumentError`` that says the limit and, in ``hint``, how to get what was wanted
-    (for example "raise dt_out or split the run")."""
+    (for example "raise dt_out or split the run").
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the message.
+    n : float
+        The number of elements asked for.
+    limit : int, optional
+        The most elements allowed.
+    hint : str, optional
+        Added to the message: how to get a valid value.
+
+    Returns
+    -------
+    int
+        ``n`` as an int.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is larger than ``limit``.
+    """
     if not isinstance(n, numbers.Real) or isinstance(n, bool):
         raise ArgumentError(name, f"a number of values <= {limit}", n)
     if not (math.isfinite(n) and 0 <= n <= limit):

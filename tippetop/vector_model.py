@@ -86,7 +86,30 @@ def vector_rhs(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, Floa
     """Right-hand side of the vector form of (TT_equ) and the normal force g_n from the contact
     condition, for a state ``y`` of shape (10,) or (10, n) ordered as ``VECTOR_STATE_NAMES``.
 
-    Returns ``(dy/dt, g_n)`` with shapes (10, ...) and (...)."""
+    Returns ``(dy/dt, g_n)`` with shapes (10, ...) and (...).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Friction coefficient (s/m for the viscous law, none for Coulomb's); a finite real number in [0, 1e6].
+    y : array_like
+        A state (10,) or states (10, n), ordered as ``VECTOR_STATE_NAMES``; finite real number(s) in [-1e50,
+        1e50].
+
+    Returns
+    -------
+    dy_dt : numpy.ndarray
+        d/dt of the state, shape (10, ...).
+    g_n : numpy.ndarray
+        The normal force (N), shape (...).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     mu = real("mu", mu, 0.0, 1e6)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
@@ -109,7 +132,37 @@ def vector_state_from_euler(
     """The vector state (3-hat, omega, r = 0, r_dot) of an Euler-angle state, shape (10, ...).
 
     Uses omega = -phi_dot sin(theta) 1 + theta_dot 2 + omega3 3 and v_A = nu_x x-hat + nu_y y-hat
-    (Section 2), r_dot = v_A - (omega x a) horizontal; the planar position r is set to 0."""
+    (Section 2), r_dot = v_A - (omega x a) horizontal; the planar position r is set to 0.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination theta (rad); finite real number(s) in [-1e50, 1e50].
+    phi : array_like
+        Azimuth phi (rad); finite real number(s) in [-1e50, 1e50].
+    theta_dot : array_like
+        Rate theta_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    phi_dot : array_like
+        Rate phi_dot (rad/s); finite real number(s) in [-1e50, 1e50].
+    omega3 : array_like
+        Spin omega3 about the symmetry axis (rad/s); finite real number(s) in [-1e50, 1e50].
+    nu_x : array_like
+        Gliding velocity of the contact point along x-hat (m/s); finite real number(s) in [-1e50, 1e50].
+    nu_y : array_like
+        Gliding velocity of the contact point along y-hat (m/s); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    numpy.ndarray
+        The vector states, shape (10, ...) (the arguments broadcast).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     names = ("theta", "phi", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y")
     values = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y)
@@ -139,7 +192,25 @@ def euler_from_vector_state(top: TippeTop, y: ArrayLike) -> dict[str, FloatArray
     force ``g_n``, Jellett's ``jellett`` = -L.a, the energy ``energy`` = 1/2 m s_dot^2 + 1/2 omega.L
     + m g s_z, and ``axis_norm_error`` = |3-hat| - 1.
 
-    phi and phi_dot are undefined where sin(theta) = 0; such a state raises ``ValueError``."""
+    phi and phi_dot are undefined where sin(theta) = 0; such a state raises ``ValueError``.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    y : array_like
+        Vector states (10, ...); finite real number(s) in [-1e50, 1e50].
+
+    Returns
+    -------
+    dict
+        name -> values, the shape of ``y[0]``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if y.shape[:1] != (10,):
@@ -186,7 +257,43 @@ class VectorTrajectory:
     """A run of the vector form: times ``t`` (n,), states ``y`` (10, n) in the order of
     ``VECTOR_STATE_NAMES``, the normal force ``normal_force`` (n,), and the Euler-angle quantities
     computed from the states (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y), Jellett's
-    ``jellett``, the energy ``energy`` and ``axis_norm_error`` = |3-hat| - 1."""
+    ``jellett``, the energy ``energy`` and ``axis_norm_error`` = |3-hat| - 1.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Friction coefficient (s/m for the viscous law, none for Coulomb's).
+    t : numpy.ndarray
+        Sample times (s), shape (n,).
+    y : numpy.ndarray
+        Vector states (10, n), ordered as ``VECTOR_STATE_NAMES``.
+    normal_force : numpy.ndarray
+        Normal force g_n (N).
+    theta : numpy.ndarray
+        theta (rad) at each sample.
+    phi : numpy.ndarray
+        phi (rad) at each sample.
+    theta_dot : numpy.ndarray
+        theta_dot (rad/s) at each sample.
+    phi_dot : numpy.ndarray
+        phi_dot (rad/s) at each sample.
+    omega3 : numpy.ndarray
+        omega3 (rad/s) at each sample.
+    nu_x : numpy.ndarray
+        nu_x (m/s) at each sample.
+    nu_y : numpy.ndarray
+        nu_y (m/s) at each sample.
+    jellett : numpy.ndarray
+        Jellett's integral lambda (kg m^3/s) at each sample.
+    energy : numpy.ndarray
+        Energy E (J) at each sample.
+    axis_norm_error : numpy.ndarray
+        | |3-hat| - 1 | at each sample.
+    info : dict, optional
+        The run's settings and diagnostics.
+    """
 
     top: TippeTop
     mu: float
@@ -207,7 +314,26 @@ class VectorTrajectory:
 
     @classmethod
     def from_states(cls, top: TippeTop, mu: float, t: FloatArray, y: FloatArray, info: dict | None = None) -> VectorTrajectory:
-        """Build a trajectory from times ``t`` (n,) and vector states ``y`` (10, n)."""
+        """Build a trajectory from times ``t`` (n,) and vector states ``y`` (10, n).
+
+        Parameters
+        ----------
+        top : TippeTop
+            The top.
+        mu : float
+            Friction coefficient (s/m for the viscous law, none for Coulomb's).
+        t : numpy.ndarray
+            Sample times (s), shape (n,).
+        y : numpy.ndarray
+            Vector states (10, n).
+        info : dict, optional
+            The run's settings and diagnostics (default empty).
+
+        Returns
+        -------
+        VectorTrajectory
+            The trajectory, its quantities computed from the states.
+        """
         y = np.asarray(y, dtype=float)
         q = euler_from_vector_state(top, y)
         return cls(top=top, mu=mu, t=np.asarray(t, dtype=float), y=y, normal_force=vector_rhs(top, mu, y)[1],
@@ -375,7 +501,31 @@ class RunComparison:
     ``max_dtheta_inverted`` are the same maximum over the samples where theta_a < pi/4,
     pi/4 <= theta_a <= 3 pi/4 and theta_a > 3 pi/4 (None where run a has no such sample); ``max_domega3_rel`` and ``max_dnu`` are
     max |omega3_a - omega3_b| / max |omega3_a| and max |nu_a - nu_b| (m/s, both components);
-    ``lambda_drift_a``, ``lambda_drift_b`` are (max - min)/|lambda(0)| of Jellett's integral."""
+    ``lambda_drift_a``, ``lambda_drift_b`` are (max - min)/|lambda(0)| of Jellett's integral.
+
+    Parameters
+    ----------
+    max_dtheta : float
+        max |theta_a - theta_b| over the run (rad).
+    t_at_max : float
+        Time of that maximum (s).
+    theta_at_max : float
+        theta of run a there (rad).
+    max_dtheta_upright : float
+        The same while theta < pi/3 (rad); None if no sample.
+    max_dtheta_crossing : float
+        The same while pi/3 <= theta <= 2 pi/3 (rad); None if no sample.
+    max_dtheta_inverted : float
+        The same while theta > 2 pi/3 (rad); None if no sample.
+    max_domega3_rel : float
+        max |omega3_a - omega3_b| / max |omega3_a|.
+    max_dnu : float
+        max difference of the gliding velocities (m/s).
+    lambda_drift_a : float
+        Drift of Jellett's lambda along run a, relative.
+    lambda_drift_b : float
+        Drift of Jellett's lambda along run b, relative.
+    """
 
     max_dtheta: float
     t_at_max: float
@@ -393,7 +543,25 @@ def compare_runs(a, b) -> RunComparison:
     """The agreement of two runs ``a``, ``b`` (a :class:`tippetop.Trajectory` or
     :class:`VectorTrajectory` each) sampled at the same times: a :class:`RunComparison`.
 
-    Raises ``ValueError`` if the sample times differ."""
+    Raises ``ValueError`` if the sample times differ.
+
+    Parameters
+    ----------
+    a : Trajectory or VectorTrajectory
+        The first run (a Trajectory or VectorTrajectory).
+    b : Trajectory or VectorTrajectory
+        The second run, sampled at the same times.
+
+    Returns
+    -------
+    RunComparison
+        How closely they agree.
+
+    Raises
+    ------
+    ValueError
+        If the runs are not runs or their sample times differ.
+    """
     for name, run in (("a", a), ("b", b)):
         if not all(hasattr(run, k) for k in ("t", "theta", "omega3", "nu_x", "nu_y", "jellett")):
             raise ArgumentError(name, "a run (a Trajectory or VectorTrajectory)", run)
@@ -445,7 +613,13 @@ def _fmt(value: float | None, fmt: str) -> str:
 
 @dataclass(frozen=True)
 class RunTable:
-    """Named :class:`RunComparison` rows, shown as a table in a notebook."""
+    """Named :class:`RunComparison` rows, shown as a table in a notebook.
+
+    Parameters
+    ----------
+    rows : dict
+        name -> RunComparison.
+    """
 
     rows: dict
 

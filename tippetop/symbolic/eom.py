@@ -83,13 +83,35 @@ _CIRCLE = s**2 + c**2 - 1
 
 def ddt(expr: sp.Expr) -> sp.Expr:
     """Total time derivative of a scalar function of the state (s, c, theta_dot, phi_dot, omega3,
-    nu_x, nu_y), by the chain rule; the result contains the symbols of :data:`ACCELERATIONS`."""
+    nu_x, nu_y), by the chain rule; the result contains the symbols of :data:`ACCELERATIONS`.
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        A scalar function of the state.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        Its time derivative.
+    """
     return sp.Add(*[sp.diff(expr, q) * qdot for q, qdot in _RATES.items()])
 
 
 def reduce_circle(expr: sp.Expr) -> sp.Expr:
     """The numerator of ``expr`` (as one fraction) reduced modulo s^2 + c^2 - 1 (remainder of the
-    division by it in ``s``): zero exactly when ``expr`` vanishes wherever s = sin, c = cos."""
+    division by it in ``s``): zero exactly when ``expr`` vanishes wherever s = sin, c = cos.
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        An expression in s and c.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The reduced numerator.
+    """
     num, _den = sp.fraction(sp.together(expr))
     num = sp.expand(num)
     if num == 0:
@@ -99,23 +121,69 @@ def reduce_circle(expr: sp.Expr) -> sp.Expr:
 
 def vanishes(expr: sp.Expr) -> bool:
     """True when ``expr`` is identically zero for s = sin(theta), c = cos(theta) (certificate:
-    :func:`reduce_circle` returns 0)."""
+    :func:`reduce_circle` returns 0).
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        An expression in s and c.
+
+    Returns
+    -------
+    bool
+        Whether it vanishes identically.
+    """
     return reduce_circle(expr) == 0
 
 
 def difference(derived: sp.Expr, printed: sp.Expr) -> sp.Expr:
-    """``derived - printed`` reduced by :func:`reduce_circle` (0 when the two forms agree)."""
+    """``derived - printed`` reduced by :func:`reduce_circle` (0 when the two forms agree).
+
+    Parameters
+    ----------
+    derived : sympy.core.expr.Expr
+        The derived form.
+    printed : sympy.core.expr.Expr
+        The printed form.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The reduced difference; zero when they agree.
+    """
     return reduce_circle(derived - printed)
 
 
 def to_trig(expr: sp.Expr) -> sp.Expr:
-    """``expr`` with s -> sin(theta), c -> cos(theta), for display."""
+    """``expr`` with s -> sin(theta), c -> cos(theta), for display.
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        An expression in s and c.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        ``expr`` in sin(theta) and cos(theta).
+    """
     return expr.subs({s: sp.sin(theta), c: sp.cos(theta)})
 
 
 def canonical(expr: sp.Expr) -> sp.Expr:
     """``expr`` with numerator and denominator reduced modulo s^2 + c^2 - 1 (at most linear in s)
-    and factored: a canonical form for display, equal to ``expr`` where s = sin, c = cos."""
+    and factored: a canonical form for display, equal to ``expr`` where s = sin, c = cos.
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        An expression in s and c.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The canonical form.
+    """
     num, den = sp.fraction(sp.together(expr))
     num_r = sp.rem(sp.expand(num), _CIRCLE, s) if num.has(s) else num
     den_r = sp.rem(sp.expand(den), _CIRCLE, s) if den.has(s) else den
@@ -143,7 +211,22 @@ def _tex(expr: sp.Expr) -> str:
 def display_lines(expr: sp.Expr, width: int = 52) -> tuple[sp.Expr, list[sp.Expr]]:
     """``expr`` in the :func:`canonical` form split for display: ``(denominator, lines)`` with
     ``expr == sum(lines) / denominator`` where s = sin, c = cos; the terms of the expanded numerator
-    are grouped, in order, into lines whose LaTeX is at most about ``width`` symbols wide."""
+    are grouped, in order, into lines whose LaTeX is at most about ``width`` symbols wide.
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        The expression.
+    width : int, optional
+        Characters per line, about.
+
+    Returns
+    -------
+    denominator : sympy.core.expr.Expr
+        The common denominator.
+    lines : list of sympy.core.expr.Expr
+        The numerator's terms grouped into lines.
+    """
     num, den = sp.fraction(canonical(expr))
     terms = sp.expand(num).as_ordered_terms()
     lines: list[list[sp.Expr]] = [[]]
@@ -178,7 +261,22 @@ def latex_rhs(lhs: sp.Expr | str, expr: sp.Expr, width: int = 52) -> str:
     ``expr`` is split into its part free of g_n and its g_n part, each in the :func:`canonical`
     form (in sin and cos); a part too wide for one line of about ``width`` symbols is written as
     1/denominator times its numerator's terms over several lines (:func:`display_lines`), and a
-    denominator wider than a third of a line is written Delta and given on lines of its own."""
+    denominator wider than a third of a line is written Delta and given on lines of its own.
+
+    Parameters
+    ----------
+    lhs : sympy.core.expr.Expr or str
+        The left-hand side (an expression or LaTeX).
+    expr : sympy.core.expr.Expr
+        The right-hand side.
+    width : int, optional
+        Characters per line, about.
+
+    Returns
+    -------
+    str
+        The LaTeX.
+    """
     left = lhs if isinstance(lhs, str) else sp.latex(lhs)
     parts = sp.collect(sp.expand(expr), g_n, evaluate=False)
     if set(parts) - {sp.Integer(1), g_n}:
@@ -222,7 +320,35 @@ class Frame:
     ``z``, ``x``, ``y`` are z-hat, x-hat, y-hat; ``e3`` is 3-hat; ``Omega`` the frame's angular
     velocity; ``omega`` the body's; ``a`` the vector CM -> A; ``L`` = I omega; ``v_A`` = nu_x x-hat +
     nu_y y-hat the gliding velocity; ``s_dot`` = v_A - omega x a the CM velocity; ``s_z`` = z.s the
-    CM height from the contact condition; ``F`` the contact force of the friction law."""
+    CM height from the contact condition; ``F`` the contact force of the friction law.
+
+    Parameters
+    ----------
+    z : sympy.matrices.dense.MutableDenseMatrix
+        z-hat.
+    x : sympy.matrices.dense.MutableDenseMatrix
+        x-hat.
+    y : sympy.matrices.dense.MutableDenseMatrix
+        y-hat.
+    e3 : sympy.matrices.dense.MutableDenseMatrix
+        3-hat.
+    Omega : sympy.matrices.dense.MutableDenseMatrix
+        The frame's angular velocity.
+    omega : sympy.matrices.dense.MutableDenseMatrix
+        The body's angular velocity.
+    a : sympy.matrices.dense.MutableDenseMatrix
+        The vector a from the centre of mass to the contact point A.
+    L : sympy.matrices.dense.MutableDenseMatrix
+        The angular momentum about the centre of mass.
+    v_A : sympy.matrices.dense.MutableDenseMatrix
+        The velocity of the contact point.
+    s_dot : sympy.matrices.dense.MutableDenseMatrix
+        The velocity of the centre of mass.
+    s_z : sympy.core.expr.Expr
+        The height of the centre of mass.
+    F : sympy.matrices.dense.MutableDenseMatrix
+        The friction force.
+    """
 
     z: sp.Matrix
     x: sp.Matrix
@@ -239,7 +365,18 @@ class Frame:
 
 
 def ddt_vec(u: sp.Matrix) -> sp.Matrix:
-    """Time derivative of a vector given by its (1, 2, 3) components: d/dt(u_i) + Omega x u."""
+    """Time derivative of a vector given by its (1, 2, 3) components: d/dt(u_i) + Omega x u.
+
+    Parameters
+    ----------
+    u : sympy.matrices.dense.MutableDenseMatrix
+        A vector in (1, 2, 3) components.
+
+    Returns
+    -------
+    sympy.matrices.dense.MutableDenseMatrix
+        Its time derivative in (1, 2, 3) components.
+    """
     return u.applyfunc(ddt) + _cross(frame().Omega, u)
 
 
@@ -268,7 +405,13 @@ def contact_rate() -> dict[str, sp.Expr]:
     Euler angles); ``a_dot``: d/dt a - R alpha omega x 3-hat; ``z_dot``: d/dt z-hat;
     ``contact``: d/dt[z.(a + s)] - z.v_A with s_dot = v_A - omega x a (so the contact is kept iff
     v_A is horizontal); ``v_A_z``: z.v_A for v_A = nu_x x-hat + nu_y y-hat; ``s_z_dot``: d/dt s_z -
-    z.s_dot (the CM height of the contact condition moves with the CM velocity)."""
+    z.s_dot (the CM height of the contact condition moves with the CM velocity).
+
+    Returns
+    -------
+    dict
+        name -> an expression that must vanish.
+    """
     f = frame()
     e3_dot = ddt_vec(f.e3) - _cross(f.omega, f.e3)
     a_dot = ddt_vec(f.a) - R * alpha * _cross(f.omega, f.e3)
@@ -327,7 +470,17 @@ class EulerSystem:
     """The derived Euler-angle system: ``rhs`` maps each symbol of :data:`ACCELERATIONS` to its
     right-hand side in terms of the state and g_n (solution of the five rows of (TT_equ_red) other
     than the vertical one); ``g_n`` is the normal force solved from the vertical row;
-    ``determinant`` is the determinant of the 5x5 linear system (nonzero for 0 < theta < pi)."""
+    ``determinant`` is the determinant of the 5x5 linear system (nonzero for 0 < theta < pi).
+
+    Parameters
+    ----------
+    rhs : dict
+        accelerations -> right-hand sides in the state and g_n.
+    g_n : sympy.core.expr.Expr
+        The normal force from the contact condition.
+    determinant : sympy.core.expr.Expr
+        The determinant of the linear system solved.
+    """
 
     rhs: dict
     g_n: sp.Expr
@@ -335,7 +488,20 @@ class EulerSystem:
 
     def along(self, expr: sp.Expr, normal_force: bool = True) -> sp.Expr:
         """``expr`` with the accelerations replaced by the system (and g_n by its value if
-        ``normal_force``)."""
+        ``normal_force``).
+
+        Parameters
+        ----------
+        expr : sympy.core.expr.Expr
+            An expression in the state and the accelerations.
+        normal_force : bool, optional
+            Replace g_n by its value too.
+
+        Returns
+        -------
+        sympy.core.expr.Expr
+            ``expr`` along the system.
+        """
         out = expr.subs(self.rhs)
         return out.subs(g_n, self.g_n) if normal_force else out
 
@@ -359,7 +525,13 @@ def euler_system() -> EulerSystem:
 
 def printed_system() -> dict:
     """The right-hand sides of (ddth3), (ddph3), (dot_om3), (nu_x3), (nu_y3) as printed, keyed by
-    the symbols of :data:`ACCELERATIONS` (in s, c and the symbol g_n)."""
+    the symbols of :data:`ACCELERATIONS` (in s, c and the symbol g_n).
+
+    Returns
+    -------
+    dict
+        accelerations -> printed right-hand sides.
+    """
     return {
         theta_ddot: s / I1 * (I1 * phi_dot**2 * c - I3 * omega3 * phi_dot - R * alpha * g_n)
         + R * mu * g_n * nu_x / I1 * (1 - alpha * c),
@@ -381,7 +553,13 @@ def printed_system() -> dict:
 
 
 def printed_normal_force() -> sp.Expr:
-    """The normal force g_n as printed in (equ_for_g_n), in s and c."""
+    """The normal force g_n as printed in (equ_for_g_n), in s and c.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        g_n in s and c.
+    """
     num = m * g * I1 + m * R * alpha * (
         c * (I1 * phi_dot**2 * s**2 + I1 * theta_dot**2) - I3 * phi_dot * omega3 * s**2
     )
@@ -399,7 +577,18 @@ def jellett_rate(system: dict | None = None) -> dict[str, sp.Expr]:
     """Jellett's lambda and its rate along the Euler-angle system ``system`` (default: the printed
     (ddth3)-(dot_om3)), with g_n left free. Returns ``lambda_vector`` = -L.a, ``lambda_printed``
     (Section 2), ``difference`` (their difference, reduced) and ``rate`` (d lambda/dt, reduced);
-    the last two must vanish."""
+    the last two must vanish.
+
+    Parameters
+    ----------
+    system : dict, optional
+        right-hand sides keyed by the symbols of ``ACCELERATIONS`` (default: the printed system).
+
+    Returns
+    -------
+    dict
+        name -> expression.
+    """
     f = frame()
     system = printed_system() if system is None else system
     lam_vec = -_dot(f.L, f.a)
@@ -416,7 +605,20 @@ def energy_rate(system: dict | None = None, normal_force: sp.Expr | None = None)
     """The energy E = 1/2 m s_dot^2 + 1/2 omega.L + m g s.z and its balance along the system
     (default: the printed one, with g_n from (equ_for_g_n)). Returns ``E``, ``F_dot_vA`` = F.v_A,
     ``friction_power`` = -mu g_n (nu_x^2 + nu_y^2), and the reduced ``rate_minus_power``
-    (dE/dt - F.v_A) and ``power_difference`` (F.v_A - friction_power); the last two must vanish."""
+    (dE/dt - F.v_A) and ``power_difference`` (F.v_A - friction_power); the last two must vanish.
+
+    Parameters
+    ----------
+    system : dict, optional
+        right-hand sides keyed by the symbols of ``ACCELERATIONS`` (default: the printed system).
+    normal_force : sympy.core.expr.Expr, optional
+        g_n (default: the printed (equ_for_g_n)).
+
+    Returns
+    -------
+    dict
+        name -> expression.
+    """
     f = frame()
     system = printed_system() if system is None else system
     gn = printed_normal_force() if normal_force is None else normal_force
@@ -437,7 +639,18 @@ def routh_rate(system: dict | None = None) -> dict[str, sp.Expr]:
     """D = I3 omega3 sqrt(d(cos theta)) and the two printed forms of dD/dt along the system (default:
     the printed one, g_n free): ``first`` = gamma m R sin/sqrt(d) (phi_dot nu_x + nu_y_dot) and
     ``second`` = gamma m/(alpha sqrt(d(z.3))) (z x a).v_A_dot. Returns ``D`` and the reduced
-    differences ``rate_minus_first``, ``rate_minus_second`` (both must vanish)."""
+    differences ``rate_minus_first``, ``rate_minus_second`` (both must vanish).
+
+    Parameters
+    ----------
+    system : dict, optional
+        right-hand sides keyed by the symbols of ``ACCELERATIONS`` (default: the printed system).
+
+    Returns
+    -------
+    dict
+        name -> expression.
+    """
     f = frame()
     system = printed_system() if system is None else system
     d = _d_of_c()
@@ -459,7 +672,20 @@ def modified_energy_rate(system: dict | None = None, normal_force: sp.Expr | Non
     """E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z, its printed form (modified_energy3), and the
     printed rate m (omega x a).v_A_dot along the system (default: printed, g_n from (equ_for_g_n)).
     Returns ``E_tilde``, ``E_tilde_printed`` and the reduced ``form_difference`` and
-    ``rate_minus_printed`` (both must vanish)."""
+    ``rate_minus_printed`` (both must vanish).
+
+    Parameters
+    ----------
+    system : dict, optional
+        right-hand sides keyed by the symbols of ``ACCELERATIONS`` (default: the printed system).
+    normal_force : sympy.core.expr.Expr, optional
+        g_n (default: the printed (equ_for_g_n)).
+
+    Returns
+    -------
+    dict
+        name -> expression.
+    """
     f = frame()
     system = printed_system() if system is None else system
     gn = printed_normal_force() if normal_force is None else normal_force
@@ -489,7 +715,19 @@ class RollingSystem:
     right-hand sides (a 4th-order system for theta, theta_dot, phi_dot, omega3); ``F`` is the
     reaction force m g z - m d/dt(omega x a) of (rTT_equ); ``form_check`` holds the reduced
     differences between (TT_equ) with v_A = 0 and the printed (rTT_equ) (all must vanish);
-    ``rates`` holds the reduced dE/dt, d lambda/dt and dD/dt along the system (all must vanish)."""
+    ``rates`` holds the reduced dE/dt, d lambda/dt and dD/dt along the system (all must vanish).
+
+    Parameters
+    ----------
+    rhs : dict
+        theta_ddot, phi_ddot, omega3_dot -> right-hand sides.
+    F : sympy.matrices.dense.MutableDenseMatrix
+        The contact force F (1, 2, 3 components).
+    form_check : list
+        Expressions that vanish when the printed form holds.
+    rates : dict
+        name -> rate of an integral along the system.
+    """
 
     rhs: dict
     F: sp.Matrix

@@ -55,14 +55,36 @@ def _phys() -> dict:
 
 
 def d_expr(z: sp.Expr | None = None) -> sp.Expr:
-    """d(z) = gamma + sigma (alpha - z)^2 + sigma gamma (1 - z^2) (Section 3)."""
+    """d(z) = gamma + sigma (alpha - z)^2 + sigma gamma (1 - z^2) (Section 3).
+
+    Parameters
+    ----------
+    z : sympy.core.expr.Expr, optional
+        The variable (default the symbol z).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        d(z).
+    """
     z = S.z if z is None else z
     return S.gamma + S.sigma * (S.alpha - z) ** 2 + S.sigma * S.gamma * (1 - z**2)
 
 
 def reduce_sqrt_d(expr: sp.Expr) -> sp.Expr:
     """Bring ``expr`` (rational in sd) to one fraction and reduce numerator and denominator modulo
-    sd^2 = d(z); returns the reduced fraction (zero iff ``expr`` vanishes identically)."""
+    sd^2 = d(z); returns the reduced fraction (zero iff ``expr`` vanishes identically).
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        An expression rational in sd.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The reduced fraction.
+    """
     num, den = sp.fraction(sp.together(sp.expand(expr)))
     d = d_expr()
 
@@ -90,14 +112,48 @@ def _printed_energy(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Exp
 
 
 def energy3(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
-    """The right-hand side of (Energy3) as printed, with cos(theta) = z and sin(theta)^2 = 1 - z^2."""
+    """The right-hand side of (Energy3) as printed, with cos(theta) = z and sin(theta)^2 = 1 - z^2.
+
+    Parameters
+    ----------
+    theta_dot : sympy.core.expr.Expr, optional
+        theta_dot (default its symbol).
+    phi_dot : sympy.core.expr.Expr, optional
+        phi_dot (default its symbol).
+    omega3 : sympy.core.expr.Expr, optional
+        omega3 (default its symbol).
+    z : sympy.core.expr.Expr, optional
+        cos(theta) (default the symbol z).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The printed right-hand side.
+    """
     return _printed_energy(theta_dot, phi_dot, omega3, z)
 
 
 def modified_energy3(theta_dot=None, phi_dot=None, omega3=None, z=None) -> sp.Expr:
     """The right-hand side of (modified_energy3) as printed: the paper prints the same expression
     as for (Energy3). That the two coincide is no evidence; each is tested against its own vector
-    definition (:func:`energy3_residual`, :func:`modified_energy3_residual`)."""
+    definition (:func:`energy3_residual`, :func:`modified_energy3_residual`).
+
+    Parameters
+    ----------
+    theta_dot : sympy.core.expr.Expr, optional
+        theta_dot (default its symbol).
+    phi_dot : sympy.core.expr.Expr, optional
+        phi_dot (default its symbol).
+    omega3 : sympy.core.expr.Expr, optional
+        omega3 (default its symbol).
+    z : sympy.core.expr.Expr, optional
+        cos(theta) (default the symbol z).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The printed right-hand side.
+    """
     return _printed_energy(theta_dot, phi_dot, omega3, z)
 
 
@@ -117,7 +173,13 @@ def energy3_vector() -> sp.Expr:
     """E = 1/2 m s_dot^2 + 1/2 omega.L + m g s.z of the purely rolling sphere, built from the vectors
     of Section 2 (:func:`tippetop.symbolic.eom.frame`: omega, a = R(alpha 3 - z), L = I omega, the CM
     height s.z = -a.z from the contact condition) with the CM velocity s_dot = v_A - omega x a taken
-    at v_A = 0 (the rolling constraint); in z = cos(theta)."""
+    at v_A = 0 (the rolling constraint); in z = cos(theta).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        E in z = cos(theta).
+    """
     from . import eom
 
     f = eom.frame()
@@ -129,7 +191,13 @@ def energy3_vector() -> sp.Expr:
 
 def modified_energy3_vector() -> sp.Expr:
     """E~ = 1/2 m (omega x a)^2 + 1/2 omega.L + m g s.z from the vectors of Section 2 (no constraint:
-    v_A is free and E~ does not contain it); in z = cos(theta)."""
+    v_A is free and E~ does not contain it); in z = cos(theta).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        E~ in z = cos(theta).
+    """
     from . import eom
 
     f = eom.frame()
@@ -141,13 +209,35 @@ def modified_energy3_vector() -> sp.Expr:
 
 def energy3_residual(printed: sp.Expr | None = None) -> sp.Expr:
     """(Energy3) as printed (or ``printed``) minus :func:`energy3_vector`, expanded (zero: the printed
-    right-hand side is the energy of the rolling sphere)."""
+    right-hand side is the energy of the rolling sphere).
+
+    Parameters
+    ----------
+    printed : sympy.core.expr.Expr, optional
+        The expression to test (default the printed one).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     printed = energy3() if printed is None else printed
     return sp.expand(printed - energy3_vector())
 
 
 def modified_energy3_residual(printed: sp.Expr | None = None) -> sp.Expr:
-    """(modified_energy3) as printed (or ``printed``) minus :func:`modified_energy3_vector`, expanded."""
+    """(modified_energy3) as printed (or ``printed``) minus :func:`modified_energy3_vector`, expanded.
+
+    Parameters
+    ----------
+    printed : sympy.core.expr.Expr, optional
+        The expression to test (default the printed one).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     printed = modified_energy3() if printed is None else printed
     return sp.expand(printed - modified_energy3_vector())
 
@@ -155,7 +245,13 @@ def modified_energy3_residual(printed: sp.Expr | None = None) -> sp.Expr:
 def total_energy_split_residual() -> sp.Expr:
     """E - E~ - (1/2 m v_A^2 - m v_A.(omega x a)) for the gliding top, E = 1/2 m s_dot^2 + 1/2 omega.L
     + m g s.z with s_dot = v_A - omega x a: zero means E~ is E without its v_A terms ("the part of E
-    that does not depend on v_A"); reduced modulo sin^2 + cos^2 = 1."""
+    that does not depend on v_A"); reduced modulo sin^2 + cos^2 = 1.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when E~ is E without the gliding terms.
+    """
     from . import eom
 
     f = eom.frame()
@@ -169,19 +265,37 @@ def total_energy_split_residual() -> sp.Expr:
 
 
 def routh_printed_first() -> sp.Expr:
-    """D as first printed in Section 3: omega3 sqrt(I3 I1 + m R^2 (alpha - z)^2 + m R^2 I1 (1 - z^2))."""
+    """D as first printed in Section 3: omega3 sqrt(I3 I1 + m R^2 (alpha - z)^2 + m R^2 I1 (1 - z^2)).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        D.
+    """
     z = S.z
     return S.omega3 * sp.sqrt(S.I3 * S.I1 + S.m * S.R**2 * (S.alpha - z) ** 2 + S.m * S.R**2 * S.I1 * (1 - z**2))
 
 
 def routh_printed_second() -> sp.Expr:
-    """D as printed second: I3 omega3 sqrt(d(z))."""
+    """D as printed second: I3 omega3 sqrt(d(z)).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        D.
+    """
     return S.I3 * S.omega3 * sp.sqrt(d_expr())
 
 
 def elimination() -> dict:
     """omega3 and phi_dot in terms of D and lambda, as printed after the Routh integral:
-    omega3 = D / (I3 sqrt d), phi_dot = (lam sqrt d + R D (alpha - z)) / (R I1 (1 - z^2) sqrt d)."""
+    omega3 = D / (I3 sqrt d), phi_dot = (lam sqrt d + R D (alpha - z)) / (R I1 (1 - z^2) sqrt d).
+
+    Returns
+    -------
+    dict
+        omega3 and phi_dot in D and lambda.
+    """
     z = S.z
     return {
         S.omega3: S.D / (S.I3 * sd),
@@ -190,13 +304,30 @@ def elimination() -> dict:
 
 
 def g_expr() -> sp.Expr:
-    """g(z) = 1/2 I3 (sigma ((alpha - z)^2 + 1 - z^2) + gamma), as printed under (MErTT3)."""
+    """g(z) = 1/2 I3 (sigma ((alpha - z)^2 + 1 - z^2) + gamma), as printed under (MErTT3).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        g(z).
+    """
     z = S.z
     return sp.Rational(1, 2) * S.I3 * (S.sigma * ((S.alpha - z) ** 2 + 1 - z**2) + S.gamma)
 
 
 def V_expr(sqrt_d: sp.Expr = sd) -> sp.Expr:
-    """V(z, D, lambda) as printed under (MErTT3), with sqrt(d(z)) given as ``sqrt_d``."""
+    """V(z, D, lambda) as printed under (MErTT3), with sqrt(d(z)) given as ``sqrt_d``.
+
+    Parameters
+    ----------
+    sqrt_d : sympy.core.expr.Expr, optional
+        sqrt(d(z)) (default the symbol sqrt(d)).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        V.
+    """
     z, R, D, lam = S.z, S.R, S.D, S.lam
     return (
         S.m * S.g * R * (1 - S.alpha * z)
@@ -216,14 +347,33 @@ def _check_lambda_D(elim: dict) -> tuple[sp.Expr, sp.Expr]:
 def lambda_D_residuals() -> tuple[sp.Expr, sp.Expr]:
     """lambda and D recomputed from the printed elimination (:func:`elimination`) of omega3 and phi_dot,
     minus lambda and D, reduced modulo sd^2 = d(z): (0, 0) when the elimination inverts Jellett's and
-    Routh's integrals."""
+    Routh's integrals.
+
+    Returns
+    -------
+    lambda_residual : sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    D_residual : sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     return _check_lambda_D(elimination())
 
 
 def separation_residual(energy: sp.Expr | None = None) -> sp.Expr:
     """E - g(z) theta_dot^2 - V(z, D, lambda) after eliminating omega3 and phi_dot from ``energy``
     ((Energy3) by default), with m = sigma I3/R^2 and I1 = gamma I3, reduced modulo sd^2 = d(z).
-    Zero means (MErTT3) with the printed g and V is an identity."""
+    Zero means (MErTT3) with the printed g and V is an identity.
+
+    Parameters
+    ----------
+    energy : sympy.core.expr.Expr, optional
+        The energy (default (Energy3) as printed).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     energy = energy3() if energy is None else energy
     e = energy.subs(elimination(), simultaneous=True)
     res = e - g_expr() * S.theta_dot**2 - V_expr()
@@ -231,13 +381,25 @@ def separation_residual(energy: sp.Expr | None = None) -> sp.Expr:
 
 
 def square_residual() -> sp.Expr:
-    """d(z) - (alpha - (1 - gamma) z)^2 / (gamma + alpha^2 - 1) at sigma = (1 - gamma)/(gamma + alpha^2 - 1)."""
+    """d(z) - (alpha - (1 - gamma) z)^2 / (gamma + alpha^2 - 1) at sigma = (1 - gamma)/(gamma + alpha^2 - 1).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     k = S.gamma + S.alpha**2 - 1
     return sp.simplify(d_expr().subs(S.sigma, (1 - S.gamma) / k) - (S.alpha - (1 - S.gamma) * S.z) ** 2 / k)
 
 
 def rational_potential_expr() -> sp.Expr:
-    """V(z, D, lambda) of (rational_pot), as printed."""
+    """V(z, D, lambda) of (rational_pot), as printed.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        V.
+    """
     z, R, D, lam, g_, a = S.z, S.R, S.D, S.lam, S.gamma, S.alpha
     k = g_ + a**2 - 1
     return (
@@ -254,7 +416,13 @@ def _rational_subs() -> dict:
 
 def rational_potential_residual() -> sp.Expr:
     """V of (MErTT3) with sqrt d = (alpha - (1 - gamma) z)/sqrt(gamma + alpha^2 - 1) minus (rational_pot),
-    with sigma = (1 - gamma)/(gamma + alpha^2 - 1), m = sigma I3 / R^2, I1 = gamma I3; simplified."""
+    with sigma = (1 - gamma)/(gamma + alpha^2 - 1), m = sigma I3 / R^2, I1 = gamma I3; simplified.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     k = S.gamma + S.alpha**2 - 1
     general = V_expr((S.alpha - (1 - S.gamma) * S.z) / sp.sqrt(k))
     diff = (general - rational_potential_expr()).subs(_rational_subs(), simultaneous=True)
@@ -262,7 +430,15 @@ def rational_potential_residual() -> sp.Expr:
 
 
 def g_rational_residual() -> tuple[sp.Expr, sp.Expr]:
-    """The two printed rational forms of g(z) (Section 3.1) minus g(z), at the rational sigma."""
+    """The two printed rational forms of g(z) (Section 3.1) minus g(z), at the rational sigma.
+
+    Returns
+    -------
+    first : sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    second : sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     k = S.gamma + S.alpha**2 - 1
     z = S.z
     g_sig = g_expr().subs(S.sigma, (1 - S.gamma) / k)
@@ -272,7 +448,13 @@ def g_rational_residual() -> tuple[sp.Expr, sp.Expr]:
 
 
 def rational_ab() -> dict:
-    """a, b, beta of (a_def), (b_def), (beta_def)."""
+    """a, b, beta of (a_def), (b_def), (beta_def).
+
+    Returns
+    -------
+    dict
+        "a", "b", "beta" -> expression.
+    """
     k = S.gamma + S.alpha**2 - 1
     return {
         "a": -(1 - S.gamma) * S.lam - S.R * S.D * sp.sqrt(k),
@@ -284,7 +466,13 @@ def rational_ab() -> dict:
 def fz_constant_residual() -> sp.Expr:
     """V - [m g R + (R^2 D^2 k - (1 - gamma) lam^2)/(2 R^2 I1 k)] - f(z)/(2 I3 R^2 gamma^2 k), with
     f(z) = -beta z + (a z + b)^2/(1 - z^2) of (defn_of_fz) and k = gamma + alpha^2 - 1 (zero: the
-    printed constant and a, b, beta are right)."""
+    printed constant and a, b, beta are right).
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     k = S.gamma + S.alpha**2 - 1
     p = rational_ab()
     f = -p["beta"] * S.z + (p["a"] * S.z + p["b"]) ** 2 / (1 - S.z**2)
@@ -296,7 +484,13 @@ def rational_D0_D1_residuals() -> dict:
     """Residuals (all zero when the paper is right) of: b + alpha a = lambda gamma alpha; a + b = 0 at
     the printed rational D0; a - b = 0 at the printed rational D1; and the squares of the printed
     rational D0, D1 minus those of the general lam sqrt(d(+-1))/(R(1 -+ alpha)) at the rational sigma
-    (the signs agree because alpha - 1 + gamma > 0 and alpha + 1 - gamma > 0 in the rational range)."""
+    (the signs agree because alpha - 1 + gamma > 0 and alpha + 1 - gamma > 0 in the rational range).
+
+    Returns
+    -------
+    dict
+        name -> residual; all zero when the paper is right.
+    """
     k = S.gamma + S.alpha**2 - 1
     p = rational_ab()
     a, b = p["a"], p["b"]
@@ -318,7 +512,23 @@ def boundary_state(pole: int) -> dict:
     """The asymptotic spinning state at theta = 0 (``pole=+1``) or theta = pi (``pole=-1``): z = pole,
     sin(theta) = 0, theta_dot = 0, phi_dot finite. Returns omega3 solved from Jellett's lambda and
     the values of D = I3 omega3 sqrt(d(z)) and of E~ there (built from its vector definition,
-    :func:`modified_energy3_vector`)."""
+    :func:`modified_energy3_vector`).
+
+    Parameters
+    ----------
+    pole : {1, -1}
+        +1 for theta = 0, -1 for theta = pi.
+
+    Returns
+    -------
+    dict
+        name -> expression of the spinning state.
+
+    Raises
+    ------
+    ValueError
+        If ``pole`` is not +1 or -1.
+    """
     if pole not in (1, -1):
         raise ValueError(f"pole must be +1 (theta = 0) or -1 (theta = pi); got pole={pole!r}")
     z = sp.Integer(pole)
@@ -332,7 +542,13 @@ def boundary_state(pole: int) -> dict:
 def dD_dt_residual() -> sp.Expr:
     """d/dt [I3 omega3 sqrt(d(cos theta))] minus the printed gamma m R sin(theta)/sqrt(d) (phi_dot nu_x
     + nu_y'), with omega3' from (dot_om3) and nu_y' from (nu_y3), g_n and mu kept free; reduced
-    modulo sd^2 = d. Zero: the printed d/dt D follows from the equations of motion."""
+    modulo sd^2 = d. Zero: the printed d/dt D follows from the equations of motion.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        The residual; zero when the paper is right.
+    """
     z = S.z
     s = sp.Symbol("s", positive=True)  # sin(theta), reduced modulo s^2 = 1 - z^2 at the end
     m, R, a, I1, I3 = S.m, S.R, S.alpha, S.I1, S.I3

@@ -44,7 +44,15 @@ def _pq():
 
 def factorisation() -> tuple[sp.Expr, sp.Expr]:
     """(1 - z^2)(E~ - V(z)) with E~ = V(z1), and the r.h.s. of (equz1z2z3):
-    beta (z1 - z)/K (z^2 + p z + q)."""
+    beta (z1 - z)/K (z^2 + p z + q).
+
+    Returns
+    -------
+    left : sympy.core.expr.Expr
+        (1 - z^2)(E~ - V(z)).
+    right : sympy.core.expr.Expr
+        The printed factorisation.
+    """
     p, q = _pq()
     lhs = (1 - z**2) * (_V(z1) - _V(z))
     rhs = beta * (z1 - z) / K_ * (z**2 + p * z + q)
@@ -54,7 +62,15 @@ def factorisation() -> tuple[sp.Expr, sp.Expr]:
 def substitution() -> tuple[sp.Expr, sp.Expr]:
     """Under z = z2 + (z1 - z2) s^2, the squares of dz / sqrt((z1 - z)(z2 - z)(z3 - z)) per ds and of
     2 / (sqrt(z2 - z3) sqrt((1 - s^2)(1 - k^2 s^2))), k^2 = (z2 - z1)/(z2 - z3) (period_integral), for
-    z3 < z1 < z < z2 (both sides squared, signs checked separately)."""
+    z3 < z1 < z < z2 (both sides squared, signs checked separately).
+
+    Returns
+    -------
+    left : sympy.core.expr.Expr
+        The square of the integrand per ds.
+    right : sympy.core.expr.Expr
+        The square of the printed form.
+    """
     s = sp.Symbol("s", positive=True)
     z2, z3 = sp.symbols("z_2 z_3", real=True)
     zz = z2 + (z1 - z2) * s**2
@@ -67,7 +83,20 @@ def substitution() -> tuple[sp.Expr, sp.Expr]:
 
 def complete_elliptic_series(order: int = 6) -> tuple[sp.Expr, sp.Expr]:
     """The Maclaurin series of K(k^2) (SymPy's elliptic_k(m), m = k^2) and the printed sum
-    pi/2 sum ((2n-1)!!/(2n)!!)^2 m^n of (complete_elliptic), both to O(m^order)."""
+    pi/2 sum ((2n-1)!!/(2n)!!)^2 m^n of (complete_elliptic), both to O(m^order).
+
+    Parameters
+    ----------
+    order : int, optional
+        The order of the series, >= 1.
+
+    Returns
+    -------
+    series : sympy.core.expr.Expr
+        K(m) to O(m^order).
+    printed : sympy.core.expr.Expr
+        The printed sum to the same order.
+    """
     m = sp.Symbol("m", positive=True)
     series = sp.series(sp.elliptic_k(m), m, 0, order).removeO()
     printed = sp.pi / 2 * sum((sp.factorial2(2 * n - 1) / sp.factorial2(2 * n)) ** 2 * m**n for n in range(order))
@@ -81,7 +110,15 @@ def _roots():
 
 
 def k2_closed_form() -> tuple[sp.Expr, sp.Expr]:
-    """(z2 - z1)/(z2 - z3) from the roots of (z2z3_equ), and the first line of (k2_3)."""
+    """(z2 - z1)/(z2 - z3) from the roots of (z2z3_equ), and the first line of (k2_3).
+
+    Returns
+    -------
+    derived : sympy.core.expr.Expr
+        (z2 - z1)/(z2 - z3) from the roots.
+    printed : sympy.core.expr.Expr
+        The first line of (k2_3).
+    """
     z2, z3, _p, _q = _roots()
     direct = (z2 - z1) / (z2 - z3)
     printed = sp.Rational(1, 2) - sp.Rational(1, 2) * (
@@ -92,7 +129,18 @@ def k2_closed_form() -> tuple[sp.Expr, sp.Expr]:
 
 
 def normalised(expr: sp.Expr) -> sp.Expr:
-    """expr with a = w b and beta = eps b^2 / 2 (eps = 2 beta / b^2, w = a / b), b > 0."""
+    """expr with a = w b and beta = eps b^2 / 2 (eps = 2 beta / b^2, w = a / b), b > 0.
+
+    Parameters
+    ----------
+    expr : sympy.core.expr.Expr
+        An expression in a, b, beta.
+
+    Returns
+    -------
+    sympy.core.expr.Expr
+        ``expr`` in w, eps and b.
+    """
     bp = sp.Symbol("b", positive=True)
     return sp.simplify(expr.subs(b, bp).subs({a: w * bp, beta: eps * bp**2 / 2}))
 
@@ -119,7 +167,15 @@ def _back(expr: sp.Expr) -> sp.Expr:
 
 
 def pq_normalisation() -> tuple[sp.Expr, sp.Expr]:
-    """p - p_normalised and q - q_normalised (both 0): (z2z3_equ) in the variables eps, w."""
+    """p - p_normalised and q - q_normalised (both 0): (z2z3_equ) in the variables eps, w.
+
+    Returns
+    -------
+    p_residual : sympy.core.expr.Expr
+        p - p_normalised.
+    q_residual : sympy.core.expr.Expr
+        q - q_normalised.
+    """
     p, q = _pq()
     pn, qn = (_back(x) for x in _pq_normalised())
     return sp.simplify(normalised(p) - pn), sp.simplify(normalised(q) - qn)
@@ -127,7 +183,15 @@ def pq_normalisation() -> tuple[sp.Expr, sp.Expr]:
 
 def k2_expansion() -> tuple[sp.Expr, sp.Expr]:
     """The O(eps^0) coefficient of k^2 = (z2 - z1)/(z2 - z3) and its O(eps^1) coefficient minus h1,
-    (k2_est3); both should be 0."""
+    (k2_est3); both should be 0.
+
+    Returns
+    -------
+    order0 : sympy.core.expr.Expr
+        The O(eps^0) coefficient.
+    order1 : sympy.core.expr.Expr
+        The O(eps^1) coefficient minus h1.
+    """
     p, q = _pq_normalised()
     k2 = sp.Rational(1, 2) - sp.Rational(1, 2) * (z1 + p / 2) / sp.sqrt(p**2 / 4 - q)
     ser = sp.series(k2, eps, 0, 2).removeO()
@@ -137,7 +201,15 @@ def k2_expansion() -> tuple[sp.Expr, sp.Expr]:
 def sqrtz2z3_expansion() -> tuple[sp.Expr, sp.Expr]:
     """(1/sqrt(z2 - z3)) / (sqrt(eps/2) sqrt((1 - z1^2)/(1 + w^2 + 2 w z1))) - 1 - h2 eps to O(eps^2)
     (sqrtz2z3), and the exact identity 1/sqrt(z2 - z3) = sqrt(eps A / 2) h3 squared-to-the-fourth
-    difference; both should be 0."""
+    difference; both should be 0.
+
+    Returns
+    -------
+    expansion : sympy.core.expr.Expr
+        The expansion minus 1 - h2 eps.
+    identity : sympy.core.expr.Expr
+        The exact identity's residual.
+    """
     p, q = _pq_normalised()
     inv = (p**2 / 4 - q) ** sp.Rational(-1, 4) / sp.sqrt(2)  # z2 - z3 = 2 sqrt(p^2/4 - q)
     lead = sp.sqrt(eps / 2) * sp.sqrt(_U / _S)
@@ -150,7 +222,13 @@ def sqrtz2z3_expansion() -> tuple[sp.Expr, sp.Expr]:
 
 def h1_critical_points() -> list[tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]]:
     """For (z1, w) = (+-1/sqrt(3), 0): the gradient of h1 (both components), h1 there, and the
-    determinant of the Hessian (> 0: an extremum)."""
+    determinant of the Hessian (> 0: an extremum).
+
+    Returns
+    -------
+    list
+        (dh1/dz1, dh1/dw, h1, Hessian determinant) at each point.
+    """
     h = h1_expr()
     out = []
     for pt in ((1 / sp.sqrt(3), 0), (-1 / sp.sqrt(3), 0)):
@@ -163,7 +241,15 @@ def h1_critical_points() -> list[tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]]:
 
 def leading_period() -> tuple[sp.Expr, sp.Expr]:
     """4 sqrt(g*)/sqrt(mgR alpha) sqrt(eps/2) sqrt(A) (1 + h2 eps) pi/2 (1 + h1 eps / 4) to O(eps^(1/2))
-    and the leading term 2 pi sqrt(g*) / sqrt(2 m g R alpha) sqrt(A) sqrt(eps) of Proposition 3."""
+    and the leading term 2 pi sqrt(g*) / sqrt(2 m g R alpha) sqrt(A) sqrt(eps) of Proposition 3.
+
+    Returns
+    -------
+    expansion : sympy.core.expr.Expr
+        The expansion to O(eps^(1/2)).
+    leading : sympy.core.expr.Expr
+        The leading term.
+    """
     gs, mgRa, A = sp.symbols("g^* mgRalpha A", positive=True)
     T = 4 * sp.sqrt(gs) / sp.sqrt(mgRa) * sp.sqrt(eps / 2) * sp.sqrt(A) * (1 + h2_expr() * eps) * sp.pi / 2 * (
         1 + h1_expr() * eps / 4)
@@ -181,7 +267,15 @@ def _rational_top():
 
 def T_max_identity() -> tuple[sp.Expr, sp.Expr]:
     """(2 pi sqrt(g(-1)) sqrt(eps) / sqrt(2 m g R alpha))^2 with g of (MErTT3) at the rational sigma,
-    eps = 2 beta / b^2 and beta of (beta_def); and (2 pi R I3 gamma (alpha + 1 - gamma) / b)^2."""
+    eps = 2 beta / b^2 and beta of (beta_def); and (2 pi R I3 gamma (alpha + 1 - gamma) / b)^2.
+
+    Returns
+    -------
+    left : sympy.core.expr.Expr
+        The first square.
+    right : sympy.core.expr.Expr
+        The second; equal to it when the paper is right.
+    """
     al, ga, I3, R, m, g, kap, sig = _rational_top()
     bb = sp.Symbol("b", positive=True)
     gm1 = sp.Rational(1, 2) * I3 * (sig * ((al + 1) ** 2 + 1 - 1) + ga)
@@ -197,7 +291,13 @@ def epsilon_estimate() -> dict[str, sp.Expr]:
     ``ratio`` = 2 beta (1+alpha)^2/(lambda^2 alpha^2 gamma^2) - 4 rho / C^2 (should be 0);
     ``b_identity`` = b + alpha a - lambda gamma alpha with a, b of (a_def), (b_def) (should be 0);
     ``rho_at_gamma1`` = rho(alpha, 1) and ``quarter_gap`` = 1/4 - alpha/(1+alpha)^2 (a square);
-    ``drho_dgamma`` (positive for gamma < 1, so rho < rho(alpha, 1) on (1 - alpha^2, 1))."""
+    ``drho_dgamma`` (positive for gamma < 1, so rho < rho(alpha, 1) on (1 - alpha^2, 1)).
+
+    Returns
+    -------
+    dict
+        name -> expression.
+    """
     al, ga, I3, R, m, g, kap, _sig = _rational_top()
     C, D, lam = sp.Symbol("C", positive=True), SYM.D, SYM.lam
     lam_thres = sp.sqrt(m * g * R**3 * I3 * al) * (1 + al) ** 2 / sp.sqrt(1 + al - ga)
@@ -231,6 +331,16 @@ def smooth_plane_reduction(mu: sp.Expr | int = 0) -> dict[str, sp.Expr]:
       P(c) = (1 - c^2)(E_s - m g R (1 - alpha c)) - (L_z - L_3 c)^2 / (2 I1) of :func:`tippetop.smooth_plane_roots`.
 
     ``mu`` other than 0 (e.g. the symbol mu) is the negative control: then the three rates do not vanish.
+
+    Parameters
+    ----------
+    mu : sympy.core.expr.Expr or int, optional
+        The friction coefficient of the system used (0: the smooth plane).
+
+    Returns
+    -------
+    dict
+        name -> expression.
     """
     from . import eom
 
