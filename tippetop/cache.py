@@ -264,19 +264,19 @@ def run_key(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3_0:
     top : TippeTop
         The top.
     mu : float or None
-        Viscous friction coefficient (s/m); None for the rolling top.
+        Viscous friction coefficient in [0, 1e6], s/m; None for the rolling top.
     theta0 : float
-        Initial inclination theta(0) (rad).
+        Initial inclination theta(0) in (0, pi), rad.
     omega3_0 : float
-        Initial spin omega3(0) (rad/s).
+        Initial spin omega3(0) in [-1e6, 1e6], rad/s.
     t_end : float
-        End time (s).
+        End time in (0, 1e6], s.
     dt_out : float
-        Output interval (s).
+        Output interval in (0, t_end], s.
     rtol : float
-        Relative tolerance of the integrator.
+        Relative tolerance in [100 machine epsilons, 1e-3].
     atol : float
-        Absolute tolerance of the integrator.
+        Absolute tolerance in (0, 1e-3].
 
     Returns
     -------
@@ -310,19 +310,19 @@ def cached_run(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3
     top : TippeTop
         The top.
     mu : float or None
-        Viscous friction coefficient (s/m); unused (None) for the rolling top.
+        Viscous friction coefficient in [0, 1e6], s/m; unused (None) for the rolling top.
     theta0 : float
-        Initial inclination theta(0) (rad).
+        Initial inclination theta(0) in (0, pi), rad.
     omega3_0 : float
-        Initial spin omega3(0) (rad/s).
+        Initial spin omega3(0) in [-1e6, 1e6], rad/s.
     t_end : float
-        End time (s).
+        End time in (0, 1e6], s.
     dt_out : float
-        Output interval (s).
+        Output interval in (0, t_end], s.
     rtol : float
-        Relative tolerance of the integrator.
+        Relative tolerance in [100 machine epsilons, 1e-3].
     atol : float
-        Absolute tolerance of the integrator.
+        Absolute tolerance in (0, 1e-3].
     cache : RunCache, optional
         The cache (default ``RUNS``).
 

@@ -240,15 +240,15 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     start : {"rolling", "in place"}, optional
         The start: "rolling" (v_A = 0) or "in place" (theta_dot = phi_dot = 0).
     t_end : float, optional
-        End time (s), as :func:`tippetop.simulate` accepts it.
+        End time in (0, 1e6], s (:func:`tippetop.simulate` checks it).
     theta0 : float, optional
         Initial inclination theta(0) in (0, pi) (rad).
     dt_out : float, optional
-        Output interval (s).
+        Output interval in (0, t_end], s.
     rtol : float, optional
-        Relative tolerance of the integrator.
+        Relative tolerance in [100 machine epsilons, 1e-3].
     atol : float, optional
-        Absolute tolerance of the integrator.
+        Absolute tolerance in (0, 1e-3].
 
     Returns
     -------
@@ -291,13 +291,13 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
     start : Start
         The initial state.
     t_end : float, optional
-        End time (s).
+        End time in (0, 1e6], s (:func:`tippetop.simulate` checks it).
     dt_out : float, optional
-        Output interval (s).
+        Output interval in (0, t_end], s.
     rtol : float, optional
-        Relative tolerance of the integrator.
+        Relative tolerance in [100 machine epsilons, 1e-3].
     atol : float, optional
-        Absolute tolerance of the integrator.
+        Absolute tolerance in (0, 1e-3].
     label : str, optional
         The start's name in the result.
 
@@ -448,7 +448,7 @@ def law_scan(top: TippeTop, friction: str, mus, omegas, start: str = "rolling", 
     theta0 : float, optional
         Initial inclination theta(0) in (0, pi) (rad).
     dt_out : float, optional
-        Output interval (s).
+        Output interval in (0, t_end], s.
 
     Returns
     -------

@@ -347,7 +347,7 @@ def D_near_D1(top: TippeTop, lam: float, delta: ArrayLike, sign: int = 1) -> Flo
         Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
     delta : array_like
         The distance delta (kg m^3/s), one value or an array; finite real number(s) in [0, 1e50].
-    sign : {1, -1}
+    sign : {1, -1}, optional
         +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
 
     Returns
@@ -377,7 +377,7 @@ def D_near_D0(top: TippeTop, lam: float, delta: ArrayLike, sign: int = 1) -> Flo
         Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
     delta : array_like
         The distance delta (kg m^3/s), one value or an array; finite real number(s) in [0, 1e50].
-    sign : {1, -1}
+    sign : {1, -1}, optional
         +1 for the paper's upper sign, -1 for the lower; +1 (the paper's upper sign) or -1 (the lower sign).
 
     Returns
