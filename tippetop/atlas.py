@@ -35,7 +35,6 @@ shapes, or was made by other code or other parameters.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import numbers
@@ -52,8 +51,9 @@ from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
 from . import datafile
+from .cache import source_digest
 from .checks import Table
-from .dynamics import SimulationError, StopReason, simulate
+from .dynamics import SimulationError, StopReason, Trajectory, simulate
 from .integrals import boundary_values
 from .model import TippeTop, check_open_interval, check_top
 from .oscillation import (
@@ -67,7 +67,7 @@ from .oscillation import (
     theta_dot_zeros,
 )
 from .period import DELTA_PROP4, EPS_MAX_PROP4, T_upp, eps_param, w_param
-from .validate import ArgumentError, integer, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 
 __all__ = [
     "ATLAS_PATH",
@@ -81,6 +81,7 @@ __all__ = [
     "family_rational_gamma",
     "family_top",
     "load_or_compute",
+    "max_T_upp_along",
     "run_point",
     "sweep",
 ]
@@ -118,18 +119,23 @@ DEFAULT_SPEC: dict[str, Any] = {
 #: the ranges of the family's parameters (:func:`family_top`), checked up front by :func:`check_spec`
 FAMILY_RANGE = {"m": (1e-4, 1e4), "R": (1e-4, 1e2), "I3_over_mR2": (1e-2, 1.0)}
 
-# the modules whose code determines the atlas; their source is hashed into the cache key
+# the modules whose code determines the atlas; their code (cache.source_digest) is hashed into the cache key
 _CODE_MODULES = ("model", "motion", "integrator", "integrals", "dynamics", "mett", "period", "oscillation", "atlas")
 
 
 def code_version() -> str:
-    """SHA-256 (first 16 hex digits) of the source of the modules that compute the atlas."""
-    h = hashlib.sha256()
+    """SHA-256 (first 16 hex digits) of the code of the modules that compute the atlas.
+
+    The code is the source without docstrings, comments and blank lines (:func:`tippetop.cache.source_digest`):
+    editing the documentation keeps the stored atlas current.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     here = Path(__file__).resolve().parent
-    for name in _CODE_MODULES:
-        h.update(name.encode())
-        h.update((here / f"{name}.py").read_bytes())
-    return h.hexdigest()[:16]
+    return source_digest(here / f"{name}.py" for name in _CODE_MODULES)[:16]
 
 
 def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_over_mR2: float = 0.4) -> TippeTop:
@@ -138,7 +144,31 @@ def family_top(alpha: float, gamma: float, m: float = 0.02, R: float = 0.02, I3_
     sigma = 1/``I3_over_mR2`` (gamma = 1 - 5 alpha^2 / 7 for the default, Example 1 at alpha = 0.3).
     Ranges: alpha in (0, 1), gamma in [1/2, 2] (gamma >= 1/2 is I3 <= 2 I1, which the principal
     moments of a rigid body satisfy), m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1]
-    (``FAMILY_RANGE``)."""
+    (``FAMILY_RANGE``).
+
+    Parameters
+    ----------
+    alpha : float
+        Centre-of-mass offset alpha; a finite real number in (0, 1).
+    gamma : float
+        gamma = I1/I3; a finite real number in [0.5, 2].
+    m : float, optional
+        Mass (kg); a finite real number in [0.0001, 10000].
+    R : float, optional
+        Radius (m); a finite real number in [0.0001, 100].
+    I3_over_mR2 : float, optional
+        I3 / (m R^2); a finite real number in [0.01, 1].
+
+    Returns
+    -------
+    TippeTop
+        The top.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     alpha = check_open_interval("alpha", alpha, 0.0, 1.0)
     gamma = real("gamma", gamma, 0.5, 2.0, hint="gamma = I1/I3 < 1/2 is I3 > 2 I1, which no rigid body has")
     m, R = real("m", m, *FAMILY_RANGE["m"]), real("R", R, *FAMILY_RANGE["R"])
@@ -174,10 +204,51 @@ def _omega3_for(top: TippeTop, lam_ratio: float, theta0: float) -> float:
 
 
 # --------------------------------------------------------------------------- one run
-def _t_upp_along(traj, lam: float, t0: float, t1: float) -> tuple[float, float]:
-    """(max T_upp over the samples of [t0, t1] where Prop. 4's hypotheses hold, their fraction).
+def max_T_upp_along(traj: Trajectory, lam: float,
+                    t_span: tuple[float, float] | None = None) -> tuple[float, float]:
+    """(max T_upp over the samples of ``t_span`` where Prop. 4's hypotheses hold, their fraction).
 
-    A run with lambda < 0 is measured as its mirror image, (D, lambda) -> (-D, -lambda)."""
+    At each sample of the run with t0 <= t <= t1 whose Routh value D is in (D1, D0), the bound
+    T_upp of Proposition 4 (T_upp) is evaluated where its hypotheses hold: w = a/b (k2_est3) in
+    [-1 + delta, 1 - delta] and epsilon = 2 beta/b^2 (epsilon_estimate) below its bound
+    (:func:`tippetop.T_upp`). A run with lambda < 0 is measured as its mirror image,
+    (D, lambda) -> (-D, -lambda).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run (:func:`tippetop.simulate`); its top must be rational (Section 3.1) for a bound.
+    lam : float
+        Jellett's integral lambda of the run (kg m^3/s), finite and nonzero, at most 1e50 in size.
+    t_span : tuple of float, optional
+        The interval (t0, t1) in s, finite, t0 <= t1; default the whole run.
+
+    Returns
+    -------
+    T_upp : float
+        The largest T_upp (s) over the samples where the hypotheses hold; NaN if the top is not
+        rational or no sample of ``t_span`` satisfies them.
+    coverage : float
+        The fraction, in [0, 1], of the samples of ``t_span`` where they hold (0 with a NaN bound).
+
+    Raises
+    ------
+    ValueError
+        If ``traj`` is not a Trajectory, ``lam`` is zero, not finite or larger than 1e50 in size, or
+        ``t_span`` is not a pair of finite times with t0 <= t1.
+    """
+    if not isinstance(traj, Trajectory):
+        raise ArgumentError("traj", "a Trajectory (tippetop.simulate)", traj)
+    lam = real("lam", lam, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+    if lam == 0.0:
+        raise ArgumentError("lam", "a nonzero finite real (Jellett's integral lambda, kg m^3/s)", lam)
+    if t_span is None:
+        t0, t1 = float(traj.t[0]), float(traj.t[-1])
+    else:
+        span = reals("t_span", t_span, -MAX_MAGNITUDE, MAX_MAGNITUDE)
+        if span.shape != (2,) or not span[0] <= span[1]:
+            raise ArgumentError("t_span", "a pair (t0, t1) with t0 <= t1", t_span)
+        t0, t1 = float(span[0]), float(span[1])
     top = traj.top
     if not top.is_rational:
         return math.nan, 0.0
@@ -216,7 +287,39 @@ def run_point(
 
     Bad input raises ``ValueError`` (from :func:`tippetop.simulate` and the checks here). omega3_0 of
     either sign: a run with omega3(0) < 0 (lambda < 0) is measured as its mirror image (``lam_ratio``
-    keeps its sign; the times are those of the mirror run, see :func:`tippetop.inversion_times`)."""
+    keeps its sign; the times are those of the mirror run, see :func:`tippetop.inversion_times`).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Viscous friction coefficient (s/m); a finite real number in [0, 1e6].
+    omega3_0 : float
+        Initial spin omega3(0) (rad/s); a finite real number in [-1e6, 1e6].
+    theta0 : float, optional
+        Initial inclination theta(0) (rad); a finite real number in (0, pi).
+    t_max : float, optional
+        Longest time simulated (s); a finite real number in (0, 10000].
+    margin : float, optional
+        theta counts as inverted from pi - margin on (rad); a finite real number in [1e-9, pi/2).
+    dt_out : float, optional
+        Output interval (s); a finite real number in (0, 8].
+    rtol : float, optional
+        Relative tolerance of the integrator; a finite real number in [100 machine epsilons, 1e-3].
+    atol : float, optional
+        Absolute tolerance of the integrator; a finite real number in (0, 1e-3].
+
+    Returns
+    -------
+    numpy.ndarray
+        The measures, shape (len(FIELDS),), NaN where one does not apply.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     check_top(top)
     mu, theta0, omega3_0 = check_start_values(mu, theta0, omega3_0)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True)
@@ -262,7 +365,7 @@ def _measure(traj, margin: float, out: FloatArray) -> None:
     times = inversion_times(traj, margin)
     zeros = theta_dot_zeros(traj, (times.t_min, times.t_inverted))
     lam = float(traj.jellett[0])
-    t_upp, cover = _t_upp_along(traj, lam, times.t_min, times.t_inverted) if lam != 0 else (math.nan, 0.0)
+    t_upp, cover = max_T_upp_along(traj, lam, (times.t_min, times.t_inverted)) if lam != 0 else (math.nan, 0.0)
     out[_F["t_min"]] = times.t_min
     out[_F["t_inverted"]] = times.t_inverted
     out[_F["T_inv"]] = times.duration
@@ -288,7 +391,37 @@ def sweep(
     joblib; the active ``joblib.parallel_config`` backend is used, e.g. ``backend="dask"`` with a
     ``distributed.Client`` for a Dask cluster, where ``n_jobs=-1`` means every worker thread) with a
     tqdm progress bar. The runs are independent and deterministic, so every backend gives the same array.
-    At most ``MAX_RUNS`` = 10**4 runs; every argument is checked before the first run."""
+    At most ``MAX_RUNS`` = 10**4 runs; every argument is checked before the first run.
+
+    Parameters
+    ----------
+    tops : TippeTop or collections.abc.Sequence of TippeTop
+        The top or tops.
+    mus : array_like
+        Viscous friction coefficients (s/m); finite real number(s) in [0, 1e6].
+    omega3_0s : array_like
+        Initial spins omega3(0) (rad/s); finite real number(s) in [-1e6, 1e6].
+    theta0 : float, optional
+        Initial inclination theta(0) (rad); a finite real number in (0, pi).
+    n_jobs : int, optional
+        Parallel jobs (joblib's convention: -1 all CPUs); a nonzero integer in [-1024, 1024].
+    progress : bool, optional
+        Show a progress bar.
+    desc : str, optional
+        The progress bar's label.
+    **run_kw : dict
+        Passed on to :func:`run_point` (``t_max``, ``margin``, ``dt_out``, ``rtol``, ``atol``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The measures, shape broadcast_shape + (len(FIELDS),).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     _check_n_jobs(n_jobs)
     mus = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
     omega3_0s = reals("omega3_0s", omega3_0s, -1e6, 1e6, max_size=MAX_RUNS)
@@ -329,7 +462,41 @@ def _grid(spec: Sequence[float], log: bool) -> FloatArray:
 @dataclass
 class Atlas:
     """The computed atlas: grids, the measures (arrays ``(..., len(FIELDS))``), the spec and code
-    version that made them, and how long it took (``seconds``, ``n_runs``)."""
+    version that made them, and how long it took (``seconds``, ``n_runs``).
+
+    Parameters
+    ----------
+    spec : dict
+        The spec that made it (:func:`check_spec`).
+    version : str
+        The :func:`code_version` that made it.
+    mu : numpy.ndarray
+        The mu values of the mu_omega grid (s/m).
+    omega3_0 : numpy.ndarray
+        The omega3(0) values of the mu_omega grid (rad/s).
+    mu_omega : numpy.ndarray
+        The measures over (mu, omega3(0)), shape (len(mu), len(omega3_0), len(FIELDS)).
+    alpha : numpy.ndarray
+        The alpha values of the alpha_gamma grid.
+    s : numpy.ndarray
+        The s values of the alpha_gamma grid, gamma = 1 + s alpha.
+    gamma : numpy.ndarray
+        gamma = I1/I3 over the alpha_gamma grid.
+    alpha_gamma : numpy.ndarray
+        The measures over (alpha, s), shape (len(alpha), len(s), len(FIELDS)).
+    rational_alpha : numpy.ndarray
+        The alpha values of the rational grid.
+    rational_gamma : numpy.ndarray
+        gamma of the rational top at each of them.
+    rational : numpy.ndarray
+        The measures along the rational curve, shape (len(rational_alpha), len(FIELDS)).
+    seconds : float
+        Wall time of the computation (s).
+    n_runs : int
+        Number of runs.
+    source : str, optional
+        Where it came from: "computed" or "cached in <file>".
+    """
 
     spec: dict
     version: str
@@ -348,7 +515,25 @@ class Atlas:
     source: str = field(default="computed")
 
     def get(self, grid: str, name: str) -> FloatArray:
-        """The measure ``name`` (one of FIELDS) over ``grid`` ("mu_omega", "alpha_gamma", "rational")."""
+        """The measure ``name`` (one of FIELDS) over ``grid`` ("mu_omega", "alpha_gamma", "rational").
+
+        Parameters
+        ----------
+        grid : {"mu_omega", "alpha_gamma", "rational"}
+            The grid: "mu_omega", "alpha_gamma" or "rational".
+        name : str
+            The measure, one of ``FIELDS``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The measure over the grid.
+
+        Raises
+        ------
+        ValueError
+            If ``grid`` or ``name`` is not one of its values.
+        """
         if grid not in ("mu_omega", "alpha_gamma", "rational"):
             raise ValueError(f"grid must be one of 'mu_omega', 'alpha_gamma', 'rational'; got grid={grid!r}")
         if name not in _F:
@@ -357,7 +542,13 @@ class Atlas:
 
     def summary(self) -> Table:
         """A table (:class:`tippetop.checks.Table`): for each grid, the number of runs and of runs with
-        each outcome of ``STATUS`` that occurs."""
+        each outcome of ``STATUS`` that occurs.
+
+        Returns
+        -------
+        Table
+            The table.
+        """
         grids = {"mu_omega": "$(\\mu, \\omega_3(0))$", "alpha_gamma": "$(\\gamma, \\alpha)$",
                  "rational": "rational curve"}
         status = {g: self.get(g, "status").astype(int) for g in grids}
@@ -369,7 +560,18 @@ class Atlas:
         return table
 
     def criterion(self, grid: str) -> FloatArray:
-        """1.0 where T_inv > 10 T_upp, 0.0 where not, NaN where T_upp is not defined or no inversion."""
+        """1.0 where T_inv > 10 T_upp, 0.0 where not, NaN where T_upp is not defined or no inversion.
+
+        Parameters
+        ----------
+        grid : {"mu_omega", "alpha_gamma", "rational"}
+            The grid: "mu_omega", "alpha_gamma" or "rational".
+
+        Returns
+        -------
+        numpy.ndarray
+            1.0, 0.0 or NaN over the grid.
+        """
         t_inv, t_upp = self.get(grid, "T_inv"), self.get(grid, "T_upp")
         return np.where(np.isfinite(t_inv) & np.isfinite(t_upp), (t_inv > 10.0 * t_upp).astype(float), np.nan)
 
@@ -401,7 +603,23 @@ def check_spec(spec: object) -> dict:
     mu in (0, 1e6]; omega3_0 in (0, 1e6] rad/s; alpha in (0, 1); s in (-1, 1); lam_ratio in (0, 100];
     family m in [1e-4, 1e4] kg, R in [1e-4, 100] m, I3_over_mR2 in [0.01, 1] (``FAMILY_RANGE``, as
     :func:`family_top`); the alpha_gamma grid must keep gamma = 1 + s alpha >= 1/2 (I3 <= 2 I1) at its
-    corners. NumPy scalars are accepted and returned as Python numbers."""
+    corners. NumPy scalars are accepted and returned as Python numbers.
+
+    Parameters
+    ----------
+    spec : dict
+        The specification; a dict like DEFAULT_SPEC.
+
+    Returns
+    -------
+    dict
+        ``spec`` as a plain dict.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     if not isinstance(spec, dict):
         raise ArgumentError("spec", "a dict like DEFAULT_SPEC", spec)
     missing = sorted(set(DEFAULT_SPEC) - set(spec))
@@ -441,7 +659,27 @@ def check_spec(spec: object) -> dict:
 
 def compute_atlas(spec: dict | None = None, *, n_jobs: int = -1, progress: bool = True) -> Atlas:
     """Run the three sweeps of ``spec`` (``DEFAULT_SPEC`` if None, checked by :func:`check_spec`
-    before any run) and return the :class:`Atlas`."""
+    before any run) and return the :class:`Atlas`.
+
+    Parameters
+    ----------
+    spec : dict, optional
+        The specification (default ``DEFAULT_SPEC``); a dict like DEFAULT_SPEC.
+    n_jobs : int, optional
+        Parallel jobs (joblib's convention: -1 all CPUs); a nonzero integer in [-1024, 1024].
+    progress : bool, optional
+        Show a progress bar.
+
+    Returns
+    -------
+    Atlas
+        The atlas.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     _check_n_jobs(n_jobs)
     run_kw = {k: spec[k] for k in ("t_max", "margin", "dt_out", "rtol", "atol")}
@@ -527,7 +765,31 @@ def load_or_compute(path: str | Path | None = None, spec: dict | None = None, *,
     read-only: then the atlas is returned computed, with a ``DataFileWarning``). ``force=True`` always
     recomputes. A damaged file is recomputed, never an exception.
 
-    ``path`` (a ``.npz`` file, not a directory) and ``spec`` are checked before anything is computed."""
+    ``path`` (a ``.npz`` file, not a directory) and ``spec`` are checked before anything is computed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        The data file (default ``ATLAS_PATH``); the path of a .npz file (not a directory).
+    spec : dict, optional
+        The specification (default ``DEFAULT_SPEC``); a dict like DEFAULT_SPEC.
+    force : bool, optional
+        Compute even if the stored data are current.
+    n_jobs : int, optional
+        Parallel jobs (joblib's convention: -1 all CPUs); a nonzero integer in [-1024, 1024].
+    progress : bool, optional
+        Show a progress bar.
+
+    Returns
+    -------
+    Atlas
+        The atlas, its ``source`` saying where it came from.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     path = _check_path(ATLAS_PATH if path is None else path)
     spec = check_spec(DEFAULT_SPEC if spec is None else spec)
     _check_n_jobs(n_jobs)

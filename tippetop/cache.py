@@ -9,13 +9,20 @@ settings), floats as they are (exact: rtol 1e-13 and 1e-14 are two keys), compar
 object, so an ``id()``-keyed memo can hand back another run's result. Values derived from a run (its
 nutational band, its measured periods) are cached under the run's key with a name prepended, so they
 go when the cache is full like the runs do.
+
+:func:`source_digest` is the key of the data computed from the library's code (the atlas, the scans,
+the explorers' precomputed frames): a hash of the code of the modules, their docstrings, comments and
+blank lines left out, so that editing the documentation does not recompute the data.
 """
 
 from __future__ import annotations
 
+import ast
 import dataclasses
+import hashlib
 from collections import OrderedDict
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -25,18 +32,110 @@ from .model import TippeTop, check_top
 from .rolling import RollingTrajectory, simulate_rolling
 from .validate import ArgumentError, choice, integer
 
-__all__ = ["RUNS", "RunCache", "cached_run", "nbytes", "run_key"]
+__all__ = ["RUNS", "RunCache", "cached_run", "nbytes", "run_key", "source_digest"]
 
 #: the laws :func:`cached_run` runs: the gliding top of :func:`tippetop.simulate` (viscous friction
 #: ``mu``) and the purely rolling top of :func:`tippetop.simulate_rolling` (``mu`` unused, None in the key)
 RUN_KINDS = ("gliding", "rolling")
 
 
+def _code_text(source: str) -> str:
+    """The code of a Python module's source: its module, class and function docstrings, whole-line
+    comments and blank lines left out, trailing whitespace stripped.
+
+    A docstring is the first statement of the body of a module, class or (async) function when it is a
+    string constant; its lines (``lineno`` to ``end_lineno`` of the ast, the same on every Python the package supports)
+    are left out when it stands on lines of its own. A docstring that shares a line with code (``def
+    f(): "doc"``) is kept, so that the code on its line stays in the digest. Comments after code on a
+    line are kept.
+
+    Parameters
+    ----------
+    source : str
+        The text of the module (any line endings).
+
+    Returns
+    -------
+    str
+        The lines of code, joined by newlines.
+
+    Raises
+    ------
+    SyntaxError
+        If ``source`` is not valid Python.
+    """
+    lines = source.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    drop: set[int] = set()
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef) or not node.body:
+            continue
+        doc = node.body[0]
+        if not (isinstance(doc, ast.Expr) and isinstance(doc.value, ast.Constant) and isinstance(doc.value.value, str)):
+            continue
+        first = lines[doc.lineno - 1].encode("utf-8")[:doc.col_offset]
+        last = lines[doc.end_lineno - 1].encode("utf-8")[doc.end_col_offset:]
+        if not first.strip() and not last.strip():
+            drop.update(range(doc.lineno - 1, doc.end_lineno))
+    kept = (line.rstrip() for i, line in enumerate(lines) if i not in drop)
+    return "\n".join(line for line in kept if line and not line.lstrip().startswith("#"))
+
+
+def source_digest(paths: Iterable[str | Path], root: str | Path | None = None) -> str:
+    """SHA-256 (64 hex digits) of the code of the Python files ``paths``, in their order.
+
+    Each file counts by its name (its path relative to ``root``, with ``/``, or its file name when
+    ``root`` is None) and its code: its text without module, class and function docstrings, whole-line
+    comments and blank lines, trailing whitespace stripped. Editing a docstring or a comment, or adding
+    blank lines, leaves the digest as it is; editing the code changes it. The digest is the same on every
+    Python the package supports, 3.11 to 3.13 (it hashes text, not the ast or the tokens).
+
+    Parameters
+    ----------
+    paths : collections.abc.Iterable of str or pathlib.Path
+        The Python files, read as UTF-8.
+    root : str or pathlib.Path, optional
+        The folder the files' names are relative to (every file must be below it); default: each
+        file is named by its file name alone.
+
+    Returns
+    -------
+    str
+        The hex digest.
+
+    Raises
+    ------
+    SyntaxError
+        If a file is not valid Python.
+    ValueError
+        If a file is not below ``root``.
+    """
+    base = None if root is None else Path(root).resolve()
+    h = hashlib.sha256()
+    for path in paths:
+        path = Path(path)
+        if base is not None and not path.resolve().is_relative_to(base):
+            raise ArgumentError("paths", f"files below root={str(base)!r}", str(path))
+        name = path.name if base is None else path.resolve().relative_to(base).as_posix()
+        h.update(name.encode("utf-8") + b"\0")
+        h.update(_code_text(path.read_text(encoding="utf-8")).encode("utf-8") + b"\0")
+    return h.hexdigest()
+
 
 def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:
     """The bytes of the NumPy arrays inside ``value`` (through tuples, lists, dicts, dataclasses and
     objects' ``__dict__``, e.g. a run, its ``info`` and its dense output), each array's buffer counted
-    once (a view counts its base's whole buffer, which it keeps alive), plus 64 bytes per object."""
+    once (a view counts its base's whole buffer, which it keeps alive), plus 64 bytes per object.
+
+    Parameters
+    ----------
+    value : object
+        The object to measure.
+
+    Returns
+    -------
+    int
+        The bytes.
+    """
     seen = set() if _seen is None else _seen
     if id(value) in seen or _depth > 8:
         return 0
@@ -70,7 +169,20 @@ class RunCache:
     all (1 MB <= maxbytes <= 64 GB, each value measured once by :func:`nbytes` when it is stored). :meth:`get`
     returns the cached value (the same object) or computes, stores and returns it; the oldest unused
     entries are dropped until both bounds hold. A value larger than ``maxbytes`` alone is returned and
-    not stored."""
+    not stored.
+
+    Parameters
+    ----------
+    maxsize : int, optional
+        The most entries, in [1, 10**6].
+    maxbytes : int, optional
+        The most bytes in all, in [2**20, 64 * 2**30].
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
 
     def __init__(self, maxsize: int = 64, maxbytes: int = 512 * 2**20) -> None:
         self.maxsize = integer("maxsize", maxsize, 1, 10**6)
@@ -82,7 +194,20 @@ class RunCache:
         self.misses = 0
 
     def get(self, key: Hashable, compute: Callable[[], Any]) -> Any:
-        """The value stored under ``key``, else ``compute()`` stored under it (an exception is not stored)."""
+        """The value stored under ``key``, else ``compute()`` stored under it (an exception is not stored).
+
+        Parameters
+        ----------
+        key : collections.abc.Hashable
+            The key.
+        compute : collections.abc.Callable
+            Called with no arguments on a miss.
+
+        Returns
+        -------
+        object
+            The value.
+        """
         try:
             value = self._data[key]
         except KeyError:
@@ -130,7 +255,39 @@ def _r(x: float | None) -> float | None:
 def run_key(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3_0: float, t_end: float, *,
             dt_out: float, rtol: float, atol: float) -> tuple:
     """The cache key of a run: ``(kind, top, mu, theta0, omega3_0, t_end, dt_out, rtol, atol)``, floats
-    exact (their own value, not rounded), ``mu`` None for the rolling top (which has no friction)."""
+    exact (their own value, not rounded), ``mu`` None for the rolling top (which has no friction).
+
+    Parameters
+    ----------
+    kind : {"gliding", "rolling"}
+        The law: "gliding" (:func:`tippetop.simulate`) or "rolling" (:func:`tippetop.simulate_rolling`).
+    top : TippeTop
+        The top.
+    mu : float or None
+        Viscous friction coefficient in [0, 1e6], s/m; None for the rolling top.
+    theta0 : float
+        Initial inclination theta(0) in (0, pi), rad.
+    omega3_0 : float
+        Initial spin omega3(0) in [-1e6, 1e6], rad/s.
+    t_end : float
+        End time in (0, 1e6], s.
+    dt_out : float
+        Output interval in (0, t_end], s.
+    rtol : float
+        Relative tolerance in [100 machine epsilons, 1e-3].
+    atol : float
+        Absolute tolerance in (0, 1e-3].
+
+    Returns
+    -------
+    tuple
+        The key.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     kind = choice("kind", kind, RUN_KINDS)
     return (kind, check_top(top), None if kind == "rolling" else _r(mu), _r(theta0), _r(omega3_0), _r(t_end),
             _r(dt_out), _r(rtol), _r(atol))
@@ -144,7 +301,43 @@ def cached_run(kind: str, top: TippeTop, mu: float | None, theta0: float, omega3
     ``omega3_0`` (the other start values 0), over ``t_end`` s with the given settings, computed on a miss.
     A run that stops early (:class:`tippetop.SimulationError`) is cached as its trajectory up to there
     (None if it stopped at once) with ``message`` saying when and why; else ``message`` is ''.
-    ``cache`` must be None or a :class:`RunCache`."""
+    ``cache`` must be None or a :class:`RunCache`.
+
+    Parameters
+    ----------
+    kind : {"gliding", "rolling"}
+        The law: "gliding" (:func:`tippetop.simulate`) or "rolling" (:func:`tippetop.simulate_rolling`).
+    top : TippeTop
+        The top.
+    mu : float or None
+        Viscous friction coefficient in [0, 1e6], s/m; unused (None) for the rolling top.
+    theta0 : float
+        Initial inclination theta(0) in (0, pi), rad.
+    omega3_0 : float
+        Initial spin omega3(0) in [-1e6, 1e6], rad/s.
+    t_end : float
+        End time in (0, 1e6], s.
+    dt_out : float
+        Output interval in (0, t_end], s.
+    rtol : float
+        Relative tolerance in [100 machine epsilons, 1e-3].
+    atol : float
+        Absolute tolerance in (0, 1e-3].
+    cache : RunCache, optional
+        The cache (default ``RUNS``).
+
+    Returns
+    -------
+    run : Trajectory or RollingTrajectory or None
+        The run, up to where it stopped; None if it stopped at once.
+    message : str
+        Why it stopped early, or ''.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range; the message names it, its value and the valid range.
+    """
     if cache is not None and not isinstance(cache, RunCache):
         raise ArgumentError("cache", "None (the library's RUNS) or a RunCache", cache)
     key = run_key(kind, top, mu, theta0, omega3_0, t_end, dt_out=dt_out, rtol=rtol, atol=atol)
