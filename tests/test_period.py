@@ -424,3 +424,41 @@ def test_settled_offset_of_an_exponential_approach():
         rp.settled_offset(0.5)
     with pytest.raises(ArgumentError, match="level must be"):
         rp.settled_offset(2.5, level=0.0)
+
+
+# ----------------------------------------------------------------------------- compiled z_min, turning points
+@pytest.mark.parametrize("top", [TippeTop.example1(), TippeTop.cohen()], ids=["example1", "cohen"])
+@pytest.mark.parametrize("omega3", [60.0, 155.0, 300.0])
+def test_compiled_turning_points_are_bit_identical(top, omega3):
+    """The compiled bisections give mett's z_min and turning points to the bit."""
+    from tippetop import mett
+
+    lam = top.R * top.I3 * omega3 * (math.cos(0.1) - top.alpha)
+    bv = tt.boundary_values(top, lam)
+    D = np.linspace(bv.D1, bv.D0, 103)[1:-1]
+    zm = mett.z_min(top, D, lam)
+    assert np.array_equal(P._z_min(top, D, lam), zm)
+    V = mett.potential(top, zm, D, lam)
+    E = V[None, :] + np.array([1e-12, 1e-6, 1e-2, 0.5, 4.0])[:, None] * np.abs(V)[None, :]
+    z1, z2 = mett.turning_points(top, E, D, lam)
+    f1, f2 = P._turning_points(top, E, D, lam)
+    assert f1.shape == z1.shape == E.shape
+    assert np.array_equal(f1, z1) and np.array_equal(f2, z2)
+    g1, g2 = P._turning_points(top, E, D, lam, zm)  # with z_min given
+    assert np.array_equal(g1, z1) and np.array_equal(g2, z2)
+    assert P._z_min(top, D[3], lam).shape == ()
+
+
+def test_compiled_turning_points_raise_as_mett_does():
+    from tippetop import mett
+
+    D = np.array([0.5 * (BV.D0 + BV.D1)])
+    vmin = mett.potential(TOP, mett.z_min(TOP, D, LAM), D, LAM)
+    for fun in (mett.turning_points, P._turning_points):
+        with pytest.raises(ValueError, match="turning_points needs E_tilde > V"):
+            fun(TOP, vmin - 1e-9, D, LAM)
+    for fun in (mett.z_min, P._z_min):
+        with pytest.raises(ValueError, match="z_min needs D != D0"):
+            fun(TOP, np.array([BV.D0]), LAM)
+        with pytest.raises(ArgumentError, match="lam"):
+            fun(TOP, D, -LAM)
