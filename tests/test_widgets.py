@@ -77,6 +77,31 @@ def test_move_and_back_gives_the_same_picture(cls):
 
 
 @pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)
+def test_replayed_strings_draw_the_same_picture(cls):
+    """The strings an explorer's renderer replays from its cache give the picture drawn from scratch."""
+    ex = cls()
+    for name, control in ex.controls.items():
+        ex.update(**{name: _far_value(control)})
+        ex.png()  # every string drawn now was drawn before: all replayed
+        replayed = np.asarray(ex.figure.canvas.buffer_rgba()).copy()
+        assert ex._text_cache, f"{cls.__name__} kept no strings"
+        ex._text_cache.clear()
+        ex.png()
+        assert np.array_equal(np.asarray(ex.figure.canvas.buffer_rgba()), replayed), (
+            f"moving {name} of {cls.__name__}: the replayed strings differ from the drawn ones")
+
+
+def test_string_cache_is_bounded_and_keyed_by_place(monkeypatch):
+    import tippetop.widgets as w
+
+    monkeypatch.setattr(w, "_TEXT_CACHE_SIZE", 3)
+    ex = GlidingExplorer()
+    assert len(ex._text_cache) == 3
+    keys = list(ex._text_cache)
+    assert len({k[:3] for k in keys}) == 3  # (string, x, y): a string drawn elsewhere is another entry
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)
 def test_unknown_control_is_refused(cls):
     ex = cls()
     with pytest.raises(ValueError, match=r"unknown control\(s\) \['nope'\]; valid names are"):

@@ -18,6 +18,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import ipywidgets
+import matplotlib
 import numpy as np
 import PIL.Image
 import PIL.PngImagePlugin
@@ -47,6 +48,94 @@ def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, 
          hint="an explorer caches every run it draws: raise dt_out or lower t_end, or call tippetop.simulate for one "
               "long run")
     return t_end, dt_out
+
+
+#: the most rendered strings an explorer keeps (a few hundred bytes of glyph images each)
+_TEXT_CACHE_SIZE = 512
+
+
+class _GlyphRecorder:
+    """Stands in for the Agg renderer's C object while one string is drawn: forwards every call and
+    keeps the arguments of each ``draw_text_image`` (one per glyph) and ``draw_path`` (math text's boxes)."""
+
+    def __init__(self, inner: Any) -> None:
+        self._inner = inner
+        self.calls: list[tuple] = []
+
+    def draw_text_image(self, image: Any, x: int, y: int, angle: float, gc: Any) -> None:
+        self.calls.append((None, np.array(image, copy=True), x, y, angle))
+        self._inner.draw_text_image(image, x, y, angle, gc)
+
+    def draw_path(self, gc: Any, path: Any, transform: Any, rgb_face: Any = None) -> None:
+        # the boxes of math text (fraction bars, roots), each with a graphics context of its own
+        self.calls.append((gc, path, transform.frozen(), rgb_face, None))
+        self._inner.draw_path(gc, path, transform, rgb_face)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._inner, name)
+
+
+def _text_key(renderer: Any, gc: Any, x: float, y: float, s: str, prop: Any, angle: float, ismath: bool,
+              mtext: Any) -> tuple | None:
+    """Everything the Agg renderer's ``draw_text`` reads for a plain or math string; None where it
+    cannot be told (a clip path, an unhashable property)."""
+    clippath, _ = gc.get_clip_path()
+    if clippath is not None:
+        return None
+    rect = gc.get_clip_rectangle()
+    key = (s, x, y, angle, tuple(prop.__dict__.items()), tuple(gc.get_rgb()), gc.get_alpha(), gc.get_forced_alpha(),
+           gc.get_antialiased(), None if rect is None else tuple(rect.bounds), renderer.dpi, renderer.height,
+           renderer.width, matplotlib.rcParams["text.hinting"], matplotlib.rcParams["text.hinting_factor"],
+           matplotlib.rcParams["text.kerning_factor"],
+           None if mtext is None else (repr(mtext.get_fontfeatures()), mtext.get_language()),
+           ismath and tuple((k, repr(v)) for k, v in matplotlib.rcParams.items() if k.startswith("mathtext.")))
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+def _cache_text(renderer: Any, cache: dict) -> None:
+    """Make ``renderer`` (an Agg renderer) replay strings it has drawn before.
+
+    Drawing a string costs its layout and a Python loop over its glyphs (matplotlib 3.11 renders
+    each glyph separately), and the tick labels, axis labels and unchanged titles are the same strings
+    at the same places on every redraw: about three quarters of a redraw. The first time, the
+    glyph images the renderer pastes are kept (keyed by everything ``draw_text`` reads: string, place,
+    font, colour, clipping, resolution); later the same pastes are made, so the picture is the same
+    to the bit. TeX and clipped strings are drawn as usual."""
+    if getattr(renderer, "_tippetop_text_cache", None) is cache:
+        return
+    draw = type(renderer).draw_text.__get__(renderer)
+
+    def draw_text(gc: Any, x: float, y: float, s: str, prop: Any, angle: float, ismath: Any = False,
+                  mtext: Any = None) -> None:
+        key = None if ismath not in (False, True) else _text_key(renderer, gc, x, y, s, prop, angle, ismath, mtext)
+        if key is None:
+            return draw(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
+        calls = cache.get(key)
+        if calls is None:
+            inner = renderer._renderer
+            renderer._renderer = recorder = _GlyphRecorder(inner)
+            try:
+                draw(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
+            finally:
+                renderer._renderer = inner
+            if len(cache) >= _TEXT_CACHE_SIZE:
+                cache.pop(next(iter(cache)))
+            cache[key] = calls = recorder.calls
+            return None
+        cache[key] = cache.pop(key)  # most recently used last
+        for box_gc, a, b, c, d in calls:
+            if box_gc is None:
+                renderer._renderer.draw_text_image(a, b, c, d, gc)
+            else:
+                renderer._renderer.draw_path(box_gc, a, b, c)
+        return None
+
+    renderer.draw_text = draw_text
+    renderer._tippetop_text_cache = cache
 
 
 def _draws_after(init: Callable[..., None]) -> Callable[..., None]:
@@ -109,6 +198,7 @@ class Explorer:
         self._frozen_engine: object | None = None
         self._axes: tuple[Axes, ...] = ()
         self._drawn = False
+        self._text_cache: dict[tuple, list] = {}
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -264,6 +354,7 @@ class Explorer:
         draw twice under the constrained layout and compress harder; measured 1.2-2x slower).
         With ``data_summary`` the PNG carries the ``Tippetop-Data`` and ``Tippetop-Text`` chunks of
         :func:`tippetop.plotting.png_text` (the static picture of the site does; slider moves don't)."""
+        _cache_text(self.figure.canvas.get_renderer(), self._text_cache)
         self._reuse_layout()
         self.figure.canvas.draw()
         rgba = np.asarray(self.figure.canvas.buffer_rgba())
