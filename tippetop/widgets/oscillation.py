@@ -10,7 +10,7 @@ import ipywidgets
 from ..cache import RUNS, cached_run, run_key
 from ..dynamics import Trajectory
 from ..model import TippeTop
-from ..oscillation import inversion_times, nutational_band, run_lambda
+from ..oscillation import InversionTimes, inversion_times, nutational_band, run_lambda
 from ..plotting.oscillation import draw_band
 from ..validate import ArgumentError, real
 from . import Explorer, run_length
@@ -23,6 +23,14 @@ def theta0_max(top: TippeTop) -> float:
     theta(0) < arccos(alpha): the last 0.05 step below arccos(alpha) - 0.01 (at least 0.05)."""
     edge = math.acos(top.alpha) - 0.01
     return max(0.05, min(1.2, 0.05 * math.floor(edge / 0.05 + 1e-9)))
+
+
+def _inversion_or_none(tr: Trajectory) -> InversionTimes | None:
+    """The inversion times of a run (:func:`tippetop.inversion_times`), None if it does not invert."""
+    try:
+        return inversion_times(tr)
+    except ValueError:
+        return None
 
 
 class OscillationExplorer(Explorer):
@@ -92,20 +100,20 @@ class OscillationExplorer(Explorer):
             ax.text(0.5, 0.5, msg or "no run", ha="center", va="center", transform=ax.transAxes)
             ax.set_axis_off()
             return
-        # the band of a cached run is computed once (about 30 ms)
+        # the band and the inversion times of a cached run are computed once (about 15 and 25 ms)
         if key is None:
             if self._seed_band is None:
-                self._seed_band = nutational_band(tr)
-            band = self._seed_band
+                self._seed_band = (nutational_band(tr), _inversion_or_none(tr))
+            band, it = self._seed_band
         else:
             band = RUNS.get(("nutational_band", key), lambda: nutational_band(tr))
+            it = RUNS.get(("inversion_times", key), lambda: _inversion_or_none(tr))
         draw_band(ax, tr, band)
         ax.set_ylim(0, 3.3)
         ax.set_xlim(0, self.t_end)
-        try:
-            it = inversion_times(tr)
+        if it is not None:
             status = f"inverted (θ ≥ π − 0.1) at {it.t_inverted:.2f} s; lowest θ at {it.t_min:.2f} s"
-        except ValueError:
+        else:
             status = f"not inverted by {tr.t[-1]:.1f} s"
         if msg:
             status = msg
