@@ -42,6 +42,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 FIG3 = {"mu": 0.3, "theta0": 0.1, "t_end": 12.0}
+#: the limit (CPU seconds) of a simulating widget update: a new run, its measures, redraw and PNG
+SIM_LIMIT = 0.15
 
 _FIRST_CALL = """
 import sys, time
@@ -288,14 +290,25 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
           f"time). A move's "
           f"cost is its best time over the {repeat} repeats (timeit's rule: slower repeats are the machine, "
           f"not the code); the limit applies to the slowest move. Single times are shown too.")
-    calls = {"n": 0}
-    original = dyn._run
+    from tippetop import rolling
 
-    def counting(*args, **kwargs):
-        calls["n"] += 1
-        return original(*args, **kwargs)
+    calls = {"n": 0, "t": 0.0}
+    # the integrations made by an update: simulate calls dynamics._run, simulate_rolling
+    # rolling.integrate_until_contact_lost; each is counted and timed
+    wrapped = [(dyn, "_run", dyn._run), (rolling, "integrate_until_contact_lost", rolling.integrate_until_contact_lost)]
 
-    dyn._run = counting  # counts the integrations made by an update (simulate calls dynamics._run)
+    def counting(original):
+        def run(*args, **kwargs):
+            calls["n"] += 1
+            t0 = time.process_time()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                calls["t"] += time.process_time() - t0
+        return run
+
+    for mod, name, original in wrapped:
+        setattr(mod, name, counting(original))
     n_single = 0
     full_gc: list[float] = []  # durations of Python's full (generation 2) garbage collections
     gc_start = [0.0]
@@ -316,6 +329,7 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
                 continue
             ex.update()
             sim_t: list[float] = []
+            sim_run: list[float] = []  # of each simulating update, the CPU time inside dynamics._run
             plain: dict[tuple, list[float]] = {}
             for name, control in ex.controls.items():
                 old = control.value
@@ -323,19 +337,22 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
                 for _ in range(repeat):
                     for v in targets:
                         for key, value in (((name, v, "to"), v), ((name, v, "back"), old)):
-                            calls["n"] = 0
+                            calls["n"], calls["t"] = 0, 0.0
                             t0 = time.process_time()
                             ex.update(**{name: value})
                             dt = time.process_time() - t0
                             if calls["n"]:
                                 sim_t.append(dt)
+                                sim_run.append(calls["t"])
                             else:
                                 plain.setdefault(key, []).append(dt)
             label = f"{modname}.{cls.__name__}"
             if sim_t:
+                k = int(np.argmax(sim_t))
                 print(f"{label}: simulating updates ({len(sim_t)}, each a new run, not repeatable): median "
-                      f"{statistics.median(sim_t) * 1e3:.0f} ms, worst {max(sim_t) * 1e3:.0f} ms, limit 500 ms: "
-                      f"{'PASS' if max(sim_t) < 0.5 else 'FAIL'}")
+                      f"{statistics.median(sim_t) * 1e3:.0f} ms, worst {sim_t[k] * 1e3:.0f} ms (of which "
+                      f"{sim_run[k] * 1e3:.0f} ms integrating), limit {SIM_LIMIT * 1e3:.0f} ms: "
+                      f"{'PASS' if max(sim_t) < SIM_LIMIT else 'FAIL'}")
             if plain:
                 best = [min(ts) for ts in plain.values()]
                 single = [t for ts in plain.values() for t in ts]
@@ -345,7 +362,8 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
                       f"slowest {max(best) * 1e3:.0f} ms, limit 100 ms: {'PASS' if max(best) < 0.1 else 'FAIL'}; "
                       f"single times ({len(single)}) worst {max(single) * 1e3:.0f} ms, {over} at or over 100 ms")
     finally:
-        dyn._run = original
+        for mod, name, original in wrapped:
+            setattr(mod, name, original)
         gc.callbacks.remove(on_gc)
     if full_gc:
         print(f"garbage coll.  : {len(full_gc)} full collections during the widget updates, "
