@@ -41,7 +41,28 @@ MAX_WIDGET_RUN_SAMPLES = 100_000
 def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, float]:
     """(t_end, dt_out) of a simulating explorer, checked: 0 < t_end <= ``t_end_max`` s,
     1e-5 <= dt_out <= t_end, and at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples per run (every slider
-    value is one cached run: ``OscillationExplorer(t_end=1e7)`` asked for 15 GB)."""
+    value is one cached run: ``OscillationExplorer(t_end=1e7)`` asked for 15 GB).
+
+    Parameters
+    ----------
+    t_end : float
+        Length of each run in (0, ``t_end_max``], s.
+    dt_out : float
+        Output interval in [1e-5, t_end], s.
+    t_end_max : float
+        The longest run the explorer allows, s.
+
+    Returns
+    -------
+    t_end, dt_out : float
+        The two values, checked.
+
+    Raises
+    ------
+    ValueError
+        A value outside its range, or more than ``MAX_WIDGET_RUN_SAMPLES`` samples (an
+        :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     t_end = real("t_end", t_end, 0.0, t_end_max, lo_open=True)
     dt_out = real("dt_out", dt_out, 1e-5, t_end)
     size("t_end", t_end / dt_out, MAX_WIDGET_RUN_SAMPLES,
@@ -167,7 +188,24 @@ class Explorer:
     The first picture is drawn lazily, when the constructor of the subclass has returned: a subclass may
     set the state its :meth:`draw` needs before or after calling ``super().__init__`` (which checks the
     initial values and builds the figure, but draws nothing). A constructed explorer has been drawn once
-    (its ``figure`` and whatever ``draw`` records are there)."""
+    (its ``figure`` and whatever ``draw`` records are there).
+
+    Parameters
+    ----------
+    controls : collections.abc.Mapping
+        The ipywidgets controls (sliders) by name, as :meth:`draw` takes them.
+    figsize : tuple of float, optional
+        Size of the figure in inches (default (7, 4)).
+    dpi : int, optional
+        Resolution of the picture (default 100).
+    values : collections.abc.Mapping, optional
+        The initial control values the caller asked for, checked as :meth:`update` checks them.
+
+    Raises
+    ------
+    ValueError
+        An unknown control name or a value outside its slider's range (:meth:`check_values`).
+    """
 
     alt: str = "interactive figure"
     #: a line of text under the picture in the live widget (e.g. a colour key that need not be redrawn)
@@ -212,7 +250,20 @@ class Explorer:
 
     # -- subclass API -----------------------------------------------------------------------
     def draw(self, **values: Any) -> None:  # pragma: no cover - abstract
-        """Redraw ``self.figure`` for the given control values (all controls are passed)."""
+        """Redraw ``self.figure`` for the given control values (all controls are passed).
+
+        Parameters
+        ----------
+        **values
+            The value of every control, by name.
+
+        Raises
+        ------
+        ValueError
+            A value the subclass refuses (:meth:`update` then goes back to the last picture).
+        NotImplementedError
+            Always, here: a subclass implements it.
+        """
         raise NotImplementedError
 
     def fresh_axes(self, build: Callable[[Figure], Sequence[Axes]] | None = None) -> tuple[Axes, ...]:
@@ -220,7 +271,18 @@ class Explorer:
         time, then reused with their data artists, legend and titles removed.
 
         Rebuilding axes on every slider move re-creates every tick, which measured about half of a
-        redraw; reused axes keep them. ``draw`` must set up the axes the same way each time."""
+        redraw; reused axes keep them. ``draw`` must set up the axes the same way each time.
+
+        Parameters
+        ----------
+        build : collections.abc.Callable, optional
+            ``build(figure)`` returns the axes the first time (default: one subplot).
+
+        Returns
+        -------
+        tuple of matplotlib.axes._axes.Axes
+            The axes, empty.
+        """
         axes = self._axes
         if not axes or any(a not in self.figure.axes for a in axes):
             self.figure.clear()
@@ -246,7 +308,13 @@ class Explorer:
 
     # -- plumbing ---------------------------------------------------------------------------
     def values(self) -> dict[str, Any]:
-        """The current control values by name."""
+        """The current control values by name.
+
+        Returns
+        -------
+        dict
+            The value of every control, by name.
+        """
         return {name: c.value for name, c in self.controls.items()}
 
     def update(self, **values: Any) -> Figure:
@@ -256,7 +324,23 @@ class Explorer:
         raise ``ValueError``; the subclass's :meth:`draw` checks the hypotheses on the values. A value
         that :meth:`draw` refuses (``ValueError``) is re-raised after the controls are set back to the
         last values that drew and that picture is redrawn, so the explorer stays usable; ``refused``
-        (and the line under the live picture) says why."""
+        (and the line under the live picture) says why.
+
+        Parameters
+        ----------
+        **values
+            New values of some controls, by name (none: redraw as is).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The redrawn figure.
+
+        Raises
+        ------
+        ValueError
+            An unknown name, a value outside its slider's range, or a value :meth:`draw` refuses.
+        """
         self.check_values(values)
         self._set(values)
         try:
@@ -287,7 +371,19 @@ class Explorer:
 
     def check_values(self, values: Mapping[str, Any]) -> None:
         """Raise ``ArgumentError`` (a ``ValueError``) for an unknown control name or a value that is
-        not a finite real number in the slider's range (which the slider would clip without a word)."""
+        not a finite real number in the slider's range (which the slider would clip without a word).
+
+        Parameters
+        ----------
+        values : collections.abc.Mapping
+            Control values by name.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or a value outside its slider's range (an
+            :class:`~tippetop.validate.ArgumentError` naming it).
+        """
         unknown = set(values) - set(self.controls)
         if unknown:
             raise ArgumentError(min(unknown), f"one of the controls {sorted(self.controls)}", values,
@@ -305,12 +401,44 @@ class Explorer:
 
     @staticmethod
     def top_or_example1(top: object) -> TippeTop:
-        """``top``, checked to be a :class:`~tippetop.TippeTop`, or Example 1's top for None."""
+        """``top``, checked to be a :class:`~tippetop.TippeTop`, or Example 1's top for None.
+
+        Parameters
+        ----------
+        top : TippeTop or None
+            The top, or None for Example 1's.
+
+        Returns
+        -------
+        TippeTop
+            The top.
+
+        Raises
+        ------
+        ValueError
+            ``top`` is neither None nor a :class:`~tippetop.TippeTop`.
+        """
         return TippeTop.example1() if top is None else check_top(top)
 
     def slider_range(self, name: str) -> tuple[float | None, float | None]:
         """The (min, max) values of control ``name`` (for a log slider, ``base**min``, ``base**max``),
-        or (None, None) for a control without a range."""
+        or (None, None) for a control without a range.
+
+        Parameters
+        ----------
+        name : str
+            A control's name.
+
+        Returns
+        -------
+        lo, hi : float or None
+            The ends of the slider's range.
+
+        Raises
+        ------
+        KeyError
+            No control is named ``name``.
+        """
         control = self.controls[name]
         lo, hi = getattr(control, "min", None), getattr(control, "max", None)
         if lo is None or hi is None:
@@ -353,7 +481,18 @@ class Explorer:
         """The current figure as PNG bytes: one Agg draw and a fast PNG encoding (``savefig`` would
         draw twice under the constrained layout and compress harder; measured 1.2-2x slower).
         With ``data_summary`` the PNG carries the ``Tippetop-Data`` and ``Tippetop-Text`` chunks of
-        :func:`tippetop.plotting.png_text` (the static picture of the site does; slider moves don't)."""
+        :func:`tippetop.plotting.png_text` (the static picture of the site does; slider moves don't).
+
+        Parameters
+        ----------
+        data_summary : bool, optional
+            Add the text chunks (default False).
+
+        Returns
+        -------
+        bytes
+            The PNG file.
+        """
         _cache_text(self.figure.canvas.get_renderer(), self._text_cache)
         self._reuse_layout()
         self.figure.canvas.draw()

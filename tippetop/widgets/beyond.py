@@ -35,7 +35,28 @@ class FrictionLawExplorer(Explorer):
     bounded by 64 entries and 256 MiB, dense output included), not by this explorer: 40 moves of mu at
     200 s and 250 rad/s grew the process by 1 GB when each explorer kept its own runs.
     The constructor refuses values outside the controls' ranges with the same ``ValueError`` as
-    :meth:`update` (a slider would clip them silently)."""
+    :meth:`update` (a slider would clip them silently).
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    friction : {"viscous", "coulomb"}, optional
+        Initial friction law (default ``"coulomb"``).
+    mu : float, optional
+        Initial friction coefficient, on the log slider [0.002, 0.5] (default 0.3).
+    omega3_0 : float, optional
+        Initial omega3(0), on the slider [80, 250] rad/s (default 155).
+    start : {"rolling", "in place"}, optional
+        Initial start (:data:`tippetop.laws.STARTS`; default ``"rolling"``).
+    t_end : float, optional
+        Initial length of the run, on the slider [12, 200] s (default 12).
+
+    Raises
+    ------
+    ValueError
+        A value outside its control's range or not among its choices.
+    """
 
     alt = ("theta(t) of a simulated tippe top under the chosen friction law (viscous or Coulomb), "
            "with the stretches where the Coulomb top rolls shaded blue.")
@@ -67,12 +88,34 @@ class FrictionLawExplorer(Explorer):
         super().__init__(controls, figsize=(7.0, 3.4), dpi=90, values={"mu": mu, "omega3_0": omega3_0, "t_end": t_end})
 
     def values(self) -> dict:
-        """The slider values and the two choices, by name."""
+        """The slider values and the two choices, by name.
+
+        Returns
+        -------
+        dict
+            The value of every slider and choice, by name.
+        """
         return {**super().values(), **{name: c.value for name, c in self.choices.items()}}
 
     def update(self, **values):
         """As :meth:`tippetop.widgets.Explorer.update`, also for the choices ``friction`` and ``start``, which must be among
-        their options."""
+        their options.
+
+        Parameters
+        ----------
+        **values
+            New values of some sliders or choices, by name.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The redrawn figure.
+
+        Raises
+        ------
+        ValueError
+            An unknown name, a value outside its range or not among its choices, or one :meth:`draw` refuses.
+        """
         chosen = {}
         for name, options in (("friction", tuple(FRICTION_LAWS)), ("start", STARTS)):
             if name in values:
@@ -98,13 +141,57 @@ class FrictionLawExplorer(Explorer):
         return self._widget
 
     def run(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> LawRun:
-        """The (cached) run for these control values."""
+        """The (cached) run for these control values.
+
+        Parameters
+        ----------
+        friction : {"viscous", "coulomb"}
+            The friction law.
+        mu : float
+            Friction coefficient in [0, 1e6].
+        omega3_0 : float
+            omega3(0) > 0, rad/s.
+        start : {"rolling", "in place"}
+            The start (:data:`tippetop.laws.STARTS`).
+        t_end : float
+            The longest run, s.
+
+        Returns
+        -------
+        tippetop.laws.LawRun
+            The run and its outcome (:func:`tippetop.laws.law_run`).
+
+        Raises
+        ------
+        ValueError
+            Bad input (:func:`tippetop.laws.law_run`).
+        """
         key = ("law_run", self.top, friction, float(mu), float(omega3_0), start, float(t_end))
         return RUNS.get(key, lambda: law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
                                              rtol=1e-6, atol=1e-8))
 
     def draw(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> None:
-        """Run (or fetch) and draw theta(t), shading the rolling phases."""
+        """Run (or fetch) and draw theta(t), shading the rolling phases.
+
+        Parameters
+        ----------
+        friction : {"viscous", "coulomb"}
+            The friction law.
+        mu : float
+            Friction coefficient in [0, 1e6].
+        omega3_0 : float
+            omega3(0) > 0, rad/s.
+        start : {"rolling", "in place"}
+            The start (:data:`tippetop.laws.STARTS`).
+        t_end : float
+            The longest run, s.
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         r = self.run(friction, mu, omega3_0, start, t_end)
         self.last = r
         (ax,) = self.fresh_axes()

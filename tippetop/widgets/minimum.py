@@ -23,7 +23,22 @@ __all__ = ["WindowExplorer"]
 
 class WindowExplorer(Explorer):
     """Sliders for eps in (0, 1) and C = lambda/lambda_thres > 1 redrawing z_min(D) with the windows of
-    Proposition 2 (local_min) around D1 and D0; no simulation. The top is Example 1 unless given."""
+    Proposition 2 (local_min) around D1 and D0; no simulation. The top is Example 1 unless given.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        A rational top (default Example 1's).
+    eps : float, optional
+        Initial eps, on the log slider [0.001, 0.89] (default 0.1).
+    C : float, optional
+        Initial C = lambda/lambda_thres, on the slider [1.05, 6] (default 2).
+
+    Raises
+    ------
+    ValueError
+        The top is not rational, or a value outside its slider's range.
+    """
 
     caption = WindowsPlot.key
 
@@ -47,7 +62,21 @@ class WindowExplorer(Explorer):
 
         The figure's artists are made on the first call and moved afterwards
         (:class:`~tippetop.plotting.minimum.WindowsPlot`): at three axes, making them anew on every
-        slider move measured about 20 ms of a 75 ms update."""
+        slider move measured about 20 ms of a 75 ms update.
+
+        Parameters
+        ----------
+        eps : float
+            eps in (0, 1).
+        C : float
+            C = lambda/lambda_thres > 1.
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         C = real("C", C, 1.0, 1e6, lo_open=True,
                  hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
         if self._plot is None:

@@ -20,7 +20,18 @@ __all__ = ["OscillationExplorer", "theta0_max"]
 
 def theta0_max(top: TippeTop) -> float:
     """The largest theta(0) on the slider for ``top``: 1.2 rad, or less where lambda > 0 needs
-    theta(0) < arccos(alpha): the last 0.05 step below arccos(alpha) - 0.01 (at least 0.05)."""
+    theta(0) < arccos(alpha): the last 0.05 step below arccos(alpha) - 0.01 (at least 0.05).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+
+    Returns
+    -------
+    float
+        The slider's end, rad.
+    """
     edge = math.acos(top.alpha) - 0.01
     return max(0.05, min(1.2, 0.05 * math.floor(edge / 0.05 + 1e-9)))
 
@@ -45,7 +56,31 @@ class OscillationExplorer(Explorer):
     A run that loses contact (g_n reaches 0) is drawn up to that moment and says so. ``t_end`` is at
     most 120 s and ``t_end / dt_out`` at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples (every run is cached);
     constructor values outside a slider's range are refused as :meth:`~tippetop.widgets.Explorer.update` refuses them.
-    The theta(0) slider ends below arccos(alpha) (:func:`theta0_max`), where lambda > 0 holds."""
+    The theta(0) slider ends below arccos(alpha) (:func:`theta0_max`), where lambda > 0 holds.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    mu : float, optional
+        Initial friction coefficient, on the slider [0.05, 0.6] (default 0.3).
+    omega3_0 : float, optional
+        Initial omega3(0), on the slider [60, 300] rad/s (default 155).
+    theta0 : float, optional
+        Initial theta(0), on the slider [0.05, ``theta0_max(top)``] rad (default 0.1).
+    t_end : float, optional
+        Length of every run in (0, 120] s (default 12).
+    dt_out : float, optional
+        Output interval of every run, s (default 5e-3).
+    seed : Trajectory, optional
+        A run of ``top`` drawn as is for its own slider values.
+
+    Raises
+    ------
+    ValueError
+        A value outside its slider's range or bad run settings (:func:`~tippetop.widgets.run_length`),
+        or a ``seed`` that is not a run of ``top``.
+    """
 
     alt = ("theta(t) of a simulated tippe top (black) inside its nutational band (orange) for the slider "
            "values of mu, omega3(0) and theta(0).")
@@ -76,7 +111,27 @@ class OscillationExplorer(Explorer):
         super().__init__(controls, figsize=(7.0, 3.6), dpi=90, values={"mu": mu, "omega3_0": omega3_0, "theta0": theta0})
 
     def run(self, mu: float, omega3_0: float, theta0: float) -> tuple[Trajectory | None, str]:
-        """The (cached) run for these values and a message ('' or why it stopped early)."""
+        """The (cached) run for these values and a message ('' or why it stopped early).
+
+        Parameters
+        ----------
+        mu : float
+            Friction coefficient in [0, 1e6].
+        omega3_0 : float
+            omega3(0) in (0, 1e6], rad/s.
+        theta0 : float
+            theta(0) in (0, arccos(alpha)), rad.
+
+        Returns
+        -------
+        tuple
+            (run, message): the :class:`~tippetop.Trajectory` (None if it stopped at once) and ''
+            or why it stopped early.
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it).
+        """
         return self._lookup(mu, omega3_0, theta0)[1]
 
     def _lookup(self, mu: float, omega3_0: float, theta0: float) -> tuple[tuple | None, tuple[Trajectory | None, str]]:
@@ -92,7 +147,23 @@ class OscillationExplorer(Explorer):
         return key, cached_run("gliding", self.top, mu, theta0, omega3_0, self.t_end, **settings)
 
     def draw(self, mu: float, omega3_0: float, theta0: float) -> None:
-        """Re-run (or fetch) the simulation and draw theta(t) with its band [theta_-(t), theta_+(t)]."""
+        """Re-run (or fetch) the simulation and draw theta(t) with its band [theta_-(t), theta_+(t)].
+
+        Parameters
+        ----------
+        mu : float
+            Friction coefficient in [0, 1e6].
+        omega3_0 : float
+            omega3(0) in (0, 1e6], rad/s.
+        theta0 : float
+            theta(0) in (0, arccos(alpha)), rad.
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         key, (tr, msg) = self._lookup(mu, omega3_0, theta0)
         self.last, self.message = tr, msg
         (ax,) = self.fresh_axes()

@@ -55,7 +55,20 @@ def _period_ratios(glide, roll, roll_key: tuple | None = None) -> dict[str, floa
 
 class PeriodExplorer(Explorer):
     """Sliders for eps = 2 beta / b^2 and w = a / b; draws h1, h3, k^2 over the admissible z1 and
-    states the resulting bound T b / (R I3 gamma (alpha+1-gamma)) <= 4 sqrt 2 max C1 K. No simulation."""
+    states the resulting bound T b / (R I3 gamma (alpha+1-gamma)) <= 4 sqrt 2 max C1 K. No simulation.
+
+    Parameters
+    ----------
+    eps : float, optional
+        Initial epsilon, on the slider [0.01, 0.99] (default 0.5).
+    w : float, optional
+        Initial w, on the slider [-0.9999, 0.9999] (default 0.5).
+
+    Raises
+    ------
+    ValueError
+        A value outside its slider's range.
+    """
 
     alt = ("h1, h3, k squared and C1 K(k squared) plotted against the left turning point z1, over its admissible "
            "range from -1 to the potential minimum, for the chosen "
@@ -70,7 +83,21 @@ class PeriodExplorer(Explorer):
         super().__init__(controls, figsize=(6.8, 4.2), dpi=80, values={"eps": eps, "w": w})
 
     def draw(self, eps: float, w: float) -> None:
-        """Redraw for eps in (0, 1) and w in (-1, 1)."""
+        """Redraw for eps in (0, 1) and w in (-1, 1).
+
+        Parameters
+        ----------
+        eps : float
+            epsilon = 2 beta / b^2 in (0, 1).
+        w : float
+            w = a / b in (-1, 1).
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         check_open_interval("eps", eps, 0.0, 1.0)
         check_open_interval("w", w, -1.0, 1.0)
         (ax,) = self.fresh_axes()
@@ -88,7 +115,28 @@ class GlidingExplorer(Explorer):
     frozen-potential (rolling) period. Runs and their periods are kept in the library's run cache
     (:data:`tippetop.cache.RUNS`, keyed by the run's inputs); a change of mu re-runs only the gliding
     top (a few ms), a change of theta(0) or omega3(0) both (the rolling run about 0.15 s). ``t_end`` is at
-    most 10 s and ``t_end / dt_out`` at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples."""
+    most 10 s and ``t_end / dt_out`` at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    mu : float, optional
+        Initial friction coefficient, on the log slider [0.001, 1000] (default 0.3).
+    theta0 : float, optional
+        Initial theta(0), on the slider [0.05, 1.2] rad (default 0.1).
+    omega3_0 : float, optional
+        Initial omega3(0), on the slider [60, 300] rad/s (default 155).
+    t_end : float, optional
+        Length of both runs in (0, 10] s (default 0.2).
+    dt_out : float, optional
+        Output interval of both runs, s (default 2e-4).
+
+    Raises
+    ------
+    ValueError
+        A value outside its slider's range or bad run settings (:func:`~tippetop.widgets.run_length`).
+    """
 
     caption = ("Black: the gliding top; orange, dashed: the rolling top. T: the gliding run's measured nutation "
                "period | the smooth-plane period of its integrals | the rolling (frozen-potential) period.")
@@ -111,7 +159,27 @@ class GlidingExplorer(Explorer):
         super().__init__(controls, figsize=(7.0, 3.6), dpi=90, values={"mu": mu, "theta0": theta0, "omega3_0": omega3_0})
 
     def runs(self, mu: float, theta0: float, omega3_0: float) -> tuple[Trajectory | None, RollingTrajectory | None]:
-        """The (cached) gliding and rolling runs for these values; None for a run that stops at once."""
+        """The (cached) gliding and rolling runs for these values; None for a run that stops at once.
+
+        Parameters
+        ----------
+        mu : float
+            Friction coefficient of the gliding run in [0, 1e6].
+        theta0 : float
+            theta(0) in (0, pi), rad.
+        omega3_0 : float
+            omega3(0) in (0, 1e6], rad/s.
+
+        Returns
+        -------
+        tuple
+            (gliding run, rolling run): a :class:`~tippetop.Trajectory` and a
+            :class:`~tippetop.RollingTrajectory`, each None if it stops at once.
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it).
+        """
         return self._lookup(mu, theta0, omega3_0)[1]
 
     def _lookup(self, mu: float, theta0: float, omega3_0: float
@@ -129,7 +197,23 @@ class GlidingExplorer(Explorer):
         return keys, (glide, roll)
 
     def draw(self, mu: float, theta0: float, omega3_0: float) -> None:
-        """Run (or fetch) both tops and draw theta(t), with the period ratios in the legend."""
+        """Run (or fetch) both tops and draw theta(t), with the period ratios in the legend.
+
+        Parameters
+        ----------
+        mu : float
+            Friction coefficient of the gliding run in [0, 1e6].
+        theta0 : float
+            theta(0) in (0, pi), rad.
+        omega3_0 : float
+            omega3(0) in (0, 1e6], rad/s.
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         (gkey, rkey), (glide, roll) = self._lookup(mu, theta0, omega3_0)
         (ax,) = self.fresh_axes()
         if glide is None or roll is None or glide.t.size < 2 or roll.t.size < 2:

@@ -16,7 +16,24 @@ __all__ = ["PotentialExplorer", "QExplorer"]
 
 class PotentialExplorer(Explorer):
     """V(z, D, lambda) (MErTT3) with z_min and the eps-neighbourhoods of the poles. Sliders:
-    s = (D0 - D)/(D0 - D1) in [0, 1] (D from D0 to D1), lambda / lambda_thres in [1, 5], eps."""
+    s = (D0 - D)/(D0 - D1) in [0, 1] (D from D0 to D1), lambda / lambda_thres in [1, 5], eps.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    s : float, optional
+        Initial s, on the slider [0, 1] (default 0.5).
+    lam_ratio : float, optional
+        Initial lambda / lambda_thres, on the slider [1, 5] (default 2).
+    eps : float, optional
+        Initial eps, on the slider [0.01, 0.5] (default 0.1).
+
+    Raises
+    ------
+    ValueError
+        A value outside its slider's range.
+    """
 
     alt = ("The effective potential V(z, D, lambda) over z = cos theta in (-1, 1), its minimum z_min, "
            "the levels E~0 and E~1 and the eps-neighbourhoods of the poles, for the chosen D and lambda.")
@@ -34,7 +51,23 @@ class PotentialExplorer(Explorer):
         super().__init__(controls, figsize=(6.8, 4.2), dpi=80, values={"s": s, "lam_ratio": lam_ratio, "eps": eps})
 
     def draw(self, s: float, lam_ratio: float, eps: float) -> None:
-        """Redraw for s in [0, 1], lambda / lambda_thres >= 1 and eps in (0, 1)."""
+        """Redraw for s in [0, 1], lambda / lambda_thres >= 1 and eps in (0, 1).
+
+        Parameters
+        ----------
+        s : float
+            s = (D0 - D)/(D0 - D1) in [0, 1].
+        lam_ratio : float
+            lambda / lambda_thres >= 1.
+        eps : float
+            eps in (0, 1).
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         s = real("s", s, 0.0, 1.0, hint="s = (D0 - D)/(D0 - D1)")
         lam_ratio = real("lam_ratio", lam_ratio, 1.0, 1e6, hint="lam_ratio = lambda/lambda_thres")
         eps = check_open_interval("eps", eps, 0.0, 1.0)
@@ -50,7 +83,20 @@ class PotentialExplorer(Explorer):
 
 
 class QExplorer(Explorer):
-    """q(z) = 2ab z^3 + 3(a^2 + b^2) z^2 + 6ab z + a^2 + b^2 of Proposition 1 on [-1, 1], sliders a, b."""
+    """q(z) = 2ab z^3 + 3(a^2 + b^2) z^2 + 6ab z + a^2 + b^2 of Proposition 1 on [-1, 1], sliders a, b.
+
+    Parameters
+    ----------
+    a : float, optional
+        Initial a, on the slider [-1, 1] (default 0.6).
+    b : float, optional
+        Initial b, on the slider [-1, 1] (default -0.8).
+
+    Raises
+    ------
+    ValueError
+        A value outside its slider's range.
+    """
 
     alt = "The cubic q(z) of the proof of Proposition 1 on [-1, 1] for the chosen a and b; it stays above zero."
 
@@ -63,7 +109,19 @@ class QExplorer(Explorer):
         super().__init__(controls, figsize=(6.0, 3.6), dpi=80, values={"a": a, "b": b})
 
     def draw(self, a: float, b: float) -> None:
-        """Redraw q(z) for finite a, b."""
+        """Redraw q(z) for finite a, b.
+
+        Parameters
+        ----------
+        a, b : float
+            The coefficients, finite.
+
+        Raises
+        ------
+        ValueError
+            A value outside its range (an :class:`~tippetop.validate.ArgumentError` naming it); the
+            explorer's :meth:`~tippetop.widgets.Explorer.update` then redraws the last good picture.
+        """
         a, b = real("a", a, -MAX_MAGNITUDE, MAX_MAGNITUDE), real("b", b, -MAX_MAGNITUDE, MAX_MAGNITUDE)
         (ax,) = self.fresh_axes()
         self.q_min = draw_q(ax, a, b)

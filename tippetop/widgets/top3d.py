@@ -27,7 +27,22 @@ RUNS = {"viscous μ = 0.3, ω3(0) = 155": ("viscous", 0.3, 155.0, 12.0),
 class TopView3D(Explorer):
     """A choice of run (``RUNS``) and a slider ``progress`` in [0, 1] (t = progress x the run's end time):
     the ball, its axis and stem, the centre of mass, the contact point and its track, at that time
-    (:func:`tippetop.plotting.top3d.draw_top3d`), beside the whole track seen from above."""
+    (:func:`tippetop.plotting.top3d.draw_top3d`), beside the whole track seen from above.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    run : str, optional
+        Initial run, a key of ``RUNS`` (default the first).
+    progress : float, optional
+        Initial progress, on the slider [0, 1] (default 0).
+
+    Raises
+    ------
+    ValueError
+        ``run`` is not a key of ``RUNS``, or ``progress`` is outside [0, 1].
+    """
 
     alt = ("The tippe top in 3-D at the chosen time of a run: the ball with its symmetry axis and stem, the centre "
            "of mass (red), the contact point (green) with its track on the plane, and the whole track seen from above.")
@@ -51,15 +66,43 @@ class TopView3D(Explorer):
         super().__init__(controls, figsize=(7.6, 3.9), dpi=80, values={"progress": progress})
 
     def live_grid(self) -> dict[str, list]:
-        """The static site's frames: every run at progress 0, 0.02, ..., 1 (51 values)."""
+        """The static site's frames: every run at progress 0, 0.02, ..., 1 (51 values).
+
+        Returns
+        -------
+        dict
+            The values of ``progress`` and ``run`` the site draws, by name.
+        """
         return {"progress": [round(k / 50, 2) for k in range(51)], "run": list(RUNS)}
 
     def values(self) -> dict:
-        """The slider value and the run, by name."""
+        """The slider value and the run, by name.
+
+        Returns
+        -------
+        dict
+            ``progress`` and ``run``, by name.
+        """
         return {**super().values(), "run": self.choices["run"].value}
 
     def update(self, **values):
-        """As :meth:`tippetop.widgets.Explorer.update`, also for ``run`` (a key of ``RUNS``)."""
+        """As :meth:`tippetop.widgets.Explorer.update`, also for ``run`` (a key of ``RUNS``).
+
+        Parameters
+        ----------
+        **values
+            New values of ``progress`` or ``run``.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The redrawn figure.
+
+        Raises
+        ------
+        ValueError
+            An unknown name, ``run`` not a key of ``RUNS`` or ``progress`` outside [0, 1].
+        """
         if "run" in values:
             run = values.pop("run")
             if run not in RUNS:
@@ -84,7 +127,23 @@ class TopView3D(Explorer):
         return self._widget
 
     def run(self, run: str) -> tuple[LawRun, ContactTrack]:
-        """The (cached) run and its contact track."""
+        """The (cached) run and its contact track.
+
+        Parameters
+        ----------
+        run : str
+            A key of ``RUNS``.
+
+        Returns
+        -------
+        tuple
+            (:class:`tippetop.laws.LawRun`, :class:`tippetop.plotting.top3d.ContactTrack`).
+
+        Raises
+        ------
+        KeyError
+            ``run`` is not a key of ``RUNS``.
+        """
         if run not in self._runs:
             friction, mu, omega3_0, t_end = RUNS[run]
             r = law_run(self.top, friction, mu, omega3_0, "rolling", t_end=t_end, dt_out=0.005, rtol=1e-10,
@@ -93,7 +152,20 @@ class TopView3D(Explorer):
         return self._runs[run]
 
     def draw(self, progress: float, run: str) -> None:
-        """Draw the top at t = progress x (the run's end time)."""
+        """Draw the top at t = progress x (the run's end time).
+
+        Parameters
+        ----------
+        progress : float
+            In [0, 1]: t = progress x the run's end time.
+        run : str
+            A key of ``RUNS``.
+
+        Raises
+        ------
+        KeyError
+            ``run`` is not a key of ``RUNS``.
+        """
         r, track = self.run(run)
         if not self._axes:
             self.figure.set_layout_engine("none")
