@@ -109,13 +109,53 @@ def _check_traj(traj: object, name: str = "traj", needs: tuple[str, ...] = ("top
 
 
 def g_dz(top: TippeTop) -> float:
-    """g'(z) = -I3 sigma alpha, the (constant) derivative of g(z) of (MErTT3) used in (dyn_sys_theta)."""
+    """g'(z) = -I3 sigma alpha, the (constant) derivative of g(z) of (MErTT3) used in (dyn_sys_theta).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+
+    Returns
+    -------
+    float
+        g'(z), kg m^2.
+
+    Raises
+    ------
+    ValueError
+        ``top`` is not a :class:`~tippetop.TippeTop`.
+    """
     check_top(top)
     return -top.I3 * top.sigma * top.alpha
 
 
 def mett_energy(top: TippeTop, theta: ArrayLike, y: ArrayLike, D: ArrayLike, lam: float) -> FloatArray:
-    """E~ = g(cos theta) y^2 + V(cos theta, D, lambda), the integral (METTsection5) of (dyn_sys_theta)."""
+    """E~ = g(cos theta) y^2 + V(cos theta, D, lambda), the integral (METTsection5) of (dyn_sys_theta).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination in (0, pi), rad, at least ~1.1e-8 rad from the poles.
+    y : array_like
+        theta_dot, rad/s.
+    D : array_like
+        Routh's integral D.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        E~, broadcast over ``theta``, ``y`` and ``D``.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     check_top(top)
     theta = _check_theta(theta)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
@@ -127,7 +167,31 @@ def dyn_sys_theta(
     top: TippeTop, theta: ArrayLike, y: ArrayLike, D: ArrayLike, lam: float
 ) -> tuple[FloatArray, FloatArray]:
     """(theta_dot, y_dot) of (dyn_sys_theta) for frozen D and lambda, vectorised:
-    theta_dot = y, y_dot = sin(theta) (g'(z) y^2 + V_z(z, D, lambda)) / (2 g(z)), z = cos(theta)."""
+    theta_dot = y, y_dot = sin(theta) (g'(z) y^2 + V_z(z, D, lambda)) / (2 g(z)), z = cos(theta).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination in (0, pi), rad, at least ~1.1e-8 rad from the poles.
+    y : array_like
+        theta_dot, rad/s.
+    D : array_like
+        Routh's integral D, frozen.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    theta_dot, y_dot : numpy.ndarray
+        The right-hand side, broadcast over ``theta``, ``y`` and ``D``.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     check_top(top)
     theta = _check_theta(theta)
     y = reals("y", y, -MAX_MAGNITUDE, MAX_MAGNITUDE)
@@ -160,7 +224,33 @@ def closed_orbit(
 
     Starts at the turning angle theta_- = arccos z2 (y = 0), integrates (DOP853) to the second zero
     of y, i.e. one full period, and resamples it at ``n`` equal steps. Raises ``ValueError`` when
-    E~ <= V(z_min, D, lambda) (no orbit) or for bad input."""
+    E~ <= V(z_min, D, lambda) (no orbit) or for bad input.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    D : float
+        Routh's integral D, frozen.
+    lam : float
+        Jellett's integral lambda > 0.
+    E_tilde : float
+        The modified energy E~.
+    n : int, optional
+        Number of samples of the period, in [3, 10**6] (default 400).
+    rtol : float, optional
+        Relative tolerance of the DOP853 run, in [1e-14, 1e-3] (default 1e-12).
+
+    Returns
+    -------
+    Orbit
+        The orbit, sampled at ``n`` equal steps over one period.
+
+    Raises
+    ------
+    ValueError
+        No orbit (E~ <= V(z_min, D, lambda)), no full period found, or bad input.
+    """
     check_top(top)
     D = real("D", D, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     E_tilde = real("E_tilde", E_tilde, -MAX_MAGNITUDE, MAX_MAGNITUDE)
@@ -200,7 +290,13 @@ def closed_orbit(
 def mett_symbolic():
     """:func:`tippetop.symbolic.oscillation.mett_symbolic`: the SymPy certificate for (METTsection5) and
     (dyn_sys_theta), ``(dE_dt, theta_ddot_from_mett, theta_ddot_paper)``; imported on the first call,
-    so that ``import tippetop`` does not load SymPy."""
+    so that ``import tippetop`` does not load SymPy.
+
+    Returns
+    -------
+    tuple
+        ``(dE_dt, theta_ddot_from_mett, theta_ddot_paper)``, SymPy expressions.
+    """
     from .symbolic.oscillation import mett_symbolic
 
     return mett_symbolic()
@@ -209,7 +305,13 @@ def mett_symbolic():
 def g_rational_symbolic():
     """:func:`tippetop.symbolic.oscillation.g_rational_symbolic`: the SymPy pair g(z) of (MErTT3) for a
     rational top and Section 5's g(z), with the difference of g'(z) from -I3 sigma alpha; imported on the
-    first call, so that ``import tippetop`` does not load SymPy."""
+    first call, so that ``import tippetop`` does not load SymPy.
+
+    Returns
+    -------
+    tuple
+        The SymPy pair of g(z) and the difference of g'(z) from -I3 sigma alpha.
+    """
     from .symbolic.oscillation import g_rational_symbolic
 
     return g_rational_symbolic()
@@ -255,7 +357,23 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     the integrator's drift of lambda puts E~ a hair below) both are arccos z_min. Raises
     ``ValueError`` if E~(t) lies below V(z_min, D(t), lambda(t)), with lambda(t) the sample's own,
     by more than round-off: ``BAND_ROUNDOFF`` times the size of V's terms over sin^2 theta_min.
-    A run with lambda < 0 is evaluated at (-D, -lambda) (the mirror symmetry, see ``_mirror``)."""
+    A run with lambda < 0 is evaluated at (-D, -lambda) (the mirror symmetry, see ``_mirror``).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run (or an object with its fields ``top``, ``jellett``, ``routh``, ``modified_energy``, ``theta``).
+
+    Returns
+    -------
+    theta_minus, theta_plus : numpy.ndarray
+        The turning angles at each sample, rad.
+
+    Raises
+    ------
+    ValueError
+        E~(t) below V(z_min, D(t), lambda(t)) beyond round-off, or ``traj`` is not a run.
+    """
     _check_traj(traj, needs=("top", "jellett", "routh", "modified_energy", "theta"))
     sg = _mirror(traj)
     top, lam = traj.top, sg * _lam(traj)
@@ -284,7 +402,25 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
 
 def band_violation(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None = None) -> float:
     """The largest distance (rad) by which theta(t) leaves the band [theta_-(t), theta_+(t)]
-    (<= 0 when theta(t) is inside at every sample)."""
+    (<= 0 when theta(t) is inside at every sample).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run.
+    band : tuple of numpy.ndarray, optional
+        Its band (theta_minus, theta_plus) from :func:`nutational_band`; computed if None.
+
+    Returns
+    -------
+    float
+        The largest distance, rad.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run or ``band`` is not a pair of arrays.
+    """
     _check_traj(traj)
     if band is not None:
         if not (isinstance(band, tuple | list) and len(band) == 2):
@@ -303,7 +439,25 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
     homogeneous of degree 2 in (D, lambda), so V(z, D_i, lambda_i) is evaluated as
     m g R (1 - alpha z) + s_i^2 (V(z, D_i / s_i, lambda_0) - m g R (1 - alpha z)), s_i = lambda_i/lambda_0.
     With ``lam_per_sample=False`` lambda is its value at t = 0, and the residual also carries the
-    integrator's drift of lambda (it is conserved only by the exact flow)."""
+    integrator's drift of lambda (it is conserved only by the exact flow).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run.
+    lam_per_sample : bool, optional
+        Use each sample's own lambda (default True).
+
+    Returns
+    -------
+    numpy.ndarray
+        The relative residual at each sample.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run, or ``lam_per_sample`` is not a bool.
+    """
     sg = _mirror(traj)
     top = traj.top
     z = np.cos(_check_theta(traj.theta))
@@ -318,13 +472,49 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
 def theta_dot_sign_changes(traj: Trajectory, t_span: tuple[float, float] | None = None) -> int:
     """The number of sign changes of theta_dot(t) in ``t_span`` (default the whole run), located on
     the dense output (an exact zero at the start, such as theta_dot(0) = 0 of Fig. 3, is not a
-    change): Section 5's measure of an oscillatory theta(t)."""
+    change): Section 5's measure of an oscillatory theta(t).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    t_span : tuple of float, optional
+        (t0, t1) with t0 <= t1, s (default the whole run).
+
+    Returns
+    -------
+    int
+        The number of sign changes.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run or ``t_span`` is not a pair (t0, t1) with t0 <= t1.
+    """
     return int(theta_dot_zeros(traj, t_span).size)
 
 
 def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None) -> FloatArray:
     """The times of the sign changes of theta_dot (the turning times of theta: maxima and minima),
-    located on the run's dense output; consecutive differences are the passing times of Section 5."""
+    located on the run's dense output; consecutive differences are the passing times of Section 5.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    t_span : tuple of float, optional
+        (t0, t1) with t0 <= t1, s (default the whole run).
+
+    Returns
+    -------
+    numpy.ndarray
+        The located times, s, increasing.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run or ``t_span`` is not a pair (t0, t1) with t0 <= t1.
+    """
     _check_traj(traj, needs=("top", "jellett", "locate"))
     if t_span is not None:
         span = reals("t_span", t_span, -MAX_MAGNITUDE, MAX_MAGNITUDE)
@@ -336,7 +526,25 @@ def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None)
 
 def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
     """A :class:`Trajectory` of the run's states at the times ``t`` (from its dense output), with
-    their integrals: for quantities at located times (the band at the turning times, say)."""
+    their integrals: for quantities at located times (the band at the turning times, say).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    t : array_like
+        One or more times in the run, s.
+
+    Returns
+    -------
+    Trajectory
+        The states at ``t``.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run, or a time outside it.
+    """
     _check_traj(traj, needs=("top", "jellett", "at", "t", "mu", "info"))
     t = np.atleast_1d(reals("t", t, float(traj.t[0]), float(traj.t[-1]), hint="t must lie in the run"))
     if t.size == 0:
@@ -347,7 +555,27 @@ def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
 def band_at(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """(theta_-, theta_+) at the times ``t``, from the run's states there (dense output); ``band``
     is accepted for symmetry with the sampled functions and ignored (the band at located times is
-    computed from the located states, not interpolated)."""
+    computed from the located states, not interpolated).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    band : tuple of numpy.ndarray or None
+        Ignored.
+    t : array_like
+        One or more times in the run, s.
+
+    Returns
+    -------
+    theta_minus, theta_plus : numpy.ndarray
+        The turning angles at ``t``, rad.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run, or a time outside it (see :func:`nutational_band` for the others).
+    """
     del band
     return nutational_band(states_at(traj, t))
 
@@ -361,7 +589,27 @@ def band_crossing(
     located on the dense output (``band``, the sampled band, is not used and may be None).
     1 means the run crosses its instantaneous band exactly, as a frozen orbit would; a window
     without a half-nutation gives (None, None, None, 0). Half-nutations starting where the band has
-    zero width (theta at the potential's minimum, e.g. after the inversion) are not counted."""
+    zero width (theta at the potential's minimum, e.g. after the inversion) are not counted.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    band : tuple of numpy.ndarray or None
+        The sampled band (not used).
+    edges : array_like
+        An increasing 1-d array of at least two times, s: the windows.
+
+    Returns
+    -------
+    list of tuple
+        (median, min, max, count) for each window.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run, or ``edges`` is not an increasing 1-d array of at least two times.
+    """
     _check_traj(traj, needs=("top", "jellett", "locate", "at"))
     edges = reals("edges", edges, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
@@ -452,7 +700,25 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
     Both signs of lambda: a run with omega3(0) < 0 (lambda < 0) is the mirror image of the run with
     omega3(0) > 0 and the same theta(t), so t_D0 is the first time -D(t) <= -D0 with D0 that of the
     mirror's -lambda, and every time equals the mirror run's (checked to 1e-9 s in the test
-    suite)."""
+    suite).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    margin : float, optional
+        The inversion level is pi - ``margin``, ``margin`` in [1e-9, pi/2) rad (default 0.1).
+
+    Returns
+    -------
+    InversionTimes
+        The times.
+
+    Raises
+    ------
+    ValueError
+        The run does not invert, or bad input.
+    """
     _check_traj(traj, needs=("top", "jellett", "t", "theta", "routh", "extrema", "locate", "at"))
     margin = _check_margin(margin)
     t, th = traj.t, traj.theta
@@ -519,7 +785,45 @@ def simulate_until_inverted(
     output; the run returned is then one integration from t = 0 (so it is exactly the
     :func:`simulate` run to that end time, with its dense output). Raises :class:`NotInverted` if theta
     has not reached pi - margin by ``t_max``, and :class:`SimulationError` (with the run so far) if
-    the top loses contact or the integrator fails."""
+    the top loses contact or the integrator fails.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Friction coefficient in [0, 1e6].
+    theta0 : float
+        theta(0) in (0, pi), rad.
+    omega3_0 : float
+        omega3(0), rad/s (either sign).
+    margin : float, optional
+        The inversion level is pi - ``margin``, rad (default 0.1).
+    chunk : float, optional
+        The run ends at a whole number of chunks, in [1e-3, 1e4] s (default 2).
+    t_max : float, optional
+        The longest run, in (0, 1e4] s (default 80).
+    dt_out : float, optional
+        Output interval, s (default 1e-3).
+    rtol : float, optional
+        Relative tolerance (default 1e-10).
+    atol : float, optional
+        Absolute tolerance (default 1e-12).
+
+    Returns
+    -------
+    Trajectory
+        The run.
+
+    Raises
+    ------
+    NotInverted
+        theta has not reached pi - ``margin`` by ``t_max``.
+    SimulationError
+        The top loses contact or the integrator fails.
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     check_top(top)
     margin = _check_margin(margin)
     t_max = real("t_max", t_max, 0.0, T_MAX_LIMIT, lo_open=True, hint=f"runs longer than {T_MAX_LIMIT:g} s are not needed: "
@@ -546,7 +850,27 @@ def simulate_until_inverted(
 def omega3_for_lambda(top: TippeTop, lam: float, theta0: float) -> float:
     """omega3(0) giving Jellett's integral ``lam`` at theta(0) = ``theta0`` with phi_dot(0) = 0:
     lam = R I3 omega3 (cos theta0 - alpha). Needs cos theta0 > alpha (else lambda and omega3 have
-    opposite signs). Either sign of lambda: a negative one gives omega3(0) < 0, a top spun the other way."""
+    opposite signs). Either sign of lambda: a negative one gives omega3(0) < 0, a top spun the other way.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda, either sign.
+    theta0 : float
+        theta(0) in (0, pi) with cos theta0 > alpha, rad.
+
+    Returns
+    -------
+    float
+        omega3(0), rad/s.
+
+    Raises
+    ------
+    ValueError
+        cos theta0 <= alpha, or bad input.
+    """
     check_top(top)
     lam = real("lam", lam, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     theta0 = real("theta0", theta0, 0.0, math.pi, lo_open=True, hi_open=True)
@@ -604,7 +928,39 @@ def inversion_scan(
     is recorded with the time and theta of the loss of contact instead of times (both located on the
     run's dense output; ``outcome`` the stop reason); a run that has not inverted by ``t_max`` is
     recorded with ``outcome`` "not inverted by t_max", and the scan goes on. At most ``MAX_RUNS`` = 10**4 runs; the arguments are checked
-    before the first run. omega3_0 of either sign (see :func:`inversion_times`)."""
+    before the first run. omega3_0 of either sign (see :func:`inversion_times`).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mus : array_like
+        Friction coefficients in [0, 1e6].
+    omega3_0s : array_like
+        omega3(0) in [-1e6, 1e6] rad/s, broadcast with ``mus``.
+    theta0 : float, optional
+        theta(0) in (0, pi), rad (default ``FIG3_THETA0``).
+    margin : float, optional
+        The inversion level is pi - ``margin``, rad (default 0.1).
+    rtol : float, optional
+        Relative tolerance (default 1e-8).
+    atol : float, optional
+        Absolute tolerance (default 1e-10).
+    dt_out : float, optional
+        Output interval, s (default 2e-3).
+    t_max : float, optional
+        The longest run, in (0, 1e4] s (default 80).
+
+    Returns
+    -------
+    list of InversionRow
+        One row per pair, in the order of the broadcast arrays.
+
+    Raises
+    ------
+    ValueError
+        Bad input, or more than ``MAX_RUNS`` runs.
+    """
     check_top(top)
     mus_a = reals("mus", mus, 0.0, 1e6, max_size=MAX_RUNS)
     w_a = reals("omega3_0s", omega3_0s, -1e6, 1e6, max_size=MAX_RUNS)
@@ -640,7 +996,23 @@ def inversion_scan(
 
 
 def run_lambda(traj: Trajectory) -> float:
-    """lambda/lambda_thres of a run (Jellett's integral at t = 0 over the top's threshold)."""
+    """lambda/lambda_thres of a run (Jellett's integral at t = 0 over the top's threshold).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run.
+
+    Returns
+    -------
+    float
+        lambda/lambda_thres.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run.
+    """
     return _lam(traj) / traj.top.lambda_thres
 
 
@@ -648,7 +1020,23 @@ def run_lambda(traj: Trajectory) -> float:
 def figure3_runs(t_end: float = FIG3_T_END) -> tuple[Trajectory, Trajectory]:
     """The two runs of Fig. 3 (quadplot), computed once per ``t_end`` and cached: Example 1's top
     with omega3(0) = 155 rad/s (plots a, b) and Cohen's with omega3(0) = 100 rad/s (plots c, d),
-    both with mu = 0.3, theta(0) = 0.1 rad and theta_dot = phi_dot = nu_x = nu_y = 0 at t = 0."""
+    both with mu = 0.3, theta(0) = 0.1 rad and theta_dot = phi_dot = nu_x = nu_y = 0 at t = 0.
+
+    Parameters
+    ----------
+    t_end : float, optional
+        Length of both runs in (0, 1e4] s (default ``FIG3_T_END``).
+
+    Returns
+    -------
+    tuple of Trajectory
+        Example 1's run and Cohen's.
+
+    Raises
+    ------
+    ValueError
+        ``t_end`` outside (0, 1e4].
+    """
     t_end = real("t_end", t_end, 0.0, T_MAX_LIMIT, lo_open=True)
     ex1 = simulate(TippeTop.example1(), FIG3_MU, FIG3_THETA0, FIG3_OMEGA3["example1"], t_end)
     coh = simulate(TippeTop.cohen(), FIG3_MU, FIG3_THETA0, FIG3_OMEGA3["cohen"], t_end)
