@@ -244,7 +244,27 @@ def _turning_points(top: TippeTop, E_tilde: ArrayLike, D: ArrayLike, lam: float,
 
 # --------------------------------------------------------------------------- epsilon and w
 def eps_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
-    """epsilon = 2 beta / b^2, the small parameter of Section 5.1 (epsilon_estimate); needs b > 0."""
+    """epsilon = 2 beta / b^2, the small parameter of Section 5.1 (epsilon_estimate); needs b > 0.
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    D : array_like
+        Routh's integral D.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        epsilon at each D.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top, b <= 0, or bad input.
+    """
     check_top(top)
     top.require_rational("eps = 2 beta/b^2")
     b = _check_b_positive(top, D, lam, "eps = 2 beta/b^2")
@@ -252,7 +272,27 @@ def eps_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
 
 
 def w_param(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
-    """w = a / b (k2_est3); w in (-1, 1) exactly when D1 < D < D0 (Fig. 2); needs b > 0."""
+    """w = a / b (k2_est3); w in (-1, 1) exactly when D1 < D < D0 (Fig. 2); needs b > 0.
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    D : array_like
+        Routh's integral D.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        w at each D.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top, b <= 0, or bad input.
+    """
     check_top(top)
     top.require_rational("w = a/b")
     b = _check_b_positive(top, D, lam, "w = a/b")
@@ -266,13 +306,49 @@ def _S(z1: FloatArray, w: FloatArray) -> FloatArray:
 
 
 def h1(z1: ArrayLike, w: ArrayLike) -> FloatArray:
-    """h1(z1, w) = -(1 + z1 w)(w + z1)(1 - z1^2) / (1 + w^2 + 2 w z1)^2, the factor at epsilon in (k2_est3)."""
+    """h1(z1, w) = -(1 + z1 w)(w + z1)(1 - z1^2) / (1 + w^2 + 2 w z1)^2, the factor at epsilon in (k2_est3).
+
+    Parameters
+    ----------
+    z1 : array_like
+        The left turning point in [-1, 1].
+    w : array_like
+        w = a/b in (-1, 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        h1, broadcast over ``z1`` and ``w``.
+
+    Raises
+    ------
+    ValueError
+        A value outside its range.
+    """
     z1, w = _check_z1_closed(z1), _check_w(w)
     return -(1.0 + z1 * w) * (w + z1) * (1.0 - z1) * (1.0 + z1) / _S(z1, w) ** 2
 
 
 def h2(z1: ArrayLike, w: ArrayLike) -> FloatArray:
-    """h2(z1, w) = (1 - z1^2)((1 + w^2) z1 + 2 w) / (2 (1 + w^2 + 2 w z1)^2), the factor at epsilon in (sqrtz2z3)."""
+    """h2(z1, w) = (1 - z1^2)((1 + w^2) z1 + 2 w) / (2 (1 + w^2 + 2 w z1)^2), the factor at epsilon in (sqrtz2z3).
+
+    Parameters
+    ----------
+    z1 : array_like
+        The left turning point in [-1, 1].
+    w : array_like
+        w = a/b in (-1, 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        h2, broadcast over ``z1`` and ``w``.
+
+    Raises
+    ------
+    ValueError
+        A value outside its range.
+    """
     z1, w = _check_z1_closed(z1), _check_w(w)
     return (1.0 - z1) * (1.0 + z1) * ((1.0 + w * w) * z1 + 2.0 * w) / (2.0 * _S(z1, w) ** 2)
 
@@ -289,7 +365,27 @@ def h3(z1: ArrayLike, w: ArrayLike, eps: ArrayLike) -> FloatArray:
     """h3(z1, w, eps) = (1 + A^2 eps^2 - 2 B eps)^(-1/4) of Proposition 4 (sqrtz2z3), with
     A = (1-z1^2)/(1+w^2+2wz1), B = (1-z1^2)((1+w^2)z1+2w)/(1+w^2+2wz1)^2.
 
-    Raises ``ValueError`` where the bracket is <= 0 (then z2 = z3 or complex roots)."""
+    Raises ``ValueError`` where the bracket is <= 0 (then z2 = z3 or complex roots).
+
+    Parameters
+    ----------
+    z1 : array_like
+        The left turning point in [-1, 1].
+    w : array_like
+        w = a/b in (-1, 1).
+    eps : array_like
+        epsilon = 2 beta / b^2 in [1e-100, 1e100].
+
+    Returns
+    -------
+    numpy.ndarray
+        h3, broadcast over the arguments.
+
+    Raises
+    ------
+    ValueError
+        The bracket is <= 0, or a value outside its range.
+    """
     z1, w, eps = _check_z1_closed(z1), _check_w(w), _check_eps(eps)
     d = _disc(z1, w, eps)
     bad = ~(d > 0)
@@ -305,7 +401,27 @@ def z2z3_roots(z1: ArrayLike, w: ArrayLike, eps: ArrayLike) -> tuple[FloatArray,
     """The roots (z2, z3), z3 < z2, of the quadratic (z2z3_equ) divided by b^2:
     z^2 + 2(1+w^2+2wz1)/(eps(1-z1^2)) z - 1 + 2((1+w^2)z1+2w)/(eps(1-z1^2)) = 0.
 
-    z3 is the root with the larger modulus; z2 = c/z3 (Vieta) avoids cancellation."""
+    z3 is the root with the larger modulus; z2 = c/z3 (Vieta) avoids cancellation.
+
+    Parameters
+    ----------
+    z1 : array_like
+        The left turning point in (-1, 1).
+    w : array_like
+        w = a/b in (-1, 1).
+    eps : array_like
+        epsilon = 2 beta / b^2 in [1e-100, 1e100].
+
+    Returns
+    -------
+    z2, z3 : numpy.ndarray
+        The roots, z3 < z2, broadcast over the arguments.
+
+    Raises
+    ------
+    ValueError
+        No two distinct real roots, or a value outside its range.
+    """
     z1, w, eps = _check_z1_open(z1), _check_w(w), _check_eps(eps)
     w1 = (1.0 - z1) * (1.0 + z1)
     p = 2.0 * _S(z1, w) / (eps * w1)
@@ -322,14 +438,52 @@ def k_squared(z1: ArrayLike, w: ArrayLike, eps: ArrayLike) -> FloatArray:
     """k^2 = (z2 - z1)/(z2 - z3) of (period_integral), (k2_3), with z2, z3 from (z2z3_equ).
 
     Positive exactly when z1 is the left turning point (z1 < z_min); negative when the quadratic's
-    root in (-1, 1) lies left of z1."""
+    root in (-1, 1) lies left of z1.
+
+    Parameters
+    ----------
+    z1 : array_like
+        The left turning point in (-1, 1).
+    w : array_like
+        w = a/b in (-1, 1).
+    eps : array_like
+        epsilon = 2 beta / b^2 in [1e-100, 1e100].
+
+    Returns
+    -------
+    numpy.ndarray
+        k^2, broadcast over the arguments.
+
+    Raises
+    ------
+    ValueError
+        No two distinct real roots z2, z3, or a value outside its range.
+    """
     z2, z3 = z2z3_roots(z1, w, eps)
     return (z2 - np.asarray(z1, float)) / (z2 - z3)
 
 
 def z_min_normalised(w: ArrayLike, eps: ArrayLike) -> FloatArray:
     """The minimiser of f(z)/b^2 = (wz + 1)^2/(1 - z^2) - (eps/2) z on (-1, 1): the root of
-    p(z)/b^2 = 2(wz + 1)(z + w) - (eps/2)(1 - z^2)^2 (Section 4.1), by vectorised bisection."""
+    p(z)/b^2 = 2(wz + 1)(z + w) - (eps/2)(1 - z^2)^2 (Section 4.1), by vectorised bisection.
+
+    Parameters
+    ----------
+    w : array_like
+        w = a/b in (-1, 1).
+    eps : array_like
+        epsilon = 2 beta / b^2 in [1e-100, 1e100].
+
+    Returns
+    -------
+    numpy.ndarray
+        The minimiser, broadcast over ``w`` and ``eps``.
+
+    Raises
+    ------
+    ValueError
+        A value outside its range.
+    """
     w, eps = _check_w(w), _check_eps(eps)
     w, eps = np.broadcast_arrays(w, eps)
     lo, hi = np.full(w.shape, -1.0), np.full(w.shape, 1.0)
@@ -347,7 +501,23 @@ def _factor(top: TippeTop) -> float:
 
 
 def T_max_factor(top: TippeTop) -> float:
-    """R I3 gamma (alpha + 1 - gamma), so that T_max = 2 pi T_max_factor / b (Proposition 3, Example 2)."""
+    """R I3 gamma (alpha + 1 - gamma), so that T_max = 2 pi T_max_factor / b (Proposition 3, Example 2).
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+
+    Returns
+    -------
+    float
+        R I3 gamma (alpha + 1 - gamma), kg m^3.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top.
+    """
     check_top(top)
     top.require_rational("T_max")
     return _factor(top)
@@ -359,7 +529,29 @@ def period_roots(
     """The roots z3 < -1 < z1 < z2 < 1 of (1 - z^2)(E~ - V), eq. (equz1z2z3).
 
     z1 is the left turning point of :func:`tippetop.turning_points`; z2 and z3 solve (z2z3_equ)
-    for that z1. Needs a rational top, b > 0 and w = a/b in (-1, 1) (D1 < D < D0)."""
+    for that z1. Needs a rational top, b > 0 and w = a/b in (-1, 1) (D1 < D < D0).
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    E_tilde : array_like
+        The modified energy E~ > V(z_min, D, lambda).
+    D : array_like
+        Routh's integral D in (D1, D0), broadcast with ``E_tilde``.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    z1, z2, z3 : numpy.ndarray
+        The roots.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top, E~ <= V(z_min, D, lambda), D outside (D1, D0), or bad input.
+    """
     check_top(top)
     top.require_rational("period_roots (z2z3_equ)")
     z1, _ = _turning_points(top, E_tilde, D, lam)
@@ -433,7 +625,33 @@ def nutation_period(
     is bounded by MAX_SAMPLES = 10**7.
 
     lam > 0: a run with lambda < 0 has the period of its mirror (E~, -D, -lam), since V(z, -D, -lam)
-    = V(z, D, lam) (see :func:`tippetop.potential`)."""
+    = V(z, D, lam) (see :func:`tippetop.potential`).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top (rational for ``method="elliptic"``).
+    E_tilde : array_like
+        The modified energy E~ > V(z_min, D, lambda).
+    D : array_like
+        Routh's integral D, broadcast with ``E_tilde``.
+    lam : float
+        Jellett's integral lambda > 0.
+    method : {"quadrature", "elliptic"}, optional
+        The quadrature (default) or the closed form.
+    nodes : int, optional
+        Starting number of quadrature nodes in [4, 10**5] (default 8).
+
+    Returns
+    -------
+    numpy.ndarray
+        The period T, s, broadcast over ``E_tilde`` and ``D``.
+
+    Raises
+    ------
+    ValueError
+        E~ <= V(z_min, D, lambda), E~ - V <= 0 at a quadrature node, too many nodes, or bad input.
+    """
     check_top(top)
     choice("method", method, ("quadrature", "elliptic"))
     lam = check_lam(lam, scalar=True)
@@ -477,7 +695,29 @@ def nutation_period(
 
 def mean_value_point(top: TippeTop, E_tilde: ArrayLike, D: ArrayLike, lam: float) -> FloatArray:
     """The z* in [z1, z2] of the mean value theorem in (period_integral):
-    T = 4 sqrt(g(z*)) K(k^2) / sqrt(m g R alpha (z2 - z3)); needs a rational top and D1 < D < D0."""
+    T = 4 sqrt(g(z*)) K(k^2) / sqrt(m g R alpha (z2 - z3)); needs a rational top and D1 < D < D0.
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    E_tilde : array_like
+        The modified energy E~ > V(z_min, D, lambda).
+    D : array_like
+        Routh's integral D in (D1, D0), broadcast with ``E_tilde``.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        z*.
+
+    Raises
+    ------
+    ValueError
+        As :func:`period_roots`.
+    """
     from scipy.special import ellipk
 
     T = nutation_period(top, E_tilde, D, lam, method="elliptic")
@@ -495,7 +735,27 @@ def T_max(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
     """T_max = 2 pi R I3 gamma (alpha + 1 - gamma) / b, the bound of Proposition 3 (T_epsilon) on the
     leading factor of the period, vectorised over D.
 
-    Raises ``ValueError`` for a non-rational top, lam <= 0, or D outside (D1, D0)."""
+    Raises ``ValueError`` for a non-rational top, lam <= 0, or D outside (D1, D0).
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    D : array_like
+        Routh's integral D in (D1, D0).
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        T_max, s, at each D.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top, lam <= 0, or D outside (D1, D0).
+    """
     check_top(top)
     top.require_rational("T_max (Proposition 3)")
     lam = check_lam(lam, scalar=True)
@@ -508,7 +768,29 @@ def T_upp(top: TippeTop, D: ArrayLike, lam: float, *, constant: float = T_UPP_CO
     period, vectorised over D; ``constant`` replaces 21.95 (e.g. by the sharper constant of the chapter).
 
     Raises ``ValueError`` for a non-rational top, lam <= 0, D outside (D1, D0), or where the
-    hypotheses of Proposition 4 fail: w = a/b outside [-1 + 1e-4, 1 - 1e-4] or eps = 2 beta/b^2 >= 0.9."""
+    hypotheses of Proposition 4 fail: w = a/b outside [-1 + 1e-4, 1 - 1e-4] or eps = 2 beta/b^2 >= 0.9.
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    D : array_like
+        Routh's integral D in (D1, D0).
+    lam : float
+        Jellett's integral lambda > 0.
+    constant : float, optional
+        The constant in (0, 1e6] (default ``T_UPP_CONSTANT`` = 21.95).
+
+    Returns
+    -------
+    numpy.ndarray
+        T_upp, s, at each D.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top, lam <= 0, D outside (D1, D0), or the hypotheses of Proposition 4 fail.
+    """
     check_top(top)
     top.require_rational("T_upp (Proposition 4)")
     lam = check_lam(lam, scalar=True)
@@ -584,7 +866,27 @@ def prop4_extrema(
     z1 < z_min(w, eps), where z1 is a left turning point and k^2 > 0 (z1 = -1 + u (z_min + 1),
     u in [0, 1]). Method: a grid of (n + 80) x (n + 80) x 10 points (u and w graded towards their ends),
     then L-BFGS-B from the 4 best grid points, then a local grid of 21^3 points of half-width two
-    grid steps around the result to measure ``local_gap``."""
+    grid steps around the result to measure ``local_gap``.
+
+    Parameters
+    ----------
+    delta : float, optional
+        delta of R_delta in (0, 0.5) (default ``DELTA_PROP4``).
+    eps_max : float, optional
+        The largest epsilon in (0, 1] (default ``EPS_MAX_PROP4``).
+    n : int, optional
+        Grid points per side in [2, 900] (default 161).
+
+    Returns
+    -------
+    list of Extremum
+        The suprema, for each region and quantity.
+
+    Raises
+    ------
+    ValueError
+        A value outside its range.
+    """
     from scipy.optimize import minimize
 
     delta = real("delta", delta, 0.0, 0.5, lo_open=True, hi_open=True)
@@ -651,7 +953,31 @@ def smooth_plane_integrals(
     alpha^2 sin^2 theta theta_dot^2 + m g R (1 - alpha cos theta) is the energy without the
     horizontal motion of the centre of mass and without the constant 1/2 I3 omega3^2
     (:func:`tippetop.symbolic.period.smooth_plane_reduction` certifies these along (ddth3)-(dot_om3)
-    at mu = 0)."""
+    at mu = 0).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : array_like
+        Inclination, rad.
+    theta_dot : array_like
+        theta_dot, rad/s.
+    phi_dot : array_like
+        phi_dot, rad/s.
+    omega3 : array_like
+        omega3, rad/s.
+
+    Returns
+    -------
+    E_s, L_z, L_3 : numpy.ndarray
+        The three integrals, broadcast over the arguments.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     check_top(top)
     th, thd, phd, w3 = (reals(k, v, -MAX_MAGNITUDE, MAX_MAGNITUDE) for k, v in
                         (("theta", theta), ("theta_dot", theta_dot), ("phi_dot", phi_dot), ("omega3", omega3)))
@@ -673,7 +999,29 @@ def smooth_plane_roots(top: TippeTop, E_s: ArrayLike, L_z: ArrayLike, L_3: Array
     """The roots z3 < -1 <= z1 < z2 <= 1 of P(z) = (1 - z^2)(E_s - m g R (1 - alpha z)) - (L_z - L_3 z)^2/(2 I1),
     the smooth-plane top's analogue of (equz1z2z3): theta nutates between arccos z2 and arccos z1.
 
-    Raises ``ValueError`` where P has no two roots in [-1, 1] with P > 0 between them (no nutation)."""
+    Raises ``ValueError`` where P has no two roots in [-1, 1] with P > 0 between them (no nutation).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    E_s : array_like
+        The energy E_s.
+    L_z : array_like
+        L_z, broadcast with ``E_s``.
+    L_3 : array_like
+        L_3, broadcast with ``E_s``.
+
+    Returns
+    -------
+    z1, z2, z3 : numpy.ndarray
+        The roots.
+
+    Raises
+    ------
+    ValueError
+        No nutation, or bad input.
+    """
     check_top(top)
     E, Lz, L3 = np.broadcast_arrays(*(reals(k, v, -MAX_MAGNITUDE, MAX_MAGNITUDE) for k, v in
                                       (("E_s", E_s), ("L_z", L_z), ("L_3", L_3))))
@@ -708,7 +1056,29 @@ def smooth_plane_period(top: TippeTop, E_s: ArrayLike, L_z: ArrayLike, L_3: Arra
     (1 - alpha cos theta) = E_s of the smooth-plane top, integrated exactly as the frozen period is:
     P = m g R alpha (z - z1)(z2 - z)(z - z3), and z = (z1+z2)/2 - (z2-z1)/2 cos psi leaves the smooth
     integrand sqrt(M/2) / sqrt(m g R alpha (z - z3)) on [0, pi] (midpoint rule, doubled from 32 nodes
-    until two values agree to 1e-13). Vectorised; ``ValueError`` where there is no nutation."""
+    until two values agree to 1e-13). Vectorised; ``ValueError`` where there is no nutation.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    E_s : array_like
+        The energy E_s.
+    L_z : array_like
+        L_z, broadcast with ``E_s``.
+    L_3 : array_like
+        L_3, broadcast with ``E_s``.
+
+    Returns
+    -------
+    numpy.ndarray
+        T_s, s.
+
+    Raises
+    ------
+    ValueError
+        No nutation, or bad input.
+    """
     z1, z2, z3 = smooth_plane_roots(top, E_s, L_z, L_3)
     mgRa = top.m * top.g * top.R * top.alpha
 
@@ -734,7 +1104,29 @@ def gliding_relaxation_rates(top: TippeTop, mu: float, theta: ArrayLike, normal_
     coefficients of -nu_x in (nu_x3) and of -nu_y in (nu_y3):
     gamma_x = mu g_n (I1 + m R^2 (1 - alpha cos theta)^2) / (m I1),
     gamma_y = mu g_n (I1 I3 + m R^2 I3 (alpha - cos theta)^2 + m R^2 I1 sin^2 theta) / (m I1 I3).
-    mu in [0, 1e6], |theta| and normal_force (>= 0) up to 1e50."""
+    mu in [0, 1e6], |theta| and normal_force (>= 0) up to 1e50.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Friction coefficient in [0, 1e6].
+    theta : array_like
+        Inclination, rad.
+    normal_force : array_like
+        g_n >= 0, N, broadcast with ``theta``.
+
+    Returns
+    -------
+    gamma_x, gamma_y : numpy.ndarray
+        The rates, 1/s.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     check_top(top)
     mu = real("mu", mu, 0.0, 1e6)
     th = reals("theta", theta, -MAX_MAGNITUDE, MAX_MAGNITUDE)
@@ -780,7 +1172,18 @@ class RunPeriods:
         return self.measured / self.frozen
 
     def between(self, t0: float, t1: float) -> RunPeriods:
-        """The nutations whose midpoint lies in [t0, t1)."""
+        """The nutations whose midpoint lies in [t0, t1).
+
+        Parameters
+        ----------
+        t0, t1 : float
+            The window, s.
+
+        Returns
+        -------
+        RunPeriods
+            Those nutations.
+        """
         sel = (self.t >= t0) & (self.t < t1)
         return RunPeriods(self.t_start[sel], self.t_end[sel], self.measured[sel], self.frozen[sel], self.smooth[sel],
                           self.D[sel], self.E_tilde[sel], self.lam, self.located,
@@ -795,7 +1198,29 @@ class RunPeriods:
         """(t_s, offsets): where the offset ``smooth_ratio - 1`` has settled before ``t_end``, and its values from
         there. t_s is the first nutation midpoint at which the offset reaches ``level`` (in (0, 1]) times its
         median over the nutations with midpoints in [``after``, ``t_end``); ``offsets`` are those of the
-        nutations with midpoints in [t_s, t_end). Raises ``ValueError`` if no nutation lies in [after, t_end)."""
+        nutations with midpoints in [t_s, t_end). Raises ``ValueError`` if no nutation lies in [after, t_end).
+
+        Parameters
+        ----------
+        t_end : float
+            The end of the window, s.
+        level : float, optional
+            In (0, 1] (default 0.9).
+        after : float, optional
+            The start of the median's window, < ``t_end``, s (default 1).
+
+        Returns
+        -------
+        t_s : float
+            Where the offset has settled, s.
+        offsets : numpy.ndarray
+            The offsets from there.
+
+        Raises
+        ------
+        ValueError
+            No nutation with a smooth-plane period in [after, t_end), or a value outside its range.
+        """
         level = real("level", level, 0.0, 1.0, lo_open=True)
         t_end = real("t_end", t_end, -MAX_MAGNITUDE, MAX_MAGNITUDE)
         after = real("after", after, -MAX_MAGNITUDE, t_end, hi_open=True)
@@ -812,7 +1237,25 @@ class RunPeriods:
 def theta_maxima(t: ArrayLike, theta_dot: ArrayLike) -> FloatArray:
     """Times of the maxima of theta from samples: theta_dot changes sign from + to -, linearly
     interpolated (for sampled signals without dense output; runs of :func:`tippetop.simulate` use
-    :meth:`tippetop.dynamics.Trajectory.extrema`)."""
+    :meth:`tippetop.dynamics.Trajectory.extrema`).
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times, 1-d, s.
+    theta_dot : array_like
+        theta_dot at ``t``, rad/s.
+
+    Returns
+    -------
+    numpy.ndarray
+        The times of the maxima, s.
+
+    Raises
+    ------
+    ValueError
+        ``theta_dot`` is not of the shape of ``t``, or bad input.
+    """
     t = reals("t", t, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     v = reals("theta_dot", theta_dot, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if t.ndim != 1 or t.shape != v.shape:
@@ -873,7 +1316,27 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
 
     A run with lambda < 0 (omega3(0) < 0) is measured through its mirror image: the frozen period and
     the swing use (-D, -lambda), since V(z, -D, -lambda) = V(z, D, lambda); ``D`` and ``lam`` of the
-    result keep the run's own signs."""
+    result keep the run's own signs.
+
+    Parameters
+    ----------
+    traj : Trajectory or RollingTrajectory
+        The run.
+    nodes : int, optional
+        Gauss-Legendre nodes per nutation in [2, 200] (default 16).
+    swing : bool, optional
+        Compute ``E_tilde_swing`` (default True).
+
+    Returns
+    -------
+    RunPeriods
+        The periods, one per nutation.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two maxima of theta, ``traj`` is not a run, or bad input.
+    """
     nodes = integer("nodes", nodes, 2, 200)
     if not all(hasattr(traj, k) for k in ("t", "theta", "theta_dot", "phi_dot", "omega3", "routh", "jellett", "top")):
         raise ArgumentError("traj", "a run (a Trajectory or RollingTrajectory)", traj)
@@ -940,7 +1403,29 @@ def smooth_plane_offset(traj, t: float, mus: ArrayLike, *, nodes: int = 16) -> S
     period is T_s; how the offset grows with mu is what the friction term contributes within one
     nutation. ``spread`` bounds the other cause, the slow change of E_s, L_z, L_3 that T_s freezes at
     their means: T_s over the ``nodes`` Gauss-Legendre nodes of the run's nutation ranges over
-    ``spread`` times its mean."""
+    ``spread`` times its mean.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    t : float
+        The nutation starts at the first located maximum of theta at or after ``t``, s.
+    mus : array_like
+        Friction coefficients of the restarts in [0, 1e6], at most 100.
+    nodes : int, optional
+        Gauss-Legendre nodes in [2, 200] (default 16).
+
+    Returns
+    -------
+    SmoothPlaneOffset
+        The offsets and the spread.
+
+    Raises
+    ------
+    ValueError
+        A restart without a maximum within three nutations, or bad input.
+    """
     nodes = integer("nodes", nodes, 2, 200)
     if getattr(traj, "dense", None) is None or not hasattr(traj, "extrema"):
         raise ArgumentError("traj", "a run of tippetop.simulate with dense output", traj)
