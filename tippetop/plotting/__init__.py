@@ -115,7 +115,18 @@ def axes_has_data(ax: Axes) -> bool:
     patch or image that reaches into the axes, or (3-D) any data at all.
 
     A curve squeezed onto the frame (every point within ``FRAME_PX`` of an edge, as when the x range
-    is a thousand times too wide for the data) shows nothing: it counts as no data."""
+    is a thousand times too wide for the data) shows nothing: it counts as no data.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes (2-D or 3-D).
+
+    Returns
+    -------
+    bool
+        Whether ``ax`` shows data.
+    """
     import numpy as np
     from matplotlib.transforms import IdentityTransform
 
@@ -178,7 +189,18 @@ def _axes_has_any_data(ax: Axes) -> bool:
 
 def data_summary(fig: Figure) -> str:
     """``"axes=N empty=K"``: the visible axes, and how many of them show no data (a panel of text
-    only counts as empty: put its text in the caption)."""
+    only counts as empty: put its text in the caption).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+
+    Returns
+    -------
+    str
+        ``"axes=N empty=K"``.
+    """
     shown = [ax for ax in fig.axes if ax.get_visible()]
     empty = sum(not axes_has_data(ax) for ax in shown)
     return f"axes={len(shown)} empty={empty}"
@@ -186,7 +208,20 @@ def data_summary(fig: Figure) -> str:
 
 def smallest_text_px(fig: Figure, dpi: float | None = None) -> float:
     """The size (pixels of the PNG at ``dpi``, default the figure's) of the smallest visible text of
-    ``fig``: titles, labels, tick labels, legends and annotations. 0 when the figure has no text."""
+    ``fig``: titles, labels, tick labels, legends and annotations. 0 when the figure has no text.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    dpi : float, optional
+        Resolution of the PNG (default the figure's).
+
+    Returns
+    -------
+    float
+        The size, pixels.
+    """
     from matplotlib.text import Text
 
     dpi = fig.dpi if dpi is None else dpi
@@ -206,13 +241,37 @@ def smallest_text_px(fig: Figure, dpi: float | None = None) -> float:
 def png_text(fig: Figure, dpi: float | None = None) -> dict[str, str]:
     """The PNG text chunks of a figure of the site: ``Tippetop-Data`` (:func:`data_summary`) and
     ``Tippetop-Text``, ``"minpx=P"``: the smallest text in pixels of the PNG (:func:`smallest_text_px`),
-    which the browser test scales by the size the page shows the picture at (at least 9 CSS px)."""
+    which the browser test scales by the size the page shows the picture at (at least 9 CSS px).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    dpi : float, optional
+        Resolution of the PNG (default the figure's).
+
+    Returns
+    -------
+    dict
+        The two chunks, by key.
+    """
     return {"Tippetop-Data": data_summary(fig), "Tippetop-Text": f"minpx={smallest_text_px(fig, dpi):.2f}"}
 
 
 def figure_png(fig: Figure) -> bytes:
     """The figure as PNG bytes (tight bounding box), with its :func:`png_text` chunks (``Tippetop-Data``,
-    ``Tippetop-Text``)."""
+    ``Tippetop-Text``).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+
+    Returns
+    -------
+    bytes
+        The PNG file, at ``savefig.dpi``.
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     if fig.canvas is None or not hasattr(fig.canvas, "print_png"):

@@ -49,7 +49,25 @@ def plot_map(atlas: Atlas, grid: str) -> Figure:
     each run, (b) T_inv where it inverted, (c) the sign changes n_osc of theta_dot during the
     inversion, and (d) for "mu_omega" the ratio T_inv / T_upp with the runs where
     T_inv > 10 T_upp marked (T_upp is defined for rational tops only), for "alpha_gamma" the
-    largest theta each run reached (the (gamma, alpha) family is rational only on the dashed curve)."""
+    largest theta each run reached (the (gamma, alpha) family is rational only on the dashed curve).
+
+    Parameters
+    ----------
+    atlas : tippetop.atlas.Atlas
+        The atlas.
+    grid : {"mu_omega", "alpha_gamma"}
+        The grid to show.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        ``grid`` is neither ``"mu_omega"`` nor ``"alpha_gamma"``.
+    """
     if grid not in ("mu_omega", "alpha_gamma"):
         raise ValueError(f"grid must be 'mu_omega' or 'alpha_gamma'; got grid={grid!r}")
     if grid == "mu_omega":
@@ -108,7 +126,18 @@ def plot_map(atlas: Atlas, grid: str) -> Figure:
 
 def plot_rational_curve(atlas: Atlas) -> Figure:
     """Along the rational curve of the (gamma, alpha) family: T_inv and 10 T_upp against alpha (left)
-    and the sign changes of theta_dot during the inversion (right); runs that do not invert are left out."""
+    and the sign changes of theta_dot during the inversion (right); runs that do not invert are left out.
+
+    Parameters
+    ----------
+    atlas : tippetop.atlas.Atlas
+        The atlas.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     a = atlas.rational_alpha
     t_inv = atlas.get("rational", "T_inv")
     ok = np.isfinite(t_inv)

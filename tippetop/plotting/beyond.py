@@ -18,7 +18,17 @@ _PHASE_COLOURS = {"gliding": "#fde2c8", "rolling": "#cfe3f5"}
 
 
 def draw_phases(ax: Axes, phases, *, label: bool = True) -> None:
-    """Shade the rolling stretches of ``phases`` ((t0, t1, mode), ...) light blue (gliding is left white)."""
+    """Shade the rolling stretches of ``phases`` ((t0, t1, mode), ...) light blue (gliding is left white).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    phases : collections.abc.Iterable
+        (t0, t1, mode) stretches, mode ``"gliding"`` or ``"rolling"``.
+    label : bool, optional
+        Label the first shaded stretch for the legend (default True).
+    """
     first = True
     for a, b, mode in phases:
         if mode == "rolling" and b > a:
@@ -30,7 +40,18 @@ def draw_phases(ax: Axes, phases, *, label: bool = True) -> None:
 def figure_three_models(runs) -> Figure:
     """theta(t) under the three models, one panel per top: ``runs`` is a sequence of
     (title, viscous Trajectory, Coulomb Trajectory, MuJoCo run or None); the Coulomb run's rolling
-    stretches (:func:`~tippetop.laws.sampled_phases`) are shaded."""
+    stretches (:func:`~tippetop.laws.sampled_phases`) are shaded.
+
+    Parameters
+    ----------
+    runs : collections.abc.Iterable
+        (title, viscous Trajectory, Coulomb Trajectory, MuJoCo run or None) for each panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     runs = list(runs)
     fig = Figure(figsize=(8.0, 3.2 * len(runs)), layout="constrained")
     axes = fig.subplots(len(runs), 1, squeeze=False)[:, 0]
@@ -52,7 +73,18 @@ def figure_three_models(runs) -> Figure:
 
 def figure_coulomb_map(scans) -> Figure:
     """The outcome (colour) and the inversion time (numbers, s) of each run of each :class:`~tippetop.laws.LawScan`
-    over (omega3(0), mu), one panel per scan; the dotted line marks where Fig. 3's spin is."""
+    over (omega3(0), mu), one panel per scan; the dotted line marks where Fig. 3's spin is.
+
+    Parameters
+    ----------
+    scans : collections.abc.Iterable
+        The :class:`~tippetop.laws.LawScan` of each panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     scans = list(scans)
     fig = Figure(figsize=(8.0, 3.6 * len(scans)), layout="constrained")
     axes = fig.subplots(len(scans), 1, squeeze=False)[:, 0]

@@ -36,7 +36,20 @@ _SHARP = "tab:purple"
 
 def window_axes(fig: Figure, **margins: float) -> tuple[Axes, Axes, Axes]:
     """The three axes of :class:`WindowsPlot` on ``fig``: the whole D range on top, zooms below.
-    ``margins`` (left, right, bottom, top, hspace, wspace) go to the grid spec."""
+    ``margins`` (left, right, bottom, top, hspace, wspace) go to the grid spec.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    **margins
+        Keyword arguments of the grid spec.
+
+    Returns
+    -------
+    tuple of matplotlib.axes._axes.Axes
+        (whole range, zoom at D1, zoom at D0).
+    """
     gs = fig.add_gridspec(2, 2, height_ratios=[1.1, 1.0], **margins)
     return fig.add_subplot(gs[0, :]), fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1])
 
@@ -62,7 +75,29 @@ class WindowGeometry:
 def window_geometry(top: TippeTop, eps: float, lam: float, n: int = 240) -> WindowGeometry:
     """The numbers behind the windows figure: delta_-+ (:func:`tippetop.delta_minus`,
     :func:`tippetop.delta_plus`), their sharp versions, the D windows and z_min (:func:`tippetop.z_min`)
-    on ``n`` points over the whole range and over each zoom (a few window widths around each pole)."""
+    on ``n`` points over the whole range and over each zoom (a few window widths around each pole).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    eps : float
+        eps in (0, 1).
+    lam : float
+        Jellett's integral lambda > lambda_thres.
+    n : int, optional
+        Points per grid in [2, 10**5] (default 240).
+
+    Returns
+    -------
+    WindowGeometry
+        The numbers.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     n = integer("n", n, 2, 100_000)
     bv = boundary_values(top, lam)
     dm, dp = float(delta_minus(top, eps, lam)), float(delta_plus(top, eps, lam))
@@ -100,7 +135,17 @@ class WindowsPlot:
     The artists are made once; :meth:`update` moves them (``set_data``, ``set_bounds``) and sets the
     x limits and the top title. That keeps a slider move of the Proposition 2 explorer to data changes
     and the one Agg draw, with no artists created or removed. Symbols are mathtext at the book's
-    text size (:data:`tippetop.plotting.STYLE`)."""
+    text size (:data:`tippetop.plotting.STYLE`).
+
+    Parameters
+    ----------
+    axes : collections.abc.Sequence
+        Three axes (whole range, zoom at D1, zoom at D0).
+    n : int, optional
+        Points per grid (default 240).
+    with_key : bool, optional
+        Put the colour key into the top title (default True).
+    """
 
     scale = 1e4  # D is shown in units of 1e-4 kg m^2 s^-1
 
@@ -140,7 +185,27 @@ class WindowsPlot:
         ax.set_title(" ", y=1.0)
 
     def update(self, top: TippeTop, eps: float, lam: float) -> WindowGeometry:
-        """Show ``top`` at ``eps`` and ``lam``; returns the :class:`WindowGeometry` drawn."""
+        """Show ``top`` at ``eps`` and ``lam``; returns the :class:`WindowGeometry` drawn.
+
+        Parameters
+        ----------
+        top : TippeTop
+            The top.
+        eps : float
+            eps in (0, 1).
+        lam : float
+            Jellett's integral lambda > lambda_thres.
+
+        Returns
+        -------
+        WindowGeometry
+            What is drawn.
+
+        Raises
+        ------
+        ValueError
+            Bad input (:func:`window_geometry`).
+        """
         geo = window_geometry(top, eps, lam, self.n)
         k = self.scale
         self._bands[0].set_bounds(0, -1, 1, eps)
@@ -169,7 +234,33 @@ class WindowsPlot:
 
 def draw_windows(axes: Sequence[Axes], top: TippeTop, eps: float, lam: float, n: int = 240,
                  with_key: bool = False) -> WindowsPlot:
-    """Draw the windows figure of :class:`WindowsPlot` on ``axes`` once; returns the plot."""
+    """Draw the windows figure of :class:`WindowsPlot` on ``axes`` once; returns the plot.
+
+    Parameters
+    ----------
+    axes : collections.abc.Sequence
+        Three axes (whole range, zoom at D1, zoom at D0).
+    top : TippeTop
+        The top.
+    eps : float
+        eps in (0, 1).
+    lam : float
+        Jellett's integral lambda > lambda_thres.
+    n : int, optional
+        Points per grid (default 240).
+    with_key : bool, optional
+        Put the colour key into the top title (default False).
+
+    Returns
+    -------
+    WindowsPlot
+        The plot.
+
+    Raises
+    ------
+    ValueError
+        Bad input (:func:`window_geometry`).
+    """
     plot = WindowsPlot(axes, n, with_key=with_key)
     plot.update(top, eps, lam)
     return plot
@@ -177,7 +268,27 @@ def draw_windows(axes: Sequence[Axes], top: TippeTop, eps: float, lam: float, n:
 
 def figure_windows(top: TippeTop | None = None, eps: float = 0.1, C: float = 2.0) -> Figure:
     """z_min(D) with the eps-intervals and the windows of Proposition 2 as a new Figure, for ``top``
-    (Example 1 by default) and lambda = C lambda_thres."""
+    (Example 1 by default) and lambda = C lambda_thres.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    eps : float, optional
+        eps in (0, 1) (default 0.1).
+    C : float, optional
+        C = lambda/lambda_thres > 1 (default 2).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     top = TippeTop.example1() if top is None else check_top(top)
     C = real("C", C, 1.0, 1e6, lo_open=True, hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
     fig = Figure(figsize=(8.0, 6.0), layout="constrained")
@@ -189,7 +300,29 @@ def figure_sharpness(top: TippeTop | None = None, C: float = 2.0, eps: ArrayLike
                      eps_marks: ArrayLike = (0.003, 0.01, 0.03, 0.1, 0.3, 0.9)) -> Figure:
     """delta_- and delta_+ of Proposition 2 (lines) against eps, beside the largest delta keeping
     z_min in the eps-interval measured from z_min by bisection (markers), for both signs; lambda =
-    C lambda_thres, ``top`` Example 1 by default."""
+    C lambda_thres, ``top`` Example 1 by default.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    C : float, optional
+        C = lambda/lambda_thres > 1 (default 2).
+    eps : array_like, optional
+        The eps of the lines, each in [1e-15, 1) (default 120 from 1e-3 to 0.95).
+    eps_marks : array_like, optional
+        The eps of the markers, each in [1e-15, 1).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     top = TippeTop.example1() if top is None else check_top(top)
     C = real("C", C, 1.0, 1e6, lo_open=True, hint="C = lambda/lambda_thres; Proposition 2 assumes lambda > lambda_thres")
     lam = C * top.lambda_thres

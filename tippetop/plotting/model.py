@@ -33,7 +33,25 @@ def _arrow(ax, start, vec, color, label=None, label_at=1.12, gid=None, **kw):
 
 
 def figure1(top: TippeTop | None = None, theta: float = 0.6) -> Figure:
-    """Fig. 1 (TT_diagram_3) as a new Figure: the top ``top`` (Example 1 by default) at inclination ``theta``."""
+    """Fig. 1 (TT_diagram_3) as a new Figure: the top ``top`` (Example 1 by default) at inclination ``theta``.
+
+    Parameters
+    ----------
+    top : TippeTop, optional
+        The top (default Example 1's).
+    theta : float, optional
+        Inclination in [0, pi], rad (default 0.6).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     top = TippeTop.example1() if top is None else check_top(top)
     fig = Figure(figsize=(6.4, 4.6), layout="constrained")
     draw_top(fig.add_subplot(), top.alpha, theta)
@@ -43,7 +61,22 @@ def figure1(top: TippeTop | None = None, theta: float = 0.6) -> Figure:
 def draw_top(ax, alpha: float, theta: float) -> None:
     """Draw Fig. 1 on ``ax``: the sphere of radius R resting at A, centre O, CM offset alpha R from O along
     the symmetry axis 3-hat (inclined by ``theta`` from z-hat), a = R(alpha 3-hat - z-hat), and the
-    frames (X, Z), (x, z) and (1, 3); 2-hat points into the page."""
+    frames (X, Z), (x, z) and (1, 3); 2-hat points into the page.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    alpha : float
+        Centre-of-mass offset in (0, 1).
+    theta : float
+        Inclination in [0, pi], rad.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     _check_axes(ax)
     theta = real("theta", theta, 0.0, math.pi)
     R, a = 1.0, check_open_interval("alpha", alpha, 0.0, 1.0)  # drawn in units of R
@@ -104,7 +137,18 @@ def drawn_geometry(ax) -> dict[str, np.ndarray]:
     the sphere's outline), "ground" (the two ends of the table line). Vectors: "e3", "e1", "z", "a"
     as (start, tip) pairs: the two positions the arrow is drawn between (``FancyArrowPatch`` keeps
     them as ``_posA_posB``; it has no public getter; the arrows are drawn with no shrinking, so the
-    line starts at the first and the head points at the second)."""
+    line starts at the first and the head points at the second).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        Axes drawn by :func:`draw_top`.
+
+    Returns
+    -------
+    dict
+        Points and (start, tip) vectors by name, each a :class:`numpy.ndarray`.
+    """
     found: dict[str, np.ndarray] = {}
     for artist in [*ax.patches, *ax.get_lines()]:
         gid = artist.get_gid()
@@ -124,7 +168,25 @@ def drawn_geometry(ax) -> dict[str, np.ndarray]:
 
 def figure_run(traj, title: str = "") -> Figure:
     """Four panels of one simulated run: theta(t); the relative drift of Jellett's lambda; the
-    energy E(t) beside the modified energy E~(t) (modified_energy3); the normal force g_n(t) (equ_for_g_n)."""
+    energy E(t) beside the modified energy E~(t) (modified_energy3); the normal force g_n(t) (equ_for_g_n).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate`.
+    title : str, optional
+        The figure's title (default none).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run or ``title`` not a string.
+    """
     if not all(hasattr(traj, k) for k in ("t", "theta", "jellett", "energy", "modified_energy", "normal_force")):
         raise ArgumentError("traj", "a run of tippetop.simulate (a Trajectory)", traj)
     if not isinstance(title, str):

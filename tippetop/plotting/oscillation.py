@@ -49,7 +49,23 @@ def _check_runs(runs) -> tuple[Trajectory, Trajectory]:
 def figure3(runs: Sequence[Trajectory]) -> Figure:
     """Fig. 3 (quadplot) as a new Figure: (t, theta(t)) left and (theta, theta_dot) right, for
     Example 1's top (a, b) and Cohen's (c, d): ``runs`` is that pair of runs, as
-    :func:`tippetop.oscillation.figure3_runs` returns it."""
+    :func:`tippetop.oscillation.figure3_runs` returns it.
+
+    Parameters
+    ----------
+    runs : collections.abc.Sequence
+        The two runs (Example 1's, Cohen's), :class:`~tippetop.Trajectory` objects.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        ``runs`` is not a pair of Trajectory objects.
+    """
     ex1, coh = _check_runs(runs)
     fig = _new((9.0, 6.4))
     axs = fig.subplots(2, 2)
@@ -71,7 +87,19 @@ def figure3(runs: Sequence[Trajectory]) -> Figure:
 
 
 def draw_band(ax, traj: Trajectory, band: Band | None = None, *, lw: float = 0.5) -> None:
-    """Draw theta(t) and its nutational band [theta_-(t), theta_+(t)] on ``ax``."""
+    """Draw theta(t) and its nutational band [theta_-(t), theta_+(t)] on ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    traj : Trajectory
+        The run.
+    band : tuple of numpy.ndarray, optional
+        Its band (theta_minus, theta_plus) (default :func:`~tippetop.nutational_band` of the run).
+    lw : float, optional
+        Line width of theta(t) (default 0.5).
+    """
     th_m, th_p = nutational_band(traj) if band is None else band
     ax.fill_between(traj.t, th_m, th_p, color="tab:orange", alpha=0.35, lw=0, label=r"band $[\theta_-,\theta_+]$")
     ax.plot(traj.t, traj.theta, color="k", lw=lw, label=r"$\theta(t)$")
@@ -82,7 +110,20 @@ def draw_band(ax, traj: Trajectory, band: Band | None = None, *, lw: float = 0.5
 
 def figure_band(runs: Sequence[tuple[Trajectory, Band, str]], zoom: tuple[float, float] | None = (0.0, 4.0)) -> Figure:
     """theta(t) inside its nutational band for each (run, band, title); with ``zoom`` = (t0, t1) a
-    second row magnifies that time window (where the band is thin)."""
+    second row magnifies that time window (where the band is thin).
+
+    Parameters
+    ----------
+    runs : collections.abc.Sequence
+        (run, band, title) for each column.
+    zoom : tuple of float, optional
+        (t0, t1) of the second row, s (default (0, 4); None: no second row).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     nrow = 1 if zoom is None else 2
     fig = _new((4.6 * len(runs), 3.0 * nrow))
     axs = np.atleast_2d(fig.subplots(nrow, len(runs), squeeze=False))
@@ -100,7 +141,18 @@ def figure_band(runs: Sequence[tuple[Trajectory, Band, str]], zoom: tuple[float,
 
 
 def figure_boundary_values(runs: Sequence[tuple[Trajectory, str]]) -> Figure:
-    """D(t) and E~(t) of each (run, title), with the boundary values D0, D1 and E~0, E~1 of its lambda."""
+    """D(t) and E~(t) of each (run, title), with the boundary values D0, D1 and E~0, E~1 of its lambda.
+
+    Parameters
+    ----------
+    runs : collections.abc.Sequence
+        (run, title) for each column.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = _new((4.6 * len(runs), 5.2))
     axs = fig.subplots(2, len(runs), squeeze=False)
     for j, (tr, title) in enumerate(runs):
@@ -126,7 +178,22 @@ def figure_boundary_values(runs: Sequence[tuple[Trajectory, str]]) -> Figure:
 def figure_orbits(groups: Sequence[tuple[Sequence[Orbit], str]], traj: Trajectory | None = None,
                   window: tuple[float, float] | None = None) -> Figure:
     """Closed orbits of (dyn_sys_theta) in the (theta, theta_dot) plane, one panel per (orbits,
-    title); with ``traj`` and ``window`` the last panel also shows the run over that time window."""
+    title); with ``traj`` and ``window`` the last panel also shows the run over that time window.
+
+    Parameters
+    ----------
+    groups : collections.abc.Sequence
+        (orbits, title) for each panel, the orbits from :func:`~tippetop.closed_orbit`.
+    traj : Trajectory, optional
+        A run shown in the last panel.
+    window : tuple of float, optional
+        (t0, t1) of the run shown, s.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = _new((4.6 * len(groups), 5.6))
     axs = fig.subplots(1, len(groups), squeeze=False)[0]
     for ax, (orbits, title) in zip(axs, groups, strict=True):
@@ -165,7 +232,22 @@ def _circle(theta: float, n: int = 60) -> tuple[np.ndarray, np.ndarray, np.ndarr
 
 def figure_sphere(traj: Trajectory, band: Band, times: Sequence[float]) -> Figure:
     """The tip of the symmetry axis 3-hat(t) on the unit sphere, with the band's boundary circles
-    theta = theta_-(t_k), theta_+(t_k) at the given ``times`` (coloured by time)."""
+    theta = theta_-(t_k), theta_+(t_k) at the given ``times`` (coloured by time).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+    band : tuple of numpy.ndarray
+        Its band (theta_minus, theta_plus).
+    times : collections.abc.Sequence
+        The times t_k, s.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = _new((6.0, 6.0))
     ax = fig.add_subplot(projection="3d")
     _sphere(ax)
@@ -191,7 +273,37 @@ def animate_sphere(traj: Trajectory, band: Band, *, frames: int = 80, t_span: tu
     """An HTML/JavaScript animation (matplotlib ``to_jshtml``, frames embedded as JPEG; no kernel and
     no network request: the CDN link of the buttons is dropped) of 3-hat(t) on the unit sphere with the current nutational band: ``frames``
     frames evenly spaced over ``t_span`` (default the whole run), the last ``trail`` seconds of the
-    path drawn; ``alt`` is the frames' alternative text. Returns the HTML string."""
+    path drawn; ``alt`` is the frames' alternative text. Returns the HTML string.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run.
+    band : tuple of numpy.ndarray
+        Its band (theta_minus, theta_plus).
+    frames : int, optional
+        Number of frames in [2, 400] (default 80).
+    t_span : tuple of float, optional
+        (t0, t1) inside the run, s (default the whole run).
+    trail : float, optional
+        Length of the path drawn, s (default 0.4).
+    dpi : int, optional
+        Resolution of the frames (default 80).
+    size : float, optional
+        Size of the frames, inches (default 5).
+    alt : str, optional
+        The frames' alternative text.
+
+    Returns
+    -------
+    str
+        The HTML.
+
+    Raises
+    ------
+    ValueError
+        ``frames`` or ``t_span`` outside its range.
+    """
     if not (isinstance(frames, int) and 2 <= frames <= 400):
         raise ValueError(f"frames must be an integer in [2, 400]; got frames={frames!r}")
     t0, t1 = (float(traj.t[0]), float(traj.t[-1])) if t_span is None else map(float, t_span)
@@ -252,7 +364,20 @@ def _offline(html: str) -> str:
 
 def figure_inversion_times(rows_mu: Sequence[InversionRow], rows_lam: Sequence[InversionRow]) -> Figure:
     """Inversion times against mu (left) and against lambda/lambda_thres (right): t_inverted,
-    t_half and duration = t_inverted - t_min; runs that lost contact are marked at their loss time."""
+    t_half and duration = t_inverted - t_min; runs that lost contact are marked at their loss time.
+
+    Parameters
+    ----------
+    rows_mu : collections.abc.Sequence
+        The :class:`~tippetop.InversionRow` rows of the scan over mu.
+    rows_lam : collections.abc.Sequence
+        The rows of the scan over lambda/lambda_thres.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = _new((9.2, 3.8))
     axs = fig.subplots(1, 2)
     for ax, rows, key, xlabel in ((axs[0], rows_mu, "mu", r"$\mu$"),

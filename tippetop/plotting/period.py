@@ -19,7 +19,22 @@ def periods_figure(top, rp: RunPeriods, marks: dict[str, float] | None = None) -
     maxima of theta), the smooth-plane (mu = 0) period of the run's own integrals and the frozen
     (rolling) period T(E~, D) of (Integral_for_period), above, and measured / smooth-plane and
     measured / frozen below; T_max, T_upp where Propositions 3-4 apply. ``marks`` draws vertical
-    lines at named times (e.g. t_min, t_inv)."""
+    lines at named times (e.g. t_min, t_inv).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The run's top.
+    rp : RunPeriods
+        The periods of the run (:func:`~tippetop.run_periods`).
+    marks : dict, optional
+        Times to mark, s, by name.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = Figure(figsize=(8.0, 6.4), layout="constrained")
     ax, bx = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     ax.plot(rp.t, rp.measured, "o", ms=3.5, color="k", label="measured")
@@ -50,7 +65,27 @@ def periods_figure(top, rp: RunPeriods, marks: dict[str, float] | None = None) -
 def draw_h_functions(ax: Axes, eps: float, w: float) -> dict[str, float]:
     """Plot h1(z1, w), h3(z1, w, eps) and k^2(z1, w, eps) over the admissible z1 in (-1, z_min(w, eps))
     (the x range of the axes);
-    returns the largest h3, k^2 and 1/sqrt((z2 - z3) eps) K(k^2) on that curve."""
+    returns the largest h3, k^2 and 1/sqrt((z2 - z3) eps) K(k^2) on that curve.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    eps : float
+        epsilon = 2 beta / b^2 in (0, 1).
+    w : float
+        w = a / b in (-1, 1).
+
+    Returns
+    -------
+    dict
+        The largest values by name: ``"h3"``, ``"k2"`` and ``"C1K"``.
+
+    Raises
+    ------
+    ValueError
+        ``ax`` is not an Axes, or a value outside its range.
+    """
     _check_axes(ax)
     from scipy.special import ellipk
 
@@ -78,7 +113,17 @@ def draw_h_functions(ax: Axes, eps: float, w: float) -> dict[str, float]:
 
 def draw_gliding_vs_rolling(ax: Axes, glide, roll) -> None:
     """theta(t) of a gliding run ``glide`` (a :class:`tippetop.Trajectory`, black) and of the purely
-    rolling run ``roll`` (a :class:`tippetop.RollingTrajectory`, orange dashed) from the same start."""
+    rolling run ``roll`` (a :class:`tippetop.RollingTrajectory`, orange dashed) from the same start.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    glide : Trajectory
+        The gliding run.
+    roll : RollingTrajectory
+        The rolling run.
+    """
     ax.plot(glide.t, glide.theta, color="k", lw=1.4, label="gliding")
     ax.plot(roll.t, roll.theta, color="tab:orange", lw=1.6, ls="--", label="rolling")
     ax.set_xlabel("t (s)")

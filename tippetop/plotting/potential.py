@@ -31,7 +31,25 @@ _Z = np.cos(np.linspace(1e-4, np.pi - 1e-4, 801))[::-1]
 
 def figure2(top: TippeTop, lam: float) -> Figure:
     """Fig. 2 (ab_diagram): the line b + alpha a = lambda gamma alpha in the (a, b) plane, the segment
-    D1 <= D <= D0 on it, and the lines b = a (D = D1) and b = -a (D = D0). Needs a rational top."""
+    D1 <= D <= D0 on it, and the lines b = a (D = D1) and b = -a (D = D0). Needs a rational top.
+
+    Parameters
+    ----------
+    top : TippeTop
+        A rational top.
+    lam : float
+        Jellett's integral lambda > 0.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        A non-rational top or lam <= 0.
+    """
     lam = check_positive("lam", lam)
     bv = boundary_values(top, lam)
     fig = Figure(figsize=(8.0, 4.4), layout="constrained")
@@ -63,7 +81,31 @@ def figure2(top: TippeTop, lam: float) -> Figure:
 
 def draw_potential(ax: Axes, top: TippeTop, D: float, lam: float, eps: float = 0.1) -> float:
     """Draw V(z, D, lambda) over (-1, 1) with z_min, the levels E~0 and E~1 and the eps-neighbourhoods
-    [-1, -1 + eps], [1 - eps, 1] of the poles; return z_min (+-1 when D is D0 or D1 itself)."""
+    [-1, -1 + eps], [1 - eps, 1] of the poles; return z_min (+-1 when D is D0 or D1 itself).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    top : TippeTop
+        The top.
+    D : float
+        Routh's integral D in [D1, D0].
+    lam : float
+        Jellett's integral lambda > 0.
+    eps : float, optional
+        eps in (0, 1) (default 0.1).
+
+    Returns
+    -------
+    float
+        z_min.
+
+    Raises
+    ------
+    ValueError
+        ``ax`` is not an Axes, or bad input.
+    """
     _check_axes(ax)
     eps = check_open_interval("eps", eps, 0.0, 1.0)
     bv = boundary_values(top, lam)
@@ -98,7 +140,29 @@ def draw_potential(ax: Axes, top: TippeTop, D: float, lam: float, eps: float = 0
 def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.02, 0.2, 0.4, 0.6, 0.8, 0.98),
                      eps: float = 0.1) -> Figure:
     """V(z, D, lambda) for D = D0 - s (D0 - D1), s in ``fractions`` (each in (0, 1)), with z_min marked:
-    the potential deforming as D goes from D0 to D1."""
+    the potential deforming as D goes from D0 to D1.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda > 0.
+    fractions : collections.abc.Sequence, optional
+        The s of each curve, each in (0, 1), at most 100.
+    eps : float, optional
+        eps in (0, 1) (default 0.1).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     lam = check_positive("lam", lam)
     eps = check_open_interval("eps", eps, 0.0, 1.0)
     bv = boundary_values(top, lam)
@@ -125,7 +189,27 @@ def potential_family(top: TippeTop, lam: float, fractions: Sequence[float] = (0.
 
 
 def zmin_track(top: TippeTop, lam: float, eps: float = 0.1) -> Figure:
-    """z_min(D, lambda) against s = (D0 - D)/(D0 - D1) in (0, 1), with the eps-neighbourhoods of the poles."""
+    """z_min(D, lambda) against s = (D0 - D)/(D0 - D1) in (0, 1), with the eps-neighbourhoods of the poles.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    lam : float
+        Jellett's integral lambda > 0.
+    eps : float, optional
+        eps in (0, 1) (default 0.1).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        Bad input (an :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     lam = check_positive("lam", lam)
     eps = check_open_interval("eps", eps, 0.0, 1.0)
     bv = boundary_values(top, lam)
@@ -147,7 +231,25 @@ def zmin_track(top: TippeTop, lam: float, eps: float = 0.1) -> Figure:
 
 
 def draw_q(ax: Axes, a: float, b: float) -> float:
-    """Draw q(z) of Proposition 1 on [-1, 1] with its minimum; return min q on the plotted grid."""
+    """Draw q(z) of Proposition 1 on [-1, 1] with its minimum; return min q on the plotted grid.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes._axes.Axes
+        The axes.
+    a, b : float
+        The coefficients, finite.
+
+    Returns
+    -------
+    float
+        min q on the grid.
+
+    Raises
+    ------
+    ValueError
+        ``ax`` is not an Axes, or bad input.
+    """
     _check_axes(ax)
     a, b = real("a", a, -MAX_MAGNITUDE, MAX_MAGNITUDE), real("b", b, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     z = np.linspace(-1, 1, 401)
@@ -188,7 +290,25 @@ def _draw_convexity(ax: Axes, scans: Sequence[ConvexityScan], legend: bool) -> N
 
 def convexity_map(scans: Sequence[ConvexityScan], title: str = "") -> Figure:
     """Scatter of the scanned tops in the (alpha, gamma) plane: convex on the inversion range (filled),
-    not convex (cross), undecided (open); the lines gamma = 1 -+ alpha, 1 - alpha^2 and gamma = 1."""
+    not convex (cross), undecided (open); the lines gamma = 1 -+ alpha, 1 - alpha^2 and gamma = 1.
+
+    Parameters
+    ----------
+    scans : collections.abc.Sequence
+        The :class:`~tippetop.ConvexityScan` of each top, at least one.
+    title : str, optional
+        The title (default none).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        ``scans`` is empty.
+    """
     if len(scans) == 0:
         raise ValueError("scans must not be empty")
     fig = Figure(figsize=(5.6, 4.4), layout="constrained")
@@ -202,7 +322,23 @@ def convexity_map(scans: Sequence[ConvexityScan], title: str = "") -> Figure:
 
 def convexity_maps(sweeps: Mapping[float, Sequence[ConvexityScan]]) -> Figure:
     """One :func:`convexity_map` panel per sigma of ``sweeps`` (sigma -> scans), side by side with a
-    shared gamma axis, each titled with its sigma and its count of non-convex tops."""
+    shared gamma axis, each titled with its sigma and its count of non-convex tops.
+
+    Parameters
+    ----------
+    sweeps : collections.abc.Mapping
+        sigma -> the :class:`~tippetop.ConvexityScan` list of each top, none empty.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        ``sweeps`` is empty or maps a sigma to no scans.
+    """
     if len(sweeps) == 0 or any(len(s) == 0 for s in sweeps.values()):
         raise ValueError("sweeps must map each sigma to a non-empty list of scans")
     fig = Figure(figsize=(8.0, 4.4), layout="constrained")

@@ -39,14 +39,40 @@ STEM_CUT = 0.75
 
 
 def axis_vector(theta: float, phi: float) -> np.ndarray:
-    """3-hat = (sin theta cos phi, sin theta sin phi, cos theta)."""
+    """3-hat = (sin theta cos phi, sin theta sin phi, cos theta).
+
+    Parameters
+    ----------
+    theta : float
+        Inclination, rad.
+    phi : float
+        Azimuth, rad.
+
+    Returns
+    -------
+    numpy.ndarray
+        3-hat, shape (3,).
+    """
     s = math.sin(theta)
     return np.array([s * math.cos(phi), s * math.sin(phi), math.cos(theta)])
 
 
 def contact_velocity(R: float, state: np.ndarray) -> np.ndarray:
     """dA/dt (2, m) in the plane's fixed frame (X, Y) for states (7, m) in the order of
-    ``tippetop.dynamics.STATE_NAMES`` (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y)."""
+    ``tippetop.dynamics.STATE_NAMES`` (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y).
+
+    Parameters
+    ----------
+    R : float
+        Radius of the ball, m.
+    state : numpy.ndarray
+        States, shape (7, m).
+
+    Returns
+    -------
+    numpy.ndarray
+        dA/dt, m/s, shape (2, m).
+    """
     th, ph, thd, phd, w3, nx, ny = np.asarray(state, dtype=float)
     ux = nx + R * thd                                   # along x-hat
     uy = ny - R * np.sin(th) * (w3 - phd * np.cos(th))  # along y-hat
@@ -56,13 +82,32 @@ def contact_velocity(R: float, state: np.ndarray) -> np.ndarray:
 
 class ContactTrack:
     """The contact point A(t) = (X, Y, 0) of a run at its sample times ``t`` (``xy`` of shape (2, n)),
-    integrated from A(0) = (0, 0) on the run's dense output."""
+    integrated from A(0) = (0, 0) on the run's dense output.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The sample times, s.
+    xy : numpy.ndarray
+        A(t), m, shape (2, n).
+    """
 
     def __init__(self, t: np.ndarray, xy: np.ndarray) -> None:
         self.t, self.xy = t, xy
 
     def at(self, t: float) -> np.ndarray:
-        """A(t) (2,) by linear interpolation between samples (for drawing between them)."""
+        """A(t) (2,) by linear interpolation between samples (for drawing between them).
+
+        Parameters
+        ----------
+        t : float
+            The time, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            A(t), m, shape (2,).
+        """
         return np.array([np.interp(t, self.t, self.xy[0]), np.interp(t, self.t, self.xy[1])])
 
 
@@ -72,7 +117,23 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(4)
 def contact_track(traj: Trajectory) -> ContactTrack:
     """A(t) at the run's sample times: dA/dt of :func:`contact_velocity` integrated exactly up to the
     quadrature's order on every piece between the integrator's steps and the samples (needs the dense
-    output; a run without one raises ``ValueError``)."""
+    output; a run without one raises ``ValueError``).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+
+    Returns
+    -------
+    ContactTrack
+        A(t) at the run's sample times.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` is not a run, or has no dense output.
+    """
     if not isinstance(traj, Trajectory):
         raise ArgumentError("traj", "a Trajectory (a run of tippetop.simulate)", traj)
     dense = traj._dense()
@@ -91,7 +152,27 @@ def contact_track(traj: Trajectory) -> ContactTrack:
 def geometry(traj: Trajectory, track: ContactTrack, t: float) -> dict[str, np.ndarray | float]:
     """The drawn points at time ``t``: ``A`` (contact point, on the plane), ``O`` = A + R z-hat,
     ``e3`` (3-hat), ``CM`` = O - alpha R 3-hat, ``stem`` = O + R 3-hat (where the stem's axis leaves
-    the ball), ``theta`` and ``phi`` (from the dense output)."""
+    the ball), ``theta`` and ``phi`` (from the dense output).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    track : ContactTrack
+        Its contact track (:func:`contact_track`).
+    t : float
+        A time in the run, s.
+
+    Returns
+    -------
+    dict
+        The points (each a :class:`numpy.ndarray`) and angles (float), by name.
+
+    Raises
+    ------
+    ValueError
+        ``t`` outside the run.
+    """
     t = real("t", t, float(traj.t[0]), float(traj.t[-1]))
     th, ph = (float(x) for x in traj.at(t)[:2])
     R, alpha = traj.top.R, traj.top.alpha
@@ -118,7 +199,35 @@ def draw_top3d(ax3d: Axes, ax_plan: Axes | None, traj: Trajectory, track: Contac
     of mass (``"cm"``), the contact point (``"contact"``), the vertical through O (``"vertical"``)
     and the last ``trail`` seconds of A's track on the plane inside the drawn square (``"track"``); the
     title says ``label``, t and theta (also returned as ``"title"``). ``ax_plan`` (optional,
-    2-D) gets the whole track seen from above with A now. Returns :func:`geometry` at ``t``."""
+    2-D) gets the whole track seen from above with A now. Returns :func:`geometry` at ``t``.
+
+    Parameters
+    ----------
+    ax3d : matplotlib.axes._axes.Axes
+        3-D axes.
+    ax_plan : matplotlib.axes._axes.Axes or None
+        2-D axes for the plan, or None.
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    track : ContactTrack
+        Its contact track (:func:`contact_track`).
+    t : float
+        A time in the run, s.
+    label : str, optional
+        Start of the title (default none).
+    trail : float, optional
+        Length of the track drawn in 3-D, s (default 1).
+
+    Returns
+    -------
+    dict
+        :func:`geometry` at ``t``, with the ``"title"``.
+
+    Raises
+    ------
+    ValueError
+        ``t`` outside the run.
+    """
     g = geometry(traj, track, t)
     R = traj.top.R
     A, O, e3, CM = g["A"], g["O"], g["e3"], g["CM"]
@@ -173,7 +282,29 @@ def draw_top3d(ax3d: Axes, ax_plan: Axes | None, traj: Trajectory, track: Contac
 
 
 def figure_top3d(traj: Trajectory, t: float, *, track: ContactTrack | None = None, label: str = "") -> Figure:
-    """A figure of :func:`draw_top3d` (3-D view and plan) at time ``t``."""
+    """A figure of :func:`draw_top3d` (3-D view and plan) at time ``t``.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of :func:`~tippetop.simulate` with its dense output.
+    t : float
+        A time in the run, s.
+    track : ContactTrack, optional
+        Its contact track (default computed).
+    label : str, optional
+        Start of the title (default none).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        ``t`` outside the run, or ``traj`` not a run.
+    """
     fig = Figure(figsize=(7.0, 3.8), dpi=90, layout="constrained")
     ax3d = fig.add_subplot(1, 2, 1, projection="3d")
     plan = fig.add_subplot(1, 2, 2)
@@ -185,7 +316,23 @@ def read_back(ax3d: Axes) -> dict[str, np.ndarray]:
     """The geometry as drawn on ``ax3d`` by :func:`draw_top3d`, read from its artists (by gid):
     ``axis`` (the two end points, (3, 2)), ``contact`` (3,), ``cm`` (3,), ``ball`` (every point of the
     ball's circles and outline, (3, k)). For checks: the drawn axis makes the angle theta with the vertical,
-    the contact point is where the ball touches the plane."""
+    the contact point is where the ball touches the plane.
+
+    Parameters
+    ----------
+    ax3d : matplotlib.axes._axes.Axes
+        3-D axes drawn by :func:`draw_top3d`.
+
+    Returns
+    -------
+    dict
+        The drawn points by name, each a :class:`numpy.ndarray`.
+
+    Raises
+    ------
+    ValueError
+        The axes have no such drawing.
+    """
     found: dict[str, list[np.ndarray]] = {}
     for line in ax3d.get_lines():
         gid = line.get_gid()
