@@ -82,9 +82,14 @@ class _GlyphRecorder:
     def __init__(self, inner: Any) -> None:
         self._inner = inner
         self.calls: list[tuple] = []
+        #: False once a call was seen that cannot be kept (a matplotlib before 3.11 pastes the font itself)
+        self.replayable = True
 
     def draw_text_image(self, image: Any, x: int, y: int, angle: float, gc: Any) -> None:
-        self.calls.append((None, np.array(image, copy=True), x, y, angle))
+        if isinstance(image, np.ndarray):
+            self.calls.append((None, image.copy(), x, y, angle))
+        else:
+            self.replayable = False
         self._inner.draw_text_image(image, x, y, angle, gc)
 
     def draw_path(self, gc: Any, path: Any, transform: Any, rgb_face: Any = None) -> None:
@@ -94,6 +99,12 @@ class _GlyphRecorder:
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._inner, name)
+
+
+@functools.cache
+def _mathtext_keys() -> tuple[str, ...]:
+    """The names of the math text settings (``mathtext.*``), which a math string's glyphs depend on."""
+    return tuple(k for k in matplotlib.rcParams if k.startswith("mathtext."))
 
 
 def _text_key(renderer: Any, gc: Any, x: float, y: float, s: str, prop: Any, angle: float, ismath: bool,
@@ -108,8 +119,9 @@ def _text_key(renderer: Any, gc: Any, x: float, y: float, s: str, prop: Any, ang
            gc.get_antialiased(), None if rect is None else tuple(rect.bounds), renderer.dpi, renderer.height,
            renderer.width, matplotlib.rcParams["text.hinting"], matplotlib.rcParams["text.hinting_factor"],
            matplotlib.rcParams["text.kerning_factor"],
-           None if mtext is None else (repr(mtext.get_fontfeatures()), mtext.get_language()),
-           ismath and tuple((k, repr(v)) for k, v in matplotlib.rcParams.items() if k.startswith("mathtext.")))
+           None if mtext is None else (repr(getattr(mtext, "get_fontfeatures", lambda: None)()),
+                                       repr(getattr(mtext, "get_language", lambda: None)())),
+           ismath and tuple(repr(matplotlib.rcParams[k]) for k in _mathtext_keys()))
     try:
         hash(key)
     except TypeError:
@@ -143,9 +155,10 @@ def _cache_text(renderer: Any, cache: dict) -> None:
                 draw(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
             finally:
                 renderer._renderer = inner
-            if len(cache) >= _TEXT_CACHE_SIZE:
-                cache.pop(next(iter(cache)))
-            cache[key] = calls = recorder.calls
+            if recorder.replayable:
+                if len(cache) >= _TEXT_CACHE_SIZE:
+                    cache.pop(next(iter(cache)))
+                cache[key] = recorder.calls
             return None
         cache[key] = cache.pop(key)  # most recently used last
         for box_gc, a, b, c, d in calls:
