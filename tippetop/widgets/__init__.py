@@ -18,6 +18,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import ipywidgets
+import matplotlib
 import numpy as np
 import PIL.Image
 import PIL.PngImagePlugin
@@ -40,13 +41,135 @@ MAX_WIDGET_RUN_SAMPLES = 100_000
 def run_length(t_end: object, dt_out: object, t_end_max: float) -> tuple[float, float]:
     """(t_end, dt_out) of a simulating explorer, checked: 0 < t_end <= ``t_end_max`` s,
     1e-5 <= dt_out <= t_end, and at most ``MAX_WIDGET_RUN_SAMPLES`` = 10**5 samples per run (every slider
-    value is one cached run: ``OscillationExplorer(t_end=1e7)`` asked for 15 GB)."""
+    value is one cached run: ``OscillationExplorer(t_end=1e7)`` asked for 15 GB).
+
+    Parameters
+    ----------
+    t_end : float
+        Length of each run in (0, ``t_end_max``], s.
+    dt_out : float
+        Output interval in [1e-5, t_end], s.
+    t_end_max : float
+        The longest run the explorer allows, s.
+
+    Returns
+    -------
+    t_end, dt_out : float
+        The two values, checked.
+
+    Raises
+    ------
+    ValueError
+        A value outside its range, or more than ``MAX_WIDGET_RUN_SAMPLES`` samples (an
+        :class:`~tippetop.validate.ArgumentError` naming the parameter).
+    """
     t_end = real("t_end", t_end, 0.0, t_end_max, lo_open=True)
     dt_out = real("dt_out", dt_out, 1e-5, t_end)
     size("t_end", t_end / dt_out, MAX_WIDGET_RUN_SAMPLES,
          hint="an explorer caches every run it draws: raise dt_out or lower t_end, or call tippetop.simulate for one "
               "long run")
     return t_end, dt_out
+
+
+#: the most rendered strings an explorer keeps (a few hundred bytes of glyph images each)
+_TEXT_CACHE_SIZE = 512
+
+
+class _GlyphRecorder:
+    """Stands in for the Agg renderer's C object while one string is drawn: forwards every call and
+    keeps the arguments of each ``draw_text_image`` (one per glyph) and ``draw_path`` (math text's boxes)."""
+
+    def __init__(self, inner: Any) -> None:
+        self._inner = inner
+        self.calls: list[tuple] = []
+        #: False once a call was seen that cannot be kept (a matplotlib before 3.11 pastes the font itself)
+        self.replayable = True
+
+    def draw_text_image(self, image: Any, x: int, y: int, angle: float, gc: Any) -> None:
+        if isinstance(image, np.ndarray):
+            self.calls.append((None, image.copy(), x, y, angle))
+        else:
+            self.replayable = False
+        self._inner.draw_text_image(image, x, y, angle, gc)
+
+    def draw_path(self, gc: Any, path: Any, transform: Any, rgb_face: Any = None) -> None:
+        # the boxes of math text (fraction bars, roots), each with a graphics context of its own
+        self.calls.append((gc, path, transform.frozen(), rgb_face, None))
+        self._inner.draw_path(gc, path, transform, rgb_face)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._inner, name)
+
+
+@functools.cache
+def _mathtext_keys() -> tuple[str, ...]:
+    """The names of the math text settings (``mathtext.*``), which a math string's glyphs depend on."""
+    return tuple(k for k in matplotlib.rcParams if k.startswith("mathtext."))
+
+
+def _text_key(renderer: Any, gc: Any, x: float, y: float, s: str, prop: Any, angle: float, ismath: bool,
+              mtext: Any) -> tuple | None:
+    """Everything the Agg renderer's ``draw_text`` reads for a plain or math string; None where it
+    cannot be told (a clip path, an unhashable property)."""
+    clippath, _ = gc.get_clip_path()
+    if clippath is not None:
+        return None
+    rect = gc.get_clip_rectangle()
+    key = (s, x, y, angle, tuple(prop.__dict__.items()), tuple(gc.get_rgb()), gc.get_alpha(), gc.get_forced_alpha(),
+           gc.get_antialiased(), None if rect is None else tuple(rect.bounds), renderer.dpi, renderer.height,
+           renderer.width, matplotlib.rcParams["text.hinting"], matplotlib.rcParams["text.hinting_factor"],
+           matplotlib.rcParams["text.kerning_factor"],
+           None if mtext is None else (repr(getattr(mtext, "get_fontfeatures", lambda: None)()),
+                                       repr(getattr(mtext, "get_language", lambda: None)())),
+           ismath and tuple(repr(matplotlib.rcParams[k]) for k in _mathtext_keys()))
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+def _cache_text(renderer: Any, cache: dict) -> None:
+    """Make ``renderer`` (an Agg renderer) replay strings it has drawn before.
+
+    Drawing a string costs its layout and a Python loop over its glyphs (matplotlib 3.11 renders
+    each glyph separately), and the tick labels, axis labels and unchanged titles are the same strings
+    at the same places on every redraw: about three quarters of a redraw. The first time, the
+    glyph images the renderer pastes are kept (keyed by everything ``draw_text`` reads: string, place,
+    font, colour, clipping, resolution); later the same pastes are made, so the picture is the same
+    to the bit. TeX and clipped strings are drawn as usual."""
+    if getattr(renderer, "_tippetop_text_cache", None) is cache:
+        return
+    draw = type(renderer).draw_text.__get__(renderer)
+
+    def draw_text(gc: Any, x: float, y: float, s: str, prop: Any, angle: float, ismath: Any = False,
+                  mtext: Any = None) -> None:
+        key = None if ismath not in (False, True) else _text_key(renderer, gc, x, y, s, prop, angle, ismath, mtext)
+        if key is None:
+            return draw(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
+        calls = cache.get(key)
+        if calls is None:
+            inner = renderer._renderer
+            renderer._renderer = recorder = _GlyphRecorder(inner)
+            try:
+                draw(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
+            finally:
+                renderer._renderer = inner
+            if recorder.replayable:
+                if len(cache) >= _TEXT_CACHE_SIZE:
+                    cache.pop(next(iter(cache)))
+                cache[key] = recorder.calls
+            return None
+        cache[key] = cache.pop(key)  # most recently used last
+        for box_gc, a, b, c, d in calls:
+            if box_gc is None:
+                renderer._renderer.draw_text_image(a, b, c, d, gc)
+            else:
+                renderer._renderer.draw_path(box_gc, a, b, c)
+        return None
+
+    renderer.draw_text = draw_text
+    renderer._tippetop_text_cache = cache
 
 
 def _draws_after(init: Callable[..., None]) -> Callable[..., None]:
@@ -78,7 +201,24 @@ class Explorer:
     The first picture is drawn lazily, when the constructor of the subclass has returned: a subclass may
     set the state its :meth:`draw` needs before or after calling ``super().__init__`` (which checks the
     initial values and builds the figure, but draws nothing). A constructed explorer has been drawn once
-    (its ``figure`` and whatever ``draw`` records are there)."""
+    (its ``figure`` and whatever ``draw`` records are there).
+
+    Parameters
+    ----------
+    controls : collections.abc.Mapping
+        The ipywidgets controls (sliders) by name, as :meth:`draw` takes them.
+    figsize : tuple of float, optional
+        Size of the figure in inches (default (7, 4)).
+    dpi : int, optional
+        Resolution of the picture (default 100).
+    values : collections.abc.Mapping, optional
+        The initial control values the caller asked for, checked as :meth:`update` checks them.
+
+    Raises
+    ------
+    ValueError
+        An unknown control name or a value outside its slider's range (:meth:`check_values`).
+    """
 
     alt: str = "interactive figure"
     #: a line of text under the picture in the live widget (e.g. a colour key that need not be redrawn)
@@ -109,6 +249,7 @@ class Explorer:
         self._frozen_engine: object | None = None
         self._axes: tuple[Axes, ...] = ()
         self._drawn = False
+        self._text_cache: dict[tuple, list] = {}
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -122,7 +263,20 @@ class Explorer:
 
     # -- subclass API -----------------------------------------------------------------------
     def draw(self, **values: Any) -> None:  # pragma: no cover - abstract
-        """Redraw ``self.figure`` for the given control values (all controls are passed)."""
+        """Redraw ``self.figure`` for the given control values (all controls are passed).
+
+        Parameters
+        ----------
+        **values
+            The value of every control, by name.
+
+        Raises
+        ------
+        ValueError
+            A value the subclass refuses (:meth:`update` then goes back to the last picture).
+        NotImplementedError
+            Always, here: a subclass implements it.
+        """
         raise NotImplementedError
 
     def fresh_axes(self, build: Callable[[Figure], Sequence[Axes]] | None = None) -> tuple[Axes, ...]:
@@ -130,7 +284,18 @@ class Explorer:
         time, then reused with their data artists, legend and titles removed.
 
         Rebuilding axes on every slider move re-creates every tick, which measured about half of a
-        redraw; reused axes keep them. ``draw`` must set up the axes the same way each time."""
+        redraw; reused axes keep them. ``draw`` must set up the axes the same way each time.
+
+        Parameters
+        ----------
+        build : collections.abc.Callable, optional
+            ``build(figure)`` returns the axes the first time (default: one subplot).
+
+        Returns
+        -------
+        tuple of matplotlib.axes._axes.Axes
+            The axes, empty.
+        """
         axes = self._axes
         if not axes or any(a not in self.figure.axes for a in axes):
             self.figure.clear()
@@ -156,7 +321,13 @@ class Explorer:
 
     # -- plumbing ---------------------------------------------------------------------------
     def values(self) -> dict[str, Any]:
-        """The current control values by name."""
+        """The current control values by name.
+
+        Returns
+        -------
+        dict
+            The value of every control, by name.
+        """
         return {name: c.value for name, c in self.controls.items()}
 
     def update(self, **values: Any) -> Figure:
@@ -166,7 +337,23 @@ class Explorer:
         raise ``ValueError``; the subclass's :meth:`draw` checks the hypotheses on the values. A value
         that :meth:`draw` refuses (``ValueError``) is re-raised after the controls are set back to the
         last values that drew and that picture is redrawn, so the explorer stays usable; ``refused``
-        (and the line under the live picture) says why."""
+        (and the line under the live picture) says why.
+
+        Parameters
+        ----------
+        **values
+            New values of some controls, by name (none: redraw as is).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The redrawn figure.
+
+        Raises
+        ------
+        ValueError
+            An unknown name, a value outside its slider's range, or a value :meth:`draw` refuses.
+        """
         self.check_values(values)
         self._set(values)
         try:
@@ -197,7 +384,19 @@ class Explorer:
 
     def check_values(self, values: Mapping[str, Any]) -> None:
         """Raise ``ArgumentError`` (a ``ValueError``) for an unknown control name or a value that is
-        not a finite real number in the slider's range (which the slider would clip without a word)."""
+        not a finite real number in the slider's range (which the slider would clip without a word).
+
+        Parameters
+        ----------
+        values : collections.abc.Mapping
+            Control values by name.
+
+        Raises
+        ------
+        ValueError
+            An unknown name or a value outside its slider's range (an
+            :class:`~tippetop.validate.ArgumentError` naming it).
+        """
         unknown = set(values) - set(self.controls)
         if unknown:
             raise ArgumentError(min(unknown), f"one of the controls {sorted(self.controls)}", values,
@@ -215,12 +414,44 @@ class Explorer:
 
     @staticmethod
     def top_or_example1(top: object) -> TippeTop:
-        """``top``, checked to be a :class:`~tippetop.TippeTop`, or Example 1's top for None."""
+        """``top``, checked to be a :class:`~tippetop.TippeTop`, or Example 1's top for None.
+
+        Parameters
+        ----------
+        top : TippeTop or None
+            The top, or None for Example 1's.
+
+        Returns
+        -------
+        TippeTop
+            The top.
+
+        Raises
+        ------
+        ValueError
+            ``top`` is neither None nor a :class:`~tippetop.TippeTop`.
+        """
         return TippeTop.example1() if top is None else check_top(top)
 
     def slider_range(self, name: str) -> tuple[float | None, float | None]:
         """The (min, max) values of control ``name`` (for a log slider, ``base**min``, ``base**max``),
-        or (None, None) for a control without a range."""
+        or (None, None) for a control without a range.
+
+        Parameters
+        ----------
+        name : str
+            A control's name.
+
+        Returns
+        -------
+        lo, hi : float or None
+            The ends of the slider's range.
+
+        Raises
+        ------
+        KeyError
+            No control is named ``name``.
+        """
         control = self.controls[name]
         lo, hi = getattr(control, "min", None), getattr(control, "max", None)
         if lo is None or hi is None:
@@ -263,7 +494,19 @@ class Explorer:
         """The current figure as PNG bytes: one Agg draw and a fast PNG encoding (``savefig`` would
         draw twice under the constrained layout and compress harder; measured 1.2-2x slower).
         With ``data_summary`` the PNG carries the ``Tippetop-Data`` and ``Tippetop-Text`` chunks of
-        :func:`tippetop.plotting.png_text` (the static picture of the site does; slider moves don't)."""
+        :func:`tippetop.plotting.png_text` (the static picture of the site does; slider moves don't).
+
+        Parameters
+        ----------
+        data_summary : bool, optional
+            Add the text chunks (default False).
+
+        Returns
+        -------
+        bytes
+            The PNG file.
+        """
+        _cache_text(self.figure.canvas.get_renderer(), self._text_cache)
         self._reuse_layout()
         self.figure.canvas.draw()
         rgba = np.asarray(self.figure.canvas.buffer_rgba())
