@@ -241,6 +241,44 @@ def test_the_dense_store_grows_past_its_first_room_and_keeps_every_step():
     np.testing.assert_allclose(tr.at(tr.t), tr.state, rtol=1e-9, atol=1e-9)
 
 
+def test_a_run_does_not_depend_on_the_room_of_the_dense_store(monkeypatch):
+    """The store's first room comes from the last run (``dynamics._DENSE_ROOM``); with the least room
+    (256 steps, grown 4 times at a time) and with the most (16384), a run is the same floats, and the
+    dense output it keeps holds at most twice the rows it uses."""
+    import tippetop as tt
+    from tippetop import dynamics
+
+    runs = []
+    for room in (256, 16384, None):  # None: the room the run before left
+        if room is not None:
+            monkeypatch.setitem(dynamics._DENSE_ROOM, 0, room)
+        tr = tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 3.0)
+        d = tr.dense
+        for a in (d.t0, d.h, d.y0, d.F):
+            held = a if a.base is None else a.base
+            assert held.shape[0] <= 2 * a.shape[0], (room, held.shape, a.shape)
+        runs.append((tr.state, d.t0, d.h, d.y0, d.F))
+    assert dynamics._DENSE_ROOM[0] == runs[-1][1].size  # the next run starts from this one's steps
+    for other in runs[1:]:
+        for x, y in zip(runs[0], other, strict=True):
+            assert np.array_equal(x, y)
+
+
+def test_a_start_without_contact_is_reported_by_the_integrator():
+    """g_n <= 0 at the start: the integrator takes no step and says NO_CONTACT (simulate raises it)."""
+    import tippetop as tt
+    from tippetop import dynamics
+    from tippetop import integrator as I
+
+    top = tt.TippeTop.example1()
+    y0 = np.array([2.5, 0.0, 100.0, 0.0, 0.0, 0.0, 0.0])
+    p = dynamics._params(top, 0.3)
+    out = I.integrate(0, p, y0, 0.0, np.array([0.0, 1.0]), 1.0, rtol=1e-10, atol=1e-12, max_steps=100,
+                      codes=np.array([0], dtype=np.int64), directions=np.array([-1], dtype=np.int64), dense_max=10)
+    assert tt.normal_force(top, 0.3, 2.5, 100.0, 0.0, 0.0, 0.0) < 0
+    assert (out.status, out.n_out, out.nsteps) == (I.NO_CONTACT, 0, 0)
+
+
 def test_a_viscous_run_compiles_no_coulomb_loop():
     """The loop is compiled per friction law on first use: a process that runs the paper's law only
     has no compiled Coulomb loop (the first run of a fresh install compiles one loop, not two)."""

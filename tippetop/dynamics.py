@@ -863,7 +863,7 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
         k0 += n
         if nd > 0 and nd_total >= 0:
             _DENSE_ROOM[law] = nd
-            DT, DH, DY, DF = out.dense
+            DT, DH = out.dense[:2]
             t_last = t_stop if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
             rows = [a[:nd] if 2 * nd >= DT.shape[0] else a[:nd].copy() for a in out.dense]
             dense_parts.append(DenseOutput(*rows, t_last, p, law))
