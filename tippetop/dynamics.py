@@ -77,7 +77,13 @@ FloatArray = NDArray[np.float64]
 
 
 class StopReason(enum.Enum):
-    """Why a run stopped early (the ``reason`` of a :class:`SimulationError`)."""
+    """Why a run stopped early (the ``reason`` of a :class:`SimulationError`).
+
+    Parameters
+    ----------
+    value : str
+        The reason in words; ``StopReason(value)`` is the member with that value.
+    """
 
     NO_CONTACT = "no contact at the initial state"  #: g_n <= 0 at t = 0
     CONTACT = "loss of contact"  #: g_n reached 0 from above
@@ -92,7 +98,24 @@ class SimulationError(RuntimeError):
 
     ``t`` is the time at which it happened, ``reason`` (a :class:`StopReason`) says why and
     ``message`` in words, ``trajectory`` holds the run up to that time (so the failure can be looked
-    at, never mistaken for a finished run)."""
+    at, never mistaken for a finished run).
+
+    Parameters
+    ----------
+    message : str
+        What happened, in words.
+    t : float
+        The time at which it happened, s.
+    trajectory : Trajectory, optional
+        The run up to ``t`` (None when no sample was taken).
+    reason : StopReason
+        Why the run stopped (default ``StopReason.FAILURE``).
+
+    Raises
+    ------
+    ValueError
+        ``reason`` is not a :class:`StopReason`.
+    """
 
     def __init__(self, message: str, t: float, trajectory: Trajectory | None = None, *,
                  reason: StopReason = StopReason.FAILURE) -> None:
@@ -118,7 +141,35 @@ def normal_force(
 ) -> FloatArray:
     """The normal force g_n of (equ_for_g_n), vectorised over the state (broadcast arrays), for the
     friction law ``friction`` (for the paper's viscous law it does not depend on ``nu_y``); the
-    compiled :func:`tippetop.motion.normal_force_nb` at each state."""
+    compiled :func:`tippetop.motion.normal_force_nb` at each state.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Friction coefficient in [0, 1e6] (s/m for the viscous law, none for Coulomb's).
+    theta : array_like
+        Inclination, rad, in [-1e6, 1e6].
+    theta_dot, phi_dot, omega3 : array_like
+        Rates and spin, rad/s, in [-1e6, 1e6].
+    nu_x : array_like
+        Gliding velocity of the contact point along the first axis, m/s, in [-1e3, 1e3].
+    nu_y : array_like
+        Gliding velocity along the second axis, m/s, in [-1e3, 1e3] (default 0).
+    friction : {"viscous", "coulomb"}
+        The friction law (default ``"viscous"``).
+
+    Returns
+    -------
+    numpy.ndarray or float
+        g_n, N, of the broadcast shape of the state arguments (a float for scalar arguments).
+
+    Raises
+    ------
+    ValueError
+        A value out of range, or state arrays that do not broadcast together.
+    """
     law = check_friction(friction)
     check_top(top)
     mu = check_mu(mu)
@@ -144,7 +195,24 @@ def nu_at_rest(top: TippeTop, theta: float, omega3: float, theta_dot: float = 0.
     vertical velocity is fixed by theta_dot through the contact): v_A = horizontal part of
     omega x a with a = R (alpha 3-hat - z-hat), i.e. nu_x = R theta_dot (alpha cos theta - 1) and
     nu_y = R sin theta (omega3 + phi_dot (alpha - cos theta)). A top spun in place starts so; Fig. 3's
-    runs start instead with v_A = 0, the centre of mass moving."""
+    runs start instead with v_A = 0, the centre of mass moving.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta : float
+        Inclination in [0, pi], rad.
+    omega3 : float
+        Spin in [-1e6, 1e6], rad/s.
+    theta_dot, phi_dot : float
+        Rates in [-1e6, 1e6], rad/s (default 0).
+
+    Returns
+    -------
+    tuple of float
+        (nu_x, nu_y), m/s.
+    """
     check_top(top)
     th = real("theta", theta, 0.0, math.pi)
     w3, thd, phd = (real(n, v, -RATE_MAX, RATE_MAX) for n, v in (("omega3", omega3), ("theta_dot", theta_dot),
@@ -159,7 +227,25 @@ def rhs(top: TippeTop, mu: float, y: ArrayLike, friction: str = "viscous") -> tu
     Returns ``(dy/dt, g_n)`` with g_n from (equ_for_g_n). It runs the plain-Python form
     (``.py_func``) of the compiled right-hand side of :mod:`tippetop.motion`: the reference path
     that :func:`simulate_reference` integrates with SciPy (the algebra is checked independently
-    against the SymPy derivation and the vector model)."""
+    against the SymPy derivation and the vector model).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    mu : float
+        Friction coefficient in [0, 1e6] (s/m for the viscous law, none for Coulomb's).
+    y : array_like
+        The state (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y), 7 numbers in [-1e6, 1e6]
+        (rad, rad/s, m/s).
+    friction : {"viscous", "coulomb"}
+        The friction law (default ``"viscous"``).
+
+    Returns
+    -------
+    tuple
+        ``(dy/dt, g_n)``: the 7 derivatives (a tuple of float) and the normal force g_n, N.
+    """
     law = check_friction(friction)
     check_top(top)
     y = reals("y", y, -RATE_MAX, RATE_MAX)
@@ -199,7 +285,33 @@ class Trajectory:
     ``energy`` is the full E (gliding included), ``modified_energy`` is E~ of (modified_energy3),
     ``routh`` is D = I3 omega3 sqrt(d(cos theta)), ``jellett`` is lambda; ``normal_force`` is g_n
     under the run's friction law ``friction``. A Coulomb run lists its stretches of gliding and
-    rolling in ``info["phases"]``, as (t_start, t_end, "gliding" or "rolling")."""
+    rolling in ``info["phases"]``, as (t_start, t_end, "gliding" or "rolling").
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top of the run.
+    mu : float
+        The run's friction coefficient (s/m for the viscous law, none for Coulomb's).
+    t : numpy.ndarray
+        Sample times, s, shape (n,).
+    theta, phi : numpy.ndarray
+        Inclination and precession angle at the samples, rad.
+    theta_dot, phi_dot, omega3 : numpy.ndarray
+        Their rates and the spin omega3, rad/s.
+    nu_x, nu_y : numpy.ndarray
+        Gliding velocity of the contact point, m/s.
+    normal_force : numpy.ndarray, optional
+        g_n of (equ_for_g_n), N; left out, computed from the states on first access.
+    jellett, routh, energy, modified_energy : numpy.ndarray, optional
+        The integrals lambda, D, E and E~ at the samples; left out, computed on first access.
+    info : dict
+        What the integrator reports (method, ``nfev``, ``nsteps``, ``phases``, ``dense``, ...).
+    dense : DenseOutput, optional
+        The integrator's dense output (None for a run without one).
+    friction : {"viscous", "coulomb"}
+        The friction law of the run (default ``"viscous"``).
+    """
 
     top: TippeTop
     mu: float
@@ -225,7 +337,30 @@ class Trajectory:
                     dense: DenseOutput | None = None, friction: str = "viscous") -> Trajectory:
         """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n); the integrals and g_n
         (under the friction law ``friction``) are computed from the states on first access;
-        ``dense`` is the run's :class:`DenseOutput` (None for a run without one)."""
+        ``dense`` is the run's :class:`DenseOutput` (None for a run without one).
+
+        Parameters
+        ----------
+        top : TippeTop
+            The top of the run.
+        mu : float
+            The run's friction coefficient.
+        t : numpy.ndarray
+            Sample times, s, shape (n,).
+        Y : numpy.ndarray
+            States, shape (7, n), rows in the order of ``STATE_NAMES``.
+        info : dict, optional
+            What the integrator reports (copied; default empty).
+        dense : DenseOutput, optional
+            The run's dense output.
+        friction : {"viscous", "coulomb"}
+            The friction law of the run (default ``"viscous"``).
+
+        Returns
+        -------
+        Trajectory
+            The run.
+        """
         check_friction(friction)
         Y = np.ascontiguousarray(Y, dtype=float)
         th, ph, thd, phd, w3, nx, ny = (np.ascontiguousarray(row) for row in Y)
@@ -269,19 +404,66 @@ class Trajectory:
         return self.dense
 
     def at(self, t: ArrayLike) -> FloatArray:
-        """The state at time(s) ``t`` from the integrator's dense output: shape (7,) or (7, m)."""
+        """The state at time(s) ``t`` from the integrator's dense output: shape (7,) or (7, m).
+
+        Parameters
+        ----------
+        t : array_like
+            Time(s) in the run's interval, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            The state(s), rows in the order of ``STATE_NAMES``: shape (7,) for a scalar ``t``, (7, m)
+            for m times.
+
+        Raises
+        ------
+        ValueError
+            The trajectory has no dense output, or a time lies outside the run.
+        """
         return self._dense()(t)
 
     def locate(self, quantity: str, value: float = 0.0, direction: int = 0,
                t_span: tuple[float, float] | None = None) -> FloatArray:
         """The times where ``quantity`` (a name of ``STATE_NAMES`` or ``"normal_force"``) crosses
-        ``value``, located on the dense output (see :meth:`DenseOutput.locate`)."""
+        ``value``, located on the dense output (see :meth:`DenseOutput.locate`).
+
+        Parameters
+        ----------
+        quantity : str
+            A name of ``STATE_NAMES`` or ``"normal_force"``.
+        value : float
+            The level crossed (default 0).
+        direction : int
+            1 (upwards), -1 (downwards) or 0 (both, default).
+        t_span : tuple of float, optional
+            (t0, t1) with t0 <= t1, s (default the whole run).
+
+        Returns
+        -------
+        numpy.ndarray
+            The crossing times, s, increasing.
+        """
         return self._dense().locate(quantity, value, direction, t_span)
 
     def extrema(self, kind: str = "max", t_span: tuple[float, float] | None = None) -> tuple[FloatArray, FloatArray]:
         """(times, theta values) of the maxima (``kind="max"``) or minima (``"min"``) of theta: the
         zeros of theta_dot where it changes sign from + to - (maxima) or - to + (minima), located on
-        the dense output."""
+        the dense output.
+
+        Parameters
+        ----------
+        kind : {"max", "min"}
+            Maxima (default) or minima.
+        t_span : tuple of float, optional
+            (t0, t1) with t0 <= t1, s (default the whole run).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (times, s; theta values, rad) of the extrema.
+        """
         if kind not in ("max", "min"):
             raise ValueError(f"kind must be 'max' or 'min'; got kind={kind!r}")
         t = self.locate("theta_dot", 0.0, -1 if kind == "max" else 1, t_span)
@@ -293,7 +475,13 @@ class Trajectory:
         return np.vstack([getattr(self, name) for name in STATE_NAMES])
 
     def axis(self) -> FloatArray:
-        """The symmetry axis 3-hat(t) = (sin th cos phi, sin th sin phi, cos th) as a (3, n) array."""
+        """The symmetry axis 3-hat(t) = (sin th cos phi, sin th sin phi, cos th) as a (3, n) array.
+
+        Returns
+        -------
+        numpy.ndarray
+            The unit vector 3-hat at the samples, shape (3, n).
+        """
         s = np.sin(self.theta)
         return np.vstack([s * np.cos(self.phi), s * np.sin(self.phi), np.cos(self.theta)])
 
@@ -310,7 +498,25 @@ class DenseOutput:
     """The integrator's own interpolant of a run: DOP853's 7th-order dense output, one polynomial per
     step (SciPy's ``Dop853DenseOutput``). Step k covers [t0[k], t0[k] + h[k]] with the state ``y0[k]``
     at its start and the coefficients ``F[k]`` (7, 7); the last step may end early, at ``t_end``
-    (a stop event). ``params`` are (m, R, alpha, I1, I3, g, mu), for g_n."""
+    (a stop event). ``params`` are (m, R, alpha, I1, I3, g, mu), for g_n.
+
+    Parameters
+    ----------
+    t0 : numpy.ndarray
+        Start times of the steps, s, shape (k,).
+    h : numpy.ndarray
+        Step sizes, s, shape (k,).
+    y0 : numpy.ndarray
+        The state at the start of each step, shape (k, 7).
+    F : numpy.ndarray
+        The coefficients of each step's polynomial, shape (k, 7, 7).
+    t_end : float
+        End of the interpolant, s.
+    params : numpy.ndarray
+        The compiled code's parameters (m, R, alpha, I1, I3, g, mu, ...), for g_n.
+    law : int
+        The friction law's code (:data:`tippetop.motion.FRICTION_LAWS`; default 0, viscous).
+    """
 
     t0: FloatArray
     h: FloatArray
@@ -344,7 +550,30 @@ class DenseOutput:
         step's polynomial is scanned at 16 equal sub-intervals for sign changes (a value exactly 0 at
         the start of a sub-interval does not count, so theta_dot(0) = 0 of a run from rest is not a
         crossing), and each change is bisected to float resolution in t. The times are roots of the
-        interpolant; against the exact solution they carry the integrator's error (about rtol)."""
+        interpolant; against the exact solution they carry the integrator's error (about rtol).
+
+        Parameters
+        ----------
+        quantity : str
+            A name of ``STATE_NAMES`` or ``"normal_force"``.
+        value : float
+            The level crossed, finite (default 0).
+        direction : int
+            1 (upwards), -1 (downwards) or 0 (both, default).
+        t_span : tuple of float, optional
+            (t0, t1) with t0 <= t1, s (default the whole run).
+
+        Returns
+        -------
+        numpy.ndarray
+            The crossing times, s, increasing.
+
+        Raises
+        ------
+        ValueError
+            An unknown ``quantity``, a ``direction`` not -1, 0 or 1, a non-finite ``value`` or an
+            empty ``t_span``.
+        """
         if quantity not in _QUANTITY:
             raise ValueError(f"quantity must be one of {sorted(_QUANTITY)}; got quantity={quantity!r}")
         if direction not in (-1, 0, 1):
@@ -358,14 +587,38 @@ class DenseOutput:
         return t[(t >= lo) & (t <= hi)]
 
     def shifted(self, dt: float, dphi: float) -> DenseOutput:
-        """The same interpolant with time shifted by ``dt`` and phi by ``dphi`` (to join runs)."""
+        """The same interpolant with time shifted by ``dt`` and phi by ``dphi`` (to join runs).
+
+        Parameters
+        ----------
+        dt : float
+            Time shift, s.
+        dphi : float
+            Shift of phi, rad.
+
+        Returns
+        -------
+        DenseOutput
+            The shifted interpolant.
+        """
         y0 = self.y0.copy()
         y0[:, 1] += dphi
         return DenseOutput(self.t0 + dt, self.h, y0, self.F, self.t_end + dt, self.params, self.law)
 
     @staticmethod
     def join(parts: Sequence[DenseOutput]) -> DenseOutput:
-        """One interpolant from consecutive pieces (each starting where the previous one ends)."""
+        """One interpolant from consecutive pieces (each starting where the previous one ends).
+
+        Parameters
+        ----------
+        parts : collections.abc.Sequence of DenseOutput
+            The pieces in time order (at least one).
+
+        Returns
+        -------
+        DenseOutput
+            The joined interpolant (the parameters and friction law of the first piece).
+        """
         return DenseOutput(np.concatenate([p.t0 for p in parts]), np.concatenate([p.h for p in parts]),
                            np.concatenate([p.y0 for p in parts]), np.concatenate([p.F for p in parts]),
                            parts[-1].t_end, parts[0].params, parts[0].law)
@@ -438,7 +691,19 @@ class Start:
     ``nu_x0``, ``nu_y0`` (the contact point's gliding velocity) in [-1e3, 1e3] m/s. A bad value is an
     :class:`~tippetop.validate.ArgumentError` naming it. Every simulator runs from it,
     ``simulate(top, mu, start=start, t_end=...)`` (or ``**start.kwargs()``); :meth:`spun_in_place` is the
-    start of a top spun with its centre of mass at rest."""
+    start of a top spun with its centre of mass at rest.
+
+    Parameters
+    ----------
+    theta0 : float
+        Initial inclination theta(0) in (0, pi), rad.
+    omega3_0 : float
+        Initial spin omega3(0) in [-1e6, 1e6], rad/s.
+    theta_dot0, phi_dot0 : float
+        Initial rates in [-1e6, 1e6], rad/s (default 0).
+    nu_x0, nu_y0 : float
+        Initial gliding velocity of the contact point in [-1e3, 1e3], m/s (default 0).
+    """
 
     theta0: float
     omega3_0: float
@@ -457,18 +722,47 @@ class Start:
     @classmethod
     def spun_in_place(cls, top: TippeTop, theta0: float, omega3_0: float, theta_dot0: float = 0.0,
                       phi_dot0: float = 0.0) -> Start:
-        """The start whose centre of mass has no horizontal velocity (:func:`nu_at_rest`)."""
+        """The start whose centre of mass has no horizontal velocity (:func:`nu_at_rest`).
+
+        Parameters
+        ----------
+        top : TippeTop
+            The top.
+        theta0 : float
+            Initial inclination in (0, pi), rad.
+        omega3_0 : float
+            Initial spin in [-1e6, 1e6], rad/s.
+        theta_dot0, phi_dot0 : float
+            Initial rates in [-1e6, 1e6], rad/s (default 0).
+
+        Returns
+        -------
+        Start
+            The start, with ``nu_x0``, ``nu_y0`` from :func:`nu_at_rest`.
+        """
         s = cls(theta0, omega3_0, theta_dot0, phi_dot0)  # checked here, so a bad value is named as the caller named it
         nx, ny = nu_at_rest(top, s.theta0, s.omega3_0, s.theta_dot0, s.phi_dot0)
         return cls(s.theta0, s.omega3_0, s.theta_dot0, s.phi_dot0, nx, ny)
 
     def kwargs(self) -> dict[str, float]:
-        """The start as keyword arguments of :func:`simulate` and the other simulators."""
+        """The start as keyword arguments of :func:`simulate` and the other simulators.
+
+        Returns
+        -------
+        dict
+            ``theta0``, ``omega3_0``, ``theta_dot0``, ``phi_dot0``, ``nu_x0``, ``nu_y0`` to their values.
+        """
         return {"theta0": self.theta0, "omega3_0": self.omega3_0, "theta_dot0": self.theta_dot0,
                 "phi_dot0": self.phi_dot0, "nu_x0": self.nu_x0, "nu_y0": self.nu_y0}
 
     def state(self) -> FloatArray:
-        """The state vector y(0) = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y) with phi = 0."""
+        """The state vector y(0) = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y) with phi = 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            y(0), shape (7,).
+        """
         return np.array([self.theta0, 0.0, self.theta_dot0, self.phi_dot0, self.omega3_0, self.nu_x0, self.nu_y0])
 
 
@@ -479,7 +773,23 @@ class RunSettings:
     samples (default ``MAX_RUN_OUTPUT``, about 3.06e6, so that a run peaks below ``MAX_RUN_BYTES`` = 1 GiB;
     a simulator whose samples cost more lowers it); ``rtol`` in [100 machine epsilons, 1e-3]; ``atol`` in (0, 1e-3].
     Every simulator takes it, ``simulate(top, mu, theta0, omega3_0, settings=settings)``, and checks it
-    again under its own bounds (:func:`resolve_run`)."""
+    again under its own bounds (:func:`resolve_run`).
+
+    Parameters
+    ----------
+    t_end : float
+        End time in (0, ``max_t_end``], s.
+    dt_out : float
+        Output interval in (0, t_end], s (default 1e-3), at most ``max_samples`` samples.
+    rtol : float
+        Relative tolerance in [100 machine epsilons, 1e-3] (default 1e-10).
+    atol : float
+        Absolute tolerance in (0, 1e-3] (default 1e-12).
+    max_samples : int
+        The most output samples, in [1, ``MAX_RUN_OUTPUT``] (default ``MAX_RUN_OUTPUT``).
+    max_t_end : float
+        The bound on ``t_end`` in (0, 1e6], s (default 1e6).
+    """
 
     t_end: float
     dt_out: float = 1e-3
@@ -504,7 +814,23 @@ class RunSettings:
 
 def check_mu(mu: object) -> float:
     """The friction coefficient mu in [0, 1e6] (units of the law: s/m for the paper's viscous law,
-    none for Coulomb's)."""
+    none for Coulomb's).
+
+    Parameters
+    ----------
+    mu : float
+        The friction coefficient to check, in [0, 1e6].
+
+    Returns
+    -------
+    float
+        ``mu`` as a float.
+
+    Raises
+    ------
+    ValueError
+        ``mu`` not a finite real number in [0, 1e6].
+    """
     return real("mu", mu, 0.0, MU_MAX)
 
 
