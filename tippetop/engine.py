@@ -295,7 +295,27 @@ def initial_state(
     (body frame Rz(phi) Ry(theta) Rz(psi) of the world): phi = psi = 0, so the quaternion is
     (cos theta/2, 0, sin theta/2, 0), A on the plane (O at height R); qvel is the velocity of O in the
     world frame, v_A + omega x R z-hat with v_A = (nu_x, nu_y, 0), and the body angular velocity
-    (-phi_dot sin theta, theta_dot, omega3)."""
+    (-phi_dot sin theta, theta_dot, omega3).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    theta0 : float
+        Initial inclination in (0, pi), rad.
+    omega3_0 : float
+        Initial spin in [-1e6, 1e6], rad/s.
+    theta_dot0, phi_dot0 : float
+        Initial rates in [-1e6, 1e6], rad/s (default 0).
+    nu_x0, nu_y0 : float
+        Initial gliding velocity of the contact point in [-1e3, 1e3], m/s (default 0).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(qpos, qvel)``: the free joint's position (x, y, z in m, then the unit quaternion (w, x, y,
+        z)), shape (7,), and velocity (v_O in m/s, then the body angular velocity in rad/s), shape (6,).
+    """
     check_top(top)
     start = Start(theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)  # the simulators' one set of checks
     theta0, w3, thd, phd, nx, ny = (start.theta0, start.omega3_0, start.theta_dot0, start.phi_dot0, start.nu_x0,
@@ -327,7 +347,29 @@ def paper_state(top: TippeTop, qpos: FloatArray, qvel: FloatArray) -> dict[str, 
     """The paper's variables of MuJoCo free-joint states ``qpos`` (n, 7), ``qvel`` (n, 6):
     theta, phi (unwrapped), theta_dot, phi_dot, omega3, nu_x, nu_y (v_A = s' + omega x a at the
     lowest point A = O - R z-hat, in the x-hat, y-hat frame), the gliding speed |v_A| and
-    Jellett's lambda = -L.a, computed from the vectors (no Euler angles)."""
+    Jellett's lambda = -L.a, computed from the vectors (no Euler angles).
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top.
+    qpos : numpy.ndarray
+        Free-joint positions, shape (n, 7) (or (7,) for one state), entries in [-1e6, 1e6], with
+        nonzero quaternions and the symmetry axis off the vertical.
+    qvel : numpy.ndarray
+        Free-joint velocities, shape (n, 6) (or (6,)), entries in [-1e6, 1e6].
+
+    Returns
+    -------
+    dict
+        ``"theta"``, ``"phi"`` (rad), ``"theta_dot"``, ``"phi_dot"``, ``"omega3"`` (rad/s), ``"nu_x"``,
+        ``"nu_y"``, ``"gliding_speed"`` (m/s) and ``"jellett"`` (kg m^3/s), each an array of shape (n,).
+
+    Raises
+    ------
+    ValueError
+        Arrays of the wrong shape, a zero quaternion, or an orientation at a pole.
+    """
     check_top(top)
     qpos = np.atleast_2d(reals("qpos", qpos, -1e6, 1e6))
     qvel = np.atleast_2d(reals("qvel", qvel, -1e6, 1e6))
@@ -376,7 +418,39 @@ class MujocoRun:
 
     ``inversion_time`` is the time of the first MuJoCo step at which theta >= pi/2 (None if theta
     stays below), found at the resolution of one timestep from MuJoCo's own states;
-    ``info`` records the settings, the model XML and the number of steps."""
+    ``info`` records the settings, the model XML and the number of steps.
+
+    Parameters
+    ----------
+    top : TippeTop
+        The top of the run.
+    mu : float
+        The Coulomb friction coefficient.
+    t : numpy.ndarray
+        Sample times, s, shape (n,).
+    theta, phi : numpy.ndarray
+        Inclination and precession angle, rad.
+    theta_dot, phi_dot, omega3 : numpy.ndarray
+        Their rates and the spin, rad/s.
+    nu_x, nu_y : numpy.ndarray
+        Gliding velocity of the contact point, m/s.
+    gliding_speed : numpy.ndarray
+        |v_A|, m/s.
+    normal_force : numpy.ndarray
+        g_n, N.
+    friction_force : numpy.ndarray
+        |F_t|, N.
+    penetration : numpy.ndarray
+        Penetration depth of the contact, m (0 without contact).
+    jellett : numpy.ndarray
+        Jellett's lambda = -L.a, kg m^3/s.
+    energy : numpy.ndarray
+        MuJoCo's energy, kinetic + m g z_CM, J.
+    inversion_time : float, optional
+        The first step's time with theta >= pi/2, s (None if theta stays below).
+    info : dict
+        Settings, model XML and number of steps.
+    """
 
     top: TippeTop
     mu: float
@@ -468,11 +542,14 @@ def simulate_mujoco(
         The top.
     mu : float
         The Coulomb friction coefficient, in [0, 1e6].
-    theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0 : float or None
-        The start spelled out, as the fields of :class:`~tippetop.dynamics.Start` (theta0 and
-        omega3_0 required, the others 0 when None); not together with ``start``.
+    theta0, omega3_0 : float or None
+        The start spelled out, as the fields of :class:`~tippetop.dynamics.Start` (both required
+        unless ``start`` is given); not together with ``start``.
     t_end : float or None
         The end of the run in s, at most :data:`MAX_STEPS` timesteps; not together with ``settings``.
+    theta_dot0, phi_dot0, nu_x0, nu_y0 : float or None
+        The rest of the start spelled out, as the fields of :class:`~tippetop.dynamics.Start`
+        (0 when None); not together with ``start``.
     start : ~tippetop.dynamics.Start or None
         The start as one object.
     settings : ~tippetop.dynamics.RunSettings or None
