@@ -204,7 +204,27 @@ def dyn_sys_theta(
 @dataclass(frozen=True)
 class Orbit:
     """One closed orbit of (dyn_sys_theta) at frozen ``D``, ``lam``, energy ``E_tilde``: samples
-    ``t, theta, y`` over one period ``period``, from the turning angle ``theta_minus`` round to it."""
+    ``t, theta, y`` over one period ``period``, from the turning angle ``theta_minus`` round to it.
+
+    Parameters
+    ----------
+    D : float
+        Routh's integral D, frozen.
+    lam : float
+        Jellett's integral lambda, frozen.
+    E_tilde : float
+        The modified energy E~.
+    theta_minus, theta_plus : float
+        The turning angles arccos z2 and arccos z1, rad.
+    period : float
+        The period, s.
+    t : numpy.ndarray
+        Sample times from 0 to ``period``, s.
+    theta : numpy.ndarray
+        theta at the samples, rad.
+    y : numpy.ndarray
+        y = theta_dot at the samples, rad/s.
+    """
 
     D: float
     lam: float
@@ -633,7 +653,23 @@ def band_crossing(
 class InversionTimes:
     """Times (s) of an inverting run, defined in the module docstring: ``t_min`` (with
     ``theta_min`` = theta there), ``t_D0``, ``t_half``, ``t_inverted`` (for ``margin``),
-    ``duration = t_inverted - t_min`` and ``duration_D0 = t_inverted - t_D0``."""
+    ``duration = t_inverted - t_min`` and ``duration_D0 = t_inverted - t_D0``.
+
+    Parameters
+    ----------
+    t_min : float
+        The time of the lowest minimum of theta before theta first reaches pi/2, s.
+    theta_min : float
+        theta at ``t_min``, rad.
+    t_D0 : float
+        The first time D(t) <= D0, s.
+    t_half : float
+        The first time theta(t) >= pi/2, s.
+    t_inverted : float
+        The first time theta(t) >= pi - ``margin``, s.
+    margin : float
+        The inversion level's distance from pi, rad.
+    """
 
     t_min: float
     theta_min: float
@@ -888,7 +924,25 @@ class InversionRow:
     """One run of a scan: ``mu``, ``omega3_0``, ``lam_ratio`` = lambda/lambda_thres, and either
     ``times`` (an inverting run) or ``lost_contact_at`` / ``theta_at_loss`` (the run stopped first:
     g_n reached 0, or another :class:`SimulationError`). ``outcome`` says which: "inverted",
-    "not inverted by t_max", or the stop reason of the SimulationError (e.g. "contact")."""
+    "not inverted by t_max", or the stop reason of the SimulationError (e.g. "contact").
+
+    Parameters
+    ----------
+    mu : float
+        The run's friction coefficient, s/m.
+    omega3_0 : float
+        The run's initial spin, rad/s.
+    lam_ratio : float
+        lambda/lambda_thres of the run.
+    times : InversionTimes or None
+        The inversion times of an inverting run (None otherwise).
+    lost_contact_at : float, optional
+        The time at which the run stopped, s (None for a run that did not stop).
+    theta_at_loss : float, optional
+        theta there, rad (nan if the run kept no trajectory).
+    outcome : str
+        "inverted" (default), "not inverted by t_max", or the stop reason.
+    """
 
     mu: float
     omega3_0: float

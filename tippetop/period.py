@@ -821,7 +821,23 @@ class Extremum:
 
     ``value`` is attained at ``(z1, w, eps)`` (so it is a certified lower bound of the sup, up to
     float rounding); ``grid_value`` is the best grid value; ``local_gap`` is the largest excess over
-    ``value`` found on a fine local grid around the point (<= 0 up to rounding means a local max)."""
+    ``value`` found on a fine local grid around the point (<= 0 up to rounding means a local max).
+
+    Parameters
+    ----------
+    quantity : {"h3", "C1", "k2", "C1K"}
+        The function maximised (see :func:`prop4_extrema`).
+    region : {"R_delta", "admissible"}
+        The part of R_delta searched.
+    value : float
+        The supremum found.
+    z1, w, eps : float
+        The point where ``value`` is attained.
+    grid_value : float
+        The best value on the grid.
+    local_gap : float
+        The largest excess over ``value`` on the local grid around the point.
+    """
 
     quantity: str
     region: str
@@ -1148,7 +1164,27 @@ class RunPeriods:
     (:func:`smooth_plane_period`) with the nutation's mean E_s, L_z, L_3. ``located`` says whether
     the maxima were located on the integrator's dense output (else linearly interpolated between
     samples, for a trajectory without one). ``E_tilde_swing`` is the range of E~ over the nutation's
-    quadrature nodes in units of its nutation energy E~ - V(z_min(D), D, lambda) at the means."""
+    quadrature nodes in units of its nutation energy E~ - V(z_min(D), D, lambda) at the means.
+
+    Parameters
+    ----------
+    t_start, t_end : numpy.ndarray
+        The maxima of theta that begin and end each nutation, s.
+    measured : numpy.ndarray
+        t_end - t_start, s.
+    frozen : numpy.ndarray
+        T(E~, D) of (Integral_for_period) at each nutation's means, s.
+    smooth : numpy.ndarray
+        The smooth-plane period at each nutation's mean E_s, L_z, L_3, s.
+    D, E_tilde : numpy.ndarray
+        Each nutation's mean Routh integral D and modified energy E~ (J).
+    lam : float
+        Jellett's integral lambda of the run.
+    located : bool
+        Whether the maxima were located on the dense output.
+    E_tilde_swing : numpy.ndarray, optional
+        The range of E~ over each nutation's nodes in units of its nutation energy (None if not computed).
+    """
 
     t_start: FloatArray
     t_end: FloatArray
@@ -1383,7 +1419,19 @@ class SmoothPlaneOffset:
     (:func:`smooth_plane_offset`): restarts of the run from its state at the maximum of theta at
     time ``t`` with the friction coefficients ``mu``, each with the offset measured / T_s - 1 of its
     first nutation (``offset``), and ``spread``, the relative range (max - min)/mean of T_s over the
-    run's nutation from ``t`` (T_s of the integrals at each quadrature node)."""
+    run's nutation from ``t`` (T_s of the integrals at each quadrature node).
+
+    Parameters
+    ----------
+    t : float
+        The time of the maximum of theta the restarts start from, s.
+    mu : numpy.ndarray
+        The restarts' friction coefficients.
+    offset : numpy.ndarray
+        measured / T_s - 1 of each restart's first nutation.
+    spread : float
+        (max - min)/mean of T_s over the run's nutation from ``t``.
+    """
 
     t: float
     mu: FloatArray
