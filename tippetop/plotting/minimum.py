@@ -59,7 +59,21 @@ class WindowGeometry:
     """What :class:`WindowsPlot` draws for one (top, eps, lambda), in kg m^2 s^-1 (D) and z: the poles
     D1 < D0, the windows of Proposition 2 (local_min) ``w1`` around D1 and ``w0`` around D0 as
     (low, high), the sharp limits ``s1`` (two) and ``s0`` (one, or two when the lower-sign bound is
-    finite), the zoom half-widths ``hl``, ``hr`` and the three D grids with z_min on them."""
+    finite), the zoom half-widths ``hl``, ``hr`` and the three D grids with z_min on them.
+
+    Parameters
+    ----------
+    D1, D0 : float
+        The poles D1 < D0 of the minimiser z_min(D).
+    w1, w0 : tuple of float
+        The windows of Proposition 2 around D1 and D0, as (low, high).
+    s1, s0 : tuple of float
+        The sharp limits at D1 (two) and at D0 (one, or two when the lower-sign bound is finite).
+    hl, hr : float
+        The half-widths of the zooms at D1 and D0.
+    curves : tuple of tuple of numpy.ndarray
+        (D grid, z_min on it) for the whole range, the zoom at D1 and the zoom at D0.
+    """
 
     D1: float
     D0: float

@@ -8,9 +8,11 @@ figure's displayed size. :func:`live_html` wraps the frames into an HTML output 
 ``_static/live.js`` turns into sliders: a slider snaps to the precomputed values and shows the
 picture for its value. Without JavaScript the default picture and its caption stay.
 
-The frames are cached on disk, keyed by a hash of the library's source (every module of
-``tippetop``, as :func:`tippetop.atlas.code_version` hashes the atlas's modules), the explorer's class
-and state and the grid: a changed library recomputes them. The cache lives in the directory named
+The frames are cached on disk, keyed by a hash of the library's code (:func:`code_version`: every
+module of ``tippetop``, its source without docstrings, whole-line comments and blank lines, by
+:func:`tippetop.cache.source_digest`, as :func:`tippetop.atlas.code_version` hashes the atlas's
+modules), the explorer's class and state and the grid: changed code recomputes them, an edited
+docstring or comment line does not. The cache lives in the directory named
 by the environment variable ``TIPPETOP_LIVE_CACHE``, which the book's Sphinx extension
 ``_ext/tippetop_live.py`` sets for the build (under ``_build``, never committed); without it
 (JupyterLab, nbval) explorers show only their live widget and PNG.
@@ -100,7 +102,26 @@ def _slider_values(control: ipywidgets.ValueWidget, n: int, start: float) -> lis
 def default_grid(explorer: Any, n: int | Mapping[str, int] = N_VALUES) -> dict[str, list]:
     """The values to precompute for each control of ``explorer``: ``n`` values over each numeric
     slider (``n`` an int, or a mapping from control name to count; both ends and the current value
-    included, snapped to the slider's step) and every option of each choice (``explorer.choices``)."""
+    included, snapped to the slider's step) and every option of each choice (``explorer.choices``).
+
+    Parameters
+    ----------
+    explorer : Explorer
+        The explorer whose controls are moved.
+    n : int or collections.abc.Mapping
+        Values per numeric slider, in [2, 1000] (default ``N_VALUES`` = 9): one count for all, or a
+        mapping from control name to count (a slider left out takes ``N_VALUES``).
+
+    Returns
+    -------
+    dict
+        Control name to the list of its values.
+
+    Raises
+    ------
+    ValueError
+        A count outside [2, 1000].
+    """
     counts = dict.fromkeys(explorer.controls, n) if isinstance(n, int) else dict(n)
     current = explorer.values()
     grid: dict[str, list] = {}
@@ -142,7 +163,17 @@ class LiveFrames:
     ``manifest`` has ``controls`` (name, label, values, their readouts, the index of the start value,
     kind ``"slider"`` or ``"choice"``), ``mode`` (``"product"`` or ``"axes"``: one control at a time),
     ``frames`` (index tuple ``"i,j,..."`` to file name), ``width``, ``height``, ``seconds`` and ``wall_seconds``
-    (the CPU and wall-clock time of drawing them)."""
+    (the CPU and wall-clock time of drawing them).
+
+    Parameters
+    ----------
+    key : str
+        The cache key (16 hex digits): the name of ``directory`` in the cache.
+    directory : pathlib.Path
+        The directory of ``manifest.json`` and the WebP frames.
+    manifest : dict
+        The contents of ``manifest.json``, as above.
+    """
 
     key: str
     directory: Path
@@ -182,7 +213,33 @@ def precompute(explorer: Any, grid: Mapping[str, Sequence] | None = None, *, cac
     ``mode``: ``"product"`` (all combinations), ``"axes"`` (the start values, then one control at a
     time), or None: product when it has at most ``MAX_PRODUCT`` = 100 combinations. The start values
     (the explorer's current ones) must lie on the grid. The explorer is drawn back at its start
-    values afterwards. The key hashes :func:`code_version`, the explorer's state and the grid."""
+    values afterwards. The key hashes :func:`code_version`, the explorer's state and the grid.
+
+    Parameters
+    ----------
+    explorer : Explorer
+        The explorer to draw.
+    grid : collections.abc.Mapping, optional
+        Control name to the sequence of its values, one entry for each control, each holding the
+        control's current value (default :func:`default_grid`).
+    cache_dir : str or pathlib.Path
+        The cache directory; the frames go into ``cache_dir/<key>/``.
+    mode : {"product", "axes"}, optional
+        All combinations or one control at a time (default: product when at most ``MAX_PRODUCT``).
+    quality : int
+        WebP quality in [50, 100] (default 82).
+
+    Returns
+    -------
+    LiveFrames
+        The frames and their manifest.
+
+    Raises
+    ------
+    ValueError
+        ``explorer`` not an explorer, a grid missing a control or its start value, a bad ``mode`` or
+        ``quality``.
+    """
     if not hasattr(explorer, "controls") or not hasattr(explorer, "update"):
         raise ArgumentError("explorer", "a tippetop.widgets.Explorer", explorer)
     quality = integer("quality", quality, 50, 100)
@@ -278,7 +335,20 @@ def _note(manifest: dict) -> str:
 
 def live_html(explorer: Any, frames: LiveFrames) -> str:
     """The HTML output of an explorer on the static site: the default picture with its caption and the
-    precomputed values, and the frame table that ``_static/live.js`` makes into sliders."""
+    precomputed values, and the frame table that ``_static/live.js`` makes into sliders.
+
+    Parameters
+    ----------
+    explorer : Explorer
+        The explorer (its ``alt``, ``caption`` and ``live_play``, where it has them).
+    frames : LiveFrames
+        Its precomputed frames (:func:`precompute`).
+
+    Returns
+    -------
+    str
+        The HTML, the frames' URLs starting with ``URL_PREFIX``.
+    """
     m = frames.manifest
     data = {"key": frames.key, "controls": m["controls"], "mode": m["mode"], "frames": m["frames"],
             "play": getattr(explorer, "live_play", None)}
