@@ -15,6 +15,7 @@ None."""
 from __future__ import annotations
 
 import ast
+import enum
 import importlib
 import inspect
 import pkgutil
@@ -89,14 +90,8 @@ def test_the_allow_list_only_shrinks():
 #: the modules (a name covers its submodules) whose public callables may still lack a section; a
 #: module leaves the list when it is done, so that it cannot lose a section again
 ALLOWED_UNDOCUMENTED = (
-    "tippetop.dynamics",
-    "tippetop.engine",
     "tippetop.integrator",
     "tippetop.motion",
-    "tippetop.oscillation",
-    "tippetop.period",
-    "tippetop.plotting",
-    "tippetop.widgets",
 )
 SECTION = re.compile(r"^(Parameters|Returns|Yields|Raises|Attributes|Other Parameters|See Also|Notes|Examples|References)\n-{3,}$",
                      re.MULTILINE)
@@ -150,6 +145,10 @@ def missing_sections(module: types.ModuleType) -> list[str]:
             params = [p.name for p in inspect.signature(obj).parameters.values() if p.name not in ("self", "cls")]
         except (TypeError, ValueError):
             params = []
+        if inspect.isclass(obj) and issubclass(obj, enum.Enum):
+            # a member is looked up as Reason(value); the signature of the class call is the functional API that
+            # makes a new enum (and differs between Python versions); Sphinx shows the lookup, (value)
+            params = ["value"]
         if params and "Parameters" not in sections:
             out.append(f"{qualname}: Parameters")
         elif params:
@@ -226,3 +225,26 @@ def test_a_function_returning_none_needs_no_returns_and_one_without_parameters_n
 
     assert missing_sections(_module_with(f, g)) == ["tippetop_house_probe.g: Parameters",
                                                     "tippetop_house_probe.g: Returns"]
+
+
+def test_an_enum_documents_its_lookup_value():
+    """An enum is called as Reason(value): its Parameters section names ``value`` (not the arguments of the
+    functional API that makes a new enum); without the section it is reported."""
+
+    class Reason(enum.Enum):
+        """Why."""
+
+        A = "a"
+
+    class Documented(enum.Enum):
+        """Why.
+
+        Parameters
+        ----------
+        value : str
+            The reason in words.
+        """
+
+        A = "a"
+
+    assert missing_sections(_module_with(Reason, Documented)) == ["tippetop_house_probe.Reason: Parameters"]
