@@ -89,10 +89,7 @@ def test_the_allow_list_only_shrinks():
 # ----------------------------------------------------------------------------- numpydoc sections
 #: the modules (a name covers its submodules) whose public callables may still lack a section; a
 #: module leaves the list when it is done, so that it cannot lose a section again
-ALLOWED_UNDOCUMENTED = (
-    "tippetop.integrator",
-    "tippetop.motion",
-)
+ALLOWED_UNDOCUMENTED: tuple[str, ...] = ()
 SECTION = re.compile(r"^(Parameters|Returns|Yields|Raises|Attributes|Other Parameters|See Also|Notes|Examples|References)\n-{3,}$",
                      re.MULTILINE)
 

@@ -49,7 +49,7 @@ FloatArray = NDArray[np.float64]
 class RungeKuttaTableau:
     """An explicit embedded Runge-Kutta method with dense output, as read-only arrays.
 
-    Attributes
+    Parameters
     ----------
     A : numpy.ndarray
         Stage matrix, shape ``(n_stages_extended, n_stages_extended)``, strictly lower triangular.
@@ -75,6 +75,11 @@ class RungeKuttaTableau:
         Degree of the dense-output polynomial (7).
     source : str
         Where the coefficients were published.
+
+    Raises
+    ------
+    ValueError
+        An array is not float64, of the shape above, or is writeable.
     """
 
     A: FloatArray

@@ -62,7 +62,23 @@ _INLINE = _JIT | {"inline": "always"}
 
 
 def check_friction(friction: str) -> int:
-    """The integer code of the friction law named ``friction``; ``ValueError`` naming the valid laws."""
+    """The integer code of the friction law named ``friction``.
+
+    Parameters
+    ----------
+    friction : str
+        A name of :data:`FRICTION_LAWS`: ``"viscous"`` (the paper's law (friction)) or ``"coulomb"``.
+
+    Returns
+    -------
+    int
+        Its code, :data:`VISCOUS` or :data:`COULOMB`.
+
+    Raises
+    ------
+    ValueError
+        ``friction`` is not one of the names; the message lists them.
+    """
     if not isinstance(friction, str) or friction not in FRICTION_LAWS:
         raise ValueError(f"friction must be one of {sorted(FRICTION_LAWS)}; got friction={friction!r}")
     return FRICTION_LAWS[friction]
