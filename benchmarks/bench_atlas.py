@@ -54,6 +54,33 @@ def best_time(fn, repeat: int) -> tuple[float, np.ndarray]:
     return best, out
 
 
+def where_the_time_goes(client, fn, n_workers: int) -> tuple[np.ndarray, str]:
+    """Run ``fn`` once under Dask's task stream: its result, and a line saying how busy each worker was
+    (the sum of its tasks' compute times over the wall time), the longest task (no sweep can end
+    before it) and the CPU time of this process, which holds the client and the scheduler."""
+    from distributed import get_task_stream
+
+    cpu0, t0 = time.process_time(), time.perf_counter()
+    with get_task_stream(client) as ts:
+        out = fn()
+    wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+    busy: dict[str, float] = {}
+    longest = 0.0
+    for task in ts.data:
+        for ss in task.get("startstops", ()):
+            if ss["action"] == "compute":
+                d = ss["stop"] - ss["start"]
+                busy[task["worker"]] = busy.get(task["worker"], 0.0) + d
+                longest = max(longest, d)
+    if not ts.data:
+        return out, (f"wall {wall:.2f} s; no Dask task: joblib ran the sweep in this process "
+                     f"({cpu:.2f} s CPU), as its dask backend does when the cluster has one worker")
+    shares = ", ".join(f"{100 * b / wall:.0f} %" for b in sorted(busy.values(), reverse=True))
+    return out, (f"wall {wall:.2f} s; {len(ts.data)} tasks; workers busy {shares} of it "
+                 f"({sum(busy.values()):.2f} s computing in all, ideal wall {sum(busy.values()) / n_workers:.2f} s); "
+                 f"longest task {longest:.2f} s; client and scheduler {cpu:.2f} s CPU")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--grids", nargs=2, default=["4x4", "8x8"], help="two grid sizes, mu points x omega points")
@@ -75,6 +102,7 @@ def main() -> None:
     _warm()
     grids = {g: grid(g, args.mu, args.omega) for g in args.grids}
     rows = []
+    notes: list[str] = []
     reference = {}
     for g, (mus, ws) in grids.items():
         t, out = best_time(lambda mus=mus, ws=ws: sweep(EX1, mus, ws, n_jobs=1, progress=False, t_max=args.t_max),
@@ -95,6 +123,10 @@ def main() -> None:
                                        args.repeat)
                 assert out.tobytes() == reference[g].tobytes(), f"dask sweep with {n} workers differs on grid {g}"
                 rows.append((f"dask, {n} worker{'s' if n > 1 else ''}", g, out[..., 0].size, t))
+                with joblib.parallel_config(backend="dask"):
+                    _, line = where_the_time_goes(
+                        client, lambda mus=mus, ws=ws: sweep(EX1, mus, ws, progress=False, t_max=args.t_max), n)
+                notes.append(f"where it goes : dask, {n} worker{'s' if n > 1 else ''}, grid {g}: {line}")
     print(f"{'backend':<16} {'grid':<6} {'runs':>5} {'time':>8} {'runs/s':>7} {'ms/run':>7} {'vs dask 1 worker':>17}")
     one = {g: t for name, g, _, t in rows if name == "dask, 1 worker"}
     for name, g, n_runs, t in rows:
@@ -104,6 +136,8 @@ def main() -> None:
         per_run = [1e3 * t / n_runs for nm, _, n_runs, t in rows if nm == name]
         print(f"cost per run : {name}: {per_run[0]:.0f} ms on grid {args.grids[0]}, {per_run[1]:.0f} ms on grid "
               f"{args.grids[1]} (ratio {per_run[1] / per_run[0]:.2f})")
+    for line in notes:
+        print(line)
     print("results      : every dask sweep bit-identical to the in-process sweep of the same grid")
 
 

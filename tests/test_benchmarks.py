@@ -28,7 +28,7 @@ TINY = {
     "bench_peers.py": (["--t-end", "0.05", "--repeat", "1", "--rtol", "1e-6", "1e-8", "--scipy"],
                        ["simulate", "scipy DOP853", "ratio   : scipy DOP853 / simulate", "table"]),
     "bench_atlas.py": (["--grids", "1x2", "1x4", "--workers", "1", "--t-max", "0.5", "--repeat", "1"],
-                       ["cost per run : dask, 1 worker", "bit-identical"]),
+                       ["cost per run : dask, 1 worker", "where it goes : dask, 1 worker", "bit-identical"]),
     "bench_engine.py": (["--repeat", "1", "--t-end", "1.0"], ["ratio MuJoCo / simulate (viscous)"]),
 }
 NEEDS = {"bench_atlas.py": ("dask", "distributed"), "bench_engine.py": ("mujoco",)}

@@ -22,7 +22,6 @@ from typing import Literal
 import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import elliprf, elliprj
 
 from .dynamics import check_mu, simulate
 from .integrals import boundary_values, d_of_z, modified_energy, routh
@@ -656,6 +655,8 @@ def nutation_period(
     choice("method", method, ("quadrature", "elliptic"))
     lam = check_lam(lam, scalar=True)
     if method == "elliptic":
+        from scipy.special import elliprf, elliprj  # here, not at import: scipy.special costs 0.1 s to import
+
         z1, z2, z3 = period_roots(top, E_tilde, D, lam)
         G1 = 0.5 * float(g_of_z(top, -1.0) - g_of_z(top, 1.0))
         gz2 = g_of_z(top, z2)
