@@ -243,7 +243,7 @@ def test_the_dense_store_grows_past_its_first_room_and_keeps_every_step():
 
 def test_a_run_does_not_depend_on_the_room_of_the_dense_store(monkeypatch):
     """The store's first room comes from the last run (``dynamics._DENSE_ROOM``); with the least room
-    (256 steps, grown 4 times at a time) and with the most (16384), a run is the same floats, and the
+    (256 steps, doubled at each growth) and with the most (16384), a run is the same floats, and the
     dense output it keeps holds at most twice the rows it uses."""
     import tippetop as tt
     from tippetop import dynamics

@@ -1158,10 +1158,11 @@ class _RunResult(NamedTuple):
 
 
 # The dense store of a run starts with room for 5/4 of the steps the last run of its friction law kept
-# (256 to 16384), and grows 4 times at a time. The run keeps views of the store when it fills half of it
-# or more, else copies of the rows it used: so a trajectory holds at most twice the memory its dense
-# output needs, and a run like the last one is neither copied nor grown (copying a Fig. 3 run's dense
-# output at rtol 1e-12 into fresh memory cost a quarter of the run). The results do not depend on it.
+# (256 to 16384), and doubles when full. The run keeps views of the store when it fills half of it or more
+# (as it always does after a doubling), else copies of the rows it used: so a trajectory holds at most
+# twice the memory its dense output needs, and a run like the last one is neither copied nor grown
+# (copying a Fig. 3 run's dense output at rtol 1e-12 into fresh memory cost a quarter of the run). The
+# results do not depend on it.
 _DENSE_ROOM = dict.fromkeys(FRICTION_LAWS.values(), 16384)
 
 

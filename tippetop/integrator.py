@@ -793,7 +793,7 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
     dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
     when the run took more, 0 when dense_max = 0), in a store with room for ``dense_cap`` steps at
-    first and 4 times more at each growth. ``B`` is not read: the step's weights are the
+    first and twice as much at each growth. ``B`` is not read: the step's weights are the
     first-same-as-last row of ``A``.
 
     The friction law is a compile-time constant (``numba.literally``; each law's entry in
@@ -858,7 +858,7 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
                 nd = -1  # too many steps to keep: the run is returned without its dense output
             else:
                 if nd == DT.shape[0]:
-                    DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(4 * nd, dense_max))
+                    DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
                 keep_dense(DT, DH, DY, DF, nd, t, h, y, F)
                 nd += 1
         evaluate_events(codes, law, p, y_new, g_new)
