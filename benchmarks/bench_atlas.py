@@ -1,4 +1,4 @@
-"""Benchmark of the atlas sweep on Dask (issue 16): runs per second of :func:`tippetop.atlas.sweep`
+"""Benchmark of the atlas sweep on Dask: runs per second of :func:`tippetop.atlas.sweep`
 through joblib's dask backend on a ``distributed.LocalCluster`` with 1 and 2 worker processes (one
 thread each), on two grid sizes over the same parameter box, against the in-process sweep
 (``n_jobs=1``, no Dask). It prints the throughput, the cost per run and the scaling.

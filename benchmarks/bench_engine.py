@@ -1,5 +1,5 @@
 """Benchmark of the MuJoCo tippe top (tippetop.engine.simulate_mujoco) beside tippetop.simulate
-(issue 17, point 5), on the Fig. 3 (quadplot) run of Example 1: mu = 0.3, theta(0) = 0.1 rad,
+on the Fig. 3 (quadplot) run of Example 1: mu = 0.3, theta(0) = 0.1 rad,
 omega3(0) = 155 rad/s, t_end = 12 s, output every 1 ms.
 
 MuJoCo runs at its converged settings (tippetop.engine.CONVERGED, RK4, Newton, elliptic cone);

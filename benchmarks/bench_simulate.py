@@ -1,4 +1,4 @@
-"""Benchmark of tippetop.simulate against plain SciPy, and of the book's widgets (issue 8).
+"""Benchmark of tippetop.simulate against plain SciPy, and of the book's widgets.
 
 Run from the repository root:
 
