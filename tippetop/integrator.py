@@ -374,11 +374,10 @@ _N = 7
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -1.0 / 8.0
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The kernels of every step are inlined into the loop at numba IR level (a compiled call costs about
-# 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds two
-# (the step's stages with the first-same-as-last one, and the dense-output stages); what runs once
-# per run (the first right-hand side and event values, the initial step) or once per event (the
-# bisection) is an ordinary call. The loop is compiled once per friction law, on first use (see
-# integrate): a viscous run compiles no Coulomb loop.
+# 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds one: the
+# step's stages and the dense-output stages share one call of :func:`stages`. What runs once per run or
+# once per event calls it through :func:`rhs_once` and :func:`event_once` (below). The loop is compiled
+# once per friction law, on first use (see integrate): a viscous run compiles no Coulomb loop.
 _KERNEL = _JIT | {"inline": "always"}
 
 #: status codes of :func:`run` (an event stop is ``EVENT``, with the index of the event; NO_CONTACT:
@@ -387,9 +386,8 @@ OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE, NO_CONTACT = 0, 1, 3, 4, 5, 6
 _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
 
 
-# What runs once per run or once per event calls the right-hand side and the events through these
-# compiled calls (about 25 ns each) rather than inlined copies: every inlined copy is compiled again,
-# seconds each in a first run.
+# The right-hand side and the events as compiled calls, for what runs once per run or once per event:
+# every inlined copy is compiled again, seconds each in a first run.
 @numba.njit(**_JIT)
 def rhs_once(law, p, y, out):  # pragma: no cover - compiled
     """:func:`tippetop.motion.rhs_nb` as a compiled call."""
