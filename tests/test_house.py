@@ -29,11 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "tippetop"
 MAX_LINES = 60
 
-#: the functions allowed to be longer, as "path:qualified name". Each is in a module whose code is
-#: hashed into the cached data (book/_data/*.npz), so splitting it recomputes the data.
-ALLOWED_LONG = {
-    "tippetop/integrator.py:run",  # the compiled DOP853 loop with its events and dense output
-}
+#: the functions allowed to be longer, as "path:qualified name" (none: a new one needs a reason here)
+ALLOWED_LONG: set[str] = set()
 
 
 def _docstring_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:

@@ -721,14 +721,59 @@ def grow_dense(DT, DH, DY, DF, nd, cap):  # pragma: no cover - compiled
 
 
 @numba.njit(**_KERNEL)
-def keep_dense(DT, DH, DY, DF, nd, t, h, y, F):  # pragma: no cover - compiled
-    """Write one step into row ``nd`` of the dense store (T0, H, Y0, F)."""
+def dense_store(dense_max, dense_cap):  # pragma: no cover - compiled
+    """An empty dense store (T0, H, Y0, F) with room for min(dense_cap, dense_max) steps (1 if none
+    are kept). Untouched memory costs nothing, while every page written for the first time costs a
+    page fault (about 3 us here; growing 256 rows at a time by doubling made a third of a Fig. 3
+    run's time)."""
+    cap = max(1, min(dense_cap, dense_max)) if dense_max > 0 else 1
+    return np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
+
+
+@numba.njit(**_KERNEL)
+def keep_dense(DT, DH, DY, DF, nd, dense_max, t, h, y, F):  # pragma: no cover - compiled
+    """Write one step into row ``nd`` of the dense store (T0, H, Y0, F), which has room for it unless
+    ``nd`` = ``dense_max``; the next row, or -1 once ``dense_max`` steps are exceeded (the run is then
+    returned without its dense output)."""
+    if nd == dense_max:
+        return -1
     DT[nd] = t
     DH[nd] = h
     for j in range(_N):
         DY[nd, j] = y[j]
         for r in range(7):
             DF[nd, r, j] = F[r, j]
+    return nd + 1
+
+
+@numba.njit(**_KERNEL)
+def workspace(t_eval, y0, codes):  # pragma: no cover - compiled
+    """The arrays of one run: the output Y, the stages K, the error sums, the dense coefficients F,
+    the states y (a copy of y0), y_new and a scratch state, and the event values g_old, g_new."""
+    return (np.empty((_N, t_eval.shape[0])), np.empty((_N_EXT, _N)), np.empty((2, _N)), np.empty((7, _N)),
+            y0.copy(), np.empty(_N), np.empty(_N), np.empty(codes.shape[0]), np.empty(codes.shape[0]))
+
+
+@numba.njit(**_KERNEL)
+def sample_start(t_eval, t, y, Y):  # pragma: no cover - compiled
+    """Write y into Y at the output times <= t (the start); the first output index not written."""
+    k = 0
+    while k < t_eval.shape[0] and t_eval[k] <= t:
+        for j in range(_N):
+            Y[j, k] = y[j]
+        k += 1
+    return k
+
+
+@numba.njit(**_KERNEL)
+def advance(y, y_new, K, g_old, g_new):  # pragma: no cover - compiled
+    """Move to the accepted step's end: y = y_new, the first stage of the next step is the last of
+    this one (first same as last), and the event values at the start are those at the end."""
+    for j in range(_N):
+        y[j] = y_new[j]
+        K[0, j] = K[_N_STAGES, j]
+    for i in range(g_old.shape[0]):
+        g_old[i] = g_new[i]
 
 
 @numba.njit(**_KERNEL)
@@ -799,28 +844,16 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     the branches on the law in the right-hand side fold away (a branch on the law inside the stage
     loop would cost 40 % of a viscous run, measured on Fig. 3's run)."""
     numba.literally(law)
-    # Untouched memory costs nothing, while every page written for the first time costs a page fault
-    # (about 3 us here; growing 256 rows at a time by doubling made a third of a Fig. 3 run's time).
-    cap = max(1, min(dense_cap, dense_max)) if dense_max > 0 else 1
-    DT, DH, DY, DF = np.empty(cap), np.empty(cap), np.empty((cap, _N)), np.empty((cap, 7, _N))
+    DT, DH, DY, DF = dense_store(dense_max, dense_cap)
     nd = 0
     n_st, n_ext = _N_STAGES, _N_EXT
-    Y = np.empty((_N, t_eval.shape[0]))
-    K = np.empty((n_ext, _N))
-    acc = np.empty((2, _N))
-    F = np.empty((7, _N))
-    y, y_new, ytmp = y0.copy(), np.empty(_N), np.empty(_N)
-    g_old, g_new = np.empty(codes.shape[0]), np.empty(codes.shape[0])
+    Y, K, acc, F, y, y_new, ytmp, g_old, g_new = workspace(t_eval, y0, codes)
     t = t0
     if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
         return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
     h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
     nfev = 2
-    k = 0
-    while k < t_eval.shape[0] and t_eval[k] <= t:  # the times <= t0: y0 itself
-        for j in range(_N):
-            Y[j, k] = y[j]
-        k += 1
+    k = sample_start(t_eval, t, y, Y)
     nsteps = 0
     while t < t_end:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
@@ -852,13 +885,9 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
                 first = n_st + 1
         dense_coefficients(K, y, y_new, h, D, F)
         if dense_max > 0 and nd >= 0:
-            if nd == dense_max:
-                nd = -1  # too many steps to keep: the run is returned without its dense output
-            else:
-                if nd == DT.shape[0]:
-                    DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
-                keep_dense(DT, DH, DY, DF, nd, t, h, y, F)
-                nd += 1
+            if nd == DT.shape[0] and nd < dense_max:  # full: twice the room (arrays stay out of tuples per step)
+                DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
+            nd = keep_dense(DT, DH, DY, DF, nd, dense_max, t, h, y, F)
         evaluate_events(codes, law, p, y_new, g_new)
         hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
         k = sample(F, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
@@ -868,11 +897,7 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
         if nsteps >= max_steps:
             return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, (DT, DH, DY, DF), nd
         t = t_new
-        for j in range(_N):
-            y[j] = y_new[j]
-            K[0, j] = K[n_st, j]
-        for i in range(g_old.shape[0]):
-            g_old[i] = g_new[i]
+        advance(y, y_new, K, g_old, g_new)
     return Y, k, OK, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
 
 
