@@ -90,6 +90,18 @@ def test_problems_names_every_unchecked_label(tmp_path):
     assert "{ref}`(3) <check-ddth3>`" in md and "{ref}`erratum <erratum-2>`" in md and ".ledger-differs" in md
 
 
+def test_an_erratum_without_a_differs_row_is_a_problem(tmp_path):
+    book = ledger.Ledger("model", tmp_path)
+    book.check("ddth3", "c", "m", True)
+    book.check("ex2", "c", "m", True, item="Example 2", outcome="differs", erratum="erratum-2")
+    rows = ledger.recorded_rows(tmp_path)
+    targets = {"erratum-2", "erratum-10", "erratum-9"}
+    assert ledger.problems(rows, ["ddth3"], errata_targets=targets) == [
+        "erratum-9 of the errata page has no 'differs' row: no check records its evidence",
+        "erratum-10 of the errata page has no 'differs' row: no check records its evidence"]
+    assert ledger.problems(rows, ["ddth3"], errata_targets={"erratum-2"}) == []
+
+
 def test_book_chapters_in_reading_order():
     chapters = ledger.book_chapters(ROOT / "_toc.yml")
     assert chapters[0][0] == "intro" and ("ledger", "Verification ledger") in chapters

@@ -658,7 +658,7 @@ def problems(rows: list[CheckRow], labels: list[str], manifests: dict[str, Manif
              errata_targets: set[str] | None = None) -> list[str]:
     """What is wrong with the recorded rows: a label of the paper with no executed check (or only
     configuration rows), a row of an unknown outcome, a "differs" row without its erratum (or naming
-    an erratum the errata page does not have). With ``manifests``: a chapter that recorded nothing, a
+    an erratum the errata page does not have), an erratum that no "differs" row records. With ``manifests``: a chapter that recorded nothing, a
     check of a manifest with no row (skipped or deleted), a check recorded more often than listed
     (duplicated), a check not in its manifest, a chapter without a manifest. With ``chapter_hashes``
     (chapter -> :func:`chapter_hash` of its current source) and ``library`` (:func:`library_hash`
@@ -698,6 +698,9 @@ def problems(rows: list[CheckRow], labels: list[str], manifests: dict[str, Manif
     if errata_targets is not None:
         out += [f"row {r.label!r} ({r.chapter}) names {r.erratum!r}, which the errata page does not have" for r in rows
                 if r.erratum and r.erratum not in errata_targets]
+        shown = {r.erratum for r in rows if r.outcome == "differs"}
+        out += [f"{t} of the errata page has no 'differs' row: no check records its evidence"
+                for t in sorted(errata_targets - shown, key=lambda t: int(t.split("-")[1]))]
     by_chapter: dict[str, list[CheckRow]] = {}
     for r in rows:
         by_chapter.setdefault(r.chapter, []).append(r)
