@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from independent import V_printed, dV_printed
+from independent import V_printed, dV_printed, turning_points_numpy, z_min_numpy
 from tops import random_rational_top
 
 import tippetop as tt
@@ -506,6 +506,43 @@ def test_turning_points_bad_input_named():
         tt.turning_points(EX1, 1.0, 1e-4, -lam)
     with pytest.raises(ValueError, match=r"^lam must be (a )?finite real number"):
         tt.count_minima(EX1, 1e-4, 0.0)
+
+
+@pytest.mark.parametrize("top", [EX1, COHEN, SPINDLY], ids=["example1", "cohen", "spindly"])
+@pytest.mark.parametrize("omega3", [60.0, 155.0, 300.0])
+def test_z_min_and_turning_points_are_a_numpy_bisection_to_the_bit(top, omega3):
+    """The compiled bisections of z_min and turning_points give the bits of a plain NumPy bisection of
+    the same functions (tests/independent.py), across the inversion range, close to both poles and
+    at E~ from just above V(z_min) to far above it; the shape of a scalar D is kept."""
+    lam = top.R * top.I3 * omega3 * (math.cos(0.1) - top.alpha)
+    bv = tt.boundary_values(top, lam)
+    D = np.concatenate([np.linspace(bv.D1, bv.D0, 103)[1:-1], bv.D0 - np.array([1e-9, 1e-13]) * (bv.D0 - bv.D1),
+                        bv.D1 + np.array([1e-9, 1e-13]) * (bv.D0 - bv.D1)])
+    zm = tt.z_min(top, D, lam)
+    assert np.array_equal(zm, z_min_numpy(top, D, lam))
+    assert 1 - zm.max() < 1e-6 and 1 + zm.min() < 1e-6  # some z_min close to each pole
+    V = tt.potential(top, zm, D, lam)
+    E = V[None, :] + np.array([1e-12, 1e-6, 1e-2, 0.5, 4.0])[:, None] * np.abs(V)[None, :]
+    z1, z2 = tt.turning_points(top, E, D, lam)
+    r1, r2 = turning_points_numpy(top, E, D, lam)
+    assert z1.shape == z2.shape == E.shape
+    assert np.array_equal(z1, r1) and np.array_equal(z2, r2)
+    g1, g2 = tt.turning_points(top, E, D, lam, zm=zm)  # z_min given, broadcast against E~
+    assert np.array_equal(g1, z1) and np.array_equal(g2, z2)
+    assert tt.z_min(top, D[3], lam).shape == () and tt.turning_points(top, E[0, 3], D[3], lam)[0].shape == ()
+
+
+def test_turning_points_check_a_given_z_min():
+    lam = 2.0 * EX1.lambda_thres
+    D = np.array([1e-4, 2e-4])
+    zm = tt.z_min(EX1, D, lam)
+    E = tt.potential(EX1, zm, D, lam) * (1 + 1e-3)
+    with pytest.raises(ValueError, match=r"^zm must be finite real number\(s\) in \(-1, 1\); got zm=1\.0$"):
+        tt.turning_points(EX1, E, D, lam, zm=1.0)
+    with pytest.raises(ValueError, match=r"^zm must be z_min\(top, D, lam\) of a shape that broadcasts to \(2,\), "):
+        tt.turning_points(EX1, E, D, lam, zm=np.append(zm, 0.0))
+    with pytest.raises(ValueError, match="turning_points needs E_tilde > V"):  # E~ below V at the zm given
+        tt.turning_points(EX1, E, D, lam, zm=zm[::-1] * 0.5)
 
 
 def test_count_minima_smallest_grid_is_8():

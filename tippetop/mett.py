@@ -14,14 +14,16 @@ The function V is ``tippetop.potential`` (and ``tippetop.mett.potential``):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .integrals import boundary_values, d_of_z
 from .model import TippeTop, check_top
-from .validate import MAX_MAGNITUDE, check_lam, integer, real, reals
+from .validate import MAX_MAGNITUDE, ArgumentError, check_lam, integer, real, reals
 from .validate import size as bounded_size
 
 __all__ = [
@@ -441,17 +443,6 @@ def f_of_z(top: TippeTop, z: ArrayLike, D: ArrayLike, lam: float) -> FloatArray:
     return -beta_param(top) * z + (a * z + b) ** 2 / ((1 - z) * (1 + z))
 
 
-def _bisect(fun, lo: FloatArray, hi: FloatArray) -> FloatArray:
-    """Vectorised bisection for fun(lo) <= 0 <= fun(hi)."""
-    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
-    for _ in range(_BISECT_STEPS):
-        mid = 0.5 * (lo + hi)
-        neg = fun(mid) < 0
-        lo = np.where(neg, mid, lo)
-        hi = np.where(neg, hi, mid)
-    return 0.5 * (lo + hi)
-
-
 def _h(top: TippeTop, z: FloatArray, D: FloatArray, lam: ArrayLike) -> FloatArray:
     """2 I3 R^2 gamma^2 (1 - z^2)^2 dV/dz: smooth on [-1, 1], equal to 2 N(+-1)^2 at the poles
     (the analogue of the paper's p(z) for the algebraic potential)."""
@@ -459,6 +450,87 @@ def _h(top: TippeTop, z: FloatArray, D: FloatArray, lam: ArrayLike) -> FloatArra
     w = (1 - z) * (1 + z)
     c = 2 * top.I3 * top.R**2 * top.gamma**2 * top.m * top.g * top.R * top.alpha
     return 2 * N * Np * w + 2 * z * N**2 - c * w * w
+
+
+# --------------------------------------------------------------------------- the compiled bisections
+# z_min and turning_points bisect h(z) of ``_h`` and G(z) = 2 I3 R^2 gamma^2 (1 - z^2) (V - E~), both
+# with N(z) of ``_N``, in compiled loops over the D values: the NumPy form of the same halvings
+# spends most of its time checking the arguments of d(z) at every halving (a run's band: 4 x 70
+# calls). Every function below is ``_N``, ``_N_dz``, ``_h`` and ``_const`` operation for operation
+# in the same order, so a NumPy bisection of those gives the same bits (the test suite has one).
+# Compiled on first call (numba caches the machine code on disk); the callers check every argument.
+_KERNEL = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
+@numba.njit(**_KERNEL)
+def _n_and_sd(c: FloatArray, z: float, D: float) -> tuple[float, float]:
+    """(N(z), sqrt d(z)) of ``_N`` for the constants c = (alpha, R, sigma, gamma, lam, D0, D1,
+    sqrt d(1), sqrt d(-1), ...) of ``_constants``."""
+    a, R, s, gam, lam, D0, D1, sd1, sdm1 = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]
+    sd = math.sqrt(gam + s * ((a - z) * (a - z)) + s * gam * (1.0 - z * z))
+    if z >= 0:
+        N = R * (1 - a) * (D0 - D) + (1 - z) * (lam * (s * (2 * a - 1 - z) + s * gam * (1 + z)) / (sd + sd1) + R * D)
+    else:
+        N = R * (1 + a) * (D - D1) + (1 + z) * (lam * (-s * (2 * a + 1 - z) + s * gam * (1 - z)) / (sd + sdm1) - R * D)
+    return N, sd
+
+
+@numba.njit(**_KERNEL)
+def _h_nb(c: FloatArray, z: float, D: float) -> float:
+    """``_h``: 2 I3 R^2 gamma^2 (1 - z^2)^2 dV/dz; c[9] = 2 I3 R^2 gamma^2 m g R alpha."""
+    a, R, s, gam, lam = c[0], c[1], c[2], c[3], c[4]
+    N, sd = _n_and_sd(c, z, D)
+    dprime = -2 * s * (a - z) - 2 * s * gam * z
+    Np = lam * dprime / (2 * sd) - R * D
+    w = (1 - z) * (1 + z)
+    return 2 * N * Np * w + 2 * z * (N * N) - c[9] * w * w
+
+
+@numba.njit(**_KERNEL)
+def _g_nb(c: FloatArray, z: float, D: float, const: float, E: float) -> float:
+    """G(z) = 2 I3 R^2 gamma^2 (1 - z^2) (V - E~), >= 0 at the poles and < 0 at z_min;
+    c[10] = 2 I3 R^2 gamma^2, c[11] = m g R, ``const`` the term ``_const`` of V."""
+    N, _ = _n_and_sd(c, z, D)
+    return c[10] * (1 - z) * (1 + z) * (c[11] * (1 - c[0] * z) + const - E) + N * N
+
+
+@numba.njit(**_KERNEL)
+def _bisect_nb(c: FloatArray, lo: FloatArray, hi: FloatArray, D: FloatArray, const: FloatArray, E: FloatArray,
+               which: int, steps: int) -> FloatArray:
+    """Bisection of h(z) (``which`` 0), -G(z) (1) or G(z) (2) for f(lo) <= 0 <= f(hi) on the brackets
+    [lo, hi] (overwritten), ``steps`` halvings, all brackets halved together (independent lanes,
+    which the CPU overlaps); the midpoint of the last brackets. Stops early once no bracket moves:
+    a bracket whose midpoint equals one of its ends is a fixed point of the halving, so the result
+    is that of all ``steps``."""
+    for _ in range(steps):
+        moved = False
+        for i in range(D.size):
+            a, b = lo[i], hi[i]
+            mid = 0.5 * (a + b)
+            if mid != a and mid != b:
+                moved = True
+            if which == 0:
+                f = _h_nb(c, mid, D[i])
+            elif which == 1:
+                f = -_g_nb(c, mid, D[i], const[i], E[i])
+            else:
+                f = _g_nb(c, mid, D[i], const[i], E[i])
+            if f < 0:
+                lo[i] = mid
+            else:
+                hi[i] = mid
+        if not moved:
+            break
+    return 0.5 * (lo + hi)
+
+
+def _constants(top: TippeTop, lam: float) -> FloatArray:
+    """The constants of the compiled N(z), h(z), G(z), computed by the expressions of ``_N`` and ``_h``."""
+    D0, D1 = _pole_D(top, lam)
+    return np.array([top.alpha, top.R, top.sigma, top.gamma, lam, D0, D1, np.sqrt(d_of_z(top, 1.0)),
+                     np.sqrt(d_of_z(top, -1.0)),
+                     2 * top.I3 * top.R**2 * top.gamma**2 * top.m * top.g * top.R * top.alpha,
+                     2 * top.I3 * top.R**2 * top.gamma**2, top.m * top.g * top.R], dtype=float)
 
 
 def z_min(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
@@ -507,16 +579,19 @@ def z_min(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
                 f"z_min needs a potential with a unique minimum; for this algebraic top V(z, D, lam) has "
                 f"{int(np.ravel(n_min)[i])} local minima at D={np.ravel(D)[i]!r}, lam={lam!r}"
             )
-    lo = np.full(D.shape, -1.0)
-    hi = np.full(D.shape, 1.0)
-    return _bisect(lambda z: _h(top, z, D, lam), lo, hi)
+    flat = np.ascontiguousarray(D, dtype=float).ravel()
+    lo, hi = np.full(flat.size, -1.0), np.full(flat.size, 1.0)
+    return _bisect_nb(_constants(top, lam), lo, hi, flat, flat, flat, 0, _BISECT_STEPS).reshape(D.shape)
 
 
 def turning_points(
-    top: TippeTop, E_tilde: ArrayLike, D: ArrayLike, lam: float
+    top: TippeTop, E_tilde: ArrayLike, D: ArrayLike, lam: float, zm: ArrayLike | None = None
 ) -> tuple[FloatArray, FloatArray]:
     """The turning points z1 < z2 with V(z_{1,2}, D, lambda) = E~ (Sections 5 and 5.1),
     vectorised over E~ and D. Raises ``ValueError`` when E~ <= V(z_min, D, lambda).
+
+    Each is found by bisection to float resolution of (1 - z^2) (V - E~), which is >= 0 at the
+    poles and < 0 at z_min, on [-1, z_min] and on [z_min, 1].
 
     Parameters
     ----------
@@ -528,6 +603,11 @@ def turning_points(
         Routh's integral D (kg m^2/s), one value or an array; finite real number(s) in [-1e50, 1e50].
     lam : float
         Jellett's integral lambda (kg m^3/s); a finite real number in (0, 1e50].
+    zm : array_like or None, optional
+        ``z_min(top, D, lam)`` when the caller has it already (it is then not computed again, and
+        the checks of :func:`z_min` on D, the poles and the number of minima, are the caller's);
+        finite real number(s) in (-1, 1) that broadcast to the shape of E~ and D broadcast. None
+        (the default): computed by :func:`z_min`.
 
     Returns
     -------
@@ -544,8 +624,16 @@ def turning_points(
     check_top(top)
     D, lam = _check_D(D), check_lam(lam, scalar=True)
     E = _check_D(E_tilde, "E_tilde")
+    zm = z_min(top, D, lam) if zm is None else _check_z(zm, "zm")
     E, D = np.broadcast_arrays(E, D)
-    zm = z_min(top, D, lam)
+    try:
+        fits = np.broadcast_shapes(zm.shape, D.shape) == D.shape
+    except ValueError:
+        fits = False
+    if not fits:
+        raise ArgumentError("zm", f"z_min(top, D, lam) of a shape that broadcasts to {D.shape}, the shape of "
+                                  f"E_tilde and D broadcast (its shape is {zm.shape})", zm)
+    zm = np.broadcast_to(zm, D.shape)
     vmin = potential(top, zm, D, lam)
     low = ~(E > vmin)
     if np.any(low):
@@ -554,16 +642,11 @@ def turning_points(
             f"turning_points needs E_tilde > V(z_min, D, lam) = {vmin.ravel()[i]!r}; got "
             f"E_tilde={E.ravel()[i]!r} (at D={D.ravel()[i]!r})"
         )
-    k = 2 * top.I3 * top.R**2 * top.gamma**2
-    mgR = top.m * top.g * top.R
-    const = _const(top, D, lam)
-
-    def G(z):  # 2 I3 R^2 gamma^2 (1 - z^2) (V - E~), >= 0 at the poles, < 0 at z_min
-        return k * (1 - z) * (1 + z) * (mgR * (1 - top.alpha * z) + const - E) + _N(top, z, D, lam) ** 2
-
-    z1 = _bisect(lambda z: -G(z), np.full(D.shape, -1.0), zm)
-    z2 = _bisect(G, zm, np.full(D.shape, 1.0))
-    return z1, z2
+    E, D, const, zm = (np.ascontiguousarray(x, dtype=float).ravel() for x in (E, D, _const(top, D, lam), zm))
+    c, shape = _constants(top, lam), vmin.shape
+    z1 = _bisect_nb(c, np.full(D.size, -1.0), zm.copy(), D, const, E, 1, _BISECT_STEPS)
+    z2 = _bisect_nb(c, zm.copy(), np.full(D.size, 1.0), D, const, E, 2, _BISECT_STEPS)
+    return z1.reshape(shape), z2.reshape(shape)
 
 
 # ---------------------------------------------------------------- Proposition 1 and beyond

@@ -19,21 +19,15 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import check_mu, simulate
-from .integrals import boundary_values, d_of_z, modified_energy, routh
+from .integrals import boundary_values, modified_energy, routh
 from .mett import (
-    _BISECT_STEPS,
-    _check_D,
-    _const,
-    _pole_D,
     a_param,
     b_param,
     beta_param,
-    count_minima,
     g_of_z,
     potential,
     potential_dz,
@@ -131,114 +125,8 @@ def _check_eps(eps: ArrayLike) -> FloatArray:
     return reals("eps", eps, *EPS_RANGE, hint="eps = 2 beta / b^2 > 0")
 
 
-# --------------------------------------------------------------------------- compiled z_min, turning points
-# z_min and turning_points of tippetop.mett, compiled: the same bisection (``_BISECT_STEPS`` halvings
-# of [-1, 1], [-1, z_min] and [z_min, 1]) of the same functions (``mett._h`` and the ``G`` of
-# ``mett.turning_points``, with N(z) of ``mett._N``), written operation for operation in the same
-# order, so the results are bit-identical (the test suite compares them); the NumPy versions spend
-# most of their time checking the arguments of d(z) at every halving (a run's band: 4 x 70 calls).
-# The checks and every error are those of tippetop.mett: the compiled path runs only where they pass.
-_KERNEL = {"cache": True, "nogil": True, "error_model": "numpy"}
-
-
-@numba.njit(**_KERNEL)
-def _n_and_sd(c: FloatArray, z: float, D: float) -> tuple[float, float]:
-    """(N(z), sqrt d(z)) of ``mett._N`` for the constants c = (alpha, R, sigma, gamma, lam, D0, D1,
-    sqrt d(1), sqrt d(-1), ...)."""
-    a, R, s, gam, lam, D0, D1, sd1, sdm1 = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]
-    sd = math.sqrt(gam + s * ((a - z) * (a - z)) + s * gam * (1.0 - z * z))
-    if z >= 0:
-        N = R * (1 - a) * (D0 - D) + (1 - z) * (lam * (s * (2 * a - 1 - z) + s * gam * (1 + z)) / (sd + sd1) + R * D)
-    else:
-        N = R * (1 + a) * (D - D1) + (1 + z) * (lam * (-s * (2 * a + 1 - z) + s * gam * (1 - z)) / (sd + sdm1) - R * D)
-    return N, sd
-
-
-@numba.njit(**_KERNEL)
-def _h_nb(c: FloatArray, z: float, D: float) -> float:
-    """``mett._h``: 2 I3 R^2 gamma^2 (1 - z^2)^2 dV/dz; c[9] = 2 I3 R^2 gamma^2 m g R alpha."""
-    a, R, s, gam, lam = c[0], c[1], c[2], c[3], c[4]
-    N, sd = _n_and_sd(c, z, D)
-    dprime = -2 * s * (a - z) - 2 * s * gam * z
-    Np = lam * dprime / (2 * sd) - R * D
-    w = (1 - z) * (1 + z)
-    return 2 * N * Np * w + 2 * z * (N * N) - c[9] * w * w
-
-
-@numba.njit(**_KERNEL)
-def _g_nb(c: FloatArray, z: float, D: float, const: float, E: float) -> float:
-    """The ``G`` of ``mett.turning_points``; c[10] = 2 I3 R^2 gamma^2, c[11] = m g R."""
-    N, _ = _n_and_sd(c, z, D)
-    return c[10] * (1 - z) * (1 + z) * (c[11] * (1 - c[0] * z) + const - E) + N * N
-
-
-@numba.njit(**_KERNEL)
-def _bisect_nb(c: FloatArray, lo: FloatArray, hi: FloatArray, D: FloatArray, const: FloatArray, E: FloatArray,
-               which: int, steps: int) -> FloatArray:
-    """``mett._bisect`` of h(z) (``which`` 0), -G(z) (1) or G(z) (2) on the brackets [lo, hi] (overwritten),
-    ``steps`` halvings, all brackets halved together (independent lanes, which the CPU overlaps).
-    Stops early once no bracket moves: a bracket whose midpoint equals one of its ends is a fixed
-    point of the halving, so the result is that of all ``steps``."""
-    for _ in range(steps):
-        moved = False
-        for i in range(D.size):
-            a, b = lo[i], hi[i]
-            mid = 0.5 * (a + b)
-            if mid != a and mid != b:
-                moved = True
-            if which == 0:
-                f = _h_nb(c, mid, D[i])
-            elif which == 1:
-                f = -_g_nb(c, mid, D[i], const[i], E[i])
-            else:
-                f = _g_nb(c, mid, D[i], const[i], E[i])
-            if f < 0:
-                lo[i] = mid
-            else:
-                hi[i] = mid
-        if not moved:
-            break
-    return 0.5 * (lo + hi)
-
-
-def _constants(top: TippeTop, lam: float) -> FloatArray:
-    """The constants of the compiled N(z), h(z), G(z), computed by tippetop.mett's own expressions."""
-    D0, D1 = _pole_D(top, lam)
-    return np.array([top.alpha, top.R, top.sigma, top.gamma, lam, D0, D1, np.sqrt(d_of_z(top, 1.0)),
-                     np.sqrt(d_of_z(top, -1.0)),
-                     2 * top.I3 * top.R**2 * top.gamma**2 * top.m * top.g * top.R * top.alpha,
-                     2 * top.I3 * top.R**2 * top.gamma**2, top.m * top.g * top.R], dtype=float)
-
-
-def _z_min(top: TippeTop, D: ArrayLike, lam: float) -> FloatArray:
-    """:func:`tippetop.z_min`, compiled (bit-identical; the same checks and errors)."""
-    check_top(top)
-    D, lam = _check_D(D), check_lam(lam, scalar=True)
-    bv = boundary_values(top, lam)
-    if np.any((D == bv.D0) | (D == bv.D1)) or (not top.is_rational and np.any(count_minima(top, D, lam) != 1)):
-        return z_min(top, D, lam)  # raises tippetop.mett's error
-    flat = np.ascontiguousarray(D, dtype=float).ravel()
-    lo, hi = np.full(flat.size, -1.0), np.full(flat.size, 1.0)
-    return _bisect_nb(_constants(top, lam), lo, hi, flat, flat, flat, 0, _BISECT_STEPS).reshape(D.shape)
-
-
-def _turning_points(top: TippeTop, E_tilde: ArrayLike, D: ArrayLike, lam: float, zm: FloatArray | None = None
-                    ) -> tuple[FloatArray, FloatArray]:
-    """:func:`tippetop.turning_points`, compiled (bit-identical; the same checks and errors); ``zm``:
-    z_min(D, lam) if the caller has it (as :func:`_z_min` gives it, broadcast to the shape of E~ and D)."""
-    check_top(top)
-    D, lam = _check_D(D), check_lam(lam, scalar=True)
-    E = _check_D(E_tilde, "E_tilde")
-    E, D = np.broadcast_arrays(E, D)
-    zm = _z_min(top, D, lam) if zm is None else np.broadcast_to(zm, D.shape)
-    vmin = potential(top, zm, D, lam)
-    if not np.all(E > vmin):
-        return turning_points(top, E, D, lam)  # raises tippetop.mett's error
-    E, D, const, zm = (np.ascontiguousarray(x, dtype=float).ravel() for x in (E, D, _const(top, D, lam), zm))
-    c, shape = _constants(top, lam), vmin.shape
-    z1 = _bisect_nb(c, np.full(D.size, -1.0), zm.copy(), D, const, E, 1, _BISECT_STEPS)
-    z2 = _bisect_nb(c, zm.copy(), np.full(D.size, 1.0), D, const, E, 2, _BISECT_STEPS)
-    return z1.reshape(shape), z2.reshape(shape)
+# tippetop.oscillation imports these two names from here, and run_periods calls _z_min
+_z_min, _turning_points = z_min, turning_points
 
 
 # --------------------------------------------------------------------------- epsilon and w
@@ -553,7 +441,7 @@ def period_roots(
     """
     check_top(top)
     top.require_rational("period_roots (z2z3_equ)")
-    z1, _ = _turning_points(top, E_tilde, D, lam)
+    z1, _ = turning_points(top, E_tilde, D, lam)
     D = np.broadcast_to(np.asarray(D, float), z1.shape)
     eps, w = eps_param(top, D, lam), w_param(top, D, lam)
     bad = ~(np.abs(w) < 1.0)
@@ -670,7 +558,7 @@ def nutation_period(
     bounded_size("nodes", nodes * 512 * max(math.prod(n_pairs), 1),
                  hint="the quadrature doubles nodes up to 9 times for each (E_tilde, D) pair: lower nodes "
                       "(8 converges for smooth orbits) or pass fewer pairs at once")
-    z1, z2 = _turning_points(top, E_tilde, D, lam)
+    z1, z2 = turning_points(top, E_tilde, D, lam)
     E, D = np.broadcast_arrays(np.asarray(E_tilde, float), np.asarray(D, float))
     z1, z2 = _polish(top, E, D, lam, z1), _polish(top, E, D, lam, z2)
     n = int(nodes)
