@@ -383,16 +383,16 @@ def test_a_start_and_settings_as_objects_give_the_spelled_out_run():
 
 
 CONFLICTS = [
-    ({"start": Start(0.1, 155.0), "theta0": 0.1, "t_end": 0.01}, r"^give start .* not both; got start and theta0$"),
-    ({"start": Start(0.1, 155.0), "nu_y0": 0.0, "t_end": 0.01}, r"got start and nu_y0$"),
+    ({"start": Start(0.1, 155.0), "theta0": 0.1, "t_end": 0.01}, r"^give start .* not both; got start=Start\(.*\) and theta0=0\.1$"),
+    ({"start": Start(0.1, 155.0), "nu_y0": 0.0, "t_end": 0.01}, r"got start=Start\(.*\) and nu_y0=0\.0$"),
     ({"theta0": 0.1, "omega3_0": 155.0, "settings": RunSettings(0.01), "dt_out": 1e-3},
-     r"^give settings .* not both; got settings and dt_out$"),
+     r"^give settings .* not both; got settings=RunSettings\(.*\) and dt_out=0\.001$"),
     ({"start": Start(0.1, 155.0), "t_end": 0.01, "contact": ContactSettings(), "timestep": 1e-4, "cone": "elliptic"},
-     r"^give contact .* not both; got contact and timestep, cone$"),
-    ({"t_end": 0.01}, r"^give start .*; got neither start nor theta0, omega3_0 \(theta0, omega3_0 missing\)$"),
-    ({"theta0": 0.1, "theta_dot0": 1.0, "t_end": 0.01}, r"got only theta0, theta_dot0 \(omega3_0 missing\)$"),
-    ({"start": Start(0.1, 155.0)}, r"^give settings .*; got neither settings nor t_end \(t_end missing\)$"),
-    ({"start": (0.1, 155.0), "t_end": 0.01}, r"^start must be a tippetop.dynamics.Start or None; got start=\(0.1, 155.0\)"),
+     r"^give contact .* not both; got contact=ContactSettings\(.*\) and timestep=0\.0001, cone='elliptic'$"),
+    ({"t_end": 0.01}, r"^theta0 must be given \(theta0 and omega3_0 are needed\), or instead start=tippetop\.dynamics\.Start\(.*; got theta0=None$"),
+    ({"theta0": 0.1, "theta_dot0": 1.0, "t_end": 0.01}, r"^omega3_0 must be given .*; got omega3_0=None$"),
+    ({"start": Start(0.1, 155.0)}, r"^t_end must be given, or instead settings=tippetop\.dynamics\.RunSettings\(t_end, \.\.\.\); got t_end=None$"),
+    ({"start": (0.1, 155.0), "t_end": 0.01}, r"^start must be a tippetop.dynamics.Start or None .*; got start=\(0.1, 155.0\)"),
     ({"start": Start(0.1, 155.0), "settings": 0.01}, r"^settings must be a tippetop.dynamics.RunSettings or None"),
     ({"start": Start(0.1, 155.0), "t_end": 0.01, "contact": {"timestep": 1e-4}}, r"^contact must be a tippetop.engine.ContactSettings or None"),
     ({"start": Start(0.1, 155.0), "settings": RunSettings(300.0, 1.0)}, r"^t_end must .*got t_end=300.0.*MAX_STEPS"),
@@ -409,5 +409,5 @@ def test_an_object_and_its_spelled_out_values_or_neither_are_refused_naming_them
 
 
 def test_mjcf_refuses_contact_settings_given_twice():
-    with pytest.raises(ValueError, match=r"got contact and solver$"):
+    with pytest.raises(ValueError, match=r"got contact=ContactSettings\(.*\) and solver='CG'$"):
         mjcf(EX1, 0.3, contact=ContactSettings(), solver="CG")

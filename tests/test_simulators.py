@@ -147,18 +147,18 @@ def test_a_start_and_run_settings_give_the_keyword_run_bit_for_bit(name, ex1):
 @pytest.mark.parametrize("name", sorted(SIMULATORS))
 @pytest.mark.parametrize(("kw", "match"), [
     ({"start": tt.Start(0.1, 155.0), "theta0": 0.1, "t_end": 0.1},
-     (r"^the start is given either as start=Start\(\.\.\.\) or spelled out \(theta0, .*not both; got start=Start\(.*"
+     (r"^give start either as start=Start\(\.\.\.\) or spelled out \(theta0, .*not both; got start=Start\(.*"
      r"and theta0=0\.1$")),
     ({"start": tt.Start(0.1, 155.0), "phi_dot0": 1.0, "t_end": 0.1}, r"not both; got start=Start\(.*and phi_dot0=1\.0$"),
     ({"theta0": 0.1, "omega3_0": 155.0, "settings": tt.RunSettings(0.1), "dt_out": 1e-2, "atol": 1e-9},
-     (r"^the settings are given either as settings=RunSettings\(\.\.\.\) or spelled out \(t_end, dt_out, rtol, atol\), "
+     (r"^give settings either as settings=RunSettings\(\.\.\.\) or spelled out \(t_end, dt_out, rtol, atol\), "
      r"not both; got settings=RunSettings\(.*\) and dt_out=0\.01, atol=1e-09$")),
-    ({"t_end": 0.1}, (r"^theta0 must be given \(theta0 and omega3_0 are needed\), or the whole start as "
-     r"start=tippetop\.Start\(theta0, omega3_0, \.\.\.\); got theta0=None$")),
+    ({"t_end": 0.1}, (r"^theta0 must be given \(theta0 and omega3_0 are needed\), or instead "
+     r"start=tippetop\.dynamics\.Start\(theta0, omega3_0, \.\.\.\); got theta0=None$")),
     ({"theta0": 0.1, "t_end": 0.1}, r"^omega3_0 must be given .*; got omega3_0=None$"),
-    ({"start": tt.Start(0.1, 155.0)}, r"^t_end must be given, or the run's settings as settings=tippetop\.RunSettings"),
-    ({"start": (0.1, 155.0), "t_end": 0.1}, r"^start must be a tippetop\.Start or None .*; got start=\(0\.1, 155\.0\)$"),
-    ({"start": tt.Start(0.1, 155.0), "settings": 0.1}, (r"^settings must be a tippetop\.RunSettings or None .*; "
+    ({"start": tt.Start(0.1, 155.0)}, r"^t_end must be given, or instead settings=tippetop\.dynamics\.RunSettings\(t_end, \.\.\.\); got t_end=None$"),
+    ({"start": (0.1, 155.0), "t_end": 0.1}, r"^start must be a tippetop\.dynamics\.Start or None .*; got start=\(0\.1, 155\.0\)$"),
+    ({"start": tt.Start(0.1, 155.0), "settings": 0.1}, (r"^settings must be a tippetop\.dynamics\.RunSettings or None .*; "
      r"got settings=0\.1$")),
 ])
 def test_a_start_or_settings_with_spelled_out_values_or_neither_is_refused_by_rule(name, kw, match, ex1):

@@ -75,6 +75,36 @@ def test_integer_choice_size():
             validate.size("n", bad, 10)
 
 
+def test_object_or_fields_takes_one_form_and_names_the_other():
+    """One rule for an argument given as an object or as its fields spelled out (None: not given)."""
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class Pair:
+        a: float
+        b: float = 2.0
+
+    kind = f"{Pair.__module__}.{Pair.__qualname__}"
+    given = Pair(1.0)
+    assert validate.object_or_fields("pair", given, Pair, {"a": None, "b": None}, ("a",)) is given
+    assert validate.object_or_fields("pair", None, Pair, {"a": 3.0, "b": None}, ("a",)) == Pair(3.0, 2.0)
+    made = validate.object_or_fields("pair", None, Pair, {"a": 3.0, "b": None}, ("a",),
+                                     lambda a, b=5.0: Pair(a, b))  # the caller's own defaults
+    assert made == Pair(3.0, 5.0)
+    with pytest.raises(ArgumentError, match=r"^give pair either as pair=Pair\(\.\.\.\) or spelled out \(a, b\), "
+                                            r"not both; got pair=.*Pair\(a=1\.0, b=2\.0\) and b=4\.0$"):
+        validate.object_or_fields("pair", given, Pair, {"a": None, "b": 4.0}, ("a",))
+    with pytest.raises(ArgumentError, match=f"^pair must be a {re.escape(kind)} or None \\(its fields then "
+                                            r"spelled out\); got pair=\(1\.0, 2\.0\)$"):
+        validate.object_or_fields("pair", (1.0, 2.0), Pair, {"a": None, "b": None})
+    with pytest.raises(ArgumentError, match=f"^a must be given, or instead pair={re.escape(kind)}\\(a, \\.\\.\\.\\); "
+                                            "got a=None$") as err:
+        validate.object_or_fields("pair", None, Pair, {"a": None, "b": 4.0}, ("a",))
+    assert err.value.name == "a"
+    with pytest.raises(ArgumentError, match=r"^b must be given \(a and b are needed\), or instead pair="):
+        validate.object_or_fields("pair", None, Pair, {"a": 1.0, "b": None}, ("a", "b"))
+
+
 def test_check_lam_states_its_interval_and_advice():
     """lambda in (0, 1e50] (or above ``lam_thres``), as an array or, with ``scalar``, one float; the message
     names lam, the value and the interval, then the advice: the mirror symmetry by default, the hypothesis of

@@ -48,7 +48,7 @@ from .motion import (
     rhs_nb,
     rolling_force,
 )
-from .validate import ArgumentError, choice, integer, real, reals, size
+from .validate import ArgumentError, choice, integer, object_or_fields, real, reals, size
 
 __all__ = [
     "MAX_RUN_BYTES",
@@ -839,10 +839,6 @@ _START_FIELDS = ("theta0", "omega3_0", "theta_dot0", "phi_dot0", "nu_x0", "nu_y0
 _SETTINGS_FIELDS = ("t_end", "dt_out", "rtol", "atol")
 
 
-def _given(names: Sequence[str], values: Sequence[object]) -> str:
-    return ", ".join(f"{n}={v!r}" for n, v in zip(names, values, strict=True) if v is not None)
-
-
 def resolve_run(
     start: Start | None = None,
     settings: RunSettings | None = None,
@@ -907,37 +903,19 @@ def resolve_run(
         setting (the message names both); ``theta0``, ``omega3_0`` or ``t_end`` missing with no object
         to take it from; a bad value, named as :class:`Start` and :class:`RunSettings` name it.
     """
-    spelled_start = (theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0)
-    spelled_run = (t_end, dt_out, rtol, atol)
     max_samples = integer("max_samples", max_samples, 1, MAX_RUN_OUTPUT)
     max_t_end = real("max_t_end", max_t_end, 0.0, T_END_MAX, lo_open=True)
     default_rtol = real("default_rtol", default_rtol, _RTOL_MIN, TOL_MAX)
     default_atol = real("default_atol", default_atol, 0.0, TOL_MAX, lo_open=True)
-    if start is not None and not isinstance(start, Start):
-        raise ArgumentError("start", "a tippetop.Start or None (the initial state then spelled out)", start)
-    if settings is not None and not isinstance(settings, RunSettings):
-        raise ArgumentError("settings", "a tippetop.RunSettings or None (the settings then spelled out)", settings)
-    if start is not None and any(v is not None for v in spelled_start):
-        raise ArgumentError("start", "", start, message=(
-            f"the start is given either as start=Start(...) or spelled out ({', '.join(_START_FIELDS)}), not both; "
-            f"got start={start!r} and {_given(_START_FIELDS, spelled_start)}"))
-    if settings is not None and any(v is not None for v in spelled_run):
-        raise ArgumentError("settings", "", settings, message=(
-            f"the settings are given either as settings=RunSettings(...) or spelled out ({', '.join(_SETTINGS_FIELDS)}), "
-            f"not both; got settings={settings!r} and {_given(_SETTINGS_FIELDS, spelled_run)}"))
-    if start is None:
-        for name, value in (("theta0", theta0), ("omega3_0", omega3_0)):
-            if value is None:
-                raise ArgumentError(name, "given (theta0 and omega3_0 are needed), or the whole start as "
-                                    "start=tippetop.Start(theta0, omega3_0, ...)", value)
-        start = Start(*(0.0 if v is None else v for v in spelled_start))
-    if settings is None:
-        if t_end is None:
-            raise ArgumentError("t_end", "given, or the run's settings as settings=tippetop.RunSettings(t_end, ...)",
-                                t_end)
-        settings = RunSettings(t_end, 1e-3 if dt_out is None else dt_out, default_rtol if rtol is None else rtol,
-                               default_atol if atol is None else atol, max_samples=max_samples, max_t_end=max_t_end)
-    elif max_samples < settings.max_samples or max_t_end < settings.max_t_end:
+
+    def spelled_settings(t_end, dt_out=1e-3, rtol=default_rtol, atol=default_atol):
+        return RunSettings(t_end, dt_out, rtol, atol, max_samples=max_samples, max_t_end=max_t_end)
+
+    start = object_or_fields("start", start, Start, dict(zip(_START_FIELDS, (
+        theta0, omega3_0, theta_dot0, phi_dot0, nu_x0, nu_y0), strict=True)), ("theta0", "omega3_0"))
+    settings = object_or_fields("settings", settings, RunSettings, dict(zip(_SETTINGS_FIELDS, (
+        t_end, dt_out, rtol, atol), strict=True)), ("t_end",), spelled_settings)
+    if max_samples < settings.max_samples or max_t_end < settings.max_t_end:  # a given settings, tighter bounds
         settings = RunSettings(settings.t_end, settings.dt_out, settings.rtol, settings.atol,
                                max_samples=min(max_samples, settings.max_samples),
                                max_t_end=min(max_t_end, settings.max_t_end))

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 from .dynamics import T_END_MAX, RunSettings, SimulationError, Start, check_mu, output_times
 from .model import TippeTop, check_positive, check_top
-from .validate import ArgumentError, choice, integer, real, reals
+from .validate import ArgumentError, choice, integer, object_or_fields, real, reals
 
 __all__ = ["CONVERGED", "MAX_STEPS", "MAX_TURN_PER_STEP", "ContactSettings", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
 
@@ -166,31 +166,6 @@ class ContactSettings:
             object.__setattr__(self, name, value)
 
 
-def _resolve(name: str, given, cls: type, spelled: dict, required: tuple[str, ...] = ()):
-    """``given``, an instance of ``cls`` passed as ``name``, or ``cls`` made from the spelled-out
-    values of ``spelled`` that are not None: exactly one of the two forms.
-
-    ``given`` of another type is an ArgumentError naming ``name``; ``given`` together with a
-    spelled-out value, or neither ``given`` nor all of ``required``, is an ArgumentError naming
-    what was given."""
-    named = [k for k, v in spelled.items() if v is not None]
-    kind = f"a {cls.__module__}.{cls.__qualname__}"
-    if given is not None:
-        if not isinstance(given, cls):
-            raise ArgumentError(name, f"{kind} or None", given)
-        if named:
-            raise ArgumentError(name, "", given, message=(
-                f"give {name} ({kind}) or the spelled-out {', '.join(spelled)}, not both; got {name} and "
-                f"{', '.join(named)}"))
-        return given
-    missing = [k for k in required if spelled[k] is None]
-    if missing:
-        got = f"only {', '.join(named)}" if named else f"neither {name} nor {', '.join(required)}"
-        raise ArgumentError(missing[0], "", None, message=(
-            f"give {name} ({kind}) or {' and '.join(required)}; got {got} ({', '.join(missing)} missing)"))
-    return cls(**{k: spelled[k] for k in named})
-
-
 def mjcf(
     top: TippeTop,
     mu: float,
@@ -249,7 +224,7 @@ def mjcf(
 
 def _contact(contact: ContactSettings | None, **spelled) -> ContactSettings:
     """The run's contact settings: ``contact`` or the keywords of :func:`mjcf` (their defaults if neither)."""
-    return _resolve("contact", contact, ContactSettings, spelled)
+    return object_or_fields("contact", contact, ContactSettings, spelled)
 
 
 def _write_mjcf(top: TippeTop, mu: float, s: ContactSettings) -> str:
@@ -585,9 +560,9 @@ def simulate_mujoco(
                        noslip_iterations=noslip_iterations, tolerance=tolerance, iterations=iterations)
     run = _run_settings(settings, t_end, dt_out, contact.timestep)
     per, n_steps = _steps(run, contact.timestep)
-    start = _resolve("start", start, Start, {"theta0": theta0, "omega3_0": omega3_0, "theta_dot0": theta_dot0,
-                                             "phi_dot0": phi_dot0, "nu_x0": nu_x0, "nu_y0": nu_y0},
-                     ("theta0", "omega3_0"))
+    start = object_or_fields("start", start, Start, {"theta0": theta0, "omega3_0": omega3_0, "theta_dot0": theta_dot0,
+                                                     "phi_dot0": phi_dot0, "nu_x0": nu_x0, "nu_y0": nu_y0},
+                             ("theta0", "omega3_0"))
     _check_turn(start, contact.timestep)
     mujoco = _import_mujoco()
     xml, model, data = _build(mujoco, top, mu, contact, start)
@@ -604,7 +579,7 @@ def _run_settings(settings: RunSettings | None, t_end, dt_out, timestep: float) 
     hint = f"the step budget is tippetop.engine.MAX_STEPS = {MAX_STEPS} steps of timestep={timestep!r} s"
     if settings is None and t_end is not None:
         t_end = real("t_end", t_end, 0.0, budget, lo_open=True, hint=hint)
-    run = _resolve("settings", settings, RunSettings, {"t_end": t_end, "dt_out": dt_out}, ("t_end",))
+    run = object_or_fields("settings", settings, RunSettings, {"t_end": t_end, "dt_out": dt_out}, ("t_end",))
     real("t_end", run.t_end, 0.0, budget, lo_open=True, hint=hint)
     return run
 

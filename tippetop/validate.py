@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["MAX_MAGNITUDE", "MAX_RUN_SAMPLES", "MAX_SAMPLES", "MIRROR_HINT", "ArgumentError", "check_lam", "choice",
-           "integer", "real", "reals", "size"]
+           "integer", "object_or_fields", "real", "reals", "size"]
 
 FloatArray = NDArray[np.float64]
 
@@ -349,3 +350,60 @@ def check_lam(lam: ArrayLike, *, scalar: bool = False, lam_thres: float | None =
                    "other way) use -lam and D -> -D (V(z, -D, -lam) = V(z, D, lam))")
     check = real if scalar else reals
     return check("lam", lam, lo, MAX_MAGNITUDE, lo_open=True, hint=default if hint is None else hint)
+
+
+def object_or_fields(name: str, given: object, obj_type: type, spelled: Mapping[str, object],
+                     required: Sequence[str] = (), make: Callable[..., object] | None = None) -> object:
+    """An argument given either as an object or as its fields spelled out, never both: ``given``
+    itself if it is an instance of ``obj_type``, else ``make`` (``obj_type`` by default) called with
+    the values of ``spelled`` that are given. None means "not given", in ``given`` and in ``spelled``.
+
+    The one rule of every ``start=``, ``settings=`` and ``contact=`` of the simulators, with its
+    messages, for example::
+
+        give start either as start=Start(...) or spelled out (theta0, omega3_0, ...), not both; got
+        start=Start(theta0=0.1, ...) and theta0=0.1
+
+    Parameters
+    ----------
+    name : str
+        The name of the object's argument (``"start"``), used in the messages.
+    given : object
+        The object, or None to spell out its fields.
+    obj_type : type
+        The object's class; the messages name it by its module and name.
+    spelled : mapping
+        The spelled-out fields, name to value (None: not given), in the order the messages list them.
+    required : sequence of str, optional
+        The names in ``spelled`` that must be given when ``given`` is None.
+    make : callable, optional
+        Builds the object from the given fields as keywords (``obj_type`` if None), for defaults of the
+        caller's own (a simulator's tolerances).
+
+    Returns
+    -------
+    object
+        ``given``, or the object made from the spelled-out fields.
+
+    Raises
+    ------
+    ArgumentError
+        ``given`` neither None nor an ``obj_type``; ``given`` together with a spelled-out field (the message
+        names both, with their values); a field of ``required`` missing with no object given (the
+        message names the first missing one). A bad field value raises what ``make`` raises.
+    """
+    kind = f"{obj_type.__module__}.{obj_type.__qualname__}"
+    named = {k: v for k, v in spelled.items() if v is not None}
+    if given is not None:
+        if not isinstance(given, obj_type):
+            raise ArgumentError(name, f"a {kind} or None (its fields then spelled out)", given)
+        if named:
+            raise ArgumentError(name, "", given, message=(
+                f"give {name} either as {name}={obj_type.__name__}(...) or spelled out ({', '.join(spelled)}), not "
+                f"both; got {name}={given!r} and {', '.join(f'{k}={v!r}' for k, v in named.items())}"))
+        return given
+    for key in required:
+        if spelled[key] is None:
+            needed = f" ({' and '.join(required)} are needed)" if len(required) > 1 else ""
+            raise ArgumentError(key, f"given{needed}, or instead {name}={kind}({', '.join(required)}, ...)", None)
+    return (obj_type if make is None else make)(**named)
