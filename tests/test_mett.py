@@ -532,6 +532,24 @@ def test_z_min_and_turning_points_are_a_numpy_bisection_to_the_bit(top, omega3):
     assert tt.z_min(top, D[3], lam).shape == () and tt.turning_points(top, E[0, 3], D[3], lam)[0].shape == ()
 
 
+def test_importing_mett_compiles_nothing(tmp_path):
+    """The compiled bisections are compiled on first call, not at import (a fresh numba cache)."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import numba, tippetop.mett as m; "
+            "print(sum(len(f.signatures) for f in vars(m).values() if isinstance(f, numba.core.registry.CPUDispatcher)), "
+            "sum(isinstance(f, numba.core.registry.CPUDispatcher) for f in vars(m).values()))")
+    root = str(Path(tt.__file__).resolve().parents[1])  # this checkout's tippetop
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path),
+               PYTHONPATH=os.pathsep.join([root, *filter(None, [os.environ.get("PYTHONPATH")])]))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True, timeout=120)
+    compiled, dispatchers = map(int, out.stdout.split())
+    assert dispatchers >= 4 and compiled == 0
+
+
 def test_turning_points_check_a_given_z_min():
     lam = 2.0 * EX1.lambda_thres
     D = np.array([1e-4, 2e-4])
