@@ -45,6 +45,7 @@ parts:
           - file: book/api/engine
           - file: book/api/motion
           - file: book/api/datafile
+          - file: book/api/runs
           - file: book/api/symbolic
           - file: book/api/symbolic-eom
           - file: book/api/symbolic-mett

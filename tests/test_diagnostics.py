@@ -158,8 +158,8 @@ def test_rate_check_integral_errors_are_relative_to_the_range():
 @pytest.mark.parametrize("fn", [tt.mett_residual, tt.printed_rates, tt.rate_check])
 @pytest.mark.parametrize("traj", [None, 1.5, "run", SimpleNamespace(t=np.arange(10.0), routh=np.ones(10))])
 def test_diagnostics_refuse_what_is_not_a_run(fn, traj):
-    """Anything without the fields of a Trajectory is refused by the name traj."""
-    with pytest.raises(ValueError, match=r"^traj must be a Trajectory \(a run of tippetop.simulate\); got traj="):
+    """Anything without the fields the function reads is refused by the name traj, with the fields it lacks."""
+    with pytest.raises(ValueError, match=r"^traj must be a run with the fields [a-z_0-9, ]+; got traj=.*; \w+ has no "):
         fn(traj)
 
 

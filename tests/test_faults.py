@@ -106,10 +106,11 @@ def test_dense_must_be_a_bool():
         tt.simulate(EX1, 0.3, 0.1, 155.0, 0.01, dense="no")
 
 
-def test_nutational_band_refuses_a_vector_run_by_name():
+def test_theta_dot_zeros_refuses_a_vector_run_by_name():
+    """A vector-form run has the samples but no dense output to locate zeros on."""
     vec = tt.simulate_vector(EX1, 0.3, 0.1, 155.0, 0.05)
-    with pytest.raises(ArgumentError, match="traj must be a Trajectory"):
-        tt.nutational_band(vec)
+    with pytest.raises(ArgumentError, match="traj must be a run with the fields locate; .*VectorTrajectory has no locate"):
+        tt.theta_dot_zeros(vec)
 
 
 def test_band_at_refuses_no_times():

@@ -6,7 +6,7 @@ a lower one, so the equations never depend on a figure. The layers, lowest first
 the table a test enforces):
 
 validate, model, motion, checks, ledger, datafile, symbolic, _numba_cache -> integrator, integrals,
-notebook -> dynamics -> mett, vector_model, rolling, engine -> minimum, period, oscillation,
+notebook, runs -> dynamics -> mett, vector_model, rolling, engine -> minimum, period, oscillation,
 diagnostics, cache -> atlas, laws -> plotting -> widgets
 """
 
@@ -31,7 +31,7 @@ __version__ = "0.1.0"
 #: the package's layers, lowest first: each module or subpackage may import its own layer or a lower one
 _LAYERS = (
     ("validate", "model", "motion", "checks", "ledger", "datafile", "symbolic", "_numba_cache"),
-    ("integrator", "integrals", "notebook"),  # notebook reads the integrator's numba cache
+    ("integrator", "integrals", "notebook", "runs"),  # notebook reads the integrator's numba cache
     ("dynamics",),
     ("mett", "vector_model", "rolling", "engine"),
     ("minimum", "period", "oscillation", "diagnostics", "cache"),

@@ -53,7 +53,7 @@ from tqdm import tqdm
 from . import datafile
 from .cache import source_digest
 from .checks import Table
-from .dynamics import SimulationError, StopReason, Trajectory, simulate
+from .dynamics import SimulationError, StopReason, simulate
 from .integrals import boundary_values
 from .model import TippeTop, check_open_interval, check_top
 from .oscillation import (
@@ -67,6 +67,7 @@ from .oscillation import (
     theta_dot_zeros,
 )
 from .period import DELTA_PROP4, EPS_MAX_PROP4, T_upp, eps_param, w_param
+from .runs import SampledRun, check_run
 from .validate import MAX_MAGNITUDE, ArgumentError, integer, real, reals
 
 __all__ = [
@@ -204,7 +205,7 @@ def _omega3_for(top: TippeTop, lam_ratio: float, theta0: float) -> float:
 
 
 # --------------------------------------------------------------------------- one run
-def max_T_upp_along(traj: Trajectory, lam: float,
+def max_T_upp_along(traj: SampledRun, lam: float,
                     t_span: tuple[float, float] | None = None) -> tuple[float, float]:
     """(max T_upp over the samples of ``t_span`` where Prop. 4's hypotheses hold, their fraction).
 
@@ -216,8 +217,9 @@ def max_T_upp_along(traj: Trajectory, lam: float,
 
     Parameters
     ----------
-    traj : Trajectory
-        The run (:func:`tippetop.simulate`); its top must be rational (Section 3.1) for a bound.
+    traj : SampledRun
+        The run: one with the fields ``top``, ``t``, ``routh`` (any :class:`~tippetop.runs.SampledRun`);
+        its top must be rational (Section 3.1) for a bound.
     lam : float
         Jellett's integral lambda of the run (kg m^3/s), finite and nonzero, at most 1e50 in size.
     t_span : tuple of float, optional
@@ -234,11 +236,10 @@ def max_T_upp_along(traj: Trajectory, lam: float,
     Raises
     ------
     ValueError
-        If ``traj`` is not a Trajectory, ``lam`` is zero, not finite or larger than 1e50 in size, or
+        If ``traj`` lacks one of those fields, ``lam`` is zero, not finite or larger than 1e50 in size, or
         ``t_span`` is not a pair of finite times with t0 <= t1.
     """
-    if not isinstance(traj, Trajectory):
-        raise ArgumentError("traj", "a Trajectory (tippetop.simulate)", traj)
+    check_run(traj, ("top", "t", "routh"))
     lam = real("lam", lam, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if lam == 0.0:
         raise ArgumentError("lam", "a nonzero finite real (Jellett's integral lambda, kg m^3/s)", lam)

@@ -1,6 +1,6 @@
-"""Diagnostics of a run: the METT residual along a simulated :class:`~tippetop.Trajectory`
-(``mett_residual``), the paper's printed rates d/dt D and d/dt E~ of Section 3 (``printed_rates``)
-and their check against the run (``rate_check``, :class:`RateCheck`).
+"""Diagnostics of a run: the METT residual along a run (``mett_residual``), the paper's printed rates
+d/dt D and d/dt E~ of Section 3 (``printed_rates``) and their check against the run (``rate_check``,
+:class:`RateCheck`). Each reads the fields of :mod:`tippetop.runs` it names.
 
 They take a run, so they live above ``dynamics`` and ``potential`` (which is the potential alone and
 imports no run code); ``import tippetop`` star-imports them, so ``tippetop.rate_check`` etc. work.
@@ -13,9 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .dynamics import Trajectory, rhs
+from .dynamics import rhs
 from .integrals import d_of_z
 from .mett import g_of_z, potential
+from .runs import GlidingRun, SampledRun, check_run
 from .validate import MAX_MAGNITUDE, ArgumentError, reals
 
 __all__ = ["RateCheck", "mett_residual", "printed_rates", "rate_check"]
@@ -23,25 +24,22 @@ __all__ = ["RateCheck", "mett_residual", "printed_rates", "rate_check"]
 FloatArray = NDArray[np.float64]
 
 
-_RUN_FIELDS = ("top", "mu", "t", "theta", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y", "state", "routh",
-               "jellett", "modified_energy")
+#: the fields each function reads from its run (:func:`tippetop.runs.check_run` checks them)
+_RESIDUAL_FIELDS = ("top", "theta", "theta_dot", "jellett", "routh", "modified_energy")
+_RATES_FIELDS = ("top", "mu", "theta", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y", "state")
+_CHECK_FIELDS = ("t", "routh", "modified_energy")
 
 
-def _check_run(traj: object, needs: tuple[str, ...] = _RUN_FIELDS) -> None:
-    """A run: a :class:`Trajectory`, or any object with the fields ``needs`` (tests pass stand-ins)."""
-    if not all(hasattr(traj, k) for k in needs):
-        raise ArgumentError("traj", "a Trajectory (a run of tippetop.simulate)", traj)
-
-
-def mett_residual(traj: Trajectory) -> FloatArray:
+def mett_residual(traj: SampledRun) -> FloatArray:
     """E~(t) - g(cos theta) theta_dot^2 - V(cos theta, D(t), lambda(t)) along a run (the METT of Section 3),
     each sample with its own D(t) = routh and lambda(t) = jellett. A run with lambda < 0 (omega3(0) < 0)
     is evaluated through the mirror symmetry V(z, -D, -lambda) = V(z, D, lambda) (see :func:`potential`).
 
     Parameters
     ----------
-    traj : Trajectory
-        The run; a Trajectory (a run of tippetop.simulate).
+    traj : SampledRun
+        The run: one with the fields ``top``, ``theta``, ``theta_dot``, ``jellett``, ``routh``,
+        ``modified_energy`` (any :class:`~tippetop.runs.SampledRun`).
 
     Returns
     -------
@@ -53,7 +51,7 @@ def mett_residual(traj: Trajectory) -> FloatArray:
     ValueError
         If an argument is out of its range; the message names it, its value and the valid range.
     """
-    _check_run(traj)
+    check_run(traj, _RESIDUAL_FIELDS)
     z = np.cos(traj.theta)
     top = traj.top
     s = np.where(traj.jellett < 0, -1.0, 1.0)
@@ -61,15 +59,17 @@ def mett_residual(traj: Trajectory) -> FloatArray:
     return traj.modified_energy - g_of_z(top, z) * traj.theta_dot**2 - V
 
 
-def printed_rates(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
+def printed_rates(traj: GlidingRun) -> tuple[FloatArray, FloatArray]:
     """The right-hand sides the paper prints for d/dt D and d/dt E~ (Section 3), along a run:
     gamma m R sin(theta)/sqrt(d(cos theta)) (phi_dot nu_x + nu_y') and m v_A'.(omega x a), with nu_x',
     nu_y' from (nu_x3), (nu_y3) and v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat.
 
     Parameters
     ----------
-    traj : Trajectory
-        The run; a Trajectory (a run of tippetop.simulate).
+    traj : GlidingRun
+        The run: one with the fields ``top``, ``mu``, ``theta``, ``theta_dot``, ``phi_dot``, ``omega3``,
+        ``nu_x``, ``nu_y`` and the Euler-angle ``state`` (7, n) of :class:`~tippetop.Trajectory`, whose
+        rates the paper's equations of motion give.
 
     Returns
     -------
@@ -83,7 +83,7 @@ def printed_rates(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     ValueError
         If an argument is out of its range; the message names it, its value and the valid range.
     """
-    _check_run(traj)
+    check_run(traj, _RATES_FIELDS)
     top = traj.top
     Y = traj.state
     rates = np.array([rhs(top, traj.mu, Y[:, i])[0] for i in range(Y.shape[1])]).T
@@ -126,14 +126,15 @@ class RateCheck:
     integral_E: float
 
 
-def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = None) -> RateCheck:
+def rate_check(traj: SampledRun, rates: tuple[FloatArray, FloatArray] | None = None) -> RateCheck:
     """:class:`RateCheck` of a run sampled at a uniform step (``simulate``'s ``dt_out``), for the printed
     rates or for the given ``rates`` (dD/dt, dE~/dt) arrays (e.g. a deliberately wrong formula).
 
     Parameters
     ----------
-    traj : Trajectory
-        The run; a Trajectory (a run of tippetop.simulate).
+    traj : SampledRun
+        The run: one with the fields ``t``, ``routh``, ``modified_energy``, and those of
+        :func:`printed_rates` when ``rates`` is None.
     rates : tuple of numpy.ndarray, optional
         (dD/dt, dE~/dt) arrays of the run's length (default the printed rates); None or a pair (dD/dt, dE~/dt)
         of arrays of the run's length.
@@ -150,7 +151,7 @@ def rate_check(traj: Trajectory, rates: tuple[FloatArray, FloatArray] | None = N
     """
     from scipy.integrate import cumulative_simpson
 
-    _check_run(traj, ("t", "routh", "modified_energy") if rates is not None else _RUN_FIELDS)
+    check_run(traj, _CHECK_FIELDS if rates is not None else _RATES_FIELDS + _CHECK_FIELDS)
     t = traj.t
     if t.size < 9:
         raise ValueError(f"rate_check needs at least 9 samples; got {t.size}")

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 from .dynamics import T_END_MAX, RunSettings, SimulationError, Start, check_mu, output_times
 from .model import TippeTop, check_positive, check_top
+from .runs import RunIntegrals
 from .validate import ArgumentError, choice, integer, real, reals
 
 __all__ = ["CONVERGED", "MAX_STEPS", "MAX_TURN_PER_STEP", "ContactSettings", "MujocoRun", "initial_state", "mjcf", "paper_state", "simulate_mujoco"]
@@ -410,11 +411,13 @@ def paper_state(top: TippeTop, qpos: FloatArray, qvel: FloatArray) -> dict[str, 
 
 
 @dataclass(frozen=True)
-class MujocoRun:
+class MujocoRun(RunIntegrals):
     """A MuJoCo run sampled at ``t``: the paper's variables (see :func:`paper_state`), the normal
     force g_n, the size |F_t| of the friction force and the penetration depth of the contact (0 when
     there is none), and MuJoCo's own energy
-    (kinetic + m g z_CM, from ``mjData.energy``).
+    (kinetic + m g z_CM, from ``mjData.energy``); Routh's ``routh`` and the modified energy
+    ``modified_energy`` from the paper's variables on first access (:class:`~tippetop.runs.RunIntegrals`),
+    so the functions that read samples (:class:`tippetop.runs.SampledRun`) take a MuJoCo run.
 
     ``inversion_time`` is the time of the first MuJoCo step at which theta >= pi/2 (None if theta
     stays below), found at the resolution of one timestep from MuJoCo's own states;

@@ -36,6 +36,7 @@ from .dynamics import SimulationError, Start, Trajectory, check_mu, nu_at_rest, 
 from .model import TippeTop, check_positive
 from .motion import FRICTION_LAWS
 from .oscillation import inversion_times, theta_dot_sign_changes
+from .runs import GlidingRun, check_run
 from .validate import ArgumentError, choice
 
 __all__ = ["MARGIN", "OUTCOMES", "SCAN_PATH", "SCAN_SPEC", "STARTS", "LawRun", "LawScan", "law_run", "law_scan",
@@ -195,21 +196,28 @@ class LawRun:
         return True
 
 
-def sampled_phases(traj: Trajectory) -> tuple[tuple[float, float, str], ...]:
+def sampled_phases(traj: GlidingRun) -> tuple[tuple[float, float, str], ...]:
     """(t0, t1, "gliding" | "rolling") stretches read from the samples (rolling where v_A = 0 exactly, as
     the rolling top keeps it), for drawing at the samples' resolution; the chapter checks that they agree
     with the event-located ``info["phases"]``.
 
     Parameters
     ----------
-    traj : Trajectory
-        The run.
+    traj : GlidingRun
+        The run: one with the fields ``t``, ``nu_x``, ``nu_y`` (a :class:`~tippetop.Trajectory`, or the
+        ``traj`` of a :class:`LawRun`; see :class:`~tippetop.runs.GlidingRun`).
 
     Returns
     -------
     tuple
         (t0, t1, phase) stretches, in time order.
+
+    Raises
+    ------
+    ValueError
+        ``traj`` lacks one of those fields.
     """
+    check_run(traj, ("t", "nu_x", "nu_y"))
     rolling = (traj.nu_x == 0.0) & (traj.nu_y == 0.0)
     edges = np.flatnonzero(np.diff(rolling.astype(np.int8))) + 1
     starts = np.concatenate([[0], edges])

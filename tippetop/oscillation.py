@@ -36,6 +36,7 @@ from .integrals import boundary_values, routh
 from .mett import g_of_z, potential, potential_dz, turning_points
 from .model import TippeTop, check_top
 from .period import _turning_points, _z_min
+from .runs import DenseRun, SampledRun, check_run
 from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, integer, real, reals
 
 __all__ = [
@@ -100,12 +101,11 @@ def _z_of_theta(theta: FloatArray) -> FloatArray:
     return z
 
 
-def _check_traj(traj: object, name: str = "traj", needs: tuple[str, ...] = ("top", "jellett")) -> Trajectory:
-    """A run: a :class:`Trajectory`, or an object with the fields ``needs`` (the fields the function
-    reads; tests pass stand-ins); an ``ArgumentError`` naming ``traj`` otherwise."""
-    if not isinstance(traj, Trajectory) and not all(hasattr(traj, k) for k in needs):
-        raise ArgumentError(name, "a Trajectory (a run of tippetop.simulate)", traj)
-    return traj
+#: the fields each function reads from its run (:func:`tippetop.runs.check_run` checks them)
+_BAND_FIELDS = ("top", "t", "theta", "jellett", "routh", "modified_energy")
+_RESIDUAL_FIELDS = ("top", "theta", "theta_dot", "jellett", "routh", "modified_energy")
+_STATES_FIELDS = ("top", "mu", "t", "info", "at")
+_TIMES_FIELDS = ("top", "t", "theta", "jellett", "routh", "at", "locate", "extrema")
 
 
 def g_dz(top: TippeTop) -> float:
@@ -338,12 +338,12 @@ def g_rational_symbolic():
 
 
 # --------------------------------------------------------------------------- along a run
-def _lam(traj: Trajectory) -> float:
+def _lam(traj: SampledRun) -> float:
     """Jellett's lambda of the run at t = 0, with its sign."""
-    return float(_check_traj(traj).jellett[0])
+    return float(check_run(traj, ("jellett",)).jellett[0])
 
 
-def _mirror(traj: Trajectory) -> float:
+def _mirror(traj: SampledRun) -> float:
     """-1 for a run with lambda < 0 (omega3(0) < 0: a top spun the other way), else +1.
 
     Such a run is the mirror image of one with lambda > 0: (phi_dot, omega3, nu_y) -> -(phi_dot, omega3,
@@ -358,7 +358,7 @@ def _mirror(traj: Trajectory) -> float:
 BAND_ROUNDOFF = 1e-12
 
 
-def _potential_per_sample(top: TippeTop, z: FloatArray, traj: Trajectory) -> FloatArray:
+def _potential_per_sample(top: TippeTop, z: FloatArray, traj: SampledRun) -> FloatArray:
     """V(z_i, D_i, lambda_i) with the run's own lambda_i at each sample: V - m g R (1 - alpha z) is
     homogeneous of degree 2 in (D, lambda), so it is m g R (1 - alpha z) + s^2 (V(z, D/s, lambda_0)
     - m g R (1 - alpha z)) with s = lambda_i / lambda_0."""
@@ -368,7 +368,7 @@ def _potential_per_sample(top: TippeTop, z: FloatArray, traj: Trajectory) -> Flo
     return grav + s * s * (potential(top, z, sg * traj.routh / s, sg * lam0) - grav)
 
 
-def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
+def nutational_band(traj: SampledRun) -> tuple[FloatArray, FloatArray]:
     """(theta_minus(t), theta_plus(t)): the turning angles with V(cos theta_pm, D(t), lambda) = E~(t)
     (Section 5), along a run, with lambda = the run's Jellett integral at t = 0.
 
@@ -381,8 +381,9 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
 
     Parameters
     ----------
-    traj : Trajectory
-        A run (or an object with its fields ``top``, ``jellett``, ``routh``, ``modified_energy``, ``theta``).
+    traj : SampledRun
+        A run with the fields ``top``, ``t``, ``theta``, ``jellett``, ``routh``, ``modified_energy``
+        (any :class:`~tippetop.runs.SampledRun`: a Trajectory, VectorTrajectory, RollingTrajectory, MujocoRun).
 
     Returns
     -------
@@ -394,7 +395,7 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     ValueError
         E~(t) below V(z_min, D(t), lambda(t)) beyond round-off, or ``traj`` is not a run.
     """
-    _check_traj(traj, needs=("top", "jellett", "routh", "modified_energy", "theta"))
+    check_run(traj, _BAND_FIELDS)
     sg = _mirror(traj)
     top, lam = traj.top, sg * _lam(traj)
     E, D = traj.modified_energy, sg * traj.routh
@@ -420,14 +421,15 @@ def nutational_band(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     return th_m, th_p
 
 
-def band_violation(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None = None) -> float:
+def band_violation(traj: SampledRun, band: tuple[FloatArray, FloatArray] | None = None) -> float:
     """The largest distance (rad) by which theta(t) leaves the band [theta_-(t), theta_+(t)]
     (<= 0 when theta(t) is inside at every sample).
 
     Parameters
     ----------
-    traj : Trajectory
-        A run.
+    traj : SampledRun
+        A run with the fields of :func:`nutational_band` (any :class:`~tippetop.runs.SampledRun`), or
+        only ``theta`` when ``band`` is given.
     band : tuple of numpy.ndarray, optional
         Its band (theta_minus, theta_plus) from :func:`nutational_band`; computed if None.
 
@@ -441,16 +443,19 @@ def band_violation(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None 
     ValueError
         ``traj`` is not a run or ``band`` is not a pair of arrays.
     """
-    _check_traj(traj)
+    check_run(traj, _BAND_FIELDS if band is None else ("theta",))
     if band is not None:
         if not (isinstance(band, tuple | list) and len(band) == 2):
             raise ArgumentError("band", "None or the pair (theta_minus, theta_plus) of nutational_band", band)
         band = tuple(reals("band", b_, -MAX_MAGNITUDE, MAX_MAGNITUDE) for b_ in band)
+        if any(b_.shape != np.shape(traj.theta) for b_ in band):
+            raise ArgumentError("band", f"a pair of arrays of the run's shape {np.shape(traj.theta)}",
+                                [b_.shape for b_ in band])
     th_m, th_p = nutational_band(traj) if band is None else band
     return float(np.max(np.maximum(th_m - traj.theta, traj.theta - th_p)))
 
 
-def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> FloatArray:
+def relative_mett_residual(traj: SampledRun, *, lam_per_sample: bool = True) -> FloatArray:
     """(g(cos theta) theta_dot^2 + V(cos theta, D(t), lambda) - E~(t)) / E~(t) along a run: the
     relative residual of the METT (METTsection5) with the run's D(t) and E~(t).
 
@@ -463,8 +468,9 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
 
     Parameters
     ----------
-    traj : Trajectory
-        A run.
+    traj : SampledRun
+        A run with the fields ``top``, ``theta``, ``theta_dot``, ``jellett``, ``routh``, ``modified_energy``
+        (any :class:`~tippetop.runs.SampledRun`).
     lam_per_sample : bool, optional
         Use each sample's own lambda (default True).
 
@@ -478,7 +484,7 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
     ValueError
         ``traj`` is not a run, or ``lam_per_sample`` is not a bool.
     """
-    sg = _mirror(traj)
+    sg = _mirror(check_run(traj, _RESIDUAL_FIELDS))
     top = traj.top
     z = np.cos(_check_theta(traj.theta))
     if not isinstance(lam_per_sample, bool | np.bool_):
@@ -489,15 +495,16 @@ def relative_mett_residual(traj: Trajectory, *, lam_per_sample: bool = True) -> 
     return (E - traj.modified_energy) / traj.modified_energy
 
 
-def theta_dot_sign_changes(traj: Trajectory, t_span: tuple[float, float] | None = None) -> int:
+def theta_dot_sign_changes(traj: DenseRun, t_span: tuple[float, float] | None = None) -> int:
     """The number of sign changes of theta_dot(t) in ``t_span`` (default the whole run), located on
     the dense output (an exact zero at the start, such as theta_dot(0) = 0 of Fig. 3, is not a
     change): Section 5's measure of an oscillatory theta(t).
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the method ``locate`` of the dense output (a :class:`~tippetop.Trajectory` of
+        :func:`~tippetop.simulate`; see :class:`~tippetop.runs.DenseRun`).
     t_span : tuple of float, optional
         (t0, t1) with t0 <= t1, s (default the whole run).
 
@@ -514,14 +521,15 @@ def theta_dot_sign_changes(traj: Trajectory, t_span: tuple[float, float] | None 
     return int(theta_dot_zeros(traj, t_span).size)
 
 
-def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None) -> FloatArray:
+def theta_dot_zeros(traj: DenseRun, t_span: tuple[float, float] | None = None) -> FloatArray:
     """The times of the sign changes of theta_dot (the turning times of theta: maxima and minima),
     located on the run's dense output; consecutive differences are the passing times of Section 5.
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the method ``locate`` of the dense output (a :class:`~tippetop.Trajectory` of
+        :func:`~tippetop.simulate`; see :class:`~tippetop.runs.DenseRun`).
     t_span : tuple of float, optional
         (t0, t1) with t0 <= t1, s (default the whole run).
 
@@ -535,7 +543,7 @@ def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None)
     ValueError
         ``traj`` is not a run or ``t_span`` is not a pair (t0, t1) with t0 <= t1.
     """
-    _check_traj(traj, needs=("top", "jellett", "locate"))
+    check_run(traj, ("locate",))
     if t_span is not None:
         span = reals("t_span", t_span, -MAX_MAGNITUDE, MAX_MAGNITUDE)
         if span.shape != (2,) or not span[0] <= span[1]:
@@ -544,14 +552,15 @@ def theta_dot_zeros(traj: Trajectory, t_span: tuple[float, float] | None = None)
     return traj.locate("theta_dot", 0.0, 0, t_span)
 
 
-def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
+def states_at(traj: DenseRun, t: ArrayLike) -> Trajectory:
     """A :class:`Trajectory` of the run's states at the times ``t`` (from its dense output), with
     their integrals: for quantities at located times (the band at the turning times, say).
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the fields ``top``, ``mu``, ``t``, ``info`` and the dense output's ``at`` (a
+        :class:`~tippetop.Trajectory` of :func:`~tippetop.simulate`; see :class:`~tippetop.runs.DenseRun`).
     t : array_like
         One or more times in the run, s.
 
@@ -565,22 +574,22 @@ def states_at(traj: Trajectory, t: ArrayLike) -> Trajectory:
     ValueError
         ``traj`` is not a run, or a time outside it.
     """
-    _check_traj(traj, needs=("top", "jellett", "at", "t", "mu", "info"))
+    check_run(traj, _STATES_FIELDS)
     t = np.atleast_1d(reals("t", t, float(traj.t[0]), float(traj.t[-1]), hint="t must lie in the run"))
     if t.size == 0:
         raise ArgumentError("t", "one or more times in the run", t)
     return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info)
 
 
-def band_at(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
+def band_at(traj: DenseRun, band: tuple[FloatArray, FloatArray] | None, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """(theta_-, theta_+) at the times ``t``, from the run's states there (dense output); ``band``
     is accepted for symmetry with the sampled functions and ignored (the band at located times is
     computed from the located states, not interpolated).
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the fields of :func:`states_at`.
     band : tuple of numpy.ndarray or None
         Ignored.
     t : array_like
@@ -601,7 +610,7 @@ def band_at(traj: Trajectory, band: tuple[FloatArray, FloatArray] | None, t: Arr
 
 
 def band_crossing(
-    traj: Trajectory, band: tuple[FloatArray, FloatArray] | None, edges: ArrayLike
+    traj: DenseRun, band: tuple[FloatArray, FloatArray] | None, edges: ArrayLike
 ) -> list[tuple[float | None, float | None, float | None, int]]:
     """How much of the band theta(t) crosses per half-nutation: for each window [edges[k], edges[k+1])
     the (median, min, max, count) over the half-nutations starting in it of
@@ -613,8 +622,8 @@ def band_crossing(
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the fields of :func:`states_at` and ``locate`` (see :class:`~tippetop.runs.DenseRun`).
     band : tuple of numpy.ndarray or None
         The sampled band (not used).
     edges : array_like
@@ -630,7 +639,7 @@ def band_crossing(
     ValueError
         ``traj`` is not a run, or ``edges`` is not an increasing 1-d array of at least two times.
     """
-    _check_traj(traj, needs=("top", "jellett", "locate", "at"))
+    check_run(traj, _STATES_FIELDS + ("locate",))
     edges = reals("edges", edges, -MAX_MAGNITUDE, MAX_MAGNITUDE)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
         raise ValueError(f"edges must be an increasing 1-d array of >= 2 times; got edges={edges!r}")
@@ -689,7 +698,7 @@ class InversionTimes:
         return self.t_inverted - self.t_D0
 
 
-def _first_up(traj: Trajectory, quantity: str, value: float) -> float | None:
+def _first_up(traj: DenseRun, quantity: str, value: float) -> float | None:
     """The first located time ``quantity`` >= ``value`` (the start if it already is); None if never."""
     if float(getattr(traj, quantity)[0]) >= value:
         return float(traj.t[0])
@@ -697,7 +706,7 @@ def _first_up(traj: Trajectory, quantity: str, value: float) -> float | None:
     return float(t[0]) if t.size else None
 
 
-def _first_routh_below(traj: Trajectory, D0: float, sign: float = 1.0) -> float:
+def _first_routh_below(traj: DenseRun, D0: float, sign: float = 1.0) -> float:
     """The first time sign D(t) <= D0 (t[0] if it holds at t = 0), D = I3 omega3 sqrt(d(cos theta))
     evaluated on the dense output: the first sample bracket is scanned at 64 sub-points, then Brent's
     method. ``sign`` = -1 measures a run with lambda < 0 through its mirror image."""
@@ -728,7 +737,7 @@ def _check_margin(margin: float) -> float:
     return real("margin", margin, 1e-9, 0.5 * math.pi, hi_open=True, hint="margin is in radians, < pi/2")
 
 
-def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
+def inversion_times(traj: DenseRun, margin: float = 0.1) -> InversionTimes:
     """The inversion times of a run (module docstring): t_min, t_D0, t_half, t_inverted.
 
     Raises ``ValueError`` when the run does not invert, i.e. theta never reaches pi - margin.
@@ -740,8 +749,9 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the fields ``top``, ``t``, ``theta``, ``jellett``, ``routh`` and the dense output's
+        ``at``, ``locate``, ``extrema`` (a :class:`~tippetop.Trajectory` of :func:`~tippetop.simulate`).
     margin : float, optional
         The inversion level is pi - ``margin``, ``margin`` in [1e-9, pi/2) rad (default 0.1).
 
@@ -755,7 +765,7 @@ def inversion_times(traj: Trajectory, margin: float = 0.1) -> InversionTimes:
     ValueError
         The run does not invert, or bad input.
     """
-    _check_traj(traj, needs=("top", "jellett", "t", "theta", "routh", "extrema", "locate", "at"))
+    check_run(traj, _TIMES_FIELDS)
     margin = _check_margin(margin)
     t, th = traj.t, traj.theta
     t_inv = _first_up(traj, "theta", math.pi - margin)
@@ -1049,13 +1059,13 @@ def inversion_scan(
     return rows
 
 
-def run_lambda(traj: Trajectory) -> float:
+def run_lambda(traj: SampledRun) -> float:
     """lambda/lambda_thres of a run (Jellett's integral at t = 0 over the top's threshold).
 
     Parameters
     ----------
-    traj : Trajectory
-        A run.
+    traj : SampledRun
+        A run with the fields ``top`` and ``jellett`` (any :class:`~tippetop.runs.SampledRun`).
 
     Returns
     -------
@@ -1067,7 +1077,7 @@ def run_lambda(traj: Trajectory) -> float:
     ValueError
         ``traj`` is not a run.
     """
-    return _lam(traj) / traj.top.lambda_thres
+    return _lam(check_run(traj, ("top", "jellett"))) / traj.top.lambda_thres
 
 
 @lru_cache(maxsize=4)

@@ -42,6 +42,7 @@ from .mett import (
     z_min,
 )
 from .model import TippeTop, check_top
+from .runs import DenseRun, SampledRun, check_run
 from .validate import MAX_MAGNITUDE, ArgumentError, check_lam, choice, integer, real, reals
 from .validate import size as bounded_size
 
@@ -1328,22 +1329,27 @@ def _smooth_or_nan(top: TippeTop, E: FloatArray, Lz: FloatArray, L3: FloatArray)
         return out
 
 
+#: the fields run_periods and smooth_plane_offset read from their run (:func:`tippetop.runs.check_run`)
+_PERIODS_FIELDS = ("top", "t", "theta", "theta_dot", "phi_dot", "omega3", "jellett")
+_OFFSET_FIELDS = ("top", "t", "info", "at", "extrema", "dense")
+
+
 def _gauss_nodes(a: FloatArray, b: FloatArray, nodes: int) -> tuple[FloatArray, FloatArray]:
     """Gauss-Legendre nodes (one row per interval [a, b]) and the weights of the mean over an interval."""
     x, wq = np.polynomial.legendre.leggauss(int(nodes))
     return 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * x, 0.5 * wq
 
 
-def _states_at(traj, tq: FloatArray) -> tuple[FloatArray, ...]:
+def _states_at(traj: DenseRun, tq: FloatArray) -> tuple[FloatArray, ...]:
     """(theta, theta_dot, phi_dot, omega3) of a run at the times ``tq``, from its dense output."""
     Y = traj.at(tq.ravel())
     return tuple(Y[k].reshape(tq.shape) for k in (0, 2, 3, 4))
 
 
-def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
-    """Measured, frozen (rolling) and smooth-plane nutation periods along a run (a
-    :class:`tippetop.Trajectory`, or any trajectory with ``t``, ``theta``, ``theta_dot``, ``phi_dot``,
-    ``omega3``, ``routh``, ``jellett``, such as :class:`tippetop.RollingTrajectory`).
+def run_periods(traj: SampledRun, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
+    """Measured, frozen (rolling) and smooth-plane nutation periods along a run (any run with the fields
+    ``top``, ``t``, ``theta``, ``theta_dot``, ``phi_dot``, ``omega3``, ``jellett``: a
+    :class:`tippetop.Trajectory`, :class:`tippetop.VectorTrajectory`, :class:`tippetop.RollingTrajectory`, ...).
 
     The maxima of theta are located on the run's dense output when it has one (else interpolated
     between samples); the means of D, E~ (and E_s, L_z, L_3) over each nutation are Gauss-Legendre
@@ -1357,8 +1363,10 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
 
     Parameters
     ----------
-    traj : Trajectory or RollingTrajectory
-        The run.
+    traj : SampledRun
+        The run: one with the fields ``top``, ``t``, ``theta``, ``theta_dot``, ``phi_dot``, ``omega3``,
+        ``jellett`` (any :class:`~tippetop.runs.SampledRun`), and the dense output's ``extrema`` and ``at``
+        when its ``dense`` is not None (a :class:`~tippetop.Trajectory` with its dense output).
     nodes : int, optional
         Gauss-Legendre nodes per nutation in [2, 200] (default 16).
     swing : bool, optional
@@ -1375,12 +1383,14 @@ def run_periods(traj, *, nodes: int = 16, swing: bool = True) -> RunPeriods:
         Fewer than two maxima of theta, ``traj`` is not a run, or bad input.
     """
     nodes = integer("nodes", nodes, 2, 200)
-    if not all(hasattr(traj, k) for k in ("t", "theta", "theta_dot", "phi_dot", "omega3", "routh", "jellett", "top")):
-        raise ArgumentError("traj", "a run (a Trajectory or RollingTrajectory)", traj)
+    check_run(traj, _PERIODS_FIELDS)
     located = getattr(traj, "dense", None) is not None
+    if located:
+        check_run(traj, ("extrema", "at"), what="a run whose dense output has the methods extrema, at")
     tm = traj.extrema("max")[0] if located else theta_maxima(traj.t, traj.theta_dot)
     if tm.size < 2:
-        raise ValueError(f"run_periods needs at least two maxima of theta; found {tm.size}")
+        raise ArgumentError("traj", "a run with at least two maxima of theta (one whole nutation)", traj,
+                            hint=f"run_periods found {tm.size}")
     a, b = tm[:-1], tm[1:]
     tq, wq = _gauss_nodes(a, b, nodes)
     top = traj.top
@@ -1440,7 +1450,7 @@ class SmoothPlaneOffset:
     spread: float
 
 
-def smooth_plane_offset(traj, t: float, mus: ArrayLike, *, nodes: int = 16) -> SmoothPlaneOffset:
+def smooth_plane_offset(traj: DenseRun, t: float, mus: ArrayLike, *, nodes: int = 16) -> SmoothPlaneOffset:
     """Split the offset measured / T_s - 1 of a gliding run's nutation into its possible causes.
 
     ``traj`` is a run of :func:`tippetop.simulate` with dense output; the nutation is the one from the
@@ -1456,8 +1466,10 @@ def smooth_plane_offset(traj, t: float, mus: ArrayLike, *, nodes: int = 16) -> S
 
     Parameters
     ----------
-    traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+    traj : DenseRun
+        A run with the fields ``top``, ``t``, ``info``, the dense output's ``at`` and ``extrema`` and a
+        ``dense`` that is not None: a :class:`~tippetop.Trajectory` of :func:`~tippetop.simulate` with its
+        dense output (see :class:`~tippetop.runs.DenseRun`).
     t : float
         The nutation starts at the first located maximum of theta at or after ``t``, s.
     mus : array_like
@@ -1476,8 +1488,10 @@ def smooth_plane_offset(traj, t: float, mus: ArrayLike, *, nodes: int = 16) -> S
         A restart without a maximum within three nutations, or bad input.
     """
     nodes = integer("nodes", nodes, 2, 200)
-    if getattr(traj, "dense", None) is None or not hasattr(traj, "extrema"):
-        raise ArgumentError("traj", "a run of tippetop.simulate with dense output", traj)
+    check_run(traj, _OFFSET_FIELDS)
+    if getattr(traj, "dense", None) is None:
+        raise ArgumentError("traj", "a run of tippetop.simulate with dense output", traj,
+                            hint="its dense is None: re-run it with simulate(..., dense=True)")
     tm = traj.extrema("max")[0]
     t = real("t", t, float(traj.t[0]), float(tm[-2]) if tm.size >= 2 else float(traj.t[0]),
              hint="the nutation from t needs two located maxima of theta at or after t")

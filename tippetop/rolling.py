@@ -104,7 +104,8 @@ class RollingTrajectory:
     (theta, phi, theta_dot, phi_dot, omega3), the normal force, Jellett's ``jellett`` = -L.a, Routh's
     ``routh`` = D(theta, omega3), the energy ``energy`` (from the vector state) and the modified energy
     ``modified_energy`` = E~ (eq. (modified_energy3), from the Euler quantities). The attribute names
-    are those of :class:`tippetop.Trajectory`, so :func:`tippetop.run_periods` takes either.
+    are those of :class:`tippetop.Trajectory`, so the functions that read samples
+    (:class:`tippetop.runs.SampledRun`, e.g. :func:`tippetop.run_periods`) take either.
 
     Parameters
     ----------

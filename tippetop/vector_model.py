@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times, resolve_run
 from .model import TippeTop, check_rigid_body, check_top
+from .runs import RunIntegrals
 from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, real, reals
 
 __all__ = [
@@ -253,11 +254,14 @@ def euler_from_vector_state(top: TippeTop, y: ArrayLike) -> dict[str, FloatArray
 
 
 @dataclass(frozen=True)
-class VectorTrajectory:
+class VectorTrajectory(RunIntegrals):
     """A run of the vector form: times ``t`` (n,), states ``y`` (10, n) in the order of
     ``VECTOR_STATE_NAMES``, the normal force ``normal_force`` (n,), and the Euler-angle quantities
     computed from the states (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y), Jellett's
-    ``jellett``, the energy ``energy`` and ``axis_norm_error`` = |3-hat| - 1.
+    ``jellett``, the energy ``energy`` and ``axis_norm_error`` = |3-hat| - 1; Routh's ``routh`` and
+    the modified energy ``modified_energy`` from the Euler-angle quantities on first access
+    (:class:`~tippetop.runs.RunIntegrals`). The names are those of :class:`tippetop.Trajectory`, so the functions that read samples
+    (:class:`tippetop.runs.SampledRun`) take either.
 
     Parameters
     ----------
