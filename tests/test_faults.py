@@ -109,7 +109,7 @@ def test_dense_must_be_a_bool():
 def test_theta_dot_zeros_refuses_a_vector_run_by_name():
     """A vector-form run has the samples but no dense output to locate zeros on."""
     vec = tt.simulate_vector(EX1, 0.3, 0.1, 155.0, 0.05)
-    with pytest.raises(ArgumentError, match="traj must be a run with the fields locate; .*VectorTrajectory has no locate"):
+    with pytest.raises(ArgumentError, match="traj must be a run with the dense-output methods locate; .*VectorTrajectory has no locate"):
         tt.theta_dot_zeros(vec)
 
 

@@ -14,17 +14,23 @@ names of their sampled fields, so a function that reads only samples takes any o
   any time), ``locate`` and ``extrema``, and its settings ``info``: the functions that locate times
   (zeros of theta_dot, the inversion times) need it, and only :class:`tippetop.Trajectory` has it.
 
+A :class:`tippetop.Trajectory` is all three (a run made without dense output has the methods, and
+they refuse); :class:`tippetop.VectorTrajectory` and :class:`tippetop.engine.MujocoRun` are a
+:class:`SampledRun` and a :class:`GlidingRun`, with ``routh`` and ``modified_energy`` computed from
+their own states (:class:`RunIntegrals`); :class:`tippetop.RollingTrajectory` is a :class:`SampledRun`
+(the rolling top has no friction coefficient, and v_A = 0). A :class:`tippetop.laws.LawRun` is a
+run's outcome, not a run: its run is its ``traj``.
+
 Each function checks its run with :func:`check_run` for exactly the fields it reads, so it takes any
 object that has them and refuses one that lacks them with an :class:`~tippetop.validate.ArgumentError`
-naming the parameter and the missing fields. A :class:`tippetop.laws.LawRun` is a run's outcome, not a
-run: its run is its ``traj``.
+naming the parameter and the missing fields.
 """
 
 from __future__ import annotations
 
 import inspect
 from functools import cached_property
-from typing import Protocol, runtime_checkable
+from typing import Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -46,6 +52,9 @@ GLIDING_FIELDS = SAMPLED_FIELDS + ("mu", "nu_x", "nu_y")
 DENSE_FIELDS = SAMPLED_FIELDS + ("info", "at", "locate", "extrema")
 
 _ABSENT = object()
+#: the methods of :class:`DenseRun`, named apart from the fields in a refusal
+_METHODS = ("at", "locate", "extrema")
+_Run = TypeVar("_Run")
 
 
 @runtime_checkable
@@ -193,6 +202,16 @@ def _has(obj: object, name: str) -> bool:
     return inspect.getattr_static(obj, name, _ABSENT) is not _ABSENT or hasattr(obj, name)
 
 
+def _expected(needs: tuple[str, ...]) -> str:
+    """What a run with ``needs`` is, for a message: "a run with the fields t, theta and the
+    dense-output methods at, locate"."""
+    fields = [k for k in needs if k not in _METHODS]
+    methods = [k for k in needs if k in _METHODS]
+    parts = ([f"the fields {', '.join(fields)}"] if fields else []) + (
+        [f"the dense-output methods {', '.join(methods)}"] if methods else [])
+    return "a run with " + " and ".join(parts)
+
+
 def missing_fields(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS) -> tuple[str, ...]:
     """The fields of ``needs`` that ``traj`` lacks, in the order of ``needs``.
 
@@ -211,10 +230,10 @@ def missing_fields(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS) -> tup
     return tuple(k for k in needs if not _has(traj, k))
 
 
-def check_run(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str = "traj", what: str | None = None) -> object:
+def check_run(traj: _Run, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str = "traj", what: str | None = None) -> _Run:
     """``traj`` itself when it has every field and method of ``needs``, else an :class:`ArgumentError`
     naming ``name``, what was passed and the fields it lacks: "traj must be a run with the fields top,
-    t, theta, ...; got traj=...; VectorTrajectory has no routh, modified_energy".
+    t, theta, ... and the dense-output methods at, locate; got traj=...; VectorTrajectory has no at, locate".
 
     Parameters
     ----------
@@ -225,12 +244,13 @@ def check_run(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str =
     name : str, optional
         The parameter's name (default "traj").
     what : str, optional
-        What the caller takes (default "a run with the fields " and ``needs``).
+        What the caller takes (default "a run with the fields ... and the dense-output methods ...",
+        from ``needs``).
 
     Returns
     -------
     object
-        ``traj``.
+        ``traj`` itself, of its own type.
 
     Raises
     ------
@@ -243,5 +263,5 @@ def check_run(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str =
         inner = getattr(traj, "traj", None)
         if inner is not None and not missing_fields(inner, needs):
             hint += f"; its run is its .traj ({type(inner).__name__})"
-        raise ArgumentError(name, what or f"a run with the fields {', '.join(needs)}", traj, hint=hint)
+        raise ArgumentError(name, what or _expected(needs), traj, hint=hint)
     return traj
