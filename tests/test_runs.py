@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import tippetop as tt
+from tippetop.atlas import max_T_upp_along
 from tippetop.laws import LawRun, law_run, sampled_phases
 from tippetop.runs import (
     DENSE_FIELDS,
@@ -166,11 +167,11 @@ def test_a_vector_run_gives_the_periods_of_the_trajectory(dense, sampled, vec):
 
 def test_the_bound_along_a_run_reads_only_its_routh(dense, vec):
     """max_T_upp_along takes a vector run, and any object with top, t, routh."""
-    assert tt.atlas.max_T_upp_along(vec, float(vec.jellett[0])) == pytest.approx(
-        tt.atlas.max_T_upp_along(dense, float(dense.jellett[0])), nan_ok=True)
+    assert max_T_upp_along(vec, float(vec.jellett[0])) == pytest.approx(
+        max_T_upp_along(dense, float(dense.jellett[0])), nan_ok=True)
     bv = tt.boundary_values(EX1, float(dense.jellett[0]))
     stand_in = SimpleNamespace(top=EX1, t=np.linspace(0.0, 1.0, 51), routh=np.linspace(bv.D0, bv.D1, 51))
-    bound, coverage = tt.atlas.max_T_upp_along(stand_in, float(dense.jellett[0]))
+    bound, coverage = max_T_upp_along(stand_in, float(dense.jellett[0]))
     assert 0.0 < coverage < 1.0 and bound > 0.0
 
 
@@ -203,6 +204,60 @@ def test_a_law_runs_run_is_its_traj(outcome):
     phases = sampled_phases(outcome.traj)  # v_A = 0 at the first sample only: the viscous law glides
     assert phases[0][0] == 0.0 and phases[-1] == (phases[-1][0], float(outcome.traj.t[-1]), "gliding")
     assert tt.nutational_band(outcome.traj)[0].shape == outcome.traj.t.shape
+
+
+#: the analysis functions that take a run, called with valid other arguments
+ANALYSES = {
+    "nutational_band": tt.nutational_band,
+    "band_violation": tt.band_violation,
+    "relative_mett_residual": tt.relative_mett_residual,
+    "mett_residual": tt.mett_residual,
+    "run_lambda": tt.run_lambda,
+    "run_periods": lambda r: tt.run_periods(r, swing=False),
+    "max_T_upp_along": lambda r: max_T_upp_along(r, float(getattr(r, "jellett", [1e-5])[0])),
+    "sampled_phases": sampled_phases,
+    "theta_dot_zeros": tt.theta_dot_zeros,
+    "theta_dot_sign_changes": tt.theta_dot_sign_changes,
+    "states_at": lambda r: tt.states_at(r, 0.1),
+    "band_at": lambda r: tt.band_at(r, None, 0.1),
+    "band_crossing": lambda r: tt.band_crossing(r, None, [0.0, 0.2]),
+    "inversion_times": tt.inversion_times,
+    "smooth_plane_offset": lambda r: tt.smooth_plane_offset(r, 0.1, [0.0]),
+    "printed_rates": tt.printed_rates,
+    "rate_check": tt.rate_check,
+}
+#: what reads samples only: every run class with the fields feeds it
+SAMPLED_ONLY = {"nutational_band", "band_violation", "relative_mett_residual", "mett_residual", "run_lambda",
+                "run_periods", "max_T_upp_along"}
+#: the functions each run class feeds (the others refuse it by name); a Trajectory feeds all
+FEEDS = {
+    "dense": set(ANALYSES),
+    "vec": SAMPLED_ONLY | {"sampled_phases"},
+    "rolling": SAMPLED_ONLY,  # no nu_x, nu_y: a rolling top does not glide
+    "mujoco_run": SAMPLED_ONLY | {"sampled_phases"},
+    "outcome": set(),
+}
+
+
+def _refused(fn, run) -> bool:
+    """True if ``fn`` refuses ``run`` for a field it lacks (any other outcome, such as "the run does not
+    invert", means it took the run)."""
+    try:
+        fn(run)
+    except ArgumentError as exc:
+        if exc.name == "traj" and " has no " in str(exc):
+            return True
+        raise
+    except ValueError:
+        pass
+    return False
+
+
+@pytest.mark.parametrize("run", sorted(FEEDS))
+def test_which_analysis_functions_each_run_class_feeds(run, request):
+    obj = request.getfixturevalue(run)
+    fed = {name for name, fn in ANALYSES.items() if not _refused(fn, obj)}
+    assert fed == FEEDS[run], f"{type(obj).__name__}: fed {sorted(fed)}"
 
 
 # ----------------------------------------------------------------------------- (b) refused by name
@@ -242,4 +297,4 @@ def test_check_run_names_the_parameter_it_is_given():
     run = SimpleNamespace(t=np.zeros(3), routh=np.zeros(3))
     assert check_run(run, ("t", "routh")) is run
     with pytest.raises(ArgumentError, match=r"SimpleNamespace has no routh$"):
-        tt.atlas.max_T_upp_along(SimpleNamespace(top=EX1, t=np.zeros(3)), 1e-5)
+        max_T_upp_along(SimpleNamespace(top=EX1, t=np.zeros(3)), 1e-5)
