@@ -298,3 +298,10 @@ def test_check_run_names_the_parameter_it_is_given():
     assert check_run(run, ("t", "routh")) is run
     with pytest.raises(ArgumentError, match=r"SimpleNamespace has no routh$"):
         max_T_upp_along(SimpleNamespace(top=EX1, t=np.zeros(3)), 1e-5)
+
+
+def test_compare_runs_takes_two_gliding_runs_and_names_the_one_that_is_not(dense, vec, rolling):
+    assert tt.compare_runs(dense, vec).max_dtheta < BAND_TOL
+    with pytest.raises(ArgumentError, match=r"^b must be a run with the fields t, theta, omega3, nu_x, nu_y, jellett; "
+                                            r"got b=RollingTrajectory.*; RollingTrajectory has no nu_x, nu_y$"):
+        tt.compare_runs(dense, rolling)

@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times, resolve_run
 from .model import TippeTop, check_rigid_body, check_top
-from .runs import RunIntegrals
+from .runs import GlidingRun, RunIntegrals, check_run
 from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, real, reals
 
 __all__ = [
@@ -543,18 +543,20 @@ class RunComparison:
     lambda_drift_b: float
 
 
-def compare_runs(a, b) -> RunComparison:
-    """The agreement of two runs ``a``, ``b`` (a :class:`tippetop.Trajectory` or
-    :class:`VectorTrajectory` each) sampled at the same times: a :class:`RunComparison`.
+def compare_runs(a: GlidingRun, b: GlidingRun) -> RunComparison:
+    """The agreement of two runs ``a``, ``b`` (a :class:`tippetop.Trajectory`,
+    :class:`VectorTrajectory` or :class:`tippetop.engine.MujocoRun` each) sampled at the same times: a
+    :class:`RunComparison`.
 
     Raises ``ValueError`` if the sample times differ.
 
     Parameters
     ----------
-    a : Trajectory or VectorTrajectory
-        The first run (a Trajectory or VectorTrajectory).
-    b : Trajectory or VectorTrajectory
-        The second run, sampled at the same times.
+    a : GlidingRun
+        The first run: one with the fields ``t``, ``theta``, ``omega3``, ``nu_x``, ``nu_y``, ``jellett``
+        (see :class:`~tippetop.runs.GlidingRun`).
+    b : GlidingRun
+        The second run, with the same fields, sampled at the same times.
 
     Returns
     -------
@@ -567,8 +569,7 @@ def compare_runs(a, b) -> RunComparison:
         If the runs are not runs or their sample times differ.
     """
     for name, run in (("a", a), ("b", b)):
-        if not all(hasattr(run, k) for k in ("t", "theta", "omega3", "nu_x", "nu_y", "jellett")):
-            raise ArgumentError(name, "a run (a Trajectory or VectorTrajectory)", run)
+        check_run(run, ("t", "theta", "omega3", "nu_x", "nu_y", "jellett"), name=name)
     if a.t.shape != b.t.shape or not np.allclose(a.t, b.t, rtol=0, atol=1e-12):
         raise ValueError(f"runs a and b must be sampled at the same times; got {a.t.size} and {b.t.size} samples "
                          f"ending at {a.t[-1]!r} and {b.t[-1]!r}")
