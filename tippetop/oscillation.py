@@ -33,9 +33,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, Trajectory, check_mu, simulate
 from .integrals import boundary_values, routh
-from .mett import g_of_z, potential, potential_dz, turning_points
+from .mett import g_of_z, potential, potential_dz, turning_points, z_min
 from .model import TippeTop, check_top
-from .period import _turning_points, _z_min
 from .runs import DenseRun, SampledRun, check_run
 from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, integer, real, reals
 
@@ -399,7 +398,7 @@ def nutational_band(traj: SampledRun) -> tuple[FloatArray, FloatArray]:
     sg = _mirror(traj)
     top, lam = traj.top, sg * _lam(traj)
     E, D = traj.modified_energy, sg * traj.routh
-    zm = _z_min(top, D, lam)
+    zm = z_min(top, D, lam)
     # Round-off in E~ - V: relative to the size of the terms of V, and amplified by 1/(1 - z^2) near
     # the poles (1 - z^2 is computed from z = cos theta).
     scale = np.abs(E) + top.m * top.g * top.R * (1 + top.alpha) + (D**2 + top.sigma * lam**2 / top.R**2) / (2 * top.I1)
@@ -416,7 +415,7 @@ def nutational_band(traj: SampledRun) -> tuple[FloatArray, FloatArray]:
     th_p = th_m.copy()
     ok = gap > 0
     if np.any(ok):
-        z1, z2 = _turning_points(top, E[ok], D[ok], lam, zm[ok])
+        z1, z2 = turning_points(top, E[ok], D[ok], lam, zm=zm[ok])
         th_m[ok], th_p[ok] = np.arccos(z2), np.arccos(z1)
     return th_m, th_p
 

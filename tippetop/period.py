@@ -126,8 +126,6 @@ def _check_eps(eps: ArrayLike) -> FloatArray:
     return reals("eps", eps, *EPS_RANGE, hint="eps = 2 beta / b^2 > 0")
 
 
-# tippetop.oscillation imports these two names from here, and run_periods calls _z_min
-_z_min, _turning_points = z_min, turning_points
 
 
 # --------------------------------------------------------------------------- epsilon and w
@@ -1306,7 +1304,7 @@ def run_periods(traj: SampledRun, *, nodes: int = 16, swing: bool = True) -> Run
     Dp, lp = sign * Dm, sign * lam
     swing_v = None
     if swing:
-        swing_v = np.ptp(Et, axis=-1) / (Em - potential(top, _z_min(top, Dp, lp), Dp, lp))
+        swing_v = np.ptp(Et, axis=-1) / (Em - potential(top, z_min(top, Dp, lp), Dp, lp))
     return RunPeriods(t_start=a, t_end=b, measured=b - a, frozen=_frozen_or_nan(top, Em, Dp, lp),
                       smooth=_smooth_or_nan(top, mean(Es), mean(Lz), mean(L3)), D=Dm, E_tilde=Em, lam=lam,
                       located=located, E_tilde_swing=swing_v)
