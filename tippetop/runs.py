@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import inspect
 from functools import cached_property
-from typing import Protocol, TypeVar, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -54,7 +54,6 @@ DENSE_FIELDS = SAMPLED_FIELDS + ("info", "at", "locate", "extrema")
 _ABSENT = object()
 #: the methods of :class:`DenseRun`, named apart from the fields in a refusal
 _METHODS = ("at", "locate", "extrema")
-_Run = TypeVar("_Run")
 
 
 @runtime_checkable
@@ -72,8 +71,12 @@ class SampledRun(Protocol):
         Sample times, s.
     theta : numpy.ndarray
         Inclination theta, rad.
-    theta_dot, phi_dot, omega3 : numpy.ndarray
-        Its rate, the precession rate and the spin, rad/s.
+    theta_dot : numpy.ndarray
+        Its rate, rad/s.
+    phi_dot : numpy.ndarray
+        The precession rate, rad/s.
+    omega3 : numpy.ndarray
+        The spin, rad/s.
     jellett : numpy.ndarray
         Jellett's integral lambda, kg m^3/s.
     routh : numpy.ndarray
@@ -104,8 +107,10 @@ class GlidingRun(SampledRun, Protocol):
     ----------
     mu : float
         The friction coefficient.
-    nu_x, nu_y : numpy.ndarray
-        The velocity of the contact point in the frame (x-hat, y-hat, z-hat), m/s.
+    nu_x : numpy.ndarray
+        The velocity of the contact point along x-hat, m/s.
+    nu_y : numpy.ndarray
+        The velocity of the contact point along y-hat, m/s.
     """
 
     mu: float
@@ -230,8 +235,9 @@ def missing_fields(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS) -> tup
     return tuple(k for k in needs if not _has(traj, k))
 
 
-def check_run(traj: _Run, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str = "traj", what: str | None = None) -> _Run:
-    """``traj`` itself when it has every field and method of ``needs``, else an :class:`ArgumentError`
+def check_run(traj: Any, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str = "traj", what: str | None = None) -> Any:
+    """``traj`` itself when it has every field and method of ``needs``, else an
+    :class:`~tippetop.validate.ArgumentError`
     naming ``name``, what was passed and the fields it lacks: "traj must be a run with the fields top,
     t, theta, ... and the dense-output methods at, locate; got traj=...; VectorTrajectory has no at, locate".
 

@@ -372,11 +372,11 @@ def object_or_fields(name: str, given: object, obj_type: type, spelled: Mapping[
         The object, or None to spell out its fields.
     obj_type : type
         The object's class; the messages name it by its module and name.
-    spelled : mapping
+    spelled : dict
         The spelled-out fields, name to value (None: not given), in the order the messages list them.
-    required : sequence of str, optional
+    required : tuple of str, optional
         The names in ``spelled`` that must be given when ``given`` is None.
-    make : callable, optional
+    make : collections.abc.Callable, optional
         Builds the object from the given fields as keywords (``obj_type`` if None), for defaults of the
         caller's own (a simulator's tolerances).
 
