@@ -120,6 +120,34 @@ def test_sign_changes_are_the_located_zeros_and_sampling_agrees_where_it_resolve
     assert np.max(np.abs(short_run.at(z)[2])) < 1e-6  # theta_dot vanishes there
 
 
+
+def _g_n_of_the_centre_of_mass(run, t, h=1e-5):
+    """g_n from the vertical motion of the centre of mass alone, m z'' = g_n - m g with
+    z = R (1 - alpha cos theta), theta'' a central difference of theta_dot on the dense output: the
+    friction law does not enter."""
+    top, y = run.top, run.at(t)
+    thdd = (run.at(t + h)[2] - run.at(t - h)[2]) / (2 * h)
+    return top.m * (top.g + top.R * top.alpha * (np.sin(y[0]) * thdd + np.cos(y[0]) * y[2] ** 2))
+
+
+def test_states_at_keeps_the_runs_friction_law_and_dense_output():
+    """On a Coulomb run that glides and rolls in turn, the located states have the run's law, so their
+    g_n is the centre of mass's (to the differencing error); the viscous law's g_n at the same states
+    is not. At sample times they are the run's own samples."""
+    run = tt.simulate(EX1, 0.01, 0.1, 40.0, 1.5, friction="coulomb")
+    assert {p[2] for p in run.info["phases"]} == {"gliding", "rolling"}
+    t = np.linspace(0.013, 1.487, 25)
+    at = tt.states_at(run, t)
+    assert at.friction == "coulomb" and at.mu == run.mu and at.dense is run.dense and at.info == run.info
+    ref = _g_n_of_the_centre_of_mass(run, t)
+    assert np.max(np.abs(at.normal_force / ref - 1)) < 1e-6
+    viscous = tt.normal_force(EX1, run.mu, at.theta, at.theta_dot, at.phi_dot, at.omega3, at.nu_x, at.nu_y)
+    assert np.max(np.abs(viscous / ref - 1)) > 1e-4
+    k = np.arange(10, run.t.size - 10, 97)
+    on_samples = tt.states_at(run, run.t[k])
+    assert np.allclose(on_samples.normal_force, run.normal_force[k], rtol=1e-12, atol=0)
+    assert np.allclose(on_samples.at(run.t[k]), run.state[:, k], rtol=1e-12, atol=1e-15)
+
 def test_inversion_times_of_figure3a(fig3):
     ex1, _ = fig3
     it = tt.inversion_times(ex1)

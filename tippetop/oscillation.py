@@ -553,20 +553,24 @@ def theta_dot_zeros(traj: DenseRun, t_span: tuple[float, float] | None = None) -
 
 def states_at(traj: DenseRun, t: ArrayLike) -> Trajectory:
     """A :class:`Trajectory` of the run's states at the times ``t`` (from its dense output), with
-    their integrals: for quantities at located times (the band at the turning times, say).
+    their integrals: for quantities at located times (the band at the turning times, say). It keeps the
+    run's ``top``, ``mu``, ``info``, friction law ``friction`` (so its g_n is the run's law's) and
+    dense output ``dense``.
 
     Parameters
     ----------
     traj : DenseRun
         A run with the fields ``top``, ``mu``, ``t``, ``info`` and the dense output's ``at`` (a
-        :class:`~tippetop.Trajectory` of :func:`~tippetop.simulate`; see :class:`~tippetop.runs.DenseRun`).
+        :class:`~tippetop.Trajectory` of :func:`~tippetop.simulate`; see :class:`~tippetop.runs.DenseRun`);
+        a run without the fields ``friction`` and ``dense`` is taken as a viscous run, and the result
+        then has no dense output.
     t : array_like
         One or more times in the run, s.
 
     Returns
     -------
     Trajectory
-        The states at ``t``.
+        The states at ``t``, under the run's friction law, with the run's dense output.
 
     Raises
     ------
@@ -577,7 +581,8 @@ def states_at(traj: DenseRun, t: ArrayLike) -> Trajectory:
     t = np.atleast_1d(reals("t", t, float(traj.t[0]), float(traj.t[-1]), hint="t must lie in the run"))
     if t.size == 0:
         raise ArgumentError("t", "one or more times in the run", t)
-    return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info)
+    return Trajectory.from_states(traj.top, traj.mu, t, traj.at(t), traj.info, dense=getattr(traj, "dense", None),
+                                  friction=getattr(traj, "friction", "viscous"))
 
 
 def band_at(traj: DenseRun, band: tuple[FloatArray, FloatArray] | None, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
