@@ -15,7 +15,7 @@ from tippetop import TippeTop
 EX1 = TippeTop.example1()
 #: the fields of a run that the diagnostics read
 FIELDS = ("top", "mu", "t", "theta", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y", "state", "routh", "jellett",
-          "modified_energy")
+          "modified_energy", "friction")
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def test_mett_residual_uses_each_samples_D_and_lambda_in_the_printed_V(run):
     lam = run.jellett[idx] * (1 + 0.05 * np.linspace(-1.0, 1.0, idx.size))
     with mp.workdps(30):
         V = np.array([float(V_printed(EX1, zi, Di, li)) for zi, Di, li in zip(z, D, lam)])
-    fields = {k: getattr(run, k)[idx] for k in FIELDS if k not in ("top", "mu", "state")}
+    fields = {k: getattr(run, k)[idx] for k in FIELDS if k not in ("top", "mu", "state", "friction")}
     base = _stand_in(run, **(fields | {"state": run.state[:, idx], "theta_dot": 0.0 * z, "modified_energy": V}))
     assert np.max(np.abs(tt.mett_residual(_stand_in(base, jellett=lam)))) < 1e-12 * np.max(V)
     assert np.max(np.abs(tt.mett_residual(base))) > 1e-4 * np.max(V)
@@ -106,6 +106,40 @@ def test_printed_rates_match_the_run_and_a_wrong_rate_does_not(run):
     wrong = tt.rate_check(run, (dD - EX1.gamma * EX1.m * EX1.R * np.sin(run.theta) / np.sqrt(
         tt.d_of_z(EX1, np.cos(run.theta))) * run.phi_dot * run.nu_x, dE))
     assert wrong.deriv_D > 1e-3
+
+
+@pytest.fixture(scope="module")
+def coulomb_gliding():
+    """Example 1 under Coulomb's law, mu = 0.01, omega3(0) = 40 rad/s from the rolling start: it glides
+    for the first 0.85 s (sampled every 2e-4 s for 0.8 s)."""
+    return tt.simulate(EX1, 0.01, 0.1, 40.0, 0.8, dt_out=2e-4, friction="coulomb")
+
+
+def test_printed_rates_of_a_coulomb_run_are_its_own_laws(coulomb_gliding):
+    """Along a gliding Coulomb run the printed rates, with nu_x', nu_y' of the run's law, match five-point
+    differences and Simpson integrals of its sampled D(t), E~(t) as closely as a viscous run's do; the same
+    formulas with the viscous law's nu_x', nu_y' are off by the rates' own size."""
+    run = coulomb_gliding
+    assert run.info["phases"] == ((0.0, 0.8, "gliding"),)
+    rc = tt.rate_check(run)
+    assert max(rc.deriv_D, rc.deriv_E) < 1e-6 and max(rc.integral_D, rc.integral_E) < 1e-7
+    viscous = tt.rate_check(_stand_in(run, friction="viscous"))
+    assert min(viscous.deriv_D, viscous.deriv_E, viscous.integral_D, viscous.integral_E) > 0.1
+
+
+def test_printed_rates_vanish_while_a_coulomb_run_rolls():
+    """Spun in place under Coulomb's law the top glides for 0.04 s, then rolls: there v_A' = 0, the printed
+    rates are 0 and the sampled D and E~ are constant (to round-off); while it glides they are not 0."""
+    nx, ny = tt.nu_at_rest(EX1, 0.1, 155.0)
+    run = tt.simulate(EX1, 0.3, 0.1, 155.0, 0.2, nu_x0=nx, nu_y0=ny, dt_out=1e-3, friction="coulomb")
+    (_, t1, first), (_, _, then) = run.info["phases"]
+    assert (first, then) == ("gliding", "rolling")
+    dD, dE = tt.printed_rates(run)
+    rolls = run.t > t1
+    assert np.all(dD[rolls] == 0) and np.all(dE[rolls] == 0)
+    assert np.min(np.abs(dE[~rolls])) > 0
+    for y in (run.routh, run.modified_energy):
+        assert np.ptp(y[rolls]) < 1e-9 * np.ptp(y)
 
 
 # ---------------------------------------------------------------- rate_check on functions with known derivatives

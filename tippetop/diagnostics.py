@@ -61,15 +61,21 @@ def mett_residual(traj: SampledRun) -> FloatArray:
 
 def printed_rates(traj: GlidingRun) -> tuple[FloatArray, FloatArray]:
     """The right-hand sides the paper prints for d/dt D and d/dt E~ (Section 3), along a run:
-    gamma m R sin(theta)/sqrt(d(cos theta)) (phi_dot nu_x + nu_y') and m v_A'.(omega x a), with nu_x',
-    nu_y' from (nu_x3), (nu_y3) and v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat.
+    gamma m R sin(theta)/sqrt(d(cos theta)) (phi_dot nu_x + nu_y') and m v_A'.(omega x a), with
+    v_A' = (nu_x' - phi_dot nu_y) x-hat + (nu_y' + phi_dot nu_x) y-hat and nu_x', nu_y' from the
+    run's equations of motion under its friction law ``friction``: (nu_x3), (nu_y3) for the viscous
+    law; for Coulomb's, the same with mu / |v_A| in place of mu while the top glides, and
+    nu_x' = nu_y' = 0 (so both rates vanish) while it rolls. The two printed rates follow from the
+    Newton-Euler equations with any friction force in the plane of the table, so they hold under
+    either law.
 
     Parameters
     ----------
     traj : GlidingRun
         The run: one with the fields ``top``, ``mu``, ``theta``, ``theta_dot``, ``phi_dot``, ``omega3``,
         ``nu_x``, ``nu_y`` and the Euler-angle ``state`` (7, n) of :class:`~tippetop.Trajectory`, whose
-        rates the paper's equations of motion give.
+        rates the equations of motion give; its friction law is its field ``friction`` ("viscous" or
+        "coulomb"; a run without the field is taken as viscous).
 
     Returns
     -------
@@ -86,7 +92,8 @@ def printed_rates(traj: GlidingRun) -> tuple[FloatArray, FloatArray]:
     check_run(traj, _RATES_FIELDS)
     top = traj.top
     Y = traj.state
-    rates = np.array([rhs(top, traj.mu, Y[:, i])[0] for i in range(Y.shape[1])]).T
+    friction = getattr(traj, "friction", "viscous")
+    rates = np.array([rhs(top, traj.mu, Y[:, i], friction)[0] for i in range(Y.shape[1])]).T
     nx_dot, ny_dot = rates[5], rates[6]
     th, thd, phd, w3, nx, ny = traj.theta, traj.theta_dot, traj.phi_dot, traj.omega3, traj.nu_x, traj.nu_y
     s, c = np.sin(th), np.cos(th)
