@@ -97,11 +97,22 @@ def test_track_matches_an_independent_integration(fig3_runs):
 
 
 def test_track_needs_the_dense_output(ex1):
+    """A run without its dense output, or anything without the fields read, is refused by the name traj:
+    the run with why it has no dense output, the rest with the fields it lacks."""
     tr = tt.simulate(ex1, 0.3, 0.1, 155.0, 0.05, dense=False)
-    with pytest.raises(ValueError, match="dense"):
+    with pytest.raises(ArgumentError, match=r"^traj must be a run of tippetop.simulate with dense output; got traj="
+                       r"Trajectory\(.*; its dense is None \(not requested\): re-run it with simulate\(\.\.\., dense=True\)$"):
         contact_track(tr)
-    with pytest.raises(ArgumentError, match="traj"):
+    with pytest.raises(ArgumentError, match=r"^traj must be a run with the fields top, t, dense; got traj='run'; "
+                       r"str has no top, t, dense$"):
         contact_track("run")
+    vec = tt.simulate_vector(ex1, 0.3, 0.1, 155.0, 0.05)
+    with pytest.raises(ArgumentError, match=r"; VectorTrajectory has no dense$") as info:
+        contact_track(vec)
+    assert info.value.name == "traj"
+    with pytest.raises(ArgumentError, match=r"^traj must be a run with the fields top, t and the dense-output methods "
+                       r"at; got traj=.*; VectorTrajectory has no at$"):
+        geometry(vec, contact_track(tt.simulate(ex1, 0.3, 0.1, 155.0, 0.05)), 0.01)
 
 
 @pytest.fixture(scope="module")

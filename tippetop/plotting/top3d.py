@@ -30,6 +30,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..dynamics import Trajectory
+from ..runs import check_run
 from ..validate import ArgumentError, real
 
 __all__ = ["ContactTrack", "axis_vector", "contact_track", "contact_velocity", "draw_top3d", "figure_top3d", "geometry", "read_back"]
@@ -112,6 +113,9 @@ class ContactTrack:
 
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(4)
+#: the fields each function reads from its run (:func:`tippetop.runs.check_run` checks them)
+_TRACK_FIELDS = ("top", "t", "dense")
+_GEOMETRY_FIELDS = ("top", "t", "at")
 
 
 def contact_track(traj: Trajectory) -> ContactTrack:
@@ -122,7 +126,8 @@ def contact_track(traj: Trajectory) -> ContactTrack:
     Parameters
     ----------
     traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+        A run of :func:`~tippetop.simulate` with its dense output: a run with the fields ``top``, ``t``
+        and ``dense`` (not None).
 
     Returns
     -------
@@ -132,11 +137,14 @@ def contact_track(traj: Trajectory) -> ContactTrack:
     Raises
     ------
     ValueError
-        ``traj`` is not a run, or has no dense output.
+        ``traj`` is not a run (it lacks a field, named in the message), or has no dense output.
     """
-    if not isinstance(traj, Trajectory):
-        raise ArgumentError("traj", "a Trajectory (a run of tippetop.simulate)", traj)
-    dense = traj._dense()
+    check_run(traj, _TRACK_FIELDS)
+    dense = traj.dense
+    if dense is None:
+        raise ArgumentError("traj", "a run of tippetop.simulate with dense output", traj,
+                            hint=f"its dense is None ({getattr(traj, 'info', {}).get('dense', 'not kept')}): "
+                                 "re-run it with simulate(..., dense=True)")
     edges = np.unique(np.concatenate([dense.t0, traj.t, [dense.t_end]]))
     edges = edges[(edges >= traj.t[0]) & (edges <= min(traj.t[-1], dense.t_end))]
     a, b = edges[:-1], edges[1:]
@@ -157,7 +165,8 @@ def geometry(traj: Trajectory, track: ContactTrack, t: float) -> dict[str, np.nd
     Parameters
     ----------
     traj : Trajectory
-        A run of :func:`~tippetop.simulate` with its dense output.
+        A run of :func:`~tippetop.simulate` with its dense output: a run with the fields ``top``, ``t``
+        and the dense output's ``at``.
     track : ContactTrack
         Its contact track (:func:`contact_track`).
     t : float
@@ -171,8 +180,9 @@ def geometry(traj: Trajectory, track: ContactTrack, t: float) -> dict[str, np.nd
     Raises
     ------
     ValueError
-        ``t`` outside the run.
+        ``traj`` is not a run (it lacks a field, named in the message), or ``t`` outside the run.
     """
+    check_run(traj, _GEOMETRY_FIELDS)
     t = real("t", t, float(traj.t[0]), float(traj.t[-1]))
     th, ph = (float(x) for x in traj.at(t)[:2])
     R, alpha = traj.top.R, traj.top.alpha
