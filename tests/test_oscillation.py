@@ -13,6 +13,7 @@ from independent import bisect
 import tippetop as tt
 from tippetop import oscillation as O
 from tippetop.plotting.oscillation import animate_sphere, figure3
+from tippetop.validate import ArgumentError
 from tippetop.widgets.oscillation import OscillationExplorer
 
 EX1 = tt.TippeTop.example1()
@@ -393,6 +394,24 @@ def test_explorer_reruns_and_validates(short_run):
 def test_explorer_uses_its_seed_without_simulating(short_run):
     e = OscillationExplorer(mu=0.3, omega3_0=155.0, theta0=0.1, seed=short_run)
     assert e.last is short_run
+
+
+def test_explorer_refuses_a_seed_that_is_not_a_run_by_the_fields_it_lacks(short_run):
+    """The seed is checked for what the explorer reads (start values, band, inversion times); a stand-in
+    with all of it but the dense-output methods is refused by the name seed, with those methods."""
+    with pytest.raises(ArgumentError, match=r"^seed must be None or a run with the fields top, mu, t, theta, "
+                       r"omega3, jellett, routh, modified_energy and the dense-output methods at, locate, extrema "
+                       r"\(a Trajectory of tippetop.simulate\); "
+                       r"got seed='run'; str has no top, mu, t, theta, omega3, jellett, routh, modified_energy, "
+                       r"at, locate, extrema$") as info:
+        OscillationExplorer(seed="run")
+    assert info.value.name == "seed"
+    fields = ("top", "mu", "t", "theta", "omega3", "jellett", "routh", "modified_energy")
+    stand_in = SimpleNamespace(**{k: getattr(short_run, k) for k in fields})
+    with pytest.raises(ArgumentError, match=r"; got seed=namespace\(.*; SimpleNamespace has no at, locate, extrema$"):
+        OscillationExplorer(seed=stand_in)
+    with pytest.raises(ValueError, match="^seed must be a run of the explorer's top$"):
+        OscillationExplorer(tt.TippeTop.cohen(), seed=short_run)
 
 
 def test_band_crossing_fraction_and_bad_edges(fig3):

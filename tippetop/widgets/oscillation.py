@@ -12,7 +12,8 @@ from ..dynamics import Trajectory
 from ..model import TippeTop
 from ..oscillation import InversionTimes, inversion_times, nutational_band, run_lambda
 from ..plotting.oscillation import draw_band
-from ..validate import ArgumentError, real
+from ..runs import check_run
+from ..validate import real
 from . import Explorer, run_length
 
 __all__ = ["OscillationExplorer", "theta0_max"]
@@ -34,6 +35,13 @@ def theta0_max(top: TippeTop) -> float:
     """
     edge = math.acos(top.alpha) - 0.01
     return max(0.05, min(1.2, 0.05 * math.floor(edge / 0.05 + 1e-9)))
+
+
+#: what the explorer reads from its seed: its start values, its band and its inversion times
+_SEED_FIELDS = ("top", "mu", "t", "theta", "omega3", "jellett", "routh", "modified_energy")
+_SEED_METHODS = ("at", "locate", "extrema")
+_SEED = (f"None or a run with the fields {', '.join(_SEED_FIELDS)} and the dense-output methods "
+         f"{', '.join(_SEED_METHODS)} (a Trajectory of tippetop.simulate)")
 
 
 def _inversion_or_none(tr: Trajectory) -> InversionTimes | None:
@@ -73,13 +81,15 @@ class OscillationExplorer(Explorer):
     dt_out : float, optional
         Output interval of every run, s (default 5e-3).
     seed : Trajectory, optional
-        A run of ``top`` drawn as is for its own slider values.
+        A run of ``top`` drawn as is for its own slider values: a run with the fields ``top``, ``mu``,
+        ``t``, ``theta``, ``omega3``, ``jellett``, ``routh``, ``modified_energy`` and the dense-output
+        methods ``at``, ``locate``, ``extrema`` (a :class:`~tippetop.Trajectory` of :func:`~tippetop.simulate`).
 
     Raises
     ------
     ValueError
         A value outside its slider's range or bad run settings (:func:`~tippetop.widgets.run_length`),
-        or a ``seed`` that is not a run of ``top``.
+        or a ``seed`` that is not a run (it lacks a field, named in the message) or not a run of ``top``.
     """
 
     alt = ("theta(t) of a simulated tippe top (black) inside its nutational band (orange) for the slider "
@@ -95,8 +105,7 @@ class OscillationExplorer(Explorer):
         self.last: Trajectory | None = None
         self.message = ""
         if seed is not None:
-            if not isinstance(seed, Trajectory):
-                raise ArgumentError("seed", "None or a Trajectory (a run of tippetop.simulate)", seed)
+            check_run(seed, _SEED_FIELDS + _SEED_METHODS, name="seed", what=_SEED)
             if seed.top != self.top:
                 raise ValueError("seed must be a run of the explorer's top")
             key = (round(seed.mu, 12), round(float(seed.omega3[0]), 12), round(float(seed.theta[0]), 12))
