@@ -13,6 +13,7 @@ from independent import bisect
 import tippetop as tt
 from tippetop import oscillation as O
 from tippetop.plotting.oscillation import animate_sphere, figure3
+from tippetop.validate import ArgumentError
 from tippetop.widgets.oscillation import OscillationExplorer
 
 EX1 = tt.TippeTop.example1()
@@ -119,6 +120,34 @@ def test_sign_changes_are_the_located_zeros_and_sampling_agrees_where_it_resolve
     assert np.count_nonzero(sgn[1:] != sgn[:-1]) == z.size
     assert np.max(np.abs(short_run.at(z)[2])) < 1e-6  # theta_dot vanishes there
 
+
+
+def _g_n_of_the_centre_of_mass(run, t, h=1e-5):
+    """g_n from the vertical motion of the centre of mass alone, m z'' = g_n - m g with
+    z = R (1 - alpha cos theta), theta'' a central difference of theta_dot on the dense output: the
+    friction law does not enter."""
+    top, y = run.top, run.at(t)
+    thdd = (run.at(t + h)[2] - run.at(t - h)[2]) / (2 * h)
+    return top.m * (top.g + top.R * top.alpha * (np.sin(y[0]) * thdd + np.cos(y[0]) * y[2] ** 2))
+
+
+def test_states_at_keeps_the_runs_friction_law_and_dense_output():
+    """On a Coulomb run that glides and rolls in turn, the located states have the run's law, so their
+    g_n is the centre of mass's (to the differencing error); the viscous law's g_n at the same states
+    is not. At sample times they are the run's own samples."""
+    run = tt.simulate(EX1, 0.01, 0.1, 40.0, 1.5, friction="coulomb")
+    assert {p[2] for p in run.info["phases"]} == {"gliding", "rolling"}
+    t = np.linspace(0.013, 1.487, 25)
+    at = tt.states_at(run, t)
+    assert at.friction == "coulomb" and at.mu == run.mu and at.dense is run.dense and at.info == run.info
+    ref = _g_n_of_the_centre_of_mass(run, t)
+    assert np.max(np.abs(at.normal_force / ref - 1)) < 1e-6
+    viscous = tt.normal_force(EX1, run.mu, at.theta, at.theta_dot, at.phi_dot, at.omega3, at.nu_x, at.nu_y)
+    assert np.max(np.abs(viscous / ref - 1)) > 1e-4
+    k = np.arange(10, run.t.size - 10, 97)
+    on_samples = tt.states_at(run, run.t[k])
+    assert np.allclose(on_samples.normal_force, run.normal_force[k], rtol=1e-12, atol=0)
+    assert np.allclose(on_samples.at(run.t[k]), run.state[:, k], rtol=1e-12, atol=1e-15)
 
 def test_inversion_times_of_figure3a(fig3):
     ex1, _ = fig3
@@ -365,6 +394,24 @@ def test_explorer_reruns_and_validates(short_run):
 def test_explorer_uses_its_seed_without_simulating(short_run):
     e = OscillationExplorer(mu=0.3, omega3_0=155.0, theta0=0.1, seed=short_run)
     assert e.last is short_run
+
+
+def test_explorer_refuses_a_seed_that_is_not_a_run_by_the_fields_it_lacks(short_run):
+    """The seed is checked for what the explorer reads (start values, band, inversion times); a stand-in
+    with all of it but the dense-output methods is refused by the name seed, with those methods."""
+    with pytest.raises(ArgumentError, match=r"^seed must be None or a run with the fields top, mu, t, theta, "
+                       r"omega3, jellett, routh, modified_energy and the dense-output methods at, locate, extrema "
+                       r"\(a Trajectory of tippetop.simulate\); "
+                       r"got seed='run'; str has no top, mu, t, theta, omega3, jellett, routh, modified_energy, "
+                       r"at, locate, extrema$") as info:
+        OscillationExplorer(seed="run")
+    assert info.value.name == "seed"
+    fields = ("top", "mu", "t", "theta", "omega3", "jellett", "routh", "modified_energy")
+    stand_in = SimpleNamespace(**{k: getattr(short_run, k) for k in fields})
+    with pytest.raises(ArgumentError, match=r"; got seed=namespace\(.*; SimpleNamespace has no at, locate, extrema$"):
+        OscillationExplorer(seed=stand_in)
+    with pytest.raises(ValueError, match="^seed must be a run of the explorer's top$"):
+        OscillationExplorer(tt.TippeTop.cohen(), seed=short_run)
 
 
 def test_band_crossing_fraction_and_bad_edges(fig3):
