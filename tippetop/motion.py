@@ -33,9 +33,11 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["COULOMB", "EVENT_CONTACT", "EVENT_POLE", "EVENT_SLIP_STOP", "EVENT_STICK_LIMIT", "EVENT_THETA",
-           "FRICTION_LAWS", "N_PARAMS", "P_SLIP_EPS", "P_THETA_STOP", "VISCOUS", "check_friction", "equations",
-           "event_nb", "normal_force_many", "normal_force_nb", "required_force", "rhs_nb", "rolling_force"]
+__all__ = ["COULOMB", "EVENT_CAP", "EVENT_CONTACT", "EVENT_POLE", "EVENT_SLIP_STOP", "EVENT_STICK_LIMIT",
+           "EVENT_THETA", "FRICTION_LAWS", "N_PARAMS", "POLE", "POLE_CAP_IN", "POLE_CAP_OUT", "P_PHI_REF",
+           "P_SLIP_EPS", "P_THETA_STOP", "VISCOUS", "check_friction", "equations", "euler_from_pole",
+           "euler_from_pole_many", "event_nb", "normal_force_many", "normal_force_nb", "pole_from_euler",
+           "pole_rhs", "required_force", "rhs_nb", "rolling_force", "vector_form"]
 
 #: the paper's viscous friction law F = -mu g_n v_A, (friction)
 VISCOUS = 0
@@ -50,8 +52,20 @@ FRICTION_LAWS = {"viscous": VISCOUS, "coulomb": COULOMB}
 #: (Coulomb: the gliding stops) and the margin mu g_n - |F| of the rolling force inside the friction
 #: cone (Coulomb: rolling needs more friction than the cone allows)
 EVENT_CONTACT, EVENT_POLE, EVENT_THETA, EVENT_SLIP_STOP, EVENT_STICK_LIMIT = 0, 1, 2, 3, 4
-#: the parameter vector p = (m, R, alpha, I1, I3, g, mu, theta level, slip speed level)
-P_THETA_STOP, P_SLIP_EPS, N_PARAMS = 7, 8, 9
+#: the parameter vector p = (m, R, alpha, I1, I3, g, mu, theta level, slip speed level, phi of the
+#: polar chart)
+P_THETA_STOP, P_SLIP_EPS, P_PHI_REF, N_PARAMS = 7, 8, 9, 10
+
+#: the integrator's code for the paper's viscous law written in the polar chart (:func:`pole_rhs`), the
+#: state ``c = (3-hat_X, 3-hat_Y, omega_X, omega_Y, omega_Z, r_dot_X, r_dot_Y)``, which has no singularity
+#: at theta = pi; not a friction law of its own
+POLE = 2
+#: the polar cap of a viscous run: it changes to the polar chart where pi - theta falls to POLE_CAP_IN and
+#: back to the Euler angles where pi - theta rises to POLE_CAP_OUT (rad)
+POLE_CAP_IN, POLE_CAP_OUT = 1e-5, 1e-4
+#: event code of the cap: min(sin theta, pi - theta - POLE_CAP_IN) in the Euler angles (it watches the pole
+#: theta = 0 too), sin(theta) - sin(POLE_CAP_OUT) in the polar chart
+EVENT_CAP = 5
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The paper's law is inlined into the right-hand side and it into the integrator's kernels (numba IR
@@ -210,6 +224,8 @@ def normal_force_nb(law, p, y):  # pragma: no cover - compiled
     :data:`FRICTION_LAWS`)."""
     if law == COULOMB:
         return _gn_coulomb(p, y)
+    if law == POLE:
+        return _pole_gn(p, y)
     return _gn_viscous(p, p[6], y)
 
 
@@ -220,6 +236,8 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
     law, each giving the friction force to :func:`equations`."""
     if law == COULOMB:
         return _coulomb(p, y, out)
+    if law == POLE:
+        return _pole(p, y, out)
     return _viscous(p, p[6], y, out)
 
 
@@ -240,10 +258,14 @@ def event_nb(code, law, p, y):  # pragma: no cover - compiled
     """The value of event ``code`` at the state ``y`` (see :data:`EVENT_CONTACT` and the others)."""
     if code == EVENT_CONTACT:
         return normal_force_nb(law, p, y)
+    if law == POLE:
+        return _pole_event(code, p, y)
     if code == EVENT_POLE:
         return math.sin(y[0])
     if code == EVENT_THETA:
         return y[0] - p[P_THETA_STOP]
+    if code == EVENT_CAP:  # also the pole theta = 0: sin(theta) is the smaller one there
+        return min(math.sin(y[0]), (math.pi - y[0]) - POLE_CAP_IN)
     return _switch_event(code, p, y)
 
 
@@ -257,3 +279,143 @@ def _switch_event(code, p, y):  # pragma: no cover - compiled
         return math.hypot(y[5], y[6]) - p[P_SLIP_EPS]
     gn, fx, fy = required_force(p, y)  # the force rolling needs, not the cone-capped one: the margin turns negative
     return p[6] * gn - math.hypot(fx, fy)
+
+
+@numba.njit(**_INLINE)
+def vector_form(m, R, al, I1, I3, g, mu, ex, ey, ez, wx, wy, wz, rdx, rdy):  # pragma: no cover - compiled
+    """The vector form of (TT_equ) under the paper's law F = g_n (z - mu v_A), in the inertial frame:
+    (d 3-hat/dt (3), d omega/dt (3), d^2 r/dt^2 (2), g_n) at the axis 3-hat = (ex, ey, ez), the angular
+    velocity omega and the planar velocity r_dot of the centre of mass (:mod:`tippetop.vector_model`
+    integrates it with SciPy; ``.py_func`` takes floats or NumPy arrays). Written from the vector
+    equations alone, with no Euler angle: the independent check of (ddth3)-(nu_y3)."""
+    k = 1.0 / I3 - 1.0 / I1
+    # a = R (alpha 3 - z)
+    ax, ay, az = R * al * ex, R * al * ey, R * (al * ez - 1.0)
+    # d/dt 3 = omega x 3
+    edx, edy, edz = wy * ez - wz * ey, wz * ex - wx * ez, wx * ey - wy * ex
+    # v_A = s_dot + omega x a, horizontal part (its z part, -R alpha (omega x 3)_z + (omega x a)_z, is 0)
+    vx = rdx + (wy * az - wz * ay)
+    vy = rdy + (wz * ax - wx * az)
+    # F / g_n = f = z - mu v_A;  p = I^-1 (a x f)
+    fx, fy = -mu * vx, -mu * vy
+    afx, afy, afz = ay - az * fy, az * fx - ax, ax * fy - ay * fx
+    eu = ex * afx + ey * afy + ez * afz
+    px, py, pz = afx / I1 + k * eu * ex, afy / I1 + k * eu * ey, afz / I1 + k * eu * ez
+    # q = -I^-1 (I_dot omega), I_dot omega = (I3 - I1)(3.omega)(omega x 3)
+    cw = (I3 - I1) * (ex * wx + ey * wy + ez * wz)
+    ix, iy, iz = cw * edx, cw * edy, cw * edz
+    ei = ex * ix + ey * iy + ez * iz
+    qx, qy, qz = -(ix / I1 + k * ei * ex), -(iy / I1 + k * ei * ey), -(iz / I1 + k * ei * ez)
+    # vertical row: m s_z_ddot = g_n - m g, s_z_ddot = -R alpha [omega_dot.(3 x z) + (omega x (omega x 3))_z]
+    # with 3 x z = (e_Y, -e_X, 0) and omega_dot = g_n p + q
+    wwe_z = wx * edy - wy * edx
+    gn = (m * g - m * R * al * (qx * ey - qy * ex + wwe_z)) / (1.0 + m * R * al * (px * ey - py * ex))
+    wdx, wdy, wdz = gn * px + qx, gn * py + qy, gn * pz + qz
+    rddx, rddy = -mu * gn * vx / m, -mu * gn * vy / m
+    return edx, edy, edz, wdx, wdy, wdz, rddx, rddy, gn
+
+
+@numba.njit(**_INLINE)
+def _pole_axis(y):  # pragma: no cover - compiled
+    """The axis 3-hat of a polar-chart state: 3-hat_Z = -sqrt(1 - 3-hat_X^2 - 3-hat_Y^2) (theta > pi/2)."""
+    ex, ey = y[0], y[1]
+    return ex, ey, -math.sqrt((1.0 - ex * ex) - ey * ey)
+
+
+@numba.njit(**_JIT)
+def _pole(p, y, out):  # pragma: no cover - compiled
+    """dc/dt of the polar-chart state ``y`` into ``out``; returns g_n (the viscous law, mu = p[6]). A
+    compiled call, not inlined, so that the Euler angles' loop does not compile the chart's equations
+    again (2 s of a first run); the chart's runs are cheap either way."""
+    ex, ey, ez = _pole_axis(y)
+    edx, edy, _edz, wdx, wdy, wdz, rddx, rddy, gn = vector_form(
+        p[0], p[1], p[2], p[3], p[4], p[5], p[6], ex, ey, ez, y[2], y[3], y[4], y[5], y[6])
+    out[0], out[1], out[2], out[3], out[4], out[5], out[6] = edx, edy, wdx, wdy, wdz, rddx, rddy
+    return gn
+
+
+@numba.njit(**_JIT)
+def _pole_gn(p, y):  # pragma: no cover - compiled
+    """g_n at the polar-chart state ``y``."""
+    ex, ey, ez = _pole_axis(y)
+    return vector_form(p[0], p[1], p[2], p[3], p[4], p[5], p[6], ex, ey, ez, y[2], y[3], y[4], y[5], y[6])[8]
+
+
+@numba.njit(**_JIT)
+def pole_rhs(p, y, out):  # pragma: no cover - compiled
+    """dc/dt of the polar-chart state ``y`` = (3-hat_X, 3-hat_Y, omega_X, omega_Y, omega_Z, r_dot_X,
+    r_dot_Y) into ``out``, and g_n: the vector form of (TT_equ) (:func:`vector_form`) with the paper's
+    viscous law, for the axis below the horizontal (3-hat_Z < 0, theta > pi/2), where the Euler angles'
+    pole theta = pi is an ordinary point."""
+    return _pole(p, y, out)
+
+
+@numba.njit(**_JIT)
+def _pole_event(code, p, y):  # pragma: no cover - compiled
+    """The events of the polar chart: theta minus the stop level, the cap's edge sin(theta) -
+    sin(POLE_CAP_OUT); sin(theta) >= 0 has no sign change here (the chart has no pole)."""
+    if code == EVENT_THETA:
+        ex, ey, ez = _pole_axis(y)
+        return math.atan2(math.hypot(ex, ey), ez) - p[P_THETA_STOP]
+    if code == EVENT_CAP:
+        return math.hypot(y[0], y[1]) - math.sin(POLE_CAP_OUT)
+    return 1.0
+
+
+@numba.njit(**_JIT)
+def pole_from_euler(p, y, out):  # pragma: no cover - compiled
+    """The polar-chart state of the Euler-angle state ``y`` into ``out``: 3-hat = sin(theta) x-hat +
+    cos(theta) z-hat with x-hat = (cos phi, sin phi, 0), omega = -phi_dot sin(theta) 1-hat + theta_dot
+    y-hat + omega3 3-hat (1-hat = cos(theta) x-hat - sin(theta) z-hat), r_dot = v_A - omega x a with
+    v_A = nu_x x-hat + nu_y y-hat and a = R (alpha 3-hat - z-hat)."""
+    R, al = p[1], p[2]
+    th, ph, thd, phd, w3, nx, ny = y[0], y[1], y[2], y[3], y[4], y[5], y[6]
+    st, ct, sp, cp = math.sin(th), math.cos(th), math.sin(ph), math.cos(ph)
+    ex, ey, ez = st * cp, st * sp, ct
+    b = -phd * st  # omega along 1-hat
+    wx = b * ct * cp - thd * sp + w3 * ex
+    wy = b * ct * sp + thd * cp + w3 * ey
+    wz = -b * st + w3 * ez
+    ax, ay, az = R * al * ex, R * al * ey, R * (al * ez - 1.0)
+    out[0], out[1], out[2], out[3], out[4] = ex, ey, wx, wy, wz
+    out[5] = nx * cp - ny * sp - (wy * az - wz * ay)
+    out[6] = nx * sp + ny * cp - (wz * ax - wx * az)
+
+
+@numba.njit(**_INLINE)
+def euler_from_pole(p, c, out):  # pragma: no cover - compiled
+    """The Euler-angle state of the polar-chart state ``c`` into ``out`` (the inverse of
+    :func:`pole_from_euler`). phi is the azimuth of the axis within pi of p[P_PHI_REF], the value of
+    phi where the run entered the chart (so phi jumps by 2 pi where the azimuth wraps); on the pole
+    itself (3-hat_X = 3-hat_Y = 0) phi is p[P_PHI_REF] and phi_dot is 0, the limits being arbitrary."""
+    R, al, ref = p[1], p[2], p[P_PHI_REF]
+    ex, ey, ez = _pole_axis(c)
+    wx, wy, wz, rdx, rdy = c[2], c[3], c[4], c[5], c[6]
+    st = math.hypot(ex, ey)
+    if st > 0.0:
+        cp, sp = ex / st, ey / st
+        d = math.atan2(ey, ex) - ref
+        ph = ref + (d - 2 * math.pi * math.floor(d / (2 * math.pi) + 0.5))
+    else:
+        cp, sp, ph = math.cos(ref), math.sin(ref), ref
+    b = (wx * cp + wy * sp) * ez - wz * st  # omega . 1-hat = -phi_dot sin(theta)
+    ax, ay, az = R * al * ex, R * al * ey, R * (al * ez - 1.0)
+    vx = rdx + (wy * az - wz * ay)
+    vy = rdy + (wz * ax - wx * az)
+    out[0], out[1], out[2] = math.atan2(st, ez), ph, -wx * sp + wy * cp
+    out[3] = -b / st if st > 0.0 else 0.0
+    out[4] = wx * ex + wy * ey + wz * ez
+    out[5] = vx * cp + vy * sp
+    out[6] = -vx * sp + vy * cp
+
+
+@numba.njit(**_JIT)
+def euler_from_pole_many(p, C, out):  # pragma: no cover - compiled
+    """:func:`euler_from_pole` of the polar-chart states ``C`` (7, n) into ``out`` (7, n)."""
+    c, y = np.empty(7), np.empty(7)
+    for i in range(C.shape[1]):
+        for j in range(7):
+            c[j] = C[j, i]
+        euler_from_pole(p, c, y)
+        for j in range(7):
+            out[j, i] = y[j]

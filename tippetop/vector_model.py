@@ -16,7 +16,9 @@ v_A = s_dot + omega x a and F = g_n (z - mu v_A), the equations are
 
 and the last row, linear in omega_dot and g_n, gives g_n in closed form. Nothing here uses the
 printed (ddth3)-(equ_for_g_n) or the Euler angles; these are computed only from the output
-(theta = angle between z and 3-hat, etc.) for comparison.
+(theta = angle between z and 3-hat, etc.) for comparison. The equations are written once, as
+:func:`tippetop.motion.vector_form`, which :func:`tippetop.simulate` also integrates inside the polar
+cap (pi - theta < :data:`tippetop.motion.POLE_CAP_IN`), where the Euler angles are singular.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .dynamics import RunSettings, SimulationError, Start, StopReason, check_mu, output_times, resolve_run
 from .model import TippeTop, check_rigid_body, check_top
+from .motion import vector_form
 from .runs import GlidingRun, RunIntegrals, check_run
 from .validate import MAX_MAGNITUDE, MAX_RUN_SAMPLES, ArgumentError, real, reals
 
@@ -55,32 +58,8 @@ VECTOR_STATE_NAMES = ("e3_X", "e3_Y", "e3_Z", "omega_X", "omega_Y", "omega_Z", "
 def _rhs(top: TippeTop, mu: float, y):
     """Right-hand side and g_n on components; works for Python floats and for NumPy arrays."""
     ex, ey, ez, wx, wy, wz, _rx, _ry, rdx, rdy = y
-    m, R, al, I1, I3, g = top.m, top.R, top.alpha, top.I1, top.I3, top.g
-    k = 1.0 / I3 - 1.0 / I1
-    # a = R (alpha 3 - z)
-    ax, ay, az = R * al * ex, R * al * ey, R * (al * ez - 1.0)
-    # d/dt 3 = omega x 3
-    edx, edy, edz = wy * ez - wz * ey, wz * ex - wx * ez, wx * ey - wy * ex
-    # v_A = s_dot + omega x a, horizontal part (its z part, -R alpha (omega x 3)_z + (omega x a)_z, is 0)
-    vx = rdx + (wy * az - wz * ay)
-    vy = rdy + (wz * ax - wx * az)
-    # F / g_n = f = z - mu v_A;  p = I^-1 (a x f)
-    fx, fy = -mu * vx, -mu * vy
-    afx, afy, afz = ay - az * fy, az * fx - ax, ax * fy - ay * fx
-    eu = ex * afx + ey * afy + ez * afz
-    px, py, pz = afx / I1 + k * eu * ex, afy / I1 + k * eu * ey, afz / I1 + k * eu * ez
-    # q = -I^-1 (I_dot omega), I_dot omega = (I3 - I1)(3.omega)(omega x 3)
-    cw = (I3 - I1) * (ex * wx + ey * wy + ez * wz)
-    ix, iy, iz = cw * edx, cw * edy, cw * edz
-    ei = ex * ix + ey * iy + ez * iz
-    qx, qy, qz = -(ix / I1 + k * ei * ex), -(iy / I1 + k * ei * ey), -(iz / I1 + k * ei * ez)
-    # vertical row: m s_z_ddot = g_n - m g, s_z_ddot = -R alpha [omega_dot.(3 x z) + (omega x (omega x 3))_z]
-    # with 3 x z = (e_Y, -e_X, 0) and omega_dot = g_n p + q
-    wwe_z = wx * edy - wy * edx
-    gn = (m * g - m * R * al * (qx * ey - qy * ex + wwe_z)) / (1.0 + m * R * al * (px * ey - py * ex))
-    wdx, wdy, wdz = gn * px + qx, gn * py + qy, gn * pz + qz
-    rddx, rddy = -mu * gn * vx / m, -mu * gn * vy / m
-    return (edx, edy, edz, wdx, wdy, wdz, rdx, rdy, rddx, rddy), gn
+    *dy, gn = vector_form.py_func(top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, ex, ey, ez, wx, wy, wz, rdx, rdy)
+    return (*dy[:6], rdx, rdy, *dy[6:]), gn
 
 
 def vector_rhs(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, FloatArray]:
