@@ -110,14 +110,30 @@ def test_contact_time_agrees_with_the_reference():
     assert abs(times[0] - times[1]) < 1e-9
 
 
-@pytest.mark.parametrize(("theta0", "theta_dot0"), [(0.1, -5.0), (math.pi - 0.1, 5.0)])
-def test_theta_reaching_a_pole_stops_the_run(theta0, theta_dot0):
+def test_theta_reaching_zero_stops_the_run():
     with pytest.raises(SimulationError, match="theta reached 0 or pi") as exc:
-        simulate(EX1, 0.3, theta0, 0.0, 1.0, theta_dot0=theta_dot0)
+        simulate(EX1, 0.3, 0.1, 0.0, 1.0, theta_dot0=-5.0)
     err = exc.value
     assert 0 < err.t < 0.05
-    # the stop is the crossing itself: theta is within 1 step of 0 or pi there
-    assert min(err.trajectory.theta[-1], math.pi - err.trajectory.theta[-1]) < abs(theta_dot0) * 2e-3
+    # the stop is the crossing itself: theta is within 1 step of 0 there
+    assert err.trajectory.theta[-1] < 5.0 * 2e-3
+
+
+def test_a_viscous_run_swings_through_theta_pi_as_the_vector_model_does():
+    """No spin, swinging through the vertical: the run crosses theta = pi in the polar chart (the axis
+    passes the pole, phi turns by pi) and agrees with the vector model integrated by SciPy."""
+    from tippetop import vector_model
+
+    run = simulate(EX1, 0.3, math.pi - 0.1, 0.0, 0.1, theta_dot0=5.0, dt_out=1e-3)
+    vec = vector_model.simulate_vector(EX1, 0.3, math.pi - 0.1, 0.0, 0.1, theta_dot0=5.0, dt_out=1e-3, rtol=1e-10,
+                                       atol=1e-12)
+    (t_in, t_out), = run.info["polar_chart"]
+    assert 0 < t_in < t_out < 0.05 and run.theta.max() < math.pi
+    assert abs(run.phi[-1] - run.phi[0]) == pytest.approx(math.pi, abs=1e-6)  # the axis is on the other side
+    mine = vector_model.vector_state_from_euler(EX1, run.theta, run.phi, run.theta_dot, run.phi_dot, run.omega3,
+                                                run.nu_x, run.nu_y)
+    np.testing.assert_allclose(mine[:3], vec.y[:3], atol=1e-8)
+    np.testing.assert_allclose(mine[3:6], vec.y[3:6], atol=1e-7)
 
 
 def test_integrator_failure_is_reported(monkeypatch):

@@ -81,8 +81,8 @@ def test_an_accepted_tiny_atol_is_an_integrator_failure_not_a_crash(run):
 
 
 def test_a_step_limit_at_the_pole_says_the_euler_angles_are_singular():
-    """The note of a failed run (the long run of Example 1 at the default tolerance, simulate(example1,
-    0.3, 0.1, 155, 1e4, dt_out=10), fails after about 160 s of CPU at theta = pi - 4e-12)."""
+    """The note of a run that fails near a pole in the Euler angles (a Coulomb run near theta = pi, or
+    any run near theta = 0; the viscous law goes through theta = pi in its polar chart)."""
     from tippetop.dynamics import _near_pole
 
     assert "Euler angles are singular at the pole" in _near_pole(math.pi - 4e-12)

@@ -231,13 +231,17 @@ def test_a_changed_motion_module_drops_the_integrators_numba_cache(tmp_path):
 
 def test_the_dense_store_grows_past_its_first_room_and_keeps_every_step():
     """A run of more steps than the store's first room (16384) keeps the dense output of every step,
-    contiguous in time, and reproduces its own samples."""
+    contiguous in time, and reproduces its own samples. (At 29.25 s it enters the polar cap: the step
+    there ends at the event, where the chart's first step starts.)"""
     import tippetop as tt
 
     tr = tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 30.0, rtol=1e-13, dt_out=0.01)
     d = tr.dense
     assert tr.info["nsteps"] > 16384 and d.t0.size == tr.info["nsteps"]
-    assert np.array_equal(d.t0[1:], d.t0[:-1] + d.h[:-1])  # each step starts where the last one ended
+    euler = int(np.isnan(d.phi_ref).sum())
+    assert euler > 16384 and np.all(np.isnan(d.phi_ref[:euler]))  # the Euler-angle phase alone outgrew the room
+    gaps = np.flatnonzero(d.t0[1:] != d.t0[:-1] + d.h[:-1])  # each step starts where the last one ended ...
+    assert list(gaps) == [euler - 1] and d.t0[euler] == tr.info["polar_chart"][0][0]  # ... but at the event
     np.testing.assert_allclose(tr.at(tr.t), tr.state, rtol=1e-9, atol=1e-9)
 
 

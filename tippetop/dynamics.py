@@ -27,6 +27,7 @@ import enum
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from itertools import pairwise
 from typing import NamedTuple
 
 import numpy as np
@@ -37,14 +38,21 @@ from .integrals import energy, jellett, modified_energy, routh
 from .model import TippeTop, check_finite, check_rigid_body, check_top
 from .motion import (
     COULOMB,
+    EVENT_CAP,
     EVENT_CONTACT,
     EVENT_POLE,
     EVENT_SLIP_STOP,
     EVENT_STICK_LIMIT,
     EVENT_THETA,
     FRICTION_LAWS,
+    P_PHI_REF,
+    POLE,
+    POLE_CAP_IN,
+    VISCOUS,
     check_friction,
+    euler_from_pole_many,
     normal_force_many,
+    pole_from_euler,
     rhs_nb,
     rolling_force,
 )
@@ -516,6 +524,11 @@ class DenseOutput:
         The compiled code's parameters (m, R, alpha, I1, I3, g, mu, ...), for g_n.
     law : int
         The friction law's code (:data:`tippetop.motion.FRICTION_LAWS`; default 0, viscous).
+    phi_ref : numpy.ndarray, optional
+        Per step: NaN for a step in the Euler angles, and for a step in the polar chart (inside the
+        polar cap of a viscous run, :data:`tippetop.motion.POLE_CAP_IN`) the phi where the run entered
+        the chart; its state and coefficients are then the chart's, and the interpolant converts them
+        (:func:`tippetop.motion.euler_from_pole`). None: every step is in the Euler angles.
     """
 
     t0: FloatArray
@@ -525,6 +538,7 @@ class DenseOutput:
     t_end: float
     params: FloatArray
     law: int = 0
+    phi_ref: FloatArray | None = None
 
     @property
     def t_start(self) -> float:
@@ -539,7 +553,32 @@ class DenseOutput:
             raise ValueError(f"t must lie in the run's interval [{self.t_start!r}, {self.t_end!r}]; got t={float(bad)!r}")
         out = np.empty((_N_STATE, flat.size))
         _int.dense_many(self.t0, self.h, self.y0, self.F, flat, out)
+        if self.phi_ref is not None:  # the steps in the polar chart: their states converted
+            k = np.clip(np.searchsorted(self.t0, flat, side="right") - 1, 0, self.t0.size - 1)
+            ref = self.phi_ref[k]
+            for r in np.unique(ref[~np.isnan(ref)]):
+                sel = ref == r
+                pp = self.params.copy()
+                pp[P_PHI_REF] = r
+                converted = np.empty((_N_STATE, int(sel.sum())))
+                euler_from_pole_many(pp, np.ascontiguousarray(out[:, sel]), converted)
+                out[:, sel] = converted
         return out[:, 0] if tq.ndim == 0 else out
+
+    def _blocks(self) -> list[tuple[int, int, int, FloatArray]]:
+        """(first step, end step, code, parameters) of the runs of steps in one chart."""
+        if self.phi_ref is None:
+            return [(0, self.t0.size, self.law, self.params)]
+        polar = ~np.isnan(self.phi_ref)
+        edges = [0, *(np.flatnonzero(np.diff(self.phi_ref.view(np.int64)) != 0) + 1), self.t0.size]
+        out = []
+        for a, b in pairwise(edges):
+            pp = self.params
+            if polar[a]:
+                pp = self.params.copy()
+                pp[P_PHI_REF] = self.phi_ref[a]
+            out.append((a, b, POLE if polar[a] else self.law, pp))
+        return out
 
     def locate(self, quantity: str, value: float = 0.0, direction: int = 0,
                t_span: tuple[float, float] | None = None) -> FloatArray:
@@ -582,8 +621,12 @@ class DenseOutput:
         lo, hi = (self.t_start, self.t_end) if t_span is None else (float(t_span[0]), float(t_span[1]))
         if not lo <= hi:
             raise ValueError(f"t_span must be an interval (t0, t1) with t0 <= t1; got t_span={t_span!r}")
-        t = _int.roots(_QUANTITY[quantity], value, direction, self.law, self.params, self.t0, self.h, self.y0, self.F,
-                      self.t_end, 16)
+        parts = []
+        for a, b, code, pp in self._blocks():
+            end = self.t_end if b == self.t0.size else float(self.t0[b])
+            parts.append(_int.roots(_QUANTITY[quantity], value, direction, code, pp, self.t0[a:b], self.h[a:b],
+                                    self.y0[a:b], self.F[a:b], end, 16))
+        t = parts[0] if len(parts) == 1 else np.concatenate(parts)
         return t[(t >= lo) & (t <= hi)]
 
     def shifted(self, dt: float, dphi: float) -> DenseOutput:
@@ -602,8 +645,13 @@ class DenseOutput:
             The shifted interpolant.
         """
         y0 = self.y0.copy()
-        y0[:, 1] += dphi
-        return DenseOutput(self.t0 + dt, self.h, y0, self.F, self.t_end + dt, self.params, self.law)
+        if self.phi_ref is None:
+            y0[:, 1] += dphi
+            return DenseOutput(self.t0 + dt, self.h, y0, self.F, self.t_end + dt, self.params, self.law)
+        euler = np.isnan(self.phi_ref)
+        y0[euler, 1] += dphi
+        return DenseOutput(self.t0 + dt, self.h, y0, self.F, self.t_end + dt, self.params, self.law,
+                           self.phi_ref + dphi)
 
     @staticmethod
     def join(parts: Sequence[DenseOutput]) -> DenseOutput:
@@ -619,9 +667,12 @@ class DenseOutput:
         DenseOutput
             The joined interpolant (the parameters and friction law of the first piece).
         """
+        refs = None
+        if any(p.phi_ref is not None for p in parts):
+            refs = np.concatenate([np.full(p.t0.size, np.nan) if p.phi_ref is None else p.phi_ref for p in parts])
         return DenseOutput(np.concatenate([p.t0 for p in parts]), np.concatenate([p.h for p in parts]),
                            np.concatenate([p.y0 for p in parts]), np.concatenate([p.F for p in parts]),
-                           parts[-1].t_end, parts[0].params, parts[0].law)
+                           parts[-1].t_end, parts[0].params, parts[0].law, refs)
 
 
 # ----------------------------------------------------------------------------- compiled back end
@@ -642,6 +693,8 @@ class _Switch(enum.Enum):
     ROLL = "the gliding stopped: the top rolls"  #: |v_A| fell to SLIP_STOP: v_A is set to 0
     GLIDE = "rolling needs more friction than mu g_n: the top glides"  #: the rolling force left the cone
     THETA = "theta reached the stop level"  #: the run ends there (simulate's stop_theta)
+    CAP_IN = "pi - theta fell to POLE_CAP_IN: the run goes on in the polar chart"  #: viscous law only
+    CAP_OUT = "pi - theta rose to POLE_CAP_OUT: the run goes on in the Euler angles"
 
 
 #: the events of a run, as data: (event code, direction, what it means) - g_n and sin(theta)
@@ -650,6 +703,17 @@ class _Switch(enum.Enum):
 _EVENTS = ((EVENT_CONTACT, -1, StopReason.CONTACT), (EVENT_POLE, -1, StopReason.POLE))
 _SWITCH_EVENTS = {"gliding": ((EVENT_SLIP_STOP, -1, _Switch.ROLL),), "rolling": ((EVENT_STICK_LIMIT, -1, _Switch.GLIDE),)}
 _THETA_EVENT = (EVENT_THETA, 1, _Switch.THETA)
+#: whether viscous runs change to the polar chart in the polar cap (off only to time the Euler angles alone)
+_POLAR_CHART = True
+#: the polar cap's edge, in the Euler angles (entering) and in the polar chart (leaving)
+_CAP_EVENTS = {False: ((EVENT_CAP, -1, _Switch.CAP_IN),), True: ((EVENT_CAP, 1, _Switch.CAP_OUT),)}
+
+
+def _with_cap(events: tuple, polar: bool) -> tuple:
+    """A viscous phase's events: the cap's event in place of the pole's (in the Euler angles it is
+    min(sin theta, pi - theta - POLE_CAP_IN), which also reaches 0 where theta reaches 0: one event
+    for both, told apart by theta; in the polar chart there is no pole)."""
+    return tuple(e for e in events if e[0] != EVENT_POLE) + _CAP_EVENTS[polar]
 
 
 #: Coulomb's law: the gliding stops (v_A is set to 0 and the top rolls) when |v_A| falls to this, in m/s
@@ -657,8 +721,9 @@ SLIP_STOP = 1e-9
 
 
 def _params(top: TippeTop, mu: float, theta_stop: float = math.pi) -> FloatArray:
-    """p = (m, R, alpha, I1, I3, g, mu, theta level of the stop event, slip speed of the stick event)."""
-    return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, theta_stop, SLIP_STOP], dtype=np.float64)
+    """p = (m, R, alpha, I1, I3, g, mu, theta level of the stop event, slip speed of the stick event, phi
+    where a run enters the polar chart)."""
+    return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, theta_stop, SLIP_STOP, 0.0], dtype=np.float64)
 
 
 def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float]:
@@ -1004,6 +1069,15 @@ def simulate(
     the integrator's dense output (:class:`DenseOutput`, up to ``DENSE_MAX_STEPS`` steps), for
     :meth:`Trajectory.at` and :meth:`Trajectory.locate`.
 
+    The Euler angles are singular at theta = pi, where an inverted top ends up. A viscous run changes,
+    at an event, to the polar chart when pi - theta falls to :data:`tippetop.motion.POLE_CAP_IN`: the
+    vector form of (TT_equ) (:func:`tippetop.motion.vector_form`) in the state (3-hat_X, 3-hat_Y,
+    omega, r_dot), which has no singularity there; it changes back when pi - theta rises to
+    :data:`tippetop.motion.POLE_CAP_OUT`. ``info["polar_chart"]`` lists those stretches as (t_in,
+    t_out). Samples and dense output are Euler-angle states throughout; inside the cap phi is the
+    azimuth of the axis within pi of its value at the entry (it jumps by 2 pi where the azimuth wraps).
+    Coulomb's law stays in the Euler angles.
+
     ``friction`` names the friction law (:data:`tippetop.motion.FRICTION_LAWS`): ``"viscous"``, the
     paper's F = -mu g_n v_A, or ``"coulomb"``, |F| = mu g_n against v_A while the top glides and the
     rolling top (v_A = 0) while the force rolling needs lies in the cone |F| <= mu g_n. A Coulomb run
@@ -1107,8 +1181,9 @@ def _near_pole(th: float | None) -> str:
     if th is None or not math.isfinite(th) or min(th, math.pi - th) > 1e-6:
         return ""
     return (f", at theta = {th!r} (pi - theta = {math.pi - th:.3g}): the Euler angles are singular at the pole, "
-            "where phi_dot grows like 1/sin(theta) and the step size shrinks; stop the run earlier (stop_theta) "
-            "or use simulate_vector, whose state has no pole")
+            "where phi_dot grows like 1/sin(theta) and the step size shrinks (the viscous law changes to its polar "
+            "chart near theta = pi, Coulomb's law does not, and neither near theta = 0); stop the run earlier "
+            "(stop_theta) or use simulate_vector, whose state has no pole")
 
 
 _SWITCHES = -1  # status of _run: too many stick-slip switches
@@ -1141,7 +1216,29 @@ class _RunResult(NamedTuple):
 # twice the memory its dense output needs, and a run like the last one is neither copied nor grown
 # (copying a Fig. 3 run's dense output at rtol 1e-12 into fresh memory cost a quarter of the run). The
 # results do not depend on it.
-_DENSE_ROOM = dict.fromkeys(FRICTION_LAWS.values(), 16384)
+_DENSE_ROOM = dict.fromkeys((*FRICTION_LAWS.values(), POLE), 16384)
+
+
+def _to_pole(p: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(parameters, state) of the polar chart at the Euler-angle state ``y``: phi there is the chart's
+    reference for phi (``p[P_PHI_REF]``)."""
+    pp, c = p.copy(), np.empty(_N)
+    pp[P_PHI_REF] = y[1]
+    pole_from_euler(pp, np.ascontiguousarray(y, dtype=float), c)
+    return pp, c
+
+
+def _euler(pp: FloatArray, C: FloatArray) -> FloatArray:
+    """The Euler-angle states (7, n) of the polar-chart states ``C`` (7, n) (parameters ``pp``)."""
+    out = np.empty_like(C)
+    euler_from_pole_many(pp, np.ascontiguousarray(C, dtype=float), out)
+    return out
+
+
+def _dense_part(out: _int.Integration, nd: int, t_last: float, pp: FloatArray, law: int, polar: bool) -> DenseOutput:
+    """A phase's dense output: views of the store when it fills half of it or more, else copies."""
+    rows = [a[:nd] if 2 * nd >= out.dense[0].shape[0] else a[:nd].copy() for a in out.dense]
+    return DenseOutput(*rows, t_last, pp, law, np.full(nd, pp[P_PHI_REF]) if polar else None)
 
 
 def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSettings, events: tuple, *,
@@ -1149,29 +1246,30 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
     """Integrate phase by phase: with ``switching`` (Coulomb, mu > 0) each phase adds its switching
     event (:data:`_SWITCH_EVENTS`) to ``events``; a switch ends the phase and the next starts from
     the state there (with v_A = 0 after the gliding stops); a stop event or a failure ends the run.
+    The viscous law changes to the polar chart inside the polar cap pi - theta < POLE_CAP_IN and back
+    at POLE_CAP_OUT (:data:`_CAP_EVENTS`); the samples and the result are Euler-angle states.
     ``run`` gives t_end and the tolerances; the dense output is kept for at most ``dense_max`` steps."""
-    t0, y, k0, mode = 0.0, y0, 0, _mode(law, p, y0)
-    Ys, dense_parts, phases = [], [], []
+    charts = law == VISCOUS and _POLAR_CHART
+    polar = charts and math.pi - y0[0] < POLE_CAP_IN
+    (pp, y), t0, k0, mode = (_to_pole(p, y0) if polar else (p, y0)), 0.0, 0, _mode(law, p, y0)
+    Ys, dense_parts, phases, caps = [], [], [], []
     nfev = nsteps = nd_total = switches = 0
     while True:
-        phase_events = events + (_SWITCH_EVENTS[mode] if switching else ())
+        phase_events = _with_cap(events, polar) if charts else events + (_SWITCH_EVENTS[mode] if switching else ())
+        code = POLE if polar else law
         out = _int.integrate(
-            law, p, y, t0, t_eval[k0:], run.t_end, rtol=run.rtol, atol=run.atol, max_steps=_MAX_STEPS - nsteps,
+            code, pp, y, t0, t_eval[k0:], run.t_end, rtol=run.rtol, atol=run.atol, max_steps=_MAX_STEPS - nsteps,
             codes=np.array([e[0] for e in phase_events], dtype=np.int64),
             directions=np.array([e[1] for e in phase_events], dtype=np.int64),
             dense_max=max(dense_max - nd_total, 0) if nd_total >= 0 else 0,
-            dense_cap=min(max(_DENSE_ROOM[law] * 5 // 4, 256), 16384))
-        n, status, nd = out.n_out, out.status, out.n_dense
-        nfev, nsteps = nfev + out.nfev, nsteps + out.nsteps
-        t_stop = float(out.t_stop)
-        Ys.append(out.Y[:, :n])
-        k0 += n
+            dense_cap=min(max(_DENSE_ROOM[code] * 5 // 4, 256), 16384))
+        n, status, nd, t_stop = out.n_out, out.status, out.n_dense, float(out.t_stop)
+        nfev, nsteps, k0 = nfev + out.nfev, nsteps + out.nsteps, k0 + n
+        Ys.append(_euler(pp, out.Y[:, :n]) if polar else out.Y[:, :n])
         if nd > 0 and nd_total >= 0:
-            _DENSE_ROOM[law] = nd
-            DT, DH = out.dense[:2]
-            t_last = t_stop if status == _int.EVENT else float(DT[nd - 1] + DH[nd - 1])
-            rows = [a[:nd] if 2 * nd >= DT.shape[0] else a[:nd].copy() for a in out.dense]
-            dense_parts.append(DenseOutput(*rows, t_last, p, law))
+            _DENSE_ROOM[code] = nd
+            t_last = t_stop if status == _int.EVENT else float(out.dense[0][nd - 1] + out.dense[1][nd - 1])
+            dense_parts.append(_dense_part(out, nd, t_last, pp, law, polar))
             nd_total += nd
         elif nd < 0:
             nd_total = -1
@@ -1179,26 +1277,34 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
             phases[-1] = (phases[-1][0], t_stop, mode)
         else:
             phases.append((t0, t_stop, mode))
+        if polar:
+            caps.append((t0, t_stop))
         what = phase_events[out.event][2] if status == _int.EVENT else None
-        switch = what in (_Switch.ROLL, _Switch.GLIDE)
-        if not switch:
+        y_stop = _euler(pp, np.asarray(out.y_stop)[:, None])[:, 0] if polar else np.array(out.y_stop)
+        if what is _Switch.CAP_IN and y_stop[0] < math.pi / 2:
+            what = StopReason.POLE  # the cap's event in the Euler angles is theta reaching 0
+        if what in (_Switch.CAP_IN, _Switch.CAP_OUT):  # the other chart, from the same state
+            polar, t0 = not polar, t_stop
+            pp, y = _to_pole(p, y_stop) if polar else (p, y_stop)
+            continue
+        if what not in (_Switch.ROLL, _Switch.GLIDE):
             break
         switches += 1
         if switches > max_switches:
             status = _SWITCHES
             break
-        y = np.array(out.y_stop)
+        y = y_stop.copy()
         y[5] = y[6] = 0.0  # v_A = 0 at a switch (the interpolant's is 1e-9 m/s or less)
         # after the gliding stops, it rolls if the cone allows; past the cone, it glides (even where
         # round-off puts the force at the restart just inside)
         mode = _mode(law, p, y) if what is _Switch.ROLL else "gliding"
         t0 = t_stop
     info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": run.rtol, "atol": run.atol,
-            "phases": tuple(phases), "switch_events": switches}
+            "phases": tuple(phases), "switch_events": switches, "polar_chart": tuple(caps)}
     dense_out = None
     if dense_parts and nd_total > 0:
         dense_out = dense_parts[0] if len(dense_parts) == 1 else DenseOutput.join(dense_parts)
-    return _RunResult(np.hstack(Ys), k0, int(status), what, t_stop, np.array(out.y_stop), info, dense_out, nd_total)
+    return _RunResult(np.hstack(Ys), k0, int(status), what, t_stop, y_stop, info, dense_out, nd_total)
 
 
 def simulate_reference(

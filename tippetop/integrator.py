@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import motion as _motion
-from .motion import COULOMB, VISCOUS, event_nb, normal_force_nb, rhs_nb
+from .motion import COULOMB, POLE, VISCOUS, euler_from_pole, event_nb, normal_force_nb, rhs_nb
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
 
@@ -588,7 +588,13 @@ def dense_many(T0, H, Y0, F, tq, out):  # pragma: no cover - compiled
 
 @numba.njit(**_JIT)
 def _quantity(kind, law, p, y):  # pragma: no cover - compiled
+    """Quantity ``kind`` at the state ``y``: an Euler-angle state variable (index < 7; a polar-chart
+    state is converted first) or, for 7, g_n."""
     if kind < _N:
+        if law == POLE:
+            e = np.empty(_N)
+            euler_from_pole(p, y, e)
+            return e[kind]
         return y[kind]
     return normal_force_nb(law, p, y)
 
@@ -915,9 +921,17 @@ def _integrate_coulomb(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, d
                dense_max, dense_cap)
 
 
-#: the compiled entry of :func:`run` for each friction law (a new law adds one)
-_ENTRIES = {VISCOUS: _integrate_viscous, COULOMB: _integrate_coulomb}
-assert set(_ENTRIES) == set(_motion.FRICTION_LAWS.values())
+@numba.njit(**_JIT)
+def _integrate_pole(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+                    A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
+    return run(POLE, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
+               dense_max, dense_cap)
+
+
+#: the compiled entry of :func:`run` for each friction law (a new law adds one) and for the viscous law
+#: in the polar chart (:data:`tippetop.motion.POLE`)
+_ENTRIES = {VISCOUS: _integrate_viscous, COULOMB: _integrate_coulomb, POLE: _integrate_pole}
+assert set(_ENTRIES) == set(_motion.FRICTION_LAWS.values()) | {POLE}
 
 assert (_N_STAGES, _N_EXT) == (DOP853.n_stages, DOP853.n_stages_extended)
 
