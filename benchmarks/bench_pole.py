@@ -1,23 +1,24 @@
 """Benchmark of long runs past the inversion: the cost per simulated second of ``tippetop.simulate``,
-whose Euler angles are singular at the pole theta = pi, against the same top integrated in the vector
-form (no pole, :mod:`tippetop.vector_model`) by numbalsoda's DOP853.
+which changes from the Euler angles (singular at the pole theta = pi) to the polar chart inside the
+polar cap, against the same top integrated in the vector form (no pole) by numbalsoda's DOP853.
 
 The run is Example 1's Fig. 3 run (mu = 0.3, theta(0) = 0.1 rad, omega3(0) = 155 rad/s), continued
 from its state at ``--t-start`` (default 12 s, after the inversion) for ``--t-long`` seconds at rtol
 1e-10, atol 1e-12, output at 1001 times:
 
-- ``simulate``: restarted from the Euler-angle state at t-start (``tippetop.Start``);
+- ``simulate``: restarted from the Euler-angle state at t-start (``tippetop.Start``), no dense output;
+  ``--euler-only`` also times it with the polar chart switched off (the Euler angles throughout, as
+  before the chart existed: about 14 ms per simulated second);
 - ``numbalsoda dop853, vector form`` (optional; ``pip install numbalsoda``, which builds from source
   and needs a Fortran compiler, e.g. ``apt-get install gfortran``): the vector form's right-hand side
-  (``vector_model._rhs``, compiled by numba on the top's constants) from the vector state of the
-  same Euler state (``vector_state_from_euler``).
+  (:func:`tippetop.motion.vector_form`, the equations ``simulate`` integrates inside the cap) in a numba
+  ``cfunc``, from the vector state of the same Euler state (``vector_state_from_euler``); no events.
 
-Both print their CPU time (``time.process_time``, best of ``--repeat``), accepted steps where known,
+Each prints its CPU time (``time.process_time``, best of ``--repeat``), accepted steps where known,
 the relative drift of Jellett's integral lambda over the run and the smallest pi - theta on the
-output grid (from the vector state, pi - theta = atan2(|3-hat_xy|, -3-hat_z), which resolves it near
-the pole). Run from the repository root:
+output grid. Run from the repository root:
 
-    python benchmarks/bench_pole.py [--t-start 12] [--t-long 100] [--repeat 3]
+    python benchmarks/bench_pole.py [--t-start 12] [--t-long 1000] [--repeat 3] [--euler-only]
 """
 
 from __future__ import annotations
@@ -28,19 +29,18 @@ import math
 import os
 import platform
 import time
-from collections import namedtuple
 from collections.abc import Callable
 
 import numba
 import numpy as np
 
 import tippetop
-from tippetop import vector_model
+from tippetop import dynamics, vector_model
+from tippetop.motion import vector_form
 
 TOP = tippetop.TippeTop.example1()
 MU, THETA0, OMEGA3_0 = 0.3, 0.1, 155.0
 RTOL, ATOL = 1e-10, 1e-12
-_Constants = namedtuple("_Constants", "m R alpha I1 I3 g")
 
 
 def euler_state(t_start: float) -> tippetop.Start:
@@ -57,8 +57,14 @@ def jellett_vector(Y: np.ndarray) -> np.ndarray:
     return -np.sum(L * a, axis=0)
 
 
-def run_simulate(start: tippetop.Start, t_long: float) -> dict:
-    tr = tippetop.simulate(TOP, MU, start=start, t_end=t_long, dt_out=t_long / 1000, rtol=RTOL, atol=ATOL, dense=False)
+def run_simulate(start: tippetop.Start, t_long: float, *, euler_only: bool = False) -> dict:
+    """simulate from ``start``; with ``euler_only`` in the Euler angles throughout (no polar chart)."""
+    dynamics._POLAR_CHART = not euler_only
+    try:
+        tr = tippetop.simulate(TOP, MU, start=start, t_end=t_long, dt_out=t_long / 1000, rtol=RTOL, atol=ATOL,
+                               dense=False)
+    finally:
+        dynamics._POLAR_CHART = True
     lam = tr.jellett
     return {"steps": tr.info["nsteps"], "lam_drift": float(np.max(np.abs(lam / lam[0] - 1))),
             "pole": float(np.min(np.pi - tr.theta))}
@@ -70,14 +76,13 @@ def vector_peer() -> Callable | None:
         return None
     from numbalsoda import dop853, lsoda_sig
 
-    rhs = numba.njit(vector_model._rhs)
-    c = _Constants(TOP.m, TOP.R, TOP.alpha, TOP.I1, TOP.I3, TOP.g)
+    m, R, al, I1, I3, g = TOP.m, TOP.R, TOP.alpha, TOP.I1, TOP.I3, TOP.g
 
     @numba.cfunc(lsoda_sig)
     def f(_t, u, du, _data):  # pragma: no cover - compiled
-        dy, _gn = rhs(c, MU, (u[0], u[1], u[2], u[3], u[4], u[5], u[6], u[7], u[8], u[9]))
-        for i in range(10):
-            du[i] = dy[i]
+        d = vector_form(m, R, al, I1, I3, g, MU, u[0], u[1], u[2], u[3], u[4], u[5], u[8], u[9])
+        du[0], du[1], du[2], du[3], du[4], du[5] = d[0], d[1], d[2], d[3], d[4], d[5]
+        du[6], du[7], du[8], du[9] = u[8], u[9], d[6], d[7]
 
     def run(start: tippetop.Start, t_long: float) -> dict:
         y0 = vector_model.vector_state_from_euler(TOP, start.theta0, 0.0, start.theta_dot0, start.phi_dot0,
@@ -98,6 +103,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--t-start", type=float, default=12.0)
     ap.add_argument("--t-long", type=float, default=100.0)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--euler-only", action="store_true", help="also time simulate in the Euler angles throughout")
     a = ap.parse_args(argv)
     print(f"machine : {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"numpy {np.__version__}, numba {numba.__version__}, load average "
@@ -105,7 +111,9 @@ def main(argv: list[str] | None = None) -> None:
     start = euler_state(a.t_start)
     print(f"run     : Example 1, Fig. 3 start, continued from t = {a.t_start:g} s (pi - theta = "
           f"{math.pi - start.theta0:.3g}) for {a.t_long:g} s; rtol {RTOL:g}, atol {ATOL:g}; CPU time, best of {a.repeat}")
-    methods: list[tuple[str, Callable]] = [("simulate (Euler angles)", run_simulate)]
+    methods: list[tuple[str, Callable]] = [("simulate", run_simulate)]
+    if a.euler_only:
+        methods.append(("simulate, Euler angles only", lambda s, t: run_simulate(s, t, euler_only=True)))
     peer = vector_peer()
     if peer is None:
         print("skipped : numbalsoda dop853, vector form (numbalsoda is not installed: pip install numbalsoda, "
@@ -124,9 +132,11 @@ def main(argv: list[str] | None = None) -> None:
         steps = "" if out["steps"] is None else f", {out['steps']} steps"
         print(f"{name:32s} {1e3 * best:10.1f} ms ({1e3 * best / a.t_long:.3f} ms per simulated s{steps}); "
               f"lambda drift {out['lam_drift']:.1e}; min pi - theta {out['pole']:.1e}")
-    if len(times) == 2:
-        (n0, t0), (n1, t1) = times.items()
-        print(f"ratio   : {n0} / {n1}: {t0 / t1:.1f}")
+    base = times["simulate"]
+    for name, t in times.items():
+        if name != "simulate":
+            ratio = f"{t / base:.2f}" if base > 0 else "not measurable (a time below the clock's resolution)"
+            print(f"ratio   : {name} / simulate: {ratio}")
 
 
 if __name__ == "__main__":

@@ -30,8 +30,9 @@ TINY = {
     "bench_atlas.py": (["--grids", "1x2", "1x4", "--workers", "1", "--t-max", "0.5", "--repeat", "1"],
                        ["cost per run : dask, 1 worker", "where it goes : dask, 1 worker", "bit-identical"]),
     "bench_engine.py": (["--repeat", "1", "--t-end", "1.0"], ["ratio MuJoCo / simulate (viscous)"]),
-    "bench_pole.py": (["--t-start", "1", "--t-long", "0.5", "--repeat", "1"],
-                      ["simulate (Euler angles)", "lambda drift", "min pi - theta"]),
+    "bench_pole.py": (["--t-start", "1", "--t-long", "0.5", "--repeat", "1", "--euler-only"],
+                      ["simulate ", "simulate, Euler angles only", "ratio   : simulate, Euler angles only / simulate",
+                       "lambda drift", "min pi - theta"]),
 }
 NEEDS = {"bench_atlas.py": ("dask", "distributed"), "bench_engine.py": ("mujoco",)}
 # not run here, with the reason: each is a study, not a timing, and has no small size
