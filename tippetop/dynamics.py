@@ -558,11 +558,7 @@ class DenseOutput:
             ref = self.phi_ref[k]
             for r in np.unique(ref[~np.isnan(ref)]):
                 sel = ref == r
-                pp = self.params.copy()
-                pp[P_PHI_REF] = r
-                converted = np.empty((_N_STATE, int(sel.sum())))
-                euler_from_pole_many(pp, np.ascontiguousarray(out[:, sel]), converted)
-                out[:, sel] = converted
+                out[:, sel] = _euler(_chart_params(self.params, r), out[:, sel])
         return out[:, 0] if tq.ndim == 0 else out
 
     def _blocks(self) -> list[tuple[int, int, int, FloatArray]]:
@@ -573,11 +569,10 @@ class DenseOutput:
         edges = [0, *(np.flatnonzero(np.diff(self.phi_ref.view(np.int64)) != 0) + 1), self.t0.size]
         out = []
         for a, b in pairwise(edges):
-            pp = self.params
             if polar[a]:
-                pp = self.params.copy()
-                pp[P_PHI_REF] = self.phi_ref[a]
-            out.append((a, b, POLE if polar[a] else self.law, pp))
+                out.append((a, b, POLE, _chart_params(self.params, self.phi_ref[a])))
+            else:
+                out.append((a, b, self.law, self.params))
         return out
 
     def locate(self, quantity: str, value: float = 0.0, direction: int = 0,
@@ -1219,11 +1214,17 @@ class _RunResult(NamedTuple):
 _DENSE_ROOM = dict.fromkeys((*FRICTION_LAWS.values(), POLE), 16384)
 
 
+def _chart_params(p: FloatArray, phi_ref: float) -> FloatArray:
+    """The parameters ``p`` of a stretch in the polar chart entered at phi = ``phi_ref``."""
+    pp = p.copy()
+    pp[P_PHI_REF] = phi_ref
+    return pp
+
+
 def _to_pole(p: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
     """(parameters, state) of the polar chart at the Euler-angle state ``y``: phi there is the chart's
     reference for phi (``p[P_PHI_REF]``)."""
-    pp, c = p.copy(), np.empty(_N)
-    pp[P_PHI_REF] = y[1]
+    pp, c = _chart_params(p, y[1]), np.empty(_N)
     pole_from_euler(pp, np.ascontiguousarray(y, dtype=float), c)
     return pp, c
 

@@ -237,7 +237,7 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
     if law == COULOMB:
         return _coulomb(p, y, out)
     if law == POLE:
-        return _pole(p, y, out)
+        return pole_rhs(p, y, out)
     return _viscous(p, p[6], y, out)
 
 
@@ -323,10 +323,12 @@ def _pole_axis(y):  # pragma: no cover - compiled
 
 
 @numba.njit(**_JIT)
-def _pole(p, y, out):  # pragma: no cover - compiled
-    """dc/dt of the polar-chart state ``y`` into ``out``; returns g_n (the viscous law, mu = p[6]). A
-    compiled call, not inlined, so that the Euler angles' loop does not compile the chart's equations
-    again (2 s of a first run); the chart's runs are cheap either way."""
+def pole_rhs(p, y, out):  # pragma: no cover - compiled
+    """dc/dt of the polar-chart state ``y`` = (3-hat_X, 3-hat_Y, omega_X, omega_Y, omega_Z, r_dot_X,
+    r_dot_Y) into ``out``, and g_n: the vector form of (TT_equ) (:func:`vector_form`) with the paper's
+    viscous law (mu = p[6]), for the axis below the horizontal (3-hat_Z < 0, theta > pi/2), where the
+    Euler angles' pole theta = pi is an ordinary point. A compiled call in :func:`rhs_nb`, not inlined,
+    so that the Euler angles' loop does not compile the chart's equations again (2 s of a first run)."""
     ex, ey, ez = _pole_axis(y)
     edx, edy, _edz, wdx, wdy, wdz, rddx, rddy, gn = vector_form(
         p[0], p[1], p[2], p[3], p[4], p[5], p[6], ex, ey, ez, y[2], y[3], y[4], y[5], y[6])
@@ -339,15 +341,6 @@ def _pole_gn(p, y):  # pragma: no cover - compiled
     """g_n at the polar-chart state ``y``."""
     ex, ey, ez = _pole_axis(y)
     return vector_form(p[0], p[1], p[2], p[3], p[4], p[5], p[6], ex, ey, ez, y[2], y[3], y[4], y[5], y[6])[8]
-
-
-@numba.njit(**_JIT)
-def pole_rhs(p, y, out):  # pragma: no cover - compiled
-    """dc/dt of the polar-chart state ``y`` = (3-hat_X, 3-hat_Y, omega_X, omega_Y, omega_Z, r_dot_X,
-    r_dot_Y) into ``out``, and g_n: the vector form of (TT_equ) (:func:`vector_form`) with the paper's
-    viscous law, for the axis below the horizontal (3-hat_Z < 0, theta > pi/2), where the Euler angles'
-    pole theta = pi is an ordinary point."""
-    return _pole(p, y, out)
 
 
 @numba.njit(**_JIT)
