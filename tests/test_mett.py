@@ -545,7 +545,13 @@ def test_importing_mett_compiles_nothing(tmp_path):
     root = str(Path(tt.__file__).resolve().parents[1])  # this checkout's tippetop
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path),
                PYTHONPATH=os.pathsep.join([root, *filter(None, [os.environ.get("PYTHONPATH")])]))
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True, timeout=120)
+    def limit():  # pragma: no cover - runs in the child: its CPU time, not wall time (shared machines)
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_CPU, (120, 125))
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True,
+                         preexec_fn=limit)
     compiled, dispatchers = map(int, out.stdout.split())
     assert dispatchers >= 4 and compiled == 0
 
