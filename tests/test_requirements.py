@@ -127,10 +127,16 @@ def _tools(tmp_path: Path) -> str:
     return str(tools)
 
 
+def _cpu_30s() -> None:  # pragma: no cover - runs in the child: its CPU time, not wall time (shared machines)
+    import resource
+
+    resource.setrlimit(resource.RLIMIT_CPU, (30, 35))
+
+
 def _which_python(path: str, **env: str) -> subprocess.CompletedProcess:
     return subprocess.run([shutil.which("bash"), str(ROOT / ".ci" / "build"), "--which-python"], check=False,
                           capture_output=True, text=True,
-                          env={"PATH": path, "HOME": os.environ.get("HOME", "/tmp"), **env}, timeout=30)
+                          env={"PATH": path, "HOME": os.environ.get("HOME", "/tmp"), **env}, preexec_fn=_cpu_30s)
 
 
 def test_build_names_the_supported_versions_when_none_fits(tmp_path):
