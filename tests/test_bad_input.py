@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cpu_limit import limit_cpu
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 from matplotlib.figure import Figure
@@ -251,7 +252,7 @@ def _sandbox(cpu: int = CPU_LIMIT) -> None:
     book's ``book/_data/atlas.npz`` (a call with ``path=None`` and a tiny spec would overwrite it)."""
     limit = _vm_bytes() + 3 * 1024**3
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-    resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 5))  # SIGXCPU at cpu s, SIGKILL 5 s later
+    limit_cpu(cpu, grace=5)  # SIGXCPU at cpu s, SIGKILL 5 s later
     import tippetop.atlas as atlas_module
 
     atlas_module.ATLAS_PATH = SANDBOX_ATLAS

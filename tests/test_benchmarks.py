@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cpu_limit import cpu_limited
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "benchmarks"
@@ -49,15 +50,10 @@ def test_every_benchmark_is_run_here_or_says_why_not():
 
 def _run(args: list[str], cpu_limit: int = 900) -> subprocess.CompletedProcess:
     """Run a benchmark in a fresh interpreter from the repository root, its CPU time limited (not timed)."""
-    import resource
-
-    def limit():  # pragma: no cover - runs in the child
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu_limit, cpu_limit))
-
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
                MPLBACKEND="Agg")
     return subprocess.run([sys.executable, *args], cwd=ROOT, env=env, capture_output=True, text=True,
-                          preexec_fn=limit, check=False)
+                          preexec_fn=cpu_limited(cpu_limit, grace=0), check=False)
 
 
 @pytest.mark.parametrize("name", sorted(TINY))

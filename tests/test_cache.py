@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cpu_limit import cpu_limited
 
 import tippetop as tt
 from tippetop import cache
@@ -235,13 +236,8 @@ def _standalone() -> str:
 def test_the_digest_of_the_package_is_the_same_on_other_pythons(tmp_path, python):
     script = tmp_path / "digest.py"
     script.write_text(_standalone(), encoding="utf-8")
-    def cpu_limit():  # pragma: no cover - runs in the child; CPU time, not wall time (a shared machine)
-        import resource
-
-        resource.setrlimit(resource.RLIMIT_CPU, (120, 125))
-
     out = subprocess.run([python, "-I", str(script), str(PACKAGE)], capture_output=True, text=True,
-                         preexec_fn=cpu_limit, check=True).stdout.split()
+                         preexec_fn=cpu_limited(120, grace=5), check=True).stdout.split()
     here = [source_digest(sorted(PACKAGE.rglob("*.py")), PACKAGE), source_digest([PACKAGE / "atlas.py",
                                                                                   PACKAGE / "model.py"])]
     assert out[-2:] == here, f"{python} ({' '.join(out[:-2])}) gives another digest"

@@ -9,21 +9,11 @@ import warnings
 
 import numpy as np
 import pytest
+from cpu_limit import cpu_limited
 
 import tippetop as tt
 from tippetop import atlas
 from tippetop.validate import ArgumentError
-
-
-def _cpu_limit(seconds: int):
-    """A ``preexec_fn`` limiting a child's CPU time (not wall time: the machine may be shared)."""
-    import resource
-
-    def limit():  # pragma: no cover - runs in the child
-        resource.setrlimit(resource.RLIMIT_CPU, (seconds, seconds + 5))
-
-    return limit
-
 
 EX1 = tt.TippeTop.example1()
 LAM = 2.0 * EX1.lambda_thres
@@ -287,7 +277,7 @@ def test_import_works_when_no_numba_cache_location_is_writable(tmp_path):
               f"cd / && env -u NUMBA_CACHE_DIR XDG_CACHE_HOME=/proc/none HOME=/proc PYTHONPATH={tmp_path} "
               f"{sys.executable} -c \"{code}\"")
     out = subprocess.run(["unshare", "-m", "sh", "-c", script], check=False, capture_output=True, text=True,
-                         preexec_fn=_cpu_limit(600))
+                         preexec_fn=cpu_limited(600, grace=5))
     if out.returncode == 77 or "unshare failed" in out.stderr or "Operation not permitted" in out.stderr:
         pytest.skip(f"no private read-only mount here: {out.stderr[-200:]}")
     assert out.returncode == 0, out.stderr[-2000:]
@@ -321,7 +311,7 @@ def test_the_largest_accepted_run_stays_within_its_stated_bytes():
     from tippetop.dynamics import MAX_RUN_BYTES, MAX_RUN_OUTPUT
 
     out = subprocess.run([sys.executable, "-c", _PEAK], check=False, capture_output=True, text=True,
-                         preexec_fn=_cpu_limit(1200))
+                         preexec_fn=cpu_limited(1200, grace=5))
     assert out.returncode == 0, out.stderr[-2000:]
     n, peak = (int(x) for x in out.stdout.split())
     assert n >= MAX_RUN_OUTPUT - 2 and 0 < peak <= MAX_RUN_BYTES, (n, peak / 2**20)

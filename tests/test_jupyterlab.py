@@ -39,6 +39,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from cpu_limit import cpu_limited
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import sync_playwright
 from site_helpers import REPO, chromium, free_port, watch
@@ -371,13 +372,8 @@ def _kernel_import(cache: Path | None) -> str:
     env["JPY_SESSION_NAME"] = "chapter.md"
     if cache is not None:
         env["NUMBA_CACHE_DIR"] = str(cache)
-    def cpu_limit() -> None:  # the child's own CPU seconds, not wall time: a loaded machine does not fail it
-        import resource
-
-        resource.setrlimit(resource.RLIMIT_CPU, (120, 125))
-
     done = subprocess.run([sys.executable, "-c", COLD_NOTE], capture_output=True, text=True, env=env, cwd=REPO,
-                          check=True, preexec_fn=cpu_limit)
+                          check=True, preexec_fn=cpu_limited(120, grace=5))
     return done.stdout
 
 
@@ -409,14 +405,9 @@ def test_the_numba_cache_is_warm_after_command_1():
     """A chapter's first figure comes in seconds: README command 1 compiled every friction law's integrator
     into the on-disk numba cache, so a fresh process's first runs load it (about 40 s CPU to compile).
     The child may use 30 s of CPU in all (imports included; the kernel kills it past that), its runs 5 s."""
-    import resource
-
-    def limit_cpu() -> None:
-        resource.setrlimit(resource.RLIMIT_CPU, (30, 31))
-
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
     done = subprocess.run([sys.executable, "-c", WARM], capture_output=True, text=True, env=env, cwd=REPO,
-                          preexec_fn=limit_cpu, check=False)
+                          preexec_fn=cpu_limited(30, grace=1), check=False)
     assert done.returncode == 0, (f"a fresh process's first runs did not finish within 30 s of CPU (exit code "
                                   f"{done.returncode}): is the numba cache warm? Run README command 1.\n{done.stderr[-2000:]}")
     cpu = float(done.stdout.split()[-1])

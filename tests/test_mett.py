@@ -8,6 +8,7 @@ import mpmath as mp
 import numpy as np
 import pytest
 import sympy as sp
+from cpu_limit import cpu_limited
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from independent import V_printed, dV_printed, turning_points_numpy, z_min_numpy
@@ -545,13 +546,8 @@ def test_importing_mett_compiles_nothing(tmp_path):
     root = str(Path(tt.__file__).resolve().parents[1])  # this checkout's tippetop
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path),
                PYTHONPATH=os.pathsep.join([root, *filter(None, [os.environ.get("PYTHONPATH")])]))
-    def limit():  # pragma: no cover - runs in the child: its CPU time, not wall time (shared machines)
-        import resource
-
-        resource.setrlimit(resource.RLIMIT_CPU, (120, 125))
-
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True,
-                         preexec_fn=limit)
+                         preexec_fn=cpu_limited(120, grace=5))
     compiled, dispatchers = map(int, out.stdout.split())
     assert dispatchers >= 4 and compiled == 0
 

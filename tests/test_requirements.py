@@ -15,6 +15,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from cpu_limit import cpu_limited
 from packaging.requirements import Requirement
 from packaging.specifiers import SpecifierSet
 from packaging.utils import canonicalize_name
@@ -127,16 +128,11 @@ def _tools(tmp_path: Path) -> str:
     return str(tools)
 
 
-def _cpu_30s() -> None:  # pragma: no cover - runs in the child: its CPU time, not wall time (shared machines)
-    import resource
-
-    resource.setrlimit(resource.RLIMIT_CPU, (30, 35))
-
-
 def _which_python(path: str, **env: str) -> subprocess.CompletedProcess:
     return subprocess.run([shutil.which("bash"), str(ROOT / ".ci" / "build"), "--which-python"], check=False,
                           capture_output=True, text=True,
-                          env={"PATH": path, "HOME": os.environ.get("HOME", "/tmp"), **env}, preexec_fn=_cpu_30s)
+                          env={"PATH": path, "HOME": os.environ.get("HOME", "/tmp"), **env},
+                          preexec_fn=cpu_limited(30, grace=5))
 
 
 def test_build_names_the_supported_versions_when_none_fits(tmp_path):
