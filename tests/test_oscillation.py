@@ -363,9 +363,40 @@ def test_figure3_has_four_labelled_panels(fig3):
     assert tt.figure3 is figure3
 
 
-def test_figure3_rejects_bad_runs():
-    with pytest.raises(ValueError, match="runs must be a pair of Trajectory"):
+#: what figure3 draws from each run: t, theta, theta_dot, and mu, omega3[0] in the panel titles
+FIGURE3_READS = ("t", "theta", "theta_dot", "omega3", "mu")
+
+
+def _only(run, fields):
+    """A stand-in for ``run`` with only ``fields`` (a run of some other class, as far as figure3 can tell)."""
+    return SimpleNamespace(**{k: getattr(run, k) for k in fields})
+
+
+def test_figure3_takes_any_runs_with_the_fields_it_reads(short_run):
+    fig = figure3([_only(short_run, FIGURE3_READS), short_run])
+    assert [ax.get_title(loc="left")[0] for ax in fig.get_axes()] == list("abcd")
+
+
+@pytest.mark.parametrize("runs", [None, 5, "ab", (1,), "run", ()], ids=repr)
+def test_figure3_refuses_what_is_not_a_pair(runs):
+    with pytest.raises(ArgumentError, match=r"^runs must be a pair of runs \(Example 1's, Cohen's\)") as info:
+        figure3(runs)
+    assert f"; got runs={runs!r}" in str(info.value) and isinstance(info.value, ValueError)
+
+
+def test_figure3_refuses_a_pair_of_non_runs_by_the_element():
+    with pytest.raises(ArgumentError, match=r"^runs\[0\] must be a run with the fields t, theta, theta_dot, omega3, "
+                                            r"mu; got runs\[0\]=1; int has no t, theta, theta_dot, omega3, mu$"):
         figure3((1, 2))
+
+
+@pytest.mark.parametrize("missing", FIGURE3_READS)
+def test_figure3_refuses_a_run_lacking_a_field_it_reads(short_run, missing):
+    lacking = _only(short_run, [k for k in FIGURE3_READS if k != missing])
+    with pytest.raises(ArgumentError, match=rf"^runs\[1\] must be a run with the fields .*; got runs\[1\]=namespace\(.*"
+                                            rf"; SimpleNamespace has no {missing}$") as info:
+        figure3((short_run, lacking))
+    assert info.value.name == "runs[1]"
 
 
 def test_animation_is_self_contained_html(short_run):

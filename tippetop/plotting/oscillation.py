@@ -18,6 +18,8 @@ from matplotlib.figure import Figure
 from ..dynamics import Trajectory
 from ..integrals import boundary_values
 from ..oscillation import InversionRow, Orbit, nutational_band
+from ..runs import check_run
+from ..validate import ArgumentError
 from . import smallest_text_px
 
 __all__ = [
@@ -40,10 +42,17 @@ def _new(figsize: tuple[float, float], dpi: int = 100) -> Figure:
     return fig
 
 
-def _check_runs(runs) -> tuple[Trajectory, Trajectory]:
-    if runs is None or len(runs) != 2 or not all(isinstance(r, Trajectory) for r in runs):
-        raise ValueError(f"runs must be a pair of Trajectory objects (Example 1, Cohen); got runs={runs!r}")
-    return runs[0], runs[1]
+#: what :func:`figure3` reads from each of its runs (:func:`tippetop.runs.check_run` checks them)
+_FIGURE3_FIELDS = ("t", "theta", "theta_dot", "omega3", "mu")
+
+
+def _check_runs(runs: object) -> tuple[Trajectory, Trajectory]:
+    """The two runs of :func:`figure3`, each with the fields it reads, else an ArgumentError naming
+    ``runs`` (not a pair) or ``runs[0]``, ``runs[1]`` (a run lacking a field), with what was given."""
+    if isinstance(runs, (str, bytes)) or not isinstance(runs, Sequence) or len(runs) != 2:
+        raise ArgumentError("runs", "a pair of runs (Example 1's, Cohen's), such as Trajectory objects", runs)
+    ex1, coh = (check_run(run, _FIGURE3_FIELDS, name=f"runs[{k}]") for k, run in enumerate(runs))
+    return ex1, coh
 
 
 def figure3(runs: Sequence[Trajectory]) -> Figure:
@@ -54,7 +63,8 @@ def figure3(runs: Sequence[Trajectory]) -> Figure:
     Parameters
     ----------
     runs : collections.abc.Sequence
-        The two runs (Example 1's, Cohen's), :class:`~tippetop.Trajectory` objects.
+        The two runs (Example 1's, Cohen's): :class:`~tippetop.Trajectory` objects, or any runs with
+        the fields ``t``, ``theta``, ``theta_dot``, ``omega3`` and ``mu``.
 
     Returns
     -------
@@ -64,7 +74,8 @@ def figure3(runs: Sequence[Trajectory]) -> Figure:
     Raises
     ------
     ValueError
-        ``runs`` is not a pair of Trajectory objects.
+        ``runs`` is not a pair, or one of its runs lacks one of those fields (an
+        :class:`~tippetop.validate.ArgumentError`, naming ``runs[0]`` or ``runs[1]`` and the fields it lacks).
     """
     ex1, coh = _check_runs(runs)
     fig = _new((9.0, 6.4))
