@@ -178,3 +178,44 @@ def test_draw_top3d_without_plan(fig3_runs):
     ax = Figure().add_subplot(projection="3d")
     g = draw_top3d(ax, None, ex1, contact_track(ex1), 5.0)
     assert "t = 5.00 s" in g["title"]
+
+
+def _lines_by_gid(ax) -> dict[str, list]:
+    out: dict[str, list] = {}
+    for line in ax.get_lines():
+        out.setdefault(line.get_gid(), []).append(line)
+    return out
+
+
+def test_drawing_again_moves_the_same_lines(fig3_runs):
+    """draw_top3d on axes it drew on moves its lines (the same artists, none added) and draws what a drawing on
+    fresh axes draws: every line's data and visibility, the 3-D limits, the plan's limits fitted to the track
+    drawn (also after another run's); the trail is hidden where fewer than two samples fall in it (the start of a run)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    ax, plan = fig.add_subplot(1, 2, 1, projection="3d"), fig.add_subplot(1, 2, 2)
+    tracks = [contact_track(run) for run in fig3_runs]
+    draw_top3d(ax, plan, fig3_runs[0], tracks[0], 0.0)
+    lines, plan_lines = ax.get_lines()[:], plan.get_lines()[:]
+    assert not _lines_by_gid(ax)["track"][0].get_visible()
+    for k, t in ((0, 5.0), (0, 0.0), (1, 11.0), (0, 3.0)):
+        g = draw_top3d(ax, plan, fig3_runs[k], tracks[k], t, label="x: ")
+        fresh = Figure()
+        fax, fplan = fresh.add_subplot(1, 2, 1, projection="3d"), fresh.add_subplot(1, 2, 2)
+        assert draw_top3d(fax, fplan, fig3_runs[k], tracks[k], t, label="x: ")["title"] == g["title"]
+        assert ax.get_lines()[:] == lines and plan.get_lines()[:] == plan_lines
+        for mine, theirs in ((ax, fax), (plan, fplan)):
+            got, want = _lines_by_gid(mine), _lines_by_gid(theirs)
+            assert sorted(got) == sorted(want)
+            for gid in want:
+                for a, b in zip(got[gid], want[gid], strict=True):
+                    data = (a.get_data_3d(), b.get_data_3d()) if mine is ax else (a.get_data(), b.get_data())
+                    assert all(np.array_equal(x, y) for x, y in zip(*data, strict=True)), gid
+                    assert a.get_visible() == b.get_visible(), gid
+        assert _lines_by_gid(ax)["track"][0].get_visible() == (t > 0)
+        assert ax.get_xlim() == fax.get_xlim() and ax.get_ylim() == fax.get_ylim()
+        assert plan.get_xlim() == pytest.approx(fplan.get_xlim()) and plan.get_ylim() == pytest.approx(fplan.get_ylim())
+        for (lo, hi), xs in ((plan.get_xlim(), 1e3 * tracks[k].xy[0]), (plan.get_ylim(), 1e3 * tracks[k].xy[1])):
+            assert lo <= xs.min() and hi >= xs.max() and hi - lo <= 1.2 * (xs.max() - xs.min())  # this run's track
+    assert ax.get_title() == g["title"]

@@ -201,15 +201,59 @@ def _basis(e3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return u, np.cross(e3, u)
 
 
+#: the ball's circles of latitude about 3-hat (as fractions of R along 3-hat), the last at the stem's cut
+_LATITUDES = (-0.75, -0.4, 0.0, 0.4, STEM_CUT)
+_ANGLES = np.linspace(0, 2 * np.pi, 49)
+#: the points of a drawn circle: cos and sin of 49 angles from 0 to 2 pi
+_CIRCLE = np.vstack([np.cos(_ANGLES), np.sin(_ANGLES)])
+#: the view of the 3-D axes (elevation, azimuth), degrees
+_VIEW = (18.0, -60.0)
+#: the lines of the 3-D view, by gid: how many of each, and the style of each
+_STYLE_3D = {
+    "ball": [{"color": "0.35" if k != 4 else "black", "lw": 0.8 if k != 2 else 1.3} for k in range(len(_LATITUDES))],
+    "outline": [{"color": "black", "lw": 1.4}],
+    "plane": [{"color": "0.6", "lw": 0.8}],
+    "axis": [{"color": "tab:blue", "lw": 1.5}],
+    "stem": [{"color": "tab:blue", "lw": 5, "solid_capstyle": "round"}],
+    "vertical": [{"color": "0.5", "lw": 0.8, "ls": "--"}],
+    "cm": [{"color": "tab:red", "marker": "o", "ls": "none", "ms": 5}],
+    "contact": [{"color": "tab:green", "marker": "o", "ls": "none", "ms": 6}],
+    "track": [{"color": "tab:green", "lw": 1.2}],
+}
+#: the lines of the plan, by gid: the whole track, its part up to t, A at t
+_STYLE_PLAN = {"plan track": [{"color": "0.75", "lw": 0.7}], "plan done": [{"color": "tab:green", "lw": 1.0}],
+               "plan contact": [{"color": "tab:green", "marker": "o", "ls": "none", "ms": 5}]}
+
+
+def _drawn(ax: Axes, style: dict[str, list[dict]]) -> dict[str, list] | None:
+    """The lines of ``ax`` with the gids of ``style``, by gid, if ``ax`` holds exactly one drawing of them
+    (as many lines of each gid as ``style`` lists), else None."""
+    found: dict[str, list] = {}
+    for line in ax.get_lines():
+        if line.get_gid() in style:
+            found.setdefault(line.get_gid(), []).append(line)
+    return found if {gid: len(v) for gid, v in found.items()} == {gid: len(s) for gid, s in style.items()} else None
+
+
+def _new_lines(ax: Axes, style: dict[str, list[dict]], dims: int) -> dict[str, list]:
+    """Empty lines on ``ax`` (2-D or 3-D, ``dims``) in the styles of ``style``, with their gids, by gid."""
+    empty = [[]] * dims
+    return {gid: [ax.plot(*empty, gid=gid, **s)[0] for s in styles] for gid, styles in style.items()}
+
+
 def draw_top3d(ax3d: Axes, ax_plan: Axes | None, traj: Trajectory, track: ContactTrack, t: float, *,
                label: str = "", trail: float = 1.0) -> dict[str, np.ndarray | float]:
     """Draw the top at time ``t`` on the 3-D axes ``ax3d`` (centred on the ball, 3.2 R wide): the ball
     as circles of latitude about 3-hat (gid ``"ball"``), the axis 3-hat through O from O - R 3-hat to
     the stem's end O + R 3-hat (``"axis"``; the stem's part from 0.75 R thick, ``"stem"``), the centre
     of mass (``"cm"``), the contact point (``"contact"``), the vertical through O (``"vertical"``)
-    and the last ``trail`` seconds of A's track on the plane inside the drawn square (``"track"``); the
-    title says ``label``, t and theta (also returned as ``"title"``). ``ax_plan`` (optional,
-    2-D) gets the whole track seen from above with A now. Returns :func:`geometry` at ``t``.
+    and the last ``trail`` seconds of A's track on the plane inside the drawn square (``"track"``, hidden
+    while fewer than two samples fall there); the title says ``label``, t and theta (also returned as
+    ``"title"``). ``ax_plan`` (optional, 2-D) gets the whole track seen from above with A now.
+
+    Drawn again on the same axes, it moves the lines it drew there to the new time (new data in the same
+    artists, the plan's limits fitted anew) instead of adding lines: a slider move redraws in place.
+    Returns :func:`geometry` at ``t``.
 
     Parameters
     ----------
@@ -241,53 +285,57 @@ def draw_top3d(ax3d: Axes, ax_plan: Axes | None, traj: Trajectory, track: Contac
     g = geometry(traj, track, t)
     R = traj.top.R
     A, O, e3, CM = g["A"], g["O"], g["e3"], g["CM"]
+    lines = _drawn(ax3d, _STYLE_3D)
+    if lines is None:
+        lines = _new_lines(ax3d, _STYLE_3D, 3)
+        elev, azim = _VIEW
+        ax3d.view_init(elev=elev, azim=azim)
+        ax3d.set_axis_off()
     u, w = _basis(e3)
-    s = np.linspace(0, 2 * np.pi, 49)
-    for k, lat in enumerate((-0.75, -0.4, 0.0, 0.4, STEM_CUT)):
+    for line, lat in zip(lines["ball"], _LATITUDES):
         r = math.sqrt(1 - lat**2)
-        pts = O[:, None] + R * (lat * e3[:, None] + r * (np.outer(u, np.cos(s)) + np.outer(w, np.sin(s))))
-        ax3d.plot(*pts, color="0.35" if k != 4 else "black", lw=0.8 if k != 2 else 1.3, gid="ball")
+        line.set_data_3d(*(O[:, None] + R * (lat * e3[:, None] + r * (np.outer(u, _CIRCLE[0]) + np.outer(w, _CIRCLE[1])))))
     # the ball's outline: the great circle perpendicular to the viewing direction
-    elev, azim = math.radians(18.0), math.radians(-60.0)
+    elev, azim = (math.radians(a) for a in _VIEW)
     view = np.array([math.cos(elev) * math.cos(azim), math.cos(elev) * math.sin(azim), math.sin(elev)])
     vu, vw = _basis(view)
-    rim = O[:, None] + R * (np.outer(vu, np.cos(s)) + np.outer(vw, np.sin(s)))
-    ax3d.plot(*rim, color="black", lw=1.4, gid="outline")
+    lines["outline"][0].set_data_3d(*(O[:, None] + R * (np.outer(vu, _CIRCLE[0]) + np.outer(vw, _CIRCLE[1]))))
     span = 1.6 * R
     gx = np.array([O[0] - span, O[0] + span, O[0] + span, O[0] - span, O[0] - span])
     gy = np.array([O[1] - span, O[1] - span, O[1] + span, O[1] + span, O[1] - span])
-    ax3d.plot(gx, gy, np.zeros(5), color="0.6", lw=0.8, gid="plane")
-    axis_pts = np.vstack([O - R * e3, O + R * e3]).T
-    ax3d.plot(*axis_pts, color="tab:blue", lw=1.5, gid="axis")
-    stem_pts = np.vstack([O + STEM_CUT * R * e3, O + R * e3]).T
-    ax3d.plot(*stem_pts, color="tab:blue", lw=5, solid_capstyle="round", gid="stem")
-    ax3d.plot([O[0], O[0]], [O[1], O[1]], [0.0, 2.0 * R], color="0.5", lw=0.8, ls="--", gid="vertical")
-    ax3d.plot([CM[0]], [CM[1]], [CM[2]], "o", color="tab:red", ms=5, gid="cm")
-    ax3d.plot([A[0]], [A[1]], [0.0], "o", color="tab:green", ms=6, gid="contact")
+    lines["plane"][0].set_data_3d(gx, gy, np.zeros(5))
+    lines["axis"][0].set_data_3d(*np.vstack([O - R * e3, O + R * e3]).T)
+    lines["stem"][0].set_data_3d(*np.vstack([O + STEM_CUT * R * e3, O + R * e3]).T)
+    lines["vertical"][0].set_data_3d([O[0], O[0]], [O[1], O[1]], [0.0, 2.0 * R])
+    lines["cm"][0].set_data_3d([CM[0]], [CM[1]], [CM[2]])
+    lines["contact"][0].set_data_3d([A[0]], [A[1]], [0.0])
     # the trail inside the drawn square only (matplotlib does not clip 3-D lines to the axes)
     near = np.max(np.abs(track.xy - O[:2, None]), axis=0) <= span
     sel = (track.t <= t) & (track.t >= t - trail) & near
-    if np.count_nonzero(sel) >= 2:
-        ax3d.plot(track.xy[0, sel], track.xy[1, sel], np.zeros(np.count_nonzero(sel)), color="tab:green", lw=1.2,
-                  gid="track")
+    n = np.count_nonzero(sel)
+    lines["track"][0].set_data_3d(track.xy[0, sel], track.xy[1, sel], np.zeros(n))
+    lines["track"][0].set_visible(n >= 2)
     ax3d.set_xlim(O[0] - span, O[0] + span)
     ax3d.set_ylim(O[1] - span, O[1] + span)
     ax3d.set_zlim(0.0, 2.2 * R)
     ax3d.set_box_aspect((2 * span, 2 * span, 2.2 * R), zoom=1.15)
-    ax3d.set_axis_off()
-    ax3d.view_init(elev=math.degrees(elev), azim=math.degrees(azim))
     g["title"] = f"{label}t = {t:.2f} s, θ = {g['theta']:.3f} rad ({math.degrees(g['theta']):.0f}°)"
     ax3d.set_title(g["title"], fontsize=11)
     if ax_plan is not None:
         mm = 1e3
-        ax_plan.plot(mm * track.xy[0], mm * track.xy[1], color="0.75", lw=0.7)
+        plan = _drawn(ax_plan, _STYLE_PLAN)
+        if plan is None:
+            plan = _new_lines(ax_plan, _STYLE_PLAN, 2)
+            ax_plan.set_aspect("equal", adjustable="datalim")
+            ax_plan.set_xlabel("X (mm)")
+            ax_plan.set_ylabel("Y (mm)")
+            ax_plan.set_title("track of A, from above", fontsize=10)
         done = track.t <= t
-        ax_plan.plot(mm * track.xy[0, done], mm * track.xy[1, done], color="tab:green", lw=1.0)
-        ax_plan.plot([mm * A[0]], [mm * A[1]], "o", color="tab:green", ms=5)
-        ax_plan.set_aspect("equal", adjustable="datalim")
-        ax_plan.set_xlabel("X (mm)")
-        ax_plan.set_ylabel("Y (mm)")
-        ax_plan.set_title("track of A, from above", fontsize=10)
+        plan["plan track"][0].set_data(mm * track.xy[0], mm * track.xy[1])
+        plan["plan done"][0].set_data(mm * track.xy[0, done], mm * track.xy[1, done])
+        plan["plan contact"][0].set_data([mm * A[0]], [mm * A[1]])
+        ax_plan.relim()
+        ax_plan.autoscale_view()
     return g
 
 

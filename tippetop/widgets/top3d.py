@@ -171,9 +171,7 @@ class TopView3D(Explorer):
             self.figure.set_layout_engine("none")
             self._axes = (self.figure.add_axes((0.0, 0.0, 0.55, 0.9), projection="3d"),
                           self.figure.add_axes((0.64, 0.14, 0.34, 0.72)))
-        ax3d, plan = self._axes
-        for ax in self._axes:
-            ax.clear()
+        ax3d, plan = self._axes  # drawn on again: draw_top3d moves its lines (clearing would rebuild every tick)
         t = float(r.traj.t[0] + progress * (r.traj.t[-1] - r.traj.t[0]))
         status = f" (inverted at {r.t_inverted:.2f} s)" if r.outcome == "inverted" else f" ({r.outcome})"
         self.geometry = draw_top3d(ax3d, plan, r.traj, track, t, label=f"{run}{status}: ")
