@@ -329,7 +329,7 @@ def draw_top3d(ax3d: Axes, ax_plan: Axes | None, traj: Trajectory, track: Contac
             ax_plan.set_aspect("equal", adjustable="datalim")
             ax_plan.set_xlabel("X (mm)")
             ax_plan.set_ylabel("Y (mm)")
-            ax_plan.set_title("track of A, from above", fontsize=10)
+            ax_plan.set_title("track of A, from above", fontsize=10, y=1.0)  # y given: not re-placed at each draw
         done = track.t <= t
         plan["plan track"][0].set_data(mm * track.xy[0], mm * track.xy[1])
         plan["plan done"][0].set_data(mm * track.xy[0, done], mm * track.xy[1, done])
