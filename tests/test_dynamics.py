@@ -300,3 +300,19 @@ def test_integrals_are_computed_from_the_states_on_first_access_and_kept():
     other = Trajectory(EX1, 0.3, tr.t, tr.theta, tr.phi, tr.theta_dot, tr.phi_dot, tr.omega3, tr.nu_x, tr.nu_y,
                        jellett=given)
     assert other.jellett is given and np.array_equal(other.routh, tr.routh)
+
+
+def test_a_trajectory_from_states_is_told_its_friction_law():
+    """g_n and the integrals of a trajectory built from states are computed later under its law: the
+    law has no default (a Coulomb run taken for a viscous one had g_n off by 5e-4), and a name that is
+    no law is refused."""
+    top = TippeTop.example1()
+    run = simulate(top, 0.3, 0.1, 155.0, 0.05, friction="coulomb")
+    with pytest.raises(TypeError, match="friction"):
+        Trajectory.from_states(top, 0.3, run.t, run.state)
+    with pytest.raises(ValueError, match="friction must be one of"):
+        Trajectory.from_states(top, 0.3, run.t, run.state, friction="dry")
+    again = Trajectory.from_states(top, 0.3, run.t, run.state, friction="coulomb")
+    assert np.array_equal(again.normal_force, run.normal_force)
+    viscous = Trajectory.from_states(top, 0.3, run.t, run.state, friction="viscous")
+    assert not np.array_equal(viscous.normal_force, run.normal_force)

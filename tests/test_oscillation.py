@@ -104,7 +104,7 @@ def test_theta_is_inside_its_band(short_run):
 
 def test_band_of_a_perturbed_run_is_rejected(short_run):
     """A state below the bottom of the potential is not a METT state: a clear error, not NaN."""
-    bad = tt.Trajectory.from_states(EX1, 0.3, short_run.t[:3], short_run.state[:, :3])
+    bad = tt.Trajectory.from_states(EX1, 0.3, short_run.t[:3], short_run.state[:, :3], friction="viscous")
     object.__setattr__(bad, "modified_energy", bad.modified_energy * 0.5)
     with pytest.raises(ValueError, match="not a state of the METT"):
         tt.nutational_band(bad)

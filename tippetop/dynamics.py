@@ -342,7 +342,7 @@ class Trajectory:
 
     @classmethod
     def from_states(cls, top: TippeTop, mu: float, t: FloatArray, Y: FloatArray, info: dict | None = None,
-                    dense: DenseOutput | None = None, friction: str = "viscous") -> Trajectory:
+                    dense: DenseOutput | None = None, *, friction: str) -> Trajectory:
         """Build a trajectory from times ``t`` (n,) and states ``Y`` (7, n); the integrals and g_n
         (under the friction law ``friction``) are computed from the states on first access;
         ``dense`` is the run's :class:`DenseOutput` (None for a run without one).
@@ -362,12 +362,18 @@ class Trajectory:
         dense : DenseOutput, optional
             The run's dense output.
         friction : {"viscous", "coulomb"}
-            The friction law of the run (default ``"viscous"``).
+            The friction law of the run, always given: the g_n computed later from the states
+            depends on it.
 
         Returns
         -------
         Trajectory
             The run.
+
+        Raises
+        ------
+        ValueError
+            ``friction`` is not a law's name.
         """
         check_friction(friction)
         Y = np.ascontiguousarray(Y, dtype=float)
@@ -1155,7 +1161,7 @@ def simulate(
         info["stopped"] = f"theta reached stop_theta = {stop_theta!r} at t = {t_stop!r} s"
         t_out, Ys = np.append(t_out, t_stop), np.hstack([Ys, r.y_stop[:, None]])
         n, status = n + 1, _int.OK
-    traj = Trajectory.from_states(top, mu, t_out, Ys, info, r.dense, friction) if n else None
+    traj = Trajectory.from_states(top, mu, t_out, Ys, info, r.dense, friction=friction) if n else None
     if status == _int.NO_CONTACT:  # g_n <= 0 where a phase starts: at t = 0, or at a stick-slip switch
         raise _stop(StopReason.NO_CONTACT if t_stop == 0.0 else StopReason.CONTACT, t_stop, traj)
     if status == _int.EVENT:
@@ -1407,7 +1413,8 @@ def simulate_reference(
     sol = solve_ivp(f, (0.0, t_end), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol, events=(contact, pole))
     info = {"method": f"scipy {method}", "nfev": int(sol.nfev), "rtol": rtol, "atol": atol}
     sol.t = np.asarray(sol.t, dtype=float)  # a list when the first step fails (e.g. atol = 1e-300)
-    traj = Trajectory.from_states(top, mu, sol.t, np.asarray(sol.y, dtype=float), info) if sol.t.size else None
+    traj = (Trajectory.from_states(top, mu, sol.t, np.asarray(sol.y, dtype=float), info, friction="viscous")
+            if sol.t.size else None)
     if sol.status == 1:
         if sol.t_events[0].size:
             raise _stop(StopReason.CONTACT, float(sol.t_events[0][0]), traj)
