@@ -706,7 +706,7 @@ _CAP_EVENTS = {False: ((EVENT_CAP, -1, _Switch.CAP_IN),), True: ((EVENT_CAP, 1, 
 
 def _with_cap(events: tuple, polar: bool) -> tuple:
     """A viscous phase's events: the cap's event in place of the pole's (in the Euler angles it is
-    min(sin theta, pi - theta - POLE_CAP_IN), which also reaches 0 where theta reaches 0: one event
+    min(theta, pi - theta - POLE_CAP_IN), which also reaches 0 where theta reaches 0: one event
     for both, told apart by theta; in the polar chart there is no pole)."""
     return tuple(e for e in events if e[0] != EVENT_POLE) + _CAP_EVENTS[polar]
 
@@ -1305,7 +1305,8 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
     dense_out = None
     if dense_parts and nd_total > 0:
         dense_out = dense_parts[0] if len(dense_parts) == 1 else DenseOutput.join(dense_parts)
-    return _RunResult(np.hstack(Ys), k0, int(status), what, t_stop, y_stop, info, dense_out, nd_total)
+    Y = Ys[0] if len(Ys) == 1 and Ys[0].flags.c_contiguous else np.hstack(Ys)  # no copy of a whole run
+    return _RunResult(Y, k0, int(status), what, t_stop, y_stop, info, dense_out, nd_total)
 
 
 def simulate_reference(

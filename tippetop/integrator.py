@@ -38,7 +38,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import motion as _motion
-from .motion import COULOMB, POLE, VISCOUS, euler_from_pole, event_nb, normal_force_nb, rhs_nb
+from .motion import (
+    COULOMB,
+    EVENT_CONTACT,
+    POLE,
+    VISCOUS,
+    euler_from_pole,
+    event_nb,
+    normal_force_nb,
+    rhs_nb,
+)
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
 
@@ -435,12 +444,14 @@ def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compile
 
 @numba.njit(**_KERNEL)
 def stages(law, p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compiled
-    """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y)).
+    """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y)); returns g_n at the
+    last one (for the step's stages, at y_new: the value of the contact event there).
 
     Each component's sum runs over the stages q in increasing order, as SciPy's ``K[:s].T @ A[s, :s]``
     reads; the loop over q is outside the loop over the components, so that the seven sums are
     independent chains the processor runs side by side, and the zero entries of A are skipped
     (adding a zero product changes no sum)."""
+    gn = 0.0
     for s in range(first, last):
         s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
         for q in range(s):
@@ -460,7 +471,8 @@ def stages(law, p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compile
         ytmp[4] = y[4] + s4 * h
         ytmp[5] = y[5] + s5 * h
         ytmp[6] = y[6] + s6 * h
-        rhs_nb(law, p, ytmp, K[s])
+        gn = rhs_nb(law, p, ytmp, K[s])
+    return gn
 
 
 @numba.njit(**_KERNEL)
@@ -512,15 +524,15 @@ def step_factor(err, rejected):  # pragma: no cover - compiled
 
 
 @numba.njit(**_KERNEL)
-def dense_coefficients(K, y, y_new, h, D, F):  # pragma: no cover - compiled
-    """The step's 7th-order interpolant into F (7, 7) (SciPy's ``DOP853._dense_output_impl``) from
-    the stages in K, the dense-output stages 13-15 included; K[12] is f(y_new)."""
+def dense_coefficients(K, y, y_new, h, D, F, row):  # pragma: no cover - compiled
+    """The step's 7th-order interpolant into F[row] (7, 7) (SciPy's ``DOP853._dense_output_impl``)
+    from the stages in K, the dense-output stages 13-15 included; K[12] is f(y_new)."""
     n_fsal = _N_STAGES
     for j in range(_N):
         dy = y_new[j] - y[j]
-        F[0, j] = dy
-        F[1, j] = h * K[0, j] - dy
-        F[2, j] = 2 * dy - h * (K[n_fsal, j] + K[0, j])
+        F[row, 0, j] = dy
+        F[row, 1, j] = h * K[0, j] - dy
+        F[row, 2, j] = 2 * dy - h * (K[n_fsal, j] + K[0, j])
     for r in range(4):  # sums over q in increasing order, zero entries skipped, in registers (see stages)
         s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
         for q in range(_N_EXT):
@@ -533,28 +545,29 @@ def dense_coefficients(K, y, y_new, h, D, F):  # pragma: no cover - compiled
                 s4 += d * K[q, 4]
                 s5 += d * K[q, 5]
                 s6 += d * K[q, 6]
-        F[3 + r, 0] = h * s0
-        F[3 + r, 1] = h * s1
-        F[3 + r, 2] = h * s2
-        F[3 + r, 3] = h * s3
-        F[3 + r, 4] = h * s4
-        F[3 + r, 5] = h * s5
-        F[3 + r, 6] = h * s6
+        F[row, 3 + r, 0] = h * s0
+        F[row, 3 + r, 1] = h * s1
+        F[row, 3 + r, 2] = h * s2
+        F[row, 3 + r, 3] = h * s3
+        F[row, 3 + r, 4] = h * s4
+        F[row, 3 + r, 5] = h * s5
+        F[row, 3 + r, 6] = h * s6
 
 
 @numba.njit(**_KERNEL)
-def dense_eval(F, y_old, x, out):  # pragma: no cover - compiled
-    """DOP853 dense output at fraction x of the step (SciPy's Dop853DenseOutput)."""
+def dense_eval(F, row, y_old, x, out):  # pragma: no cover - compiled
+    """DOP853 dense output at fraction x of the step whose coefficients are F[row] (SciPy's
+    Dop853DenseOutput)."""
     o0 = o1 = o2 = o3 = o4 = o5 = o6 = 0.0  # in registers (see stages)
     for i in range(7):  # Horner in x and 1 - x alternately, from the highest coefficient row
-        f = F[6 - i]
-        o0 += f[0]
-        o1 += f[1]
-        o2 += f[2]
-        o3 += f[3]
-        o4 += f[4]
-        o5 += f[5]
-        o6 += f[6]
+        r = 6 - i
+        o0 += F[row, r, 0]
+        o1 += F[row, r, 1]
+        o2 += F[row, r, 2]
+        o3 += F[row, r, 3]
+        o4 += F[row, r, 4]
+        o5 += F[row, r, 5]
+        o6 += F[row, r, 6]
         w = x if i % 2 == 0 else 1.0 - x
         o0 *= w
         o1 *= w
@@ -581,7 +594,7 @@ def dense_many(T0, H, Y0, F, tq, out):  # pragma: no cover - compiled
         t = tq[i]
         k = np.searchsorted(T0, t, side="right") - 1
         k = min(max(k, 0), n - 1)
-        dense_eval(F[k], Y0[k], (t - T0[k]) / H[k], buf)
+        dense_eval(F, k, Y0[k], (t - T0[k]) / H[k], buf)
         for j in range(_N):
             out[j, i] = buf[j]
 
@@ -612,12 +625,12 @@ def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma:
     for k in range(T0.shape[0]):
         h = H[k]
         xend = min(1.0, ((T0[k + 1] if k + 1 < T0.shape[0] else t_end) - T0[k]) / h)
-        dense_eval(F[k], Y0[k], 0.0, buf)
+        dense_eval(F, k, Y0[k], 0.0, buf)
         fa = _quantity(kind, law, p, buf) - value
         xa = 0.0
         for i in range(1, nsub + 1):
             xb = xend * i / nsub
-            dense_eval(F[k], Y0[k], xb, buf)
+            dense_eval(F, k, Y0[k], xb, buf)
             fb = _quantity(kind, law, p, buf) - value
             up = fa < 0.0 and fb >= 0.0
             down = fa > 0.0 and fb <= 0.0
@@ -627,7 +640,7 @@ def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma:
                     if (hi - lo) * h <= eps4 * max(1.0, abs(T0[k])):
                         break
                     mid = 0.5 * (lo + hi)
-                    dense_eval(F[k], Y0[k], mid, buf)
+                    dense_eval(F, k, Y0[k], mid, buf)
                     fm = _quantity(kind, law, p, buf) - value
                     if (fm < 0.0) == up:
                         lo = mid
@@ -647,10 +660,10 @@ def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma:
 
 
 @numba.njit(**_KERNEL)
-def evaluate_events(codes, law, p, y, g):  # pragma: no cover - compiled
-    """The values of the events ``codes`` at the state ``y`` into ``g``."""
+def evaluate_events(codes, law, p, y, gn, g):  # pragma: no cover - compiled
+    """The values of the events ``codes`` at the state ``y``, where g_n is ``gn``, into ``g``."""
     for i in range(codes.shape[0]):
-        g[i] = event_nb(codes[i], law, p, y)
+        g[i] = gn if codes[i] == EVENT_CONTACT else event_nb(codes[i], law, p, y)
 
 
 @numba.njit(**_KERNEL)
@@ -664,7 +677,7 @@ def is_active(g_old, g_new, direction):  # pragma: no cover - compiled
 
 
 @numba.njit(**_JIT)
-def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
+def bisect_event(code, down, law, p, F, row, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
     """Fraction of the step [t_old, t_old + h] where event ``code`` crosses 0 (downwards if
     ``down``), by bisection on the dense output to float resolution in t: the end of the bracket past
     the crossing (where the event has crossed, so a restart or a stop there is past it)."""
@@ -673,7 +686,7 @@ def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no co
         mid = 0.5 * (lo + hi)
         if (hi - lo) * abs(h) <= 4 * 2.220446049250313e-16 * max(1.0, abs(t_old)):
             break
-        dense_eval(F, y_old, mid, ybuf)
+        dense_eval(F, row, y_old, mid, ybuf)
         g = event_once(code, law, p, ybuf)
         if (g > 0) if down else (g < 0):
             lo = mid
@@ -683,7 +696,7 @@ def bisect_event(code, down, law, p, F, y_old, t_old, h, ybuf):  # pragma: no co
 
 
 @numba.njit(**_KERNEL)
-def first_event(codes, directions, g_old, g_new, law, p, F, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
+def first_event(codes, directions, g_old, g_new, law, p, F, row, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
     """(index, time, fraction of the step) of the first event crossing in the step, or
     (-1, t_old + h, 1) if none."""
     hit = -1
@@ -691,21 +704,21 @@ def first_event(codes, directions, g_old, g_new, law, p, F, y_old, t_old, h, ybu
     for i in range(codes.shape[0]):
         if is_active(g_old[i], g_new[i], directions[i]):
             down = g_old[i] > 0.0 and g_new[i] <= 0.0 and directions[i] <= 0
-            xi = bisect_event(codes[i], down, law, p, F, y_old, t_old, h, ybuf)
+            xi = bisect_event(codes[i], down, law, p, F, row, y_old, t_old, h, ybuf)
             if hit < 0 or xi < x_stop:
                 hit, x_stop = i, xi
     return hit, t_old + x_stop * h, x_stop
 
 
 @numba.njit(**_KERNEL)
-def sample(F, y, y_new, t, h, t_new, t_stop, t_eval, k, Y, ybuf):  # pragma: no cover - compiled
+def sample(F, row, y, y_new, t, h, t_new, t_stop, t_eval, k, Y, ybuf):  # pragma: no cover - compiled
     """Write the states at the output times t_eval[k:] <= t_stop of the step into Y; the next k."""
     while k < t_eval.shape[0] and t_eval[k] <= t_stop:
         if t_eval[k] == t_new:
             for j in range(_N):
                 Y[j, k] = y_new[j]
         else:
-            dense_eval(F, y, (t_eval[k] - t) / h, ybuf)
+            dense_eval(F, row, y, (t_eval[k] - t) / h, ybuf)
             for j in range(_N):
                 Y[j, k] = ybuf[j]
         k += 1
@@ -737,26 +750,21 @@ def dense_store(dense_max, dense_cap):  # pragma: no cover - compiled
 
 
 @numba.njit(**_KERNEL)
-def keep_dense(DT, DH, DY, DF, nd, dense_max, t, h, y, F):  # pragma: no cover - compiled
-    """Write one step into row ``nd`` of the dense store (T0, H, Y0, F), which has room for it unless
-    ``nd`` = ``dense_max``; the next row, or -1 once ``dense_max`` steps are exceeded (the run is then
-    returned without its dense output)."""
-    if nd == dense_max:
-        return -1
+def keep_dense(DT, DH, DY, nd, t, h, y):  # pragma: no cover - compiled
+    """Write the start (t, h, y) of one step into row ``nd`` of the dense store (T0, H, Y0, F), whose
+    interpolant F[nd] the step wrote itself; the next row."""
     DT[nd] = t
     DH[nd] = h
     for j in range(_N):
         DY[nd, j] = y[j]
-        for r in range(7):
-            DF[nd, r, j] = F[r, j]
     return nd + 1
 
 
 @numba.njit(**_KERNEL)
 def workspace(t_eval, y0, codes):  # pragma: no cover - compiled
-    """The arrays of one run: the output Y, the stages K, the error sums, the dense coefficients F,
-    the states y (a copy of y0), y_new and a scratch state, and the event values g_old, g_new."""
-    return (np.empty((_N, t_eval.shape[0])), np.empty((_N_EXT, _N)), np.empty((2, _N)), np.empty((7, _N)),
+    """The arrays of one run: the output Y, the stages K, the error sums, the states y (a copy of
+    y0), y_new and a scratch state, and the event values g_old, g_new."""
+    return (np.empty((_N, t_eval.shape[0])), np.empty((_N_EXT, _N)), np.empty((2, _N)),
             y0.copy(), np.empty(_N), np.empty(_N), np.empty(codes.shape[0]), np.empty(codes.shape[0]))
 
 
@@ -853,7 +861,7 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     DT, DH, DY, DF = dense_store(dense_max, dense_cap)
     nd = 0
     n_st, n_ext = _N_STAGES, _N_EXT
-    Y, K, acc, F, y, y_new, ytmp, g_old, g_new = workspace(t_eval, y0, codes)
+    Y, K, acc, y, y_new, ytmp, g_old, g_new = workspace(t_eval, y0, codes)
     t = t0
     if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
         return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
@@ -861,6 +869,7 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     nfev = 2
     k = sample_start(t_eval, t, y, Y)
     nsteps = 0
+    gn_new = 0.0
     while t < t_end:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
         h_abs = max(h_abs, min_step)
@@ -874,11 +883,12 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
                 t_new = min(t + h_abs, t_end)
                 h = t_new - t
                 h_abs = abs(h)
-            stages(law, p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
+            gn = stages(law, p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
             if first > 1:
                 nfev += n_ext - n_st - 1
                 break
             nfev += n_st
+            gn_new = gn  # g_n at y_new: its last stage is f(y_new)
             for j in range(_N):  # y_new: the first-same-as-last stage, y + h sum_q A[12, q] K[q]
                 y_new[j] = ytmp[j]
             accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc), rejected)
@@ -889,16 +899,20 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
                 if not _finite(y_new):
                     return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
                 first = n_st + 1
-        dense_coefficients(K, y, y_new, h, D, F)
         if dense_max > 0 and nd >= 0:
-            if nd == DT.shape[0] and nd < dense_max:  # full: twice the room (arrays stay out of tuples per step)
+            if nd == dense_max:  # one step more than dense_max: the run keeps no dense output
+                nd = -1
+            elif nd == DT.shape[0]:  # full: twice the room (arrays stay out of tuples per step)
                 DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
-            nd = keep_dense(DT, DH, DY, DF, nd, dense_max, t, h, y, F)
-        evaluate_events(codes, law, p, y_new, g_new)
-        hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, F, y, t, h, ytmp)
-        k = sample(F, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
+        row = max(nd, 0)  # the step's interpolant goes into the store's row (row 0: scratch)
+        dense_coefficients(K, y, y_new, h, D, DF, row)
+        if dense_max > 0 and nd >= 0:
+            nd = keep_dense(DT, DH, DY, nd, t, h, y)
+        evaluate_events(codes, law, p, y_new, gn_new, g_new)
+        hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, DF, row, y, t, h, ytmp)
+        k = sample(DF, row, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
         if hit >= 0:
-            dense_eval(F, y, x_stop, ytmp)  # at the bisection's own point: the event has crossed there
+            dense_eval(DF, row, y, x_stop, ytmp)  # at the bisection's own point: the event has crossed there
             return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, (DT, DH, DY, DF), nd
         if nsteps >= max_steps:
             return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, (DT, DH, DY, DF), nd

@@ -63,7 +63,7 @@ POLE = 2
 #: the polar cap of a viscous run: it changes to the polar chart where pi - theta falls to POLE_CAP_IN and
 #: back to the Euler angles where pi - theta rises to POLE_CAP_OUT (rad)
 POLE_CAP_IN, POLE_CAP_OUT = 1e-5, 1e-4
-#: event code of the cap: min(sin theta, pi - theta - POLE_CAP_IN) in the Euler angles (it watches the pole
+#: event code of the cap: min(theta, pi - theta - POLE_CAP_IN) in the Euler angles (it watches the pole
 #: theta = 0 too), sin(theta) - sin(POLE_CAP_OUT) in the polar chart
 EVENT_CAP = 5
 
@@ -264,8 +264,8 @@ def event_nb(code, law, p, y):  # pragma: no cover - compiled
         return math.sin(y[0])
     if code == EVENT_THETA:
         return y[0] - p[P_THETA_STOP]
-    if code == EVENT_CAP:  # also the pole theta = 0: sin(theta) is the smaller one there
-        return min(math.sin(y[0]), (math.pi - y[0]) - POLE_CAP_IN)
+    if code == EVENT_CAP:  # also the pole theta = 0, where theta is the smaller one (the sign of sin(theta))
+        return min(y[0], (math.pi - y[0]) - POLE_CAP_IN)
     return _switch_event(code, p, y)
 
 
