@@ -296,61 +296,6 @@ def test_a_viscous_run_compiles_no_coulomb_loop():
     assert out == ["1", "0"]
 
 
-def test_a_law_known_when_compiling_compiles_no_other_laws_functions():
-    """Where the friction law is a compile-time constant, as in the integrator's loop, numba chooses
-    the law's branch while it types the call: the right-hand side, g_n and the events of the viscous
-    law compile none of the Coulomb law's functions nor the polar chart's, and give the same floats as
-    the same calls with the law a run-time value, which compile them all."""
-    import subprocess
-    import sys
-
-    code = """if True:
-        import numba, numpy as np
-        import tippetop as tt
-        from tippetop import motion as M
-        from tippetop.dynamics import _params
-
-        @numba.njit
-        def constant_law(law, p, y, out):  # as the integrator's loop: the law a compile-time constant
-            numba.literally(law)
-            return (M.rhs_nb(law, p, y, out), M.normal_force_nb(law, p, y),
-                    M.event_nb(M.EVENT_CAP, law, p, y), M.event_nb(M.EVENT_CONTACT, law, p, y))
-
-        @numba.njit
-        def runtime_law(law, p, y, out):
-            return (M.rhs_nb(law, p, y, out), M.normal_force_nb(law, p, y),
-                    M.event_nb(M.EVENT_CAP, law, p, y), M.event_nb(M.EVENT_CONTACT, law, p, y))
-
-        others = (M._coulomb, M._gn_coulomb, M._switch_event, M.pole_rhs, M._pole_gn, M._pole_event)
-        p, y = _params(tt.TippeTop.example1(), 0.3), np.array([0.4, 0.1, 1.0, 2.0, 150.0, 0.01, -0.02])
-        a, da = constant_law(M.VISCOUS, p, y, np.empty(7)), np.empty(7)
-        constant_law(M.VISCOUS, p, y, da)
-        before = [len(f.signatures) for f in others]
-        b, db = runtime_law(M.VISCOUS, p, y, np.empty(7)), np.empty(7)
-        runtime_law(M.VISCOUS, p, y, db)
-        print(before, [len(f.signatures) > 0 for f in others], a == b and bool(np.array_equal(da, db)))
-    """
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
-    assert out == f"{[0] * 6} {[True] * 6} True"
-
-
-def test_the_coulomb_switches_are_refused_under_another_law():
-    """The events |v_A| - eps and the rolling force's cone margin are computed for the Coulomb law
-    only; asking for them under the viscous law is an error, not an event that never fires."""
-    import tippetop as tt
-    from tippetop import dynamics
-    from tippetop import integrator as I
-    from tippetop import motion as M
-
-    p = dynamics._params(tt.TippeTop.example1(), 0.3)
-    y0 = np.array([0.1, 0.0, 0.0, 0.0, 155.0, 0.0, 0.0])
-    for code in (M.EVENT_SLIP_STOP, M.EVENT_STICK_LIMIT):
-        with pytest.raises(ValueError, match=r"codes=\[0, \d\]: the events \[3, 4\] are the Coulomb law's switches; law=0"):
-            I.integrate(M.VISCOUS, p, y0, 0.0, np.array([0.0, 0.1]), 0.1, rtol=1e-8, atol=1e-12, max_steps=100,
-                        codes=np.array([M.EVENT_CONTACT, code], dtype=np.int64),
-                        directions=np.array([-1, -1], dtype=np.int64), dense_max=0)
-
-
 def test_weights_are_the_first_same_as_last_row():
     """The integrator takes a step's new state from its first-same-as-last stage, which is the state
     of the weights only if B is row 12 of A (SciPy's B, which test_bit_identical_to_scipy compares

@@ -41,8 +41,6 @@ from . import motion as _motion
 from .motion import (
     COULOMB,
     EVENT_CONTACT,
-    EVENT_SLIP_STOP,
-    EVENT_STICK_LIMIT,
     POLE,
     VISCOUS,
     euler_from_pole,
@@ -395,7 +393,6 @@ _KERNEL = _JIT | {"inline": "always"}
 #: g_n <= 0 at the start, or not a number, and no step was taken)
 OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE, NO_CONTACT = 0, 1, 3, 4, 5, 6
 _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
-_COULOMB_SWITCHES = (EVENT_SLIP_STOP, EVENT_STICK_LIMIT)
 
 
 # The right-hand side and the events as compiled calls, for what runs once per run or once per event:
@@ -835,16 +832,7 @@ def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatA
 
     The arguments are :func:`run`'s, by name, with the method's coefficients as one ``tableau``; the
     compiled entries keep their flat signature of arrays and numbers (one compiled specialisation,
-    no record types for numba to unpack in the loop).
-
-    Raises
-    ------
-    ValueError
-        ``codes`` holds a switch of the Coulomb law (``EVENT_SLIP_STOP``, ``EVENT_STICK_LIMIT``) and
-        ``law`` is another law, under which those events are not computed."""
-    if law != COULOMB and np.isin(codes, _COULOMB_SWITCHES).any():
-        raise ValueError(f"codes={codes.tolist()}: the events {list(_COULOMB_SWITCHES)} are the Coulomb law's "
-                         f"switches; law={law} is not the Coulomb law ({COULOMB})")
+    no record types for numba to unpack in the loop)."""
     t = tableau
     return Integration(*_ENTRIES[law](p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
                                       t.A, t.B, t.E3, t.E5, t.D, dense_max, dense_cap))

@@ -6,9 +6,7 @@ level)`` and the state ``y = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y
 contact point; a friction law is one function that gives it that force and g_n, chosen by an integer
 code (:data:`FRICTION_LAWS`) inside the one compiled right-hand side :func:`rhs_nb`, so the integrator
 never receives a function as an argument (numba 0.68 does not cache a function that takes a jitted
-function as an argument). Where the code is a compile-time constant (the integrator's loop is compiled
-once per law), the choice is made while numba types the call (an ``overload`` on the literal code), so
-a viscous run compiles none of the other laws' functions. Two laws exist:
+function as an argument). Two laws exist:
 
 - ``"viscous"``, the paper's F = -mu g_n v_A (friction), for which :func:`equations` are the printed
   equations and g_n is (equ_for_g_n);
@@ -18,9 +16,8 @@ a viscous run compiles none of the other laws' functions. Two laws exist:
   ``p[P_SLIP_EPS]`` (:data:`EVENT_SLIP_STOP`) and the rolling force reaching the cone
   (:data:`EVENT_STICK_LIMIT`); :func:`tippetop.simulate` restarts the run at each.
 
-A new law is one function here, one branch in :func:`_rhs_of_law` and :func:`_gn_of_law` and their
-overloads, its name in :data:`FRICTION_LAWS`, and, where it switches, an event code in
-:func:`_event_of_law`.
+A new law is one function here, one branch in :func:`rhs_nb` and :func:`normal_force_nb`, its name in
+:data:`FRICTION_LAWS`, and, where it switches, an event code in :func:`event_nb`.
 
 The plain-Python forms of the same functions (``.py_func``) are the reference path that
 :func:`tippetop.simulate_reference` integrates with SciPy; the independent checks of the algebra
@@ -35,8 +32,6 @@ import math
 
 import numba
 import numpy as np
-from numba.core import types
-from numba.extending import overload
 
 __all__ = ["COULOMB", "EVENT_CAP", "EVENT_CONTACT", "EVENT_POLE", "EVENT_SLIP_STOP", "EVENT_STICK_LIMIT",
            "EVENT_THETA", "FRICTION_LAWS", "N_PARAMS", "POLE", "POLE_CAP_IN", "POLE_CAP_OUT", "P_PHI_REF",
@@ -223,35 +218,10 @@ def _gn_coulomb(p, y):  # pragma: no cover - compiled
     return rolling_force(p, y)[0]
 
 
-def _literal_law(law: object) -> int | None:
-    """The friction-law code of a numba argument type: its value if it is a compile-time constant,
-    else None (then the overloads below compile every law's branch)."""
-    return law.literal_value if isinstance(law, types.IntegerLiteral) else None
-
-
-def _rhs_of_law(law, p, y, out):  # pragma: no cover - compiled (and plain Python through rhs_nb.py_func)
-    """:func:`rhs_nb` for a law code known only at run time."""
-    if law == COULOMB:
-        return _coulomb(p, y, out)
-    if law == POLE:
-        return pole_rhs(p, y, out)
-    return _viscous(p, p[6], y, out)
-
-
-@overload(_rhs_of_law, inline="always", prefer_literal=True)
-def _rhs_of_literal_law(law, p, y, out):
-    v = _literal_law(law)
-    if v == COULOMB:
-        return lambda law, p, y, out: _coulomb(p, y, out)
-    if v == POLE:
-        return lambda law, p, y, out: pole_rhs(p, y, out)
-    if v == VISCOUS:
-        return lambda law, p, y, out: _viscous(p, p[6], y, out)
-    return _rhs_of_law
-
-
-def _gn_of_law(law, p, y):  # pragma: no cover - compiled (and plain Python through normal_force_nb.py_func)
-    """:func:`normal_force_nb` for a law code known only at run time."""
+@numba.njit(**_INLINE)
+def normal_force_nb(law, p, y):  # pragma: no cover - compiled
+    """g_n of (equ_for_g_n) at the state ``y`` for friction law ``law`` (a code of
+    :data:`FRICTION_LAWS`)."""
     if law == COULOMB:
         return _gn_coulomb(p, y)
     if law == POLE:
@@ -259,31 +229,16 @@ def _gn_of_law(law, p, y):  # pragma: no cover - compiled (and plain Python thro
     return _gn_viscous(p, p[6], y)
 
 
-@overload(_gn_of_law, inline="always", prefer_literal=True)
-def _gn_of_literal_law(law, p, y):
-    v = _literal_law(law)
-    if v == COULOMB:
-        return lambda law, p, y: _gn_coulomb(p, y)
-    if v == POLE:
-        return lambda law, p, y: _pole_gn(p, y)
-    if v == VISCOUS:
-        return lambda law, p, y: _gn_viscous(p, p[6], y)
-    return _gn_of_law
-
-
-@numba.njit(**_INLINE)
-def normal_force_nb(law, p, y):  # pragma: no cover - compiled
-    """g_n of (equ_for_g_n) at the state ``y`` for friction law ``law`` (a code of
-    :data:`FRICTION_LAWS`, or :data:`POLE`)."""
-    return _gn_of_law(law, p, y)
-
-
 @numba.njit(**_INLINE)
 def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
     """Write dy/dt of (ddth3), (ddph3), (dot_om3), (nu_x3), (nu_y3) into ``out`` and return g_n
-    (equ_for_g_n), for friction law ``law`` (a code of :data:`FRICTION_LAWS`, or :data:`POLE` for the
-    polar chart's state): one function per law, each giving the friction force to :func:`equations`."""
-    return _rhs_of_law(law, p, y, out)
+    (equ_for_g_n), for friction law ``law`` (a code of :data:`FRICTION_LAWS`): one function per
+    law, each giving the friction force to :func:`equations`."""
+    if law == COULOMB:
+        return _coulomb(p, y, out)
+    if law == POLE:
+        return pole_rhs(p, y, out)
+    return _viscous(p, p[6], y, out)
 
 
 @numba.njit(**_JIT)
@@ -300,54 +255,18 @@ def normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
 
 @numba.njit(**_INLINE)
 def event_nb(code, law, p, y):  # pragma: no cover - compiled
-    """The value of event ``code`` at the state ``y`` (see :data:`EVENT_CONTACT` and the others) for
-    friction law ``law``; the Coulomb law's switches are events of that law only (under another law
-    their value is 1: they never fire)."""
+    """The value of event ``code`` at the state ``y`` (see :data:`EVENT_CONTACT` and the others)."""
     if code == EVENT_CONTACT:
         return normal_force_nb(law, p, y)
-    return _event_of_law(code, law, p, y)
-
-
-@numba.njit(**_INLINE)
-def _euler_event(code, p, y):  # pragma: no cover - compiled
-    """The events of the Euler angles: the pole, the theta level and the polar cap (1 for a code
-    that is none of these)."""
+    if law == POLE:
+        return _pole_event(code, p, y)
     if code == EVENT_POLE:
         return math.sin(y[0])
     if code == EVENT_THETA:
         return y[0] - p[P_THETA_STOP]
     if code == EVENT_CAP:  # also the pole theta = 0, where theta is the smaller one (the sign of sin(theta))
         return min(y[0], (math.pi - y[0]) - POLE_CAP_IN)
-    return 1.0
-
-
-@numba.njit(**_INLINE)
-def _coulomb_event(code, p, y):  # pragma: no cover - compiled
-    """The events of a Coulomb run: its switches and the Euler angles' events."""
-    if code == EVENT_SLIP_STOP or code == EVENT_STICK_LIMIT:
-        return _switch_event(code, p, y)
-    return _euler_event(code, p, y)
-
-
-def _event_of_law(code, law, p, y):  # pragma: no cover - compiled (and plain Python through event_nb.py_func)
-    """:func:`event_nb` other than g_n, for a law code known only at run time."""
-    if law == POLE:
-        return _pole_event(code, p, y)
-    if law == COULOMB:
-        return _coulomb_event(code, p, y)
-    return _euler_event(code, p, y)
-
-
-@overload(_event_of_law, inline="always", prefer_literal=True)
-def _event_of_literal_law(code, law, p, y):
-    v = _literal_law(law)
-    if v == POLE:
-        return lambda code, law, p, y: _pole_event(code, p, y)
-    if v == COULOMB:
-        return lambda code, law, p, y: _coulomb_event(code, p, y)
-    if v == VISCOUS:
-        return lambda code, law, p, y: _euler_event(code, p, y)
-    return _event_of_law
+    return _switch_event(code, p, y)
 
 
 @numba.njit(**_JIT)
