@@ -750,9 +750,13 @@ def dense_store(dense_max, dense_cap):  # pragma: no cover - compiled
 
 
 @numba.njit(**_KERNEL)
-def keep_dense(DT, DH, DY, nd, t, h, y):  # pragma: no cover - compiled
-    """Write the start (t, h, y) of one step into row ``nd`` of the dense store (T0, H, Y0, F), whose
-    interpolant F[nd] the step wrote itself; the next row."""
+def keep_dense(DT, DH, DY, nd, dense_max, t, h, y):  # pragma: no cover - compiled
+    """Write the start (t, h, y) of one step into row ``nd`` of the dense store (T0, H, Y0, F), which
+    has room for it unless ``nd`` = ``dense_max`` (the step writes its interpolant F[nd] itself); the
+    next row, or -1 once ``dense_max`` steps are exceeded (the run is then returned without its dense
+    output)."""
+    if nd == dense_max:
+        return -1
     DT[nd] = t
     DH[nd] = h
     for j in range(_N):
@@ -866,10 +870,8 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
     if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
         return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
     h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
-    nfev = 2
     k = sample_start(t_eval, t, y, Y)
-    nsteps = 0
-    gn_new = 0.0
+    nfev, nsteps, gn_new = 2, 0, 0.0
     while t < t_end:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
         h_abs = max(h_abs, min_step)
@@ -900,14 +902,11 @@ def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
                     return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
                 first = n_st + 1
         if dense_max > 0 and nd >= 0:
-            if nd == dense_max:  # one step more than dense_max: the run keeps no dense output
-                nd = -1
-            elif nd == DT.shape[0]:  # full: twice the room (arrays stay out of tuples per step)
+            if nd == DT.shape[0] and nd < dense_max:  # full: twice the room (arrays stay out of tuples per step)
                 DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
-        row = max(nd, 0)  # the step's interpolant goes into the store's row (row 0: scratch)
+            nd = keep_dense(DT, DH, DY, nd, dense_max, t, h, y)
+        row = max(nd - 1, 0)  # the step's row of the store, for its interpolant (row 0: scratch when none is kept)
         dense_coefficients(K, y, y_new, h, D, DF, row)
-        if dense_max > 0 and nd >= 0:
-            nd = keep_dense(DT, DH, DY, nd, t, h, y)
         evaluate_events(codes, law, p, y_new, gn_new, g_new)
         hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, DF, row, y, t, h, ytmp)
         k = sample(DF, row, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
