@@ -422,6 +422,22 @@ def test_explorer_reruns_and_validates(short_run):
         e.update(lam=1.0)
 
 
+def test_explorer_stores_its_run_without_computing_its_normal_force():
+    """A slider move stores the new run in the run cache, which measures the run's bytes: measuring
+    leaves the fields computed on first access (g_n, the energy) uncomputed, and counts one once it is
+    read. g_n of a run costs tens of milliseconds from Python, more than the rest of the update."""
+    from tippetop.cache import nbytes
+
+    e = OscillationExplorer(mu=0.3, omega3_0=155.0, theta0=0.1, t_end=1.0)
+    e.update(mu=0.45)
+    run = e.last
+    assert "normal_force" not in vars(run) and "energy" not in vars(run)
+    before = nbytes(run)
+    assert nbytes(run) == before and "normal_force" not in vars(run)
+    gn = run.normal_force
+    assert gn.shape == run.t.shape and nbytes(run) == before + gn.nbytes + 64
+
+
 def test_explorer_uses_its_seed_without_simulating(short_run):
     e = OscillationExplorer(mu=0.3, omega3_0=155.0, theta0=0.1, seed=short_run)
     assert e.last is short_run

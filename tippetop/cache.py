@@ -23,6 +23,7 @@ import hashlib
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Iterable
 from pathlib import Path
+from types import MemberDescriptorType
 from typing import Any
 
 import numpy as np
@@ -121,10 +122,27 @@ def source_digest(paths: Iterable[str | Path], root: str | Path | None = None) -
     return h.hexdigest()
 
 
+def _computed_on_access(cls: type, name: str) -> bool:
+    """Whether the field ``name`` of the dataclass ``cls``, absent from an object's ``__dict__``, is
+    computed when it is read: a descriptor of the class other than a slot (such as the integrals and
+    g_n of a :class:`~tippetop.Trajectory`, computed from its states on first access)."""
+    for klass in cls.__mro__:
+        if name in vars(klass):
+            attr = vars(klass)[name]
+            return hasattr(type(attr), "__get__") and not isinstance(attr, MemberDescriptorType)
+    return False
+
+
 def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:
     """The bytes of the NumPy arrays inside ``value`` (through tuples, lists, dicts, dataclasses and
     objects' ``__dict__``, e.g. a run, its ``info`` and its dense output), each array's buffer counted
     once (a view counts its base's whole buffer, which it keeps alive), plus 64 bytes per object.
+
+    A dataclass field that is computed on first access and has not been (a run's integrals and g_n
+    before anything reads them) is not computed to be measured, and is not counted: measuring a run
+    as it is stored must not cost the computing of fields no one may read (g_n of a 12 s run, called
+    from Python, measured 80-130 ms of CPU: more than the rest of an explorer's slider move). Such
+    arrays, one float per sample each, are a few per cent of a run with its dense output.
 
     Parameters
     ----------
@@ -156,8 +174,10 @@ def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:
     elif isinstance(value, list | tuple | set | frozenset):
         items = list(value)
     elif dataclasses.is_dataclass(value) and not isinstance(value, type):
-        items = [getattr(value, f.name, None) for f in dataclasses.fields(value)]
-        items += list(getattr(value, "__dict__", {}).values())
+        own = getattr(value, "__dict__", {})
+        items = list(own.values())
+        items += [getattr(value, f.name, None) for f in dataclasses.fields(value)
+                  if f.name not in own and not _computed_on_access(type(value), f.name)]
     else:
         items = list(getattr(value, "__dict__", {}).values())
     return 64 + sum(nbytes(v, seen, _depth + 1) for v in items)
