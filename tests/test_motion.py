@@ -58,3 +58,33 @@ def test_stop_reason_is_an_enum(fn, args, kw, reason, ex1):
 def test_stop_reason_must_be_a_stop_reason():
     with pytest.raises(ValueError, match="reason must be a StopReason"):
         tt.SimulationError("x", 0.0, reason="loss of contact")
+
+
+def test_g_n_of_many_states_does_not_go_through_numbas_compiler_again():
+    """normal_force_many, which Trajectory.normal_force and tippetop.normal_force call, reaches each
+    law's compiled loop through its own entry: a call after the first enters numba's compiler no more
+    (through numba.literally from Python it did, twice a call, about 70 ms each), and gives the floats
+    of the plain-Python loop over normal_force_nb."""
+    from numba.core import event
+
+    from tippetop import motion as M
+    from tippetop.dynamics import _params
+
+    top = tt.TippeTop.example1()
+    Y = np.array([[0.4, 2.0, 3.0], [0.1, 0.2, 0.3], [1.0, -2.0, 0.5], [2.0, 5.0, -1.0], [150.0, 90.0, 40.0],
+                  [0.01, 0.0, -0.3], [-0.02, 0.0, 0.1]])
+    for name, law in M.FRICTION_LAWS.items():
+        p, out = _params(top, 0.3), np.empty(3)
+        M.normal_force_many(law, p, Y, out)
+        compiles = event.RecordingListener()
+        with event.install_listener("numba:compile", compiles):
+            M.normal_force_many(law, p, Y, out)
+        assert compiles.buffer == [], name
+        ref = [M.normal_force_nb(law, p, np.ascontiguousarray(Y[:, i])) for i in range(3)]
+        assert np.array_equal(out, ref), name
+        run = tt.simulate(top, 0.3, 0.1, 155.0, 0.05, friction=name)
+        with event.install_listener("numba:compile", compiles):
+            gn = run.normal_force
+        assert compiles.buffer == [] and gn.shape == run.t.shape, name
+    with pytest.raises(ValueError, match=r"law must be one of \[0, 1\] \(FRICTION_LAWS\); got law=2"):
+        M.normal_force_many(M.POLE, _params(top, 0.3), Y, np.empty(3))

@@ -242,15 +242,57 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
 
 
 @numba.njit(**_JIT)
-def normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
-    """g_n at the states ``Y`` (7, n) into ``out`` (n,). Compiled once per friction law (``law`` is a
-    compile-time constant), so that the viscous law's compiles no Coulomb code."""
+def _normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
+    """g_n at the states ``Y`` (7, n) into ``out`` (n,) for the law ``law``, a compile-time constant
+    (``numba.literally``), so that the viscous law's compiles no Coulomb code."""
     numba.literally(law)
     y = np.empty(7)
     for i in range(Y.shape[1]):
         for j in range(7):
             y[j] = Y[j, i]
         out[i] = normal_force_nb(law, p, y)
+
+
+# One compiled entry per law, as the integrator's: a call from Python with the law as an argument to
+# numba.literally goes through numba's compiler each time to find the literal's version (68 ms a call,
+# measured on 2401 states, against 0.07 ms through the entry).
+@numba.njit(**_JIT)
+def _normal_force_many_viscous(p, Y, out):  # pragma: no cover - compiled
+    _normal_force_many(VISCOUS, p, Y, out)
+
+
+@numba.njit(**_JIT)
+def _normal_force_many_coulomb(p, Y, out):  # pragma: no cover - compiled
+    _normal_force_many(COULOMB, p, Y, out)
+
+
+_NORMAL_FORCE_MANY = {VISCOUS: _normal_force_many_viscous, COULOMB: _normal_force_many_coulomb}
+
+
+def normal_force_many(law: int, p: np.ndarray, Y: np.ndarray, out: np.ndarray) -> None:
+    """g_n of (equ_for_g_n) at the states ``Y`` into ``out``, under the friction law ``law``.
+
+    Each law has its own compiled loop, compiled (or loaded from numba's cache) on its first use.
+
+    Parameters
+    ----------
+    law : int
+        A code of :data:`FRICTION_LAWS`.
+    p : numpy.ndarray
+        The parameter vector, shape (:data:`N_PARAMS`,).
+    Y : numpy.ndarray
+        States, shape (7, n), rows theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y.
+    out : numpy.ndarray
+        Where g_n goes, shape (n,).
+
+    Raises
+    ------
+    ValueError
+        ``law`` is not a code of :data:`FRICTION_LAWS`.
+    """
+    if law not in _NORMAL_FORCE_MANY:
+        raise ValueError(f"law must be one of {sorted(_NORMAL_FORCE_MANY)} (FRICTION_LAWS); got law={law!r}")
+    _NORMAL_FORCE_MANY[law](p, Y, out)
 
 
 @numba.njit(**_INLINE)
