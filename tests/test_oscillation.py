@@ -425,7 +425,7 @@ def test_explorer_reruns_and_validates(short_run):
 def test_explorer_stores_its_run_without_computing_its_normal_force():
     """A slider move stores the new run in the run cache, which measures the run's bytes: measuring
     leaves the fields computed on first access (g_n, the energy) uncomputed, and counts one once it is
-    read. g_n of a run costs tens of milliseconds from Python, more than the rest of the update."""
+    read."""
     from tippetop.cache import nbytes
 
     e = OscillationExplorer(mu=0.3, omega3_0=155.0, theta0=0.1, t_end=1.0)

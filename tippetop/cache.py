@@ -140,9 +140,8 @@ def nbytes(value: Any, _seen: set[int] | None = None, _depth: int = 0) -> int:
 
     A dataclass field that is computed on first access and has not been (a run's integrals and g_n
     before anything reads them) is not computed to be measured, and is not counted: measuring a run
-    as it is stored must not cost the computing of fields no one may read (g_n of a 12 s run, called
-    from Python, measured 80-130 ms of CPU: more than the rest of an explorer's slider move). Such
-    arrays, one float per sample each, are a few per cent of a run with its dense output.
+    as it is stored must not cost the computing of fields no one may read. Such arrays, one float
+    per sample each, are a few per cent of a run with its dense output.
 
     Parameters
     ----------

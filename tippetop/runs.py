@@ -238,8 +238,8 @@ def missing_fields(traj: object, needs: tuple[str, ...] = SAMPLED_FIELDS) -> tup
 def check_run(traj: Any, needs: tuple[str, ...] = SAMPLED_FIELDS, name: str = "traj", what: str | None = None) -> Any:
     """``traj`` itself when it has every field and method of ``needs``, else an
     :class:`~tippetop.validate.ArgumentError` naming ``name``, what was passed and the fields it
-    lacks: "traj must be a run with the fields top,
-    t, theta, ... and the dense-output methods at, locate; got traj=...; VectorTrajectory has no at, locate".
+    lacks: "traj must be a run with the fields top, t, theta, ... and the dense-output methods at,
+    locate; got traj=...; VectorTrajectory has no at, locate".
 
     Parameters
     ----------
