@@ -4,7 +4,8 @@ allow-list that can only shrink.
 
 A function's length is counted from its ``def`` line to its last line (``end_lineno - lineno + 1`` of
 the ast; decorators not counted) less the lines of its docstring, so that a numpydoc docstring, which
-grows with the parameters, does not count against the code.
+grows with the parameters, does not count against the code, and less the functions nested in it (with
+their decorators), which are counted by themselves: a closure's factory is as long as its own code.
 
 A public callable is a function or class of a module's ``__all__`` defined in that module, and each
 public method (staticmethod and classmethod included) of such a class. It has a ``Parameters``
@@ -40,6 +41,18 @@ def _docstring_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
     return 0
 
 
+def _nested_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+    """Lines of the functions defined in ``node`` but not inside another of them (decorators included)."""
+    n, todo = 0, list(ast.iter_child_nodes(node))
+    while todo:
+        child = todo.pop()
+        if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+            n += child.end_lineno - min([child.lineno] + [d.lineno for d in child.decorator_list]) + 1
+        else:
+            todo.extend(ast.iter_child_nodes(child))
+    return n
+
+
 def function_lengths(package: Path = PACKAGE) -> dict[str, int]:
     """"path:qualified name" -> lines without the docstring, for every function and method (nested ones
     too, as "outer.inner") of the modules below ``package``."""
@@ -49,7 +62,8 @@ def function_lengths(package: Path = PACKAGE) -> dict[str, int]:
         for child in ast.iter_child_nodes(node):
             if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
                 name = f"{prefix}{child.name}"
-                out[f"{path}:{name}"] = child.end_lineno - child.lineno + 1 - _docstring_lines(child)
+                out[f"{path}:{name}"] = (child.end_lineno - child.lineno + 1 - _docstring_lines(child)
+                                          - _nested_lines(child))
                 visit(child, f"{name}.", path)
             elif isinstance(child, ast.ClassDef):
                 visit(child, f"{prefix}{child.name}.", path)
@@ -62,11 +76,12 @@ def function_lengths(package: Path = PACKAGE) -> dict[str, int]:
 
 
 def test_the_length_count_sees_nested_functions_and_methods_and_leaves_out_docstrings(tmp_path):
+    """f's four lines less its docstring's two less g's two (g counts for itself), and g's two."""
     pkg = tmp_path / "pkg"
     pkg.mkdir()
     (pkg / "m.py").write_text('def f():\n    """One\n    two."""\n    def g():\n        return 1\n    return g\n\n\n'
                               "class C:\n    @staticmethod\n    def h():\n        pass\n", encoding="utf-8")
-    assert function_lengths(pkg) == {"pkg/m.py:f": 4, "pkg/m.py:f.g": 2, "pkg/m.py:C.h": 2}
+    assert function_lengths(pkg) == {"pkg/m.py:f": 2, "pkg/m.py:f.g": 2, "pkg/m.py:C.h": 2}
 
 
 def test_no_function_is_longer_than_60_lines_but_the_allowed_ones():

@@ -214,7 +214,7 @@ def test_a_changed_motion_module_drops_the_integrators_numba_cache(tmp_path):
     import sys
 
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    code = "import tippetop.integrator as I; print(I.run._cache._cache_path)"
+    code = "import tippetop.integrator as I; print(I._ENTRIES[0]._cache._cache_path)"
     where = Path(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                                 check=True).stdout.strip())
     stamp = where / "integrator.motion.sha256"
@@ -283,17 +283,37 @@ def test_a_start_without_contact_is_reported_by_the_integrator():
     assert (out.status, out.n_out, out.nsteps) == (I.NO_CONTACT, 0, 0)
 
 
-def test_a_viscous_run_compiles_no_coulomb_loop():
-    """The loop is compiled per friction law on first use: a process that runs the paper's law only
-    has no compiled Coulomb loop (the first run of a fresh install compiles one loop, not two)."""
+def test_a_viscous_run_compiles_no_coulomb_loop(tmp_path):
+    """The loop is compiled per friction law on first use, and the law is a constant of its loop: a
+    process that runs the paper's law only, with an empty numba cache, has compiled no Coulomb loop
+    and none of the Coulomb law's or the polar chart's functions (a branch on the law that numba
+    typed instead of folding would compile them, as the loop of one generic law did)."""
     import subprocess
     import sys
 
-    code = ("import tippetop as tt, tippetop.integrator as I; "
+    from cpu_limit import cpu_limited
+
+    code = ("import tippetop as tt, tippetop.integrator as I, tippetop.motion as M; "
             "tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.01); "
-            "print(len(I._integrate_viscous.signatures), len(I._integrate_coulomb.signatures))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
-    assert out == ["1", "0"]
+            "print(*(len(f.signatures) for f in (I._ENTRIES[M.VISCOUS], I._ENTRIES[M.COULOMB], I._ENTRIES[M.POLE], "
+            "M._coulomb, M._gn_coulomb, M.rolling_force, M._switch_event, M.pole_rhs, M._pole_gn, M._pole_event)))")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env,
+                         preexec_fn=cpu_limited(300)).stdout.split()
+    assert out == ["1"] + ["0"] * 9
+
+
+def test_each_laws_loop_has_a_qualified_name_of_its_own():
+    """numba names a compiled function's symbols by its qualified name, its argument types and a counter
+    of the process that compiled it (1 for the first function compiled there). The laws' loops have
+    one signature, so with one qualified name a viscous loop and a Coulomb loop, each compiled first in
+    a process of its own and both loaded from the cache into a third, shared their symbols there (seen:
+    the Coulomb run raised SystemError, 'descr' is NULL). Distinct names, distinct cache files."""
+    from tippetop import integrator as I
+
+    names = [f.py_func.__qualname__ for f in I._ENTRIES.values()]
+    assert len(set(names)) == len(names) == 3, names
+    assert len({f._cache._cache_file._index_name for f in I._ENTRIES.values()}) == 3
 
 
 def test_weights_are_the_first_same_as_last_row():

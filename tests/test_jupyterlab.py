@@ -20,7 +20,7 @@ labelled with a paper label shows the paper's number beside it. The JupyterLab s
 here loads the extension from ``.ci/jupyterlab-chapters`` itself (``JUPYTER_PATH``, searched before the
 environment), so it tests the source; ``test_command_1_installs_the_chapter_extension`` checks that the
 environment's copy is the same. And a kernel of a Jupyter server says in one line when the numba cache
-is cold (the first simulation then compiles for some 20 s), and says nothing when it is warm.
+is cold (the first simulation then compiles for some 10 s), and says nothing when it is warm.
 """
 
 from __future__ import annotations
@@ -403,7 +403,7 @@ print(time.process_time() - start)
 
 def test_the_numba_cache_is_warm_after_command_1():
     """A chapter's first figure comes in seconds: README command 1 compiled every friction law's integrator
-    into the on-disk numba cache, so a fresh process's first runs load it (about 40 s CPU to compile).
+    into the on-disk numba cache, so a fresh process's first runs load it (10 to 13 s of CPU a law to compile).
     The child may use 30 s of CPU in all (imports included; the kernel kills it past that), its runs 5 s."""
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
     done = subprocess.run([sys.executable, "-c", WARM], capture_output=True, text=True, env=env, cwd=REPO,

@@ -5,7 +5,7 @@ directory, and raises ``RuntimeError: cannot cache function ...: no locator avai
 when neither is writable (a package installed read-only, run by a user without a writable home).
 :func:`ensure_numba_cache` runs once, before any compiled function is defined, and then points numba
 at a fresh temporary directory (``NUMBA_CACHE_DIR``) with one warning: the import works and the first
-run compiles (about 40 s of CPU) instead of loading the cache.
+run compiles (about 10 s of CPU a friction law) instead of loading the cache.
 """
 
 from __future__ import annotations
@@ -42,5 +42,5 @@ def ensure_numba_cache() -> str | None:
     config.CACHE_DIR = where
     warnings.warn(f"tippetop: no writable numba cache location (the package directory and the user's cache "
                   f"are read-only); compiling into the temporary cache {where} (the first run compiles, "
-                  "about 40 s of CPU; set NUMBA_CACHE_DIR to keep the cache)", UserWarning, stacklevel=2)
+                  "about 10 s of CPU a friction law; set NUMBA_CACHE_DIR to keep the cache)", UserWarning, stacklevel=2)
     return where

@@ -386,7 +386,11 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds one: the
 # step's stages and the dense-output stages share one call of :func:`stages`. What runs once per run or
 # once per event calls it through :func:`rhs_once` and :func:`event_once` (below). The loop is compiled
-# once per friction law, on first use (see integrate): a viscous run compiles no Coulomb loop.
+# once per friction law, on first use (see integrate), with the law a constant of its closure (:func:`_loop`),
+# so numba folds every branch on the law before it types the loop: a viscous run types and compiles no
+# Coulomb or polar-chart code (a law argument made a compile-time constant by numba.literally is folded
+# by LLVM only after numba has typed, and compiled the callees of, every branch; benchmarks/bench_simulate.py
+# prints what a first run costs).
 _KERNEL = _JIT | {"inline": "always"}
 
 #: status codes of :func:`run` (an event stop is ``EVENT``, with the index of the event; NO_CONTACT:
@@ -396,20 +400,60 @@ _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as comp
 
 
 # The right-hand side and the events as compiled calls, for what runs once per run or once per event:
-# every inlined copy is compiled again, seconds each in a first run.
+# every inlined copy is compiled again, seconds each in a first run. One compiled call per law, chosen by
+# a branch that folds away where the law is a constant (in the loop), so each compiles one law's code.
 @numba.njit(**_JIT)
+def _rhs_viscous(p, y, out):  # pragma: no cover - compiled
+    return rhs_nb(VISCOUS, p, y, out)
+
+
+@numba.njit(**_JIT)
+def _rhs_coulomb(p, y, out):  # pragma: no cover - compiled
+    return rhs_nb(COULOMB, p, y, out)
+
+
+@numba.njit(**_JIT)
+def _rhs_pole(p, y, out):  # pragma: no cover - compiled
+    return rhs_nb(POLE, p, y, out)
+
+
+@numba.njit(**_KERNEL)
 def rhs_once(law, p, y, out):  # pragma: no cover - compiled
-    """:func:`tippetop.motion.rhs_nb` as a compiled call."""
-    return rhs_nb(law, p, y, out)
+    """:func:`tippetop.motion.rhs_nb` as a compiled call, one per law (the branch on the law folds away
+    before typing where the law is a constant, so that a viscous run compiles no other law's)."""
+    if law == COULOMB:
+        return _rhs_coulomb(p, y, out)
+    if law == POLE:
+        return _rhs_pole(p, y, out)
+    return _rhs_viscous(p, y, out)
 
 
 @numba.njit(**_JIT)
+def _event_viscous(code, p, y):  # pragma: no cover - compiled
+    return event_nb(code, VISCOUS, p, y)
+
+
+@numba.njit(**_JIT)
+def _event_coulomb(code, p, y):  # pragma: no cover - compiled
+    return event_nb(code, COULOMB, p, y)
+
+
+@numba.njit(**_JIT)
+def _event_pole(code, p, y):  # pragma: no cover - compiled
+    return event_nb(code, POLE, p, y)
+
+
+@numba.njit(**_KERNEL)
 def event_once(code, law, p, y):  # pragma: no cover - compiled
-    """:func:`tippetop.motion.event_nb` as a compiled call."""
-    return event_nb(code, law, p, y)
+    """:func:`tippetop.motion.event_nb` as a compiled call, one per law (as :func:`rhs_once`)."""
+    if law == COULOMB:
+        return _event_coulomb(code, p, y)
+    if law == POLE:
+        return _event_pole(code, p, y)
+    return _event_viscous(code, p, y)
 
 
-@numba.njit(**_JIT)
+@numba.njit(**_KERNEL)
 def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compiled
     """SciPy's ``select_initial_step`` for order 8 (one extra right-hand side evaluation)."""
     scale = np.empty(_N)
@@ -676,7 +720,7 @@ def is_active(g_old, g_new, direction):  # pragma: no cover - compiled
     return (up and direction > 0) or (down and direction < 0) or ((up or down) and direction == 0)
 
 
-@numba.njit(**_JIT)
+@numba.njit(**_KERNEL)
 def bisect_event(code, down, law, p, F, row, y_old, t_old, h, ybuf):  # pragma: no cover - compiled
     """Fraction of the step [t_old, t_old + h] where event ``code`` crosses 0 (downwards if
     ``down``), by bisection on the dense output to float resolution in t: the end of the bracket past
@@ -802,7 +846,7 @@ def _finite(y):  # pragma: no cover - compiled
     return True
 
 
-@numba.njit(**_JIT)
+@numba.njit(**_KERNEL)
 def first_values(law, p, y, f, codes, g):  # pragma: no cover - compiled
     """f(y) into ``f`` and the values of the events ``codes`` at y into ``g``, once per run; returns
     g_n at y."""
@@ -842,108 +886,98 @@ def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatA
                                       t.A, t.B, t.E3, t.E5, t.D, dense_max, dense_cap))
 
 
-@numba.njit(**_JIT)
-def run(law, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-        A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
-    """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
-    events ``codes`` crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop,
-    y_stop, nfev, nsteps, (T0, H, Y0, F), n_dense).
+def _loop(law: int):
+    """The integration loop, :func:`run` below, compiled for the friction law ``law`` (a code of
+    :data:`tippetop.motion.FRICTION_LAWS`, or :data:`tippetop.motion.POLE`): a closure, so that the
+    law is a constant of its own compiled function (numba keys each closure's cache by its constant).
+    Each law's closure has its own qualified name, ``_loop.<locals>.run_<law>``: numba names a
+    compiled function's symbols by its qualified name and a counter of the process that compiled it,
+    so two laws' loops of one name, compiled in two processes and loaded from the cache into a third,
+    could share a symbol (seen: the second one returned an array without its type, a SystemError)."""
 
-    Y[:, :n_out] are the states at t_eval[:n_out] (the times of ``t_eval`` <= t0 get y0); y_stop is
-    the state at t_stop, where the run ended; status is OK, EVENT (event ``codes[index]``
-    at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
-    dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
-    when the run took more, 0 when dense_max = 0), in a store with room for ``dense_cap`` steps at
-    first and twice as much at each growth. ``B`` is not read: the step's weights are the
-    first-same-as-last row of ``A``.
+    def run(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
+            A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
+        """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
+        events ``codes`` crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop,
+        y_stop, nfev, nsteps, (T0, H, Y0, F), n_dense).
 
-    The friction law is a compile-time constant (``numba.literally``; each law's entry in
-    :data:`_ENTRIES` calls this with its code as a constant): the loop is compiled once per law, and
-    the branches on the law in the right-hand side fold away (a branch on the law inside the stage
-    loop would cost 40 % of a viscous run, measured on Fig. 3's run)."""
-    numba.literally(law)
-    DT, DH, DY, DF = dense_store(dense_max, dense_cap)
-    nd = 0
-    n_st, n_ext = _N_STAGES, _N_EXT
-    Y, K, acc, y, y_new, ytmp, g_old, g_new = workspace(t_eval, y0, codes)
-    t = t0
-    if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
-        return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
-    h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
-    k = sample_start(t_eval, t, y, Y)
-    nfev, nsteps, gn_new = 2, 0, 0.0
-    while t < t_end:
-        min_step = 10 * abs(np.nextafter(t, np.inf) - t)
-        h_abs = max(h_abs, min_step)
-        rejected = False
-        h, t_new = 0.0, t
-        first = 1  # the step's stages 1-12 until a step is accepted, then the dense-output stages 13-15
-        while True:  # one call of stages, so that one copy of the right-hand side is compiled into it
-            if first == 1:
-                if h_abs < min_step:
-                    return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
-                t_new = min(t + h_abs, t_end)
-                h = t_new - t
-                h_abs = abs(h)
-            gn = stages(law, p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
-            if first > 1:
-                nfev += n_ext - n_st - 1
-                break
-            nfev += n_st
-            gn_new = gn  # g_n at y_new: its last stage is f(y_new)
-            for j in range(_N):  # y_new: the first-same-as-last stage, y + h sum_q A[12, q] K[q]
-                y_new[j] = ytmp[j]
-            accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc), rejected)
-            h_abs *= factor
-            rejected = rejected or not accepted
-            if accepted:
-                nsteps += 1
-                if not _finite(y_new):
-                    return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
-                first = n_st + 1
-        if dense_max > 0 and nd >= 0:
-            if nd == DT.shape[0] and nd < dense_max:  # full: twice the room (arrays stay out of tuples per step)
-                DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
-            nd = keep_dense(DT, DH, DY, nd, dense_max, t, h, y)
-        row = max(nd - 1, 0)  # the step's row of the store, for its interpolant (row 0: scratch when none is kept)
-        dense_coefficients(K, y, y_new, h, D, DF, row)
-        evaluate_events(codes, law, p, y_new, gn_new, g_new)
-        hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, DF, row, y, t, h, ytmp)
-        k = sample(DF, row, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
-        if hit >= 0:
-            dense_eval(DF, row, y, x_stop, ytmp)  # at the bisection's own point: the event has crossed there
-            return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, (DT, DH, DY, DF), nd
-        if nsteps >= max_steps:
-            return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, (DT, DH, DY, DF), nd
-        t = t_new
-        advance(y, y_new, K, g_old, g_new)
-    return Y, k, OK, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
+        Y[:, :n_out] are the states at t_eval[:n_out] (the times of ``t_eval`` <= t0 get y0); y_stop is
+        the state at t_stop, where the run ended; status is OK, EVENT (event ``codes[index]``
+        at t_stop), TOO_SMALL (step below float spacing), TOO_MANY (``max_steps``) or NONFINITE. The
+        dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
+        when the run took more, 0 when dense_max = 0), in a store with room for ``dense_cap`` steps at
+        first and twice as much at each growth. ``B`` is not read: the step's weights are the
+        first-same-as-last row of ``A``.
 
+        The friction law ``law`` is the closure's constant: numba folds the branches on it before typing
+        (a viscous loop types and compiles no Coulomb or polar-chart code), and none is left in the
+        stage loop (a branch on the law there would cost 40 % of a viscous run, measured on Fig. 3's
+        run)."""
+        DT, DH, DY, DF = dense_store(dense_max, dense_cap)
+        nd = np.int64(0)  # not a literal 0: numba would compile grow_dense for it too (0.3 s of a first run)
+        n_st, n_ext = _N_STAGES, _N_EXT
+        Y, K, acc, y, y_new, ytmp, g_old, g_new = workspace(t_eval, y0, codes)
+        t = t0
+        if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
+            return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
+        h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
+        k = sample_start(t_eval, t, y, Y)
+        nfev, nsteps, gn_new = 2, 0, 0.0
+        while t < t_end:
+            min_step = 10 * abs(np.nextafter(t, np.inf) - t)
+            h_abs = max(h_abs, min_step)
+            rejected = False
+            h, t_new = 0.0, t
+            first = 1  # the step's stages 1-12 until a step is accepted, then the dense-output stages 13-15
+            while True:  # one call of stages, so that one copy of the right-hand side is compiled into it
+                if first == 1:
+                    if h_abs < min_step:
+                        return Y, k, TOO_SMALL, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
+                    t_new = min(t + h_abs, t_end)
+                    h = t_new - t
+                    h_abs = abs(h)
+                gn = stages(law, p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
+                if first > 1:
+                    nfev += n_ext - n_st - 1
+                    break
+                nfev += n_st
+                gn_new = gn  # g_n at y_new: its last stage is f(y_new)
+                for j in range(_N):  # y_new: the first-same-as-last stage, y + h sum_q A[12, q] K[q]
+                    y_new[j] = ytmp[j]
+                accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc), rejected)
+                h_abs *= factor
+                rejected = rejected or not accepted
+                if accepted:
+                    nsteps += 1
+                    if not _finite(y_new):
+                        return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
+                    first = n_st + 1
+            if dense_max > 0 and nd >= 0:
+                if nd == DT.shape[0] and nd < dense_max:  # full: twice the room (arrays stay out of tuples per step)
+                    DT, DH, DY, DF = grow_dense(DT, DH, DY, DF, nd, min(2 * nd, dense_max))
+                nd = keep_dense(DT, DH, DY, nd, dense_max, t, h, y)
+            row = max(nd - 1, 0)  # the step's row of the store, for its interpolant (row 0: scratch when none is kept)
+            dense_coefficients(K, y, y_new, h, D, DF, row)
+            evaluate_events(codes, law, p, y_new, gn_new, g_new)
+            hit, t_stop, x_stop = first_event(codes, directions, g_old, g_new, law, p, DF, row, y, t, h, ytmp)
+            k = sample(DF, row, y, y_new, t, h, t_new, t_new if hit < 0 else t_stop, t_eval, k, Y, ytmp)
+            if hit >= 0:
+                dense_eval(DF, row, y, x_stop, ytmp)  # at the bisection's own point: the event has crossed there
+                return Y, k, EVENT, hit, t_stop, ytmp, nfev, nsteps, (DT, DH, DY, DF), nd
+            if nsteps >= max_steps:
+                return Y, k, TOO_MANY, -1, t_new, y_new, nfev, nsteps, (DT, DH, DY, DF), nd
+            t = t_new
+            advance(y, y_new, K, g_old, g_new)
+        return Y, k, OK, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
 
-@numba.njit(**_JIT)
-def _integrate_viscous(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                       A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
-    return run(VISCOUS, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-               dense_max, dense_cap)
-
-
-@numba.njit(**_JIT)
-def _integrate_coulomb(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                       A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
-    return run(COULOMB, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-               dense_max, dense_cap)
+    run.__qualname__ = f"{run.__qualname__}_{law}"
+    return numba.njit(**_JIT)(run)
 
 
-@numba.njit(**_JIT)
-def _integrate_pole(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                    A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
-    return run(POLE, p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions, A, B, E3, E5, D,
-               dense_max, dense_cap)
-
-
-#: the compiled entry of :func:`run` for each friction law (a new law adds one) and for the viscous law
-#: in the polar chart (:data:`tippetop.motion.POLE`)
-_ENTRIES = {VISCOUS: _integrate_viscous, COULOMB: _integrate_coulomb, POLE: _integrate_pole}
+#: the compiled loop (:func:`run`) of each friction law (a new law adds one) and of the viscous law in
+#: the polar chart (:data:`tippetop.motion.POLE`); each is compiled, or loaded from numba's cache, on
+#: its first use: a viscous run compiles no Coulomb loop
+_ENTRIES = {law: _loop(law) for law in (VISCOUS, COULOMB, POLE)}
 assert set(_ENTRIES) == set(_motion.FRICTION_LAWS.values()) | {POLE}
 
 assert (_N_STAGES, _N_EXT) == (DOP853.n_stages, DOP853.n_stages_extended)
@@ -956,7 +990,7 @@ def _drop_stale_cache() -> None:
     with the old equations from the cache (seen while adding the Coulomb law). A read-only cache is
     left alone."""
     try:
-        where = Path(run._cache._cache_path)
+        where = Path(_ENTRIES[VISCOUS]._cache._cache_path)
         digest = hashlib.sha256(Path(_motion.__file__).read_bytes()).hexdigest()
         stamp = where / "integrator.motion.sha256"
         if stamp.is_file() and stamp.read_text() == digest:

@@ -308,7 +308,9 @@ def event_nb(code, law, p, y):  # pragma: no cover - compiled
         return y[0] - p[P_THETA_STOP]
     if code == EVENT_CAP:  # also the pole theta = 0, where theta is the smaller one (the sign of sin(theta))
         return min(y[0], (math.pi - y[0]) - POLE_CAP_IN)
-    return _switch_event(code, p, y)
+    if law == COULOMB:
+        return _switch_event(code, p, y)
+    return 1.0  # the switches are the Coulomb law's: under the viscous law a constant, which never crosses
 
 
 @numba.njit(**_JIT)

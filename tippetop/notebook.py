@@ -11,7 +11,7 @@ In the book's build and under nbval it only glues, so the site shows nothing mor
 
 Imported in a Jupyter server's kernel (a chapter's first cell imports :func:`glue`), the module also
 says in one line when numba's cache of the compiled integrator is cold (:func:`cold_friction_laws`):
-the chapter's first simulation then compiles it, for some 20 s of CPU, where a warm cache (README
+the chapter's first simulation then compiles it, for 10 to 13 s of CPU a law, where a warm cache (README
 command 1 warms it) gives the first figure in seconds.
 """
 
@@ -25,10 +25,10 @@ from IPython import get_ipython
 from IPython.display import display as _display
 from myst_nb import glue as _myst_glue  # the `book` extra of pyproject.toml
 
-# what a cold cache costs: the CPU time of the first simulation that compiles the integrator (about 20 s of
-# CPU measured for the paper's law, 2 to 3 s more for the first root finding)
+# what a cold cache costs: the CPU time of the first simulation that compiles the integrator (about 10 s of
+# CPU measured for the paper's law, 13 s for Coulomb's, 2 to 3 s more for the first root finding)
 COLD_CACHE_NOTE = ("tippetop: numba's cache of the compiled integrator is cold for {laws} friction, so the first "
-                   "simulation with it compiles first: some 20 s of CPU, once (README command 1 warms the cache; "
+                   "simulation with it compiles first: some 10 s of CPU, once (README command 1 warms the cache; "
                    "warm, the first figure comes in seconds).")
 
 # the lines shown under the cell that runs now: (its execution count, the lines, their display handle)
