@@ -296,11 +296,12 @@ def test_a_viscous_run_compiles_no_coulomb_loop(tmp_path):
     code = ("import tippetop as tt, tippetop.integrator as I, tippetop.motion as M; "
             "tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.01); "
             "print(*(len(f.signatures) for f in (I._ENTRIES[M.VISCOUS], I._ENTRIES[M.COULOMB], I._ENTRIES[M.POLE], "
+            "I._rhs_coulomb, I._event_coulomb, I._rhs_pole, I._event_pole, "
             "M._coulomb, M._gn_coulomb, M.rolling_force, M._switch_event, M.pole_rhs, M._pole_gn, M._pole_event)))")
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env,
                          preexec_fn=cpu_limited(300)).stdout.split()
-    assert out == ["1"] + ["0"] * 9
+    assert out == ["1"] + ["0"] * 13
 
 
 def test_each_laws_loop_has_a_qualified_name_of_its_own():
@@ -311,9 +312,11 @@ def test_each_laws_loop_has_a_qualified_name_of_its_own():
     the Coulomb run raised SystemError, 'descr' is NULL). Distinct names, distinct cache files."""
     from tippetop import integrator as I
 
-    names = [f.py_func.__qualname__ for f in I._ENTRIES.values()]
-    assert len(set(names)) == len(names) == 3, names
-    assert len({f._cache._cache_file._index_name for f in I._ENTRIES.values()}) == 3
+    closures = [*I._ENTRIES.values(), I._rhs_viscous, I._rhs_coulomb, I._rhs_pole, I._event_viscous,
+                I._event_coulomb, I._event_pole]
+    names = [f.py_func.__qualname__ for f in closures]
+    assert len(set(names)) == len(names) == 9, names
+    assert len({f._cache._cache_file._index_name for f in closures}) == 9
 
 
 def test_weights_are_the_first_same_as_last_row():

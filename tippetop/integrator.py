@@ -402,19 +402,23 @@ _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as comp
 # The right-hand side and the events as compiled calls, for what runs once per run or once per event:
 # every inlined copy is compiled again, seconds each in a first run. One compiled call per law, chosen by
 # a branch that folds away where the law is a constant (in the loop), so each compiles one law's code.
-@numba.njit(**_JIT)
-def _rhs_viscous(p, y, out):  # pragma: no cover - compiled
-    return rhs_nb(VISCOUS, p, y, out)
+def _once(law: int):
+    """(f(y), an event's value) under the law ``law`` as two compiled calls: closures with the law as
+    their constant and qualified names of their own, as :func:`_loop`."""
+
+    def rhs(p, y, out):  # pragma: no cover - compiled
+        return rhs_nb(law, p, y, out)
+
+    def event(code, p, y):  # pragma: no cover - compiled
+        return event_nb(code, law, p, y)
+
+    rhs.__qualname__ += f"_{law}"
+    event.__qualname__ += f"_{law}"
+    return numba.njit(**_JIT)(rhs), numba.njit(**_JIT)(event)
 
 
-@numba.njit(**_JIT)
-def _rhs_coulomb(p, y, out):  # pragma: no cover - compiled
-    return rhs_nb(COULOMB, p, y, out)
-
-
-@numba.njit(**_JIT)
-def _rhs_pole(p, y, out):  # pragma: no cover - compiled
-    return rhs_nb(POLE, p, y, out)
+(_rhs_viscous, _event_viscous), (_rhs_coulomb, _event_coulomb), (_rhs_pole, _event_pole) = (
+    _once(law) for law in (VISCOUS, COULOMB, POLE))
 
 
 @numba.njit(**_KERNEL)
@@ -426,21 +430,6 @@ def rhs_once(law, p, y, out):  # pragma: no cover - compiled
     if law == POLE:
         return _rhs_pole(p, y, out)
     return _rhs_viscous(p, y, out)
-
-
-@numba.njit(**_JIT)
-def _event_viscous(code, p, y):  # pragma: no cover - compiled
-    return event_nb(code, VISCOUS, p, y)
-
-
-@numba.njit(**_JIT)
-def _event_coulomb(code, p, y):  # pragma: no cover - compiled
-    return event_nb(code, COULOMB, p, y)
-
-
-@numba.njit(**_JIT)
-def _event_pole(code, p, y):  # pragma: no cover - compiled
-    return event_nb(code, POLE, p, y)
 
 
 @numba.njit(**_KERNEL)
