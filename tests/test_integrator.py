@@ -327,3 +327,23 @@ def test_weights_are_the_first_same_as_last_row():
 
     assert np.array_equal(T.B, T.A[T.n_stages, :T.n_stages])
     assert np.array_equal(sc.B, sc.A[T.n_stages, :T.n_stages])
+
+
+def test_a_state_variables_crossings_from_its_component_are_the_full_states():
+    """roots scans an Euler-angle state variable on its own component of the interpolant; the scan of
+    the whole state (dense_eval, then the variable) finds the same times, float for float, for every
+    state variable and direction on a Coulomb run (a glide and a roll)."""
+    import tippetop as tt
+    from tippetop import integrator as I
+
+    run = tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 8.0, friction="coulomb")
+    d = run.dense
+    found = 0
+    for kind in range(7):
+        level = float(np.median(run.state[kind]))
+        for direction in (-1, 0, 1):
+            args = (kind, level, direction, d.law, d.params, d.t0, d.h, d.y0, d.F, d.t_end, 16)
+            one, whole = I._ROOTS[1](*args), I._ROOTS[0](*args)
+            assert np.array_equal(one, whole), (kind, direction)
+            found += one.size
+    assert found > 100

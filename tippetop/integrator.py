@@ -618,6 +618,16 @@ def dense_eval(F, row, y_old, x, out):  # pragma: no cover - compiled
     out[6] = o6 + y_old[6]
 
 
+@numba.njit(**_KERNEL)
+def dense_component(F, row, y_old, x, j):  # pragma: no cover - compiled
+    """Component ``j`` of :func:`dense_eval` alone: the same operations on it, so the same float."""
+    o = 0.0
+    for i in range(7):
+        o += F[row, 6 - i, j]
+        o *= x if i % 2 == 0 else 1.0 - x
+    return o + y_old[j]
+
+
 @numba.njit(**_JIT)
 def dense_many(T0, H, Y0, F, tq, out):  # pragma: no cover - compiled
     """The states at the times ``tq`` (each in the interpolant's range) into ``out`` (7, m)."""
@@ -645,51 +655,82 @@ def _quantity(kind, law, p, y):  # pragma: no cover - compiled
     return normal_force_nb(law, p, y)
 
 
-@numba.njit(**_JIT)
-def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
+@numba.njit(**_KERNEL)
+def _quantity_at(component, kind, law, p, F, row, y_old, x, buf):  # pragma: no cover - compiled
+    """Quantity ``kind`` (:func:`_quantity`) at fraction x of the step ``row`` of the dense output; where
+    ``component`` is 1, the Euler-angle state variable ``kind`` from its own component of the interpolant
+    (a seventh of the work)."""
+    if component == 1:
+        return dense_component(F, row, y_old, x, kind)
+    dense_eval(F, row, y_old, x, buf)
+    return _quantity(kind, law, p, buf)
+
+
+def _root_finder(component: int):
+    """:func:`roots` compiled for one kind of quantity, a constant of the closure (as :func:`_loop`):
+    ``component`` 1 scans one component of the interpolant (an Euler-angle state variable), 0 the
+    whole state (g_n, or any quantity in the polar chart). One scan loop with both branches inside it
+    was several times slower than one with the component only (measured on a 200 s Coulomb run),
+    though the other branch never ran."""
+
+    def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
+        """Times where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign in the
+        direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is scanned at
+        ``nsub`` sub-intervals and each sign change bisected to float resolution in t."""
+        cap = 64
+        out = np.empty(cap)
+        n_out = 0
+        buf = np.empty(_N)
+        eps4 = 4 * 2.220446049250313e-16
+        for k in range(T0.shape[0]):
+            h = H[k]
+            xend = min(1.0, ((T0[k + 1] if k + 1 < T0.shape[0] else t_end) - T0[k]) / h)
+            y_old = Y0[k]
+            fa = _quantity_at(component, kind, law, p, F, k, y_old, 0.0, buf) - value
+            xa = 0.0
+            for i in range(1, nsub + 1):
+                xb = xend * i / nsub
+                fb = _quantity_at(component, kind, law, p, F, k, y_old, xb, buf) - value
+                up = fa < 0.0 and fb >= 0.0
+                down = fa > 0.0 and fb <= 0.0
+                if (up and direction >= 0) or (down and direction <= 0):
+                    lo, hi = xa, xb
+                    for _ in range(200):
+                        if (hi - lo) * h <= eps4 * max(1.0, abs(T0[k])):
+                            break
+                        mid = 0.5 * (lo + hi)
+                        fm = _quantity_at(component, kind, law, p, F, k, y_old, mid, buf) - value
+                        if (fm < 0.0) == up:
+                            lo = mid
+                        else:
+                            hi = mid
+                    if n_out == cap:
+                        bigger = np.empty(2 * cap)
+                        for i in range(cap):
+                            bigger[i] = out[i]
+                        out = bigger
+                        cap *= 2
+                    out[n_out] = T0[k] + 0.5 * (lo + hi) * h
+                    n_out += 1
+                fa = fb
+                xa = xb
+        return out[:n_out].copy()
+
+    roots.__qualname__ += f"_{component}"
+    return numba.njit(**_JIT)(roots)
+
+
+_ROOTS = {component: _root_finder(component) for component in (0, 1)}
+
+
+def roots(kind: int, value: float, direction: int, law: int, p: FloatArray, T0: FloatArray, H: FloatArray,
+          Y0: FloatArray, F: FloatArray, t_end: float, nsub: int) -> FloatArray:
     """Times where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign in the
-    direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is scanned at
-    ``nsub`` sub-intervals and each sign change bisected to float resolution in t."""
-    cap = 64
-    out = np.empty(cap)
-    n_out = 0
-    buf = np.empty(_N)
-    eps4 = 4 * 2.220446049250313e-16
-    for k in range(T0.shape[0]):
-        h = H[k]
-        xend = min(1.0, ((T0[k + 1] if k + 1 < T0.shape[0] else t_end) - T0[k]) / h)
-        dense_eval(F, k, Y0[k], 0.0, buf)
-        fa = _quantity(kind, law, p, buf) - value
-        xa = 0.0
-        for i in range(1, nsub + 1):
-            xb = xend * i / nsub
-            dense_eval(F, k, Y0[k], xb, buf)
-            fb = _quantity(kind, law, p, buf) - value
-            up = fa < 0.0 and fb >= 0.0
-            down = fa > 0.0 and fb <= 0.0
-            if (up and direction >= 0) or (down and direction <= 0):
-                lo, hi = xa, xb
-                for _ in range(200):
-                    if (hi - lo) * h <= eps4 * max(1.0, abs(T0[k])):
-                        break
-                    mid = 0.5 * (lo + hi)
-                    dense_eval(F, k, Y0[k], mid, buf)
-                    fm = _quantity(kind, law, p, buf) - value
-                    if (fm < 0.0) == up:
-                        lo = mid
-                    else:
-                        hi = mid
-                if n_out == cap:
-                    bigger = np.empty(2 * cap)
-                    for i in range(cap):
-                        bigger[i] = out[i]
-                    out = bigger
-                    cap *= 2
-                out[n_out] = T0[k] + 0.5 * (lo + hi) * h
-                n_out += 1
-            fa = fb
-            xa = xb
-    return out[:n_out].copy()
+    direction ``direction`` (1 up, -1 down, 0 both) on the dense output (T0, H, Y0, F) of a run of law
+    ``law``, up to ``t_end``; each step is scanned at ``nsub`` sub-intervals and each sign change bisected
+    to float resolution in t (the compiled scan of :func:`_root_finder` for the kind of quantity)."""
+    component = 1 if kind < _N and law != POLE else 0
+    return _ROOTS[component](kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub)
 
 
 @numba.njit(**_KERNEL)

@@ -29,8 +29,9 @@ class FrictionLawExplorer(Explorer):
     """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
     :func:`tippetop.laws.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
     theta >= pi - 0.1 or t_end) and redraws theta(t). The runs use rtol 1e-6, atol 1e-8, so that the
-    longest move (200 s of a top rolling at 250 rad/s, about 1e5 steps) stays under a second (measured
-    0.6 s; 2.1 s at rtol 1e-8); at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are
+    longest move (200 s of a top rolling at 250 rad/s, tens of thousands of steps) stays well under a
+    second (``benchmarks/bench_simulate.py`` prints the slowest moves);
+    at mu = 0.0021, 155 rad/s the inversion time moves by 4e-5 s against rtol 1e-8. Runs are
     kept in the library's run cache (:data:`tippetop.cache.RUNS`, keyed by the exact control values and
     bounded by 64 entries and 256 MiB, dense output included), not by this explorer: 40 moves of mu at
     200 s and 250 rad/s grew the process by 1 GB when each explorer kept its own runs.
