@@ -60,6 +60,25 @@ def test_stop_reason_must_be_a_stop_reason():
         tt.SimulationError("x", 0.0, reason="loss of contact")
 
 
+def test_g_n_of_many_states_under_the_viscous_law_compiles_no_coulomb_code(tmp_path):
+    """The viscous law's entry of normal_force_many, in a process with an empty numba cache, compiles
+    none of the Coulomb law's or the polar chart's functions: the law is a constant there, and numba
+    drops the other branches before typing (a law argument to numba.literally compiled them all)."""
+    import os
+    import subprocess
+    import sys
+
+    from cpu_limit import cpu_limited
+
+    code = ("import numpy as np, tippetop as tt, tippetop.motion as M; from tippetop.dynamics import _params; "
+            "M.normal_force_many(M.VISCOUS, _params(tt.TippeTop.example1(), 0.3), np.zeros((7, 2)) + 0.5, np.empty(2)); "
+            "print(*(len(f.signatures) for f in (M._normal_force_many_viscous, M._gn_coulomb, M.rolling_force, M._pole_gn)))")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env,
+                         preexec_fn=cpu_limited(120)).stdout.split()
+    assert out == ["1", "0", "0", "0"]
+
+
 def test_g_n_of_many_states_does_not_go_through_numbas_compiler_again():
     """normal_force_many, which Trajectory.normal_force and tippetop.normal_force call, reaches each
     law's compiled loop through its own entry: a call after the first enters numba's compiler no more

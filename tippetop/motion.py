@@ -241,11 +241,11 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
     return _viscous(p, p[6], y, out)
 
 
-@numba.njit(**_JIT)
+@numba.njit(**_INLINE)
 def _normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
-    """g_n at the states ``Y`` (7, n) into ``out`` (n,) for the law ``law``, a compile-time constant
-    (``numba.literally``), so that the viscous law's compiles no Coulomb code."""
-    numba.literally(law)
+    """g_n at the states ``Y`` (7, n) into ``out`` (n,) for the law ``law``; inlined into each law's entry
+    below, where the law is a constant, so numba drops the other law's branch before typing it (the
+    viscous entry compiles no Coulomb code)."""
     y = np.empty(7)
     for i in range(Y.shape[1]):
         for j in range(7):
@@ -253,8 +253,8 @@ def _normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
         out[i] = normal_force_nb(law, p, y)
 
 
-# One compiled entry per law, as the integrator's: a call from Python with the law as an argument to
-# numba.literally goes through numba's compiler each time to find the literal's version (68 ms a call,
+# One compiled entry per law, as the integrator's (a call from Python with the law as an argument to
+# numba.literally went through numba's compiler each time to find the literal's version: 68 ms a call,
 # measured on 2401 states, against 0.07 ms through the entry).
 @numba.njit(**_JIT)
 def _normal_force_many_viscous(p, Y, out):  # pragma: no cover - compiled
