@@ -69,9 +69,11 @@ EVENT_CAP = 5
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The paper's law is inlined into the right-hand side and it into the integrator's kernels (numba IR
-# level): a compiled call per evaluation costs about 25 ns, 16 per step, +25 % run time. The Coulomb
-# law's functions are ordinary compiled calls: inlined, they are type-inferred again at every call
-# site and the first compilation took 122 s instead of 10 s.
+# level): a compiled call per evaluation costs about 25 ns, 16 per step, +25 % run time. So is Coulomb's
+# gliding law, _coulomb, now that each law's loop types only its own law (one more second of the first
+# Coulomb compile, runs about a sixth faster); the functions it calls while the top rolls stay compiled
+# calls (inlined, rolling_force added 4.5 s to that compile and nothing measurable to the runs; with
+# every law's code typed in every loop, inlining them all once took 122 s instead of 10 s).
 _INLINE = _JIT | {"inline": "always"}
 
 
@@ -193,7 +195,7 @@ def _viscous(p, mu, y, out):  # pragma: no cover - compiled
     return gn
 
 
-@numba.njit(**_JIT)
+@numba.njit(**_INLINE)
 def _coulomb(p, y, out):  # pragma: no cover - compiled
     """Coulomb's law: gliding (v_A != 0), |F| = mu g_n against v_A, which is the viscous law with
     mu / |v_A|; at v_A = 0 the rolling force if the cone allows it (then d nu/dt = 0 exactly), else
