@@ -343,7 +343,49 @@ def test_a_state_variables_crossings_from_its_component_are_the_full_states():
         level = float(np.median(run.state[kind]))
         for direction in (-1, 0, 1):
             args = (kind, level, direction, d.law, d.params, d.t0, d.h, d.y0, d.F, d.t_end, 16)
-            one, whole = I._ROOTS[1](*args), I._ROOTS[0](*args)
-            assert np.array_equal(one, whole), (kind, direction)
+            (one, one_up), (whole, whole_up) = I._ROOTS[1](*args), I._ROOTS[0](*args)
+            assert np.array_equal(one, whole) and np.array_equal(one_up, whole_up), (kind, direction)
+            if direction:
+                assert np.all(one_up == (direction > 0)), (kind, direction)
             found += one.size
     assert found > 100
+
+
+def test_a_step_is_passed_over_only_where_its_component_cannot_reach_the_level():
+    """The component scan passes over a step when cannot_cross says its interpolant stays on one side
+    of the level. Every value the interpolant takes in a step (at eight points, the ends included) must
+    be one it can reach, for every step and state variable of a Coulomb run (a glide and a roll;
+    without the bounds of rows 0 or 1, or with the rounding allowance as the only reach, this fails).
+    And the test is not vacuous: a level beyond the whole run's range is unreachable from most steps."""
+    import tippetop as tt
+    from tippetop import integrator as I
+
+    run = tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 8.0, friction="coulomb")
+    d = run.dense
+    passed = 0
+    for k in range(d.t0.size):
+        for j in range(7):
+            for x in np.linspace(0.0, 1.0, 8):
+                value = I.dense_component(d.F, k, d.y0[k], x, j)
+                assert not I.cannot_cross(d.F, k, d.y0[k], j, value), (k, j, x)
+            span = float(np.ptp(run.state[j])) + 1.0
+            passed += I.cannot_cross(d.F, k, d.y0[k], j, float(run.state[j].max()) + span)
+    assert passed > 0.9 * 7 * d.t0.size
+
+
+@pytest.mark.parametrize("row", range(7))
+def test_each_rows_bound_is_the_largest_value_of_its_factor(row):
+    """An interpolant with one row of coefficients, c, reaches c x^a (1 - x)^b at most, at x = a / (a + b)
+    (a = ceil((row + 1) / 2), b = floor((row + 1) / 2), the factors of dense_eval's Horner scheme):
+    cannot_cross must let the scan look at a level it reaches there (the value from dense_component, not
+    from the bound) and may pass over a level 1e-9 beyond it (so no bound is loose by more)."""
+    from tippetop import integrator as I
+
+    a, b = (row + 2) // 2, (row + 1) // 2
+    F = np.zeros((1, 7, 7))
+    F[0, row, 2] = 3.0
+    y_old = np.zeros(7)
+    top = I.dense_component(F, 0, y_old, a / (a + b), 2)
+    assert top > 0.0
+    assert not I.cannot_cross(F, 0, y_old, 2, top)
+    assert I.cannot_cross(F, 0, y_old, 2, top * (1 + 1e-9))

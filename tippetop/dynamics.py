@@ -461,6 +461,23 @@ class Trajectory:
         """
         return self._dense().locate(quantity, value, direction, t_span)
 
+    def crossings(self, quantity: str, value: float = 0.0, direction: int = 0,
+                  t_span: tuple[float, float] | None = None) -> tuple[FloatArray, NDArray[np.bool_]]:
+        """(times, upward): :meth:`locate`'s times and whether each crossing is upwards, from one scan
+        (see :meth:`DenseOutput.crossings`).
+
+        Parameters
+        ----------
+        quantity, value, direction, t_span
+            As :meth:`locate`.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            The crossing times (s, increasing) and True where the crossing is upwards.
+        """
+        return self._dense().crossings(quantity, value, direction, t_span)
+
     def extrema(self, kind: str = "max", t_span: tuple[float, float] | None = None) -> tuple[FloatArray, FloatArray]:
         """(times, theta values) of the maxima (``kind="max"``) or minima (``"min"``) of theta: the
         zeros of theta_dot where it changes sign from + to - (maxima) or - to + (minima), located on
@@ -614,6 +631,28 @@ class DenseOutput:
             An unknown ``quantity``, a ``direction`` not -1, 0 or 1, a non-finite ``value`` or an
             empty ``t_span``.
         """
+        return self.crossings(quantity, value, direction, t_span)[0]
+
+    def crossings(self, quantity: str, value: float = 0.0, direction: int = 0,
+                  t_span: tuple[float, float] | None = None) -> tuple[FloatArray, NDArray[np.bool_]]:
+        """(times, upward): :meth:`locate`'s times, and whether each crossing is upwards, from the same
+        scan (so that maxima and minima come from one pass over the steps).
+
+        Parameters
+        ----------
+        quantity, value, direction, t_span
+            As :meth:`locate`.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            The crossing times (s, increasing) and a boolean array, True where the crossing is upwards.
+
+        Raises
+        ------
+        ValueError
+            As :meth:`locate`.
+        """
         if quantity not in _QUANTITY:
             raise ValueError(f"quantity must be one of {sorted(_QUANTITY)}; got quantity={quantity!r}")
         if direction not in (-1, 0, 1):
@@ -622,13 +661,17 @@ class DenseOutput:
         lo, hi = (self.t_start, self.t_end) if t_span is None else (float(t_span[0]), float(t_span[1]))
         if not lo <= hi:
             raise ValueError(f"t_span must be an interval (t0, t1) with t0 <= t1; got t_span={t_span!r}")
-        parts = []
+        times, ups = [], []
         for a, b, code, pp in self._blocks():
             end = self.t_end if b == self.t0.size else float(self.t0[b])
-            parts.append(_int.roots(_QUANTITY[quantity], value, direction, code, pp, self.t0[a:b], self.h[a:b],
-                                    self.y0[a:b], self.F[a:b], end, 16))
-        t = parts[0] if len(parts) == 1 else np.concatenate(parts)
-        return t[(t >= lo) & (t <= hi)]
+            t, up = _int.roots(_QUANTITY[quantity], value, direction, code, pp, self.t0[a:b], self.h[a:b],
+                               self.y0[a:b], self.F[a:b], end, 16)
+            times.append(t)
+            ups.append(up)
+        t = times[0] if len(times) == 1 else np.concatenate(times)
+        up = (ups[0] if len(ups) == 1 else np.concatenate(ups)).astype(bool)
+        inside = (t >= lo) & (t <= hi)
+        return t[inside], up[inside]
 
     def shifted(self, dt: float, dphi: float) -> DenseOutput:
         """The same interpolant with time shifted by ``dt`` and phi by ``dphi`` (to join runs).

@@ -642,6 +642,28 @@ def dense_many(T0, H, Y0, F, tq, out):  # pragma: no cover - compiled
             out[j, i] = buf[j]
 
 
+#: max over x in [0, 1] of the factor x^a (1 - x)^b that multiplies row r of a step's interpolant in
+#: :func:`dense_eval` (a = ceil((r + 1) / 2), b = floor((r + 1) / 2)): a^a b^b / (a + b)^(a + b)
+_ROW_BOUND = (1.0, 1.0 / 4.0, 4.0 / 27.0, 1.0 / 16.0, 108.0 / 3125.0, 1.0 / 64.0, 6912.0 / 823543.0)
+
+
+@numba.njit(**_KERNEL)
+def cannot_cross(F, row, y_old, j, value):  # pragma: no cover - compiled
+    """Whether component ``j`` of step ``row``'s interpolant stays on one side of ``value`` by more
+    than :func:`dense_component` can err, so that a scan of the step finds no sign change: its distance
+    from ``value`` where the step starts exceeds the largest change over the step that the coefficients
+    allow (each row's largest factor, :data:`_ROW_BOUND`) plus a rounding allowance, 1e-14 times the
+    sum of the magnitudes involved (the seven multiplications and additions of the evaluation and the
+    subtraction err by at most about 16 float epsilons, 3.6e-15, times it)."""
+    reach = 0.0
+    scale = abs(y_old[j]) + abs(value)
+    for r in range(7):
+        c = abs(F[row, r, j])
+        reach += c * _ROW_BOUND[r]
+        scale += c
+    return abs(y_old[j] - value) > reach + 1e-14 * scale
+
+
 @numba.njit(**_JIT)
 def _quantity(kind, law, p, y):  # pragma: no cover - compiled
     """Quantity ``kind`` at the state ``y``: an Euler-angle state variable (index < 7; a polar-chart
@@ -671,14 +693,17 @@ def _root_finder(component: int):
     ``component`` 1 scans one component of the interpolant (an Euler-angle state variable), 0 the
     whole state (g_n, or any quantity in the polar chart). One scan loop with both branches inside it
     was several times slower than one with the component only (measured on a 200 s Coulomb run),
-    though the other branch never ran."""
+    though the other branch never ran. A state variable's scan passes over the steps where it cannot
+    cross the level (:func:`cannot_cross`), which the scan would find free of sign changes."""
 
     def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
-        """Times where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign in the
-        direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is scanned at
-        ``nsub`` sub-intervals and each sign change bisected to float resolution in t."""
+        """(times, upward) where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes
+        sign in the direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is
+        scanned at ``nsub`` sub-intervals and each sign change bisected to float resolution in t;
+        ``upward`` is 1 where the crossing is upwards, 0 where downwards."""
         cap = 64
         out = np.empty(cap)
+        ups = np.empty(cap, dtype=np.int8)
         n_out = 0
         buf = np.empty(_N)
         eps4 = 4 * 2.220446049250313e-16
@@ -686,6 +711,8 @@ def _root_finder(component: int):
             h = H[k]
             xend = min(1.0, ((T0[k + 1] if k + 1 < T0.shape[0] else t_end) - T0[k]) / h)
             y_old = Y0[k]
+            if component == 1 and cannot_cross(F, k, y_old, kind, value):
+                continue
             fa = _quantity_at(component, kind, law, p, F, k, y_old, 0.0, buf) - value
             xa = 0.0
             for i in range(1, nsub + 1):
@@ -706,15 +733,18 @@ def _root_finder(component: int):
                             hi = mid
                     if n_out == cap:
                         bigger = np.empty(2 * cap)
+                        bigger_ups = np.empty(2 * cap, dtype=np.int8)
                         for i in range(cap):
                             bigger[i] = out[i]
-                        out = bigger
+                            bigger_ups[i] = ups[i]
+                        out, ups = bigger, bigger_ups
                         cap *= 2
                     out[n_out] = T0[k] + 0.5 * (lo + hi) * h
+                    ups[n_out] = 1 if up else 0
                     n_out += 1
                 fa = fb
                 xa = xb
-        return out[:n_out].copy()
+        return out[:n_out].copy(), ups[:n_out].copy()
 
     roots.__qualname__ += f"_{component}"
     return numba.njit(**_JIT)(roots)
@@ -724,11 +754,12 @@ _ROOTS = {component: _root_finder(component) for component in (0, 1)}
 
 
 def roots(kind: int, value: float, direction: int, law: int, p: FloatArray, T0: FloatArray, H: FloatArray,
-          Y0: FloatArray, F: FloatArray, t_end: float, nsub: int) -> FloatArray:
-    """Times where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign in the
-    direction ``direction`` (1 up, -1 down, 0 both) on the dense output (T0, H, Y0, F) of a run of law
-    ``law``, up to ``t_end``; each step is scanned at ``nsub`` sub-intervals and each sign change bisected
-    to float resolution in t (the compiled scan of :func:`_root_finder` for the kind of quantity)."""
+          Y0: FloatArray, F: FloatArray, t_end: float, nsub: int) -> tuple[FloatArray, NDArray[np.int8]]:
+    """(times, upward) where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes sign
+    in the direction ``direction`` (1 up, -1 down, 0 both) on the dense output (T0, H, Y0, F) of a run of
+    law ``law``, up to ``t_end``; each step is scanned at ``nsub`` sub-intervals and each sign change
+    bisected to float resolution in t (the compiled scan of :func:`_root_finder` for the kind of
+    quantity); ``upward`` is 1 at an upward crossing, 0 at a downward one."""
     component = 1 if kind < _N and law != POLE else 0
     return _ROOTS[component](kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub)
 

@@ -277,10 +277,12 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
 
 
 def _roll_band(tr: Trajectory, a: float, b: float) -> tuple[float, float]:
-    """(lowest, highest) of theta over [a, b]: its located extrema and the ends, from the dense output."""
-    _, lo = tr.extrema("min", (a, b))
-    _, hi = tr.extrema("max", (a, b))
-    ends = tr.at(np.array([a, b]))[0]
+    """(lowest, highest) of theta over [a, b]: its located minima and maxima (the upward and downward
+    zeros of theta_dot, :meth:`Trajectory.extrema`, from one scan) and the ends, from the dense output."""
+    t, up = tr.crossings("theta_dot", 0.0, 0, (a, b))
+    theta = tr.at(np.concatenate([t, [a, b]]))[0]
+    ends = theta[t.size:]
+    lo, hi = theta[:t.size][up], theta[:t.size][~up]
     return float(np.min(np.concatenate([lo, ends]))), float(np.max(np.concatenate([hi, ends])))
 
 
