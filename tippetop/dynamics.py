@@ -461,23 +461,6 @@ class Trajectory:
         """
         return self._dense().locate(quantity, value, direction, t_span)
 
-    def crossings(self, quantity: str, value: float = 0.0, direction: int = 0,
-                  t_span: tuple[float, float] | None = None) -> tuple[FloatArray, NDArray[np.bool_]]:
-        """(times, upward): :meth:`locate`'s times and whether each crossing is upwards, from one scan
-        (see :meth:`DenseOutput.crossings`).
-
-        Parameters
-        ----------
-        quantity, value, direction, t_span
-            As :meth:`locate`.
-
-        Returns
-        -------
-        tuple of numpy.ndarray
-            The crossing times (s, increasing) and True where the crossing is upwards.
-        """
-        return self._dense().crossings(quantity, value, direction, t_span)
-
     def extrema(self, kind: str = "max", t_span: tuple[float, float] | None = None) -> tuple[FloatArray, FloatArray]:
         """(times, theta values) of the maxima (``kind="max"``) or minima (``"min"``) of theta: the
         zeros of theta_dot where it changes sign from + to - (maxima) or - to + (minima), located on

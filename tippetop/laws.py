@@ -278,8 +278,11 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
 
 def _roll_band(tr: Trajectory, a: float, b: float) -> tuple[float, float]:
     """(lowest, highest) of theta over [a, b]: its located minima and maxima (the upward and downward
-    zeros of theta_dot, :meth:`Trajectory.extrema`, from one scan) and the ends, from the dense output."""
-    t, up = tr.crossings("theta_dot", 0.0, 0, (a, b))
+    zeros of theta_dot, as :meth:`tippetop.Trajectory.extrema` finds them, from one scan,
+    :meth:`tippetop.dynamics.DenseOutput.crossings`) and the ends, from the dense output."""
+    if tr.dense is None:
+        raise ValueError("the roll's band needs the run's dense output; this trajectory has none")
+    t, up = tr.dense.crossings("theta_dot", 0.0, 0, (a, b))
     theta = tr.at(np.concatenate([t, [a, b]]))[0]
     ends = theta[t.size:]
     lo, hi = theta[:t.size][up], theta[:t.size][~up]
