@@ -285,23 +285,25 @@ def test_a_start_without_contact_is_reported_by_the_integrator():
 
 def test_a_viscous_run_compiles_no_coulomb_loop(tmp_path):
     """The loop is compiled per friction law on first use, and the law is a constant of its loop: a
-    process that runs the paper's law only, with an empty numba cache, has compiled no Coulomb loop
-    and none of the Coulomb law's or the polar chart's functions (a branch on the law that numba
-    typed instead of folding would compile them, as the loop of one generic law did)."""
+    process that runs the paper's law only, with an empty numba cache, and locates g_n crossings on
+    its dense output, has compiled no Coulomb loop or g_n scan and none of the Coulomb law's or the
+    polar chart's functions (a branch on the law that numba typed instead of folding would compile
+    them, as the loop of one generic law did, and the g_n scan with the law as an argument)."""
     import subprocess
     import sys
 
     from cpu_limit import cpu_limited
 
     code = ("import tippetop as tt, tippetop.integrator as I, tippetop.motion as M; "
-            "tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.01); "
-            "print(*(len(f.signatures) for f in (I._ENTRIES[M.VISCOUS], I._ENTRIES[M.COULOMB], I._ENTRIES[M.POLE], "
+            "tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.01).locate('normal_force', 1.0); "
+            "print(*(len(f.signatures) for f in (I._ENTRIES[M.VISCOUS], I._ROOTS[M.VISCOUS], I._ENTRIES[M.COULOMB], "
+            "I._ENTRIES[M.POLE], I._ROOTS[M.COULOMB], I._ROOTS[M.POLE], I._quantity_coulomb, I._quantity_pole, "
             "I._rhs_coulomb, I._event_coulomb, I._rhs_pole, I._event_pole, "
             "M._coulomb, M._gn_coulomb, M.rolling_force, M._switch_event, M.pole_rhs, M._pole_gn, M._pole_event)))")
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env,
                          preexec_fn=cpu_limited(300)).stdout.split()
-    assert out == ["1"] + ["0"] * 13
+    assert out == ["1", "1"] + ["0"] * 17
 
 
 def test_each_laws_loop_has_a_qualified_name_of_its_own():
@@ -313,10 +315,11 @@ def test_each_laws_loop_has_a_qualified_name_of_its_own():
     from tippetop import integrator as I
 
     closures = [*I._ENTRIES.values(), I._rhs_viscous, I._rhs_coulomb, I._rhs_pole, I._event_viscous,
-                I._event_coulomb, I._event_pole]
+                I._event_coulomb, I._event_pole, *I._ROOTS.values(), I._quantity_viscous, I._quantity_coulomb,
+                I._quantity_pole]
     names = [f.py_func.__qualname__ for f in closures]
-    assert len(set(names)) == len(names) == 9, names
-    assert len({f._cache._cache_file._index_name for f in closures}) == 9
+    assert len(set(names)) == len(names) == 16, names
+    assert len({f._cache._cache_file._index_name for f in closures}) == 16
 
 
 def test_weights_are_the_first_same_as_last_row():
@@ -342,8 +345,8 @@ def test_a_state_variables_crossings_from_its_component_are_the_full_states():
     for kind in range(7):
         level = float(np.median(run.state[kind]))
         for direction in (-1, 0, 1):
-            args = (kind, level, direction, d.law, d.params, d.t0, d.h, d.y0, d.F, d.t_end, 16)
-            (one, one_up), (whole, whole_up) = I._ROOTS[1](*args), I._ROOTS[0](*args)
+            args = (kind, level, direction, d.params, d.t0, d.h, d.y0, d.F, d.t_end, 16)
+            (one, one_up), (whole, whole_up) = I._ROOTS[None](*args), I._ROOTS[d.law](*args)
             assert np.array_equal(one, whole) and np.array_equal(one_up, whole_up), (kind, direction)
             if direction:
                 assert np.all(one_up == (direction > 0)), (kind, direction)

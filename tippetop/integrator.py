@@ -399,12 +399,21 @@ OK, EVENT, TOO_SMALL, TOO_MANY, NONFINITE, NO_CONTACT = 0, 1, 3, 4, 5, 6
 _N_STAGES, _N_EXT = 12, 16  # DOP853.n_stages, DOP853.n_stages_extended, as compile-time constants
 
 
+def _compiled(f, suffix: object):
+    """``f``, a closure, compiled by numba under a qualified name of its own, ``<name>_<suffix>``: numba
+    names a compiled function's symbols by its qualified name and a counter of the process that compiled
+    it, so two closures of one name, compiled in two processes and loaded from the cache into a third,
+    could share a symbol (seen: the second one returned an array without its type, a SystemError)."""
+    f.__qualname__ = f"{f.__qualname__}_{suffix}"
+    return numba.njit(**_JIT)(f)
+
+
 # The right-hand side and the events as compiled calls, for what runs once per run or once per event:
 # every inlined copy is compiled again, seconds each in a first run. One compiled call per law, chosen by
 # a branch that folds away where the law is a constant (in the loop), so each compiles one law's code.
 def _once(law: int):
     """(f(y), an event's value) under the law ``law`` as two compiled calls: closures with the law as
-    their constant and qualified names of their own, as :func:`_loop`."""
+    their constant and qualified names of their own (:func:`_compiled`)."""
 
     def rhs(p, y, out):  # pragma: no cover - compiled
         return rhs_nb(law, p, y, out)
@@ -412,9 +421,7 @@ def _once(law: int):
     def event(code, p, y):  # pragma: no cover - compiled
         return event_nb(code, law, p, y)
 
-    rhs.__qualname__ += f"_{law}"
-    event.__qualname__ += f"_{law}"
-    return numba.njit(**_JIT)(rhs), numba.njit(**_JIT)(event)
+    return _compiled(rhs, law), _compiled(event, law)
 
 
 (_rhs_viscous, _event_viscous), (_rhs_coulomb, _event_coulomb), (_rhs_pole, _event_pole) = (
@@ -664,17 +671,34 @@ def cannot_cross(F, row, y_old, j, value):  # pragma: no cover - compiled
     return abs(y_old[j] - value) > reach + 1e-14 * scale
 
 
-@numba.njit(**_JIT)
+def _quantity_for(law: int):
+    """Quantity ``kind`` at the state ``y`` under the law ``law``, a compiled call (as :func:`_once`): an
+    Euler-angle state variable (index < 7; a polar-chart state is converted first) or, for 7, g_n."""
+
+    def quantity(kind, p, y):  # pragma: no cover - compiled
+        if kind < _N:
+            if law == POLE:
+                e = np.empty(_N)
+                euler_from_pole(p, y, e)
+                return e[kind]
+            return y[kind]
+        return normal_force_nb(law, p, y)
+
+    return _compiled(quantity, law)
+
+
+_quantity_viscous, _quantity_coulomb, _quantity_pole = (_quantity_for(law) for law in (VISCOUS, COULOMB, POLE))
+
+
+@numba.njit(**_KERNEL)
 def _quantity(kind, law, p, y):  # pragma: no cover - compiled
-    """Quantity ``kind`` at the state ``y``: an Euler-angle state variable (index < 7; a polar-chart
-    state is converted first) or, for 7, g_n."""
-    if kind < _N:
-        if law == POLE:
-            e = np.empty(_N)
-            euler_from_pole(p, y, e)
-            return e[kind]
-        return y[kind]
-    return normal_force_nb(law, p, y)
+    """Quantity ``kind`` at the state ``y`` (:func:`_quantity_for`), one compiled call per law (the branch
+    on the law folds away where the law is a constant, as in :func:`rhs_once`)."""
+    if law == COULOMB:
+        return _quantity_coulomb(kind, p, y)
+    if law == POLE:
+        return _quantity_pole(kind, p, y)
+    return _quantity_viscous(kind, p, y)
 
 
 @numba.njit(**_KERNEL)
@@ -688,15 +712,19 @@ def _quantity_at(component, kind, law, p, F, row, y_old, x, buf):  # pragma: no 
     return _quantity(kind, law, p, buf)
 
 
-def _root_finder(component: int):
+def _root_finder(law: int | None):
     """:func:`roots` compiled for one kind of quantity, a constant of the closure (as :func:`_loop`):
-    ``component`` 1 scans one component of the interpolant (an Euler-angle state variable), 0 the
-    whole state (g_n, or any quantity in the polar chart). One scan loop with both branches inside it
-    was several times slower than one with the component only (measured on a 200 s Coulomb run),
-    though the other branch never ran. A state variable's scan passes over the steps where it cannot
-    cross the level (:func:`cannot_cross`), which the scan would find free of sign changes."""
+    for ``law`` None it scans one component of the interpolant (an Euler-angle state variable), for a
+    law the whole state under that law (g_n, or any quantity in the polar chart), so that a viscous
+    run's first g_n scan compiles no other law's g_n.
+    One scan loop with both branches inside it was several times slower than one with the component
+    only (measured on a 200 s Coulomb run), though the other branch never ran. A state variable's scan
+    passes over the steps where it cannot cross the level (:func:`cannot_cross`), which the scan would
+    find free of sign changes."""
 
-    def roots(kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
+    component, law_code = (1, VISCOUS) if law is None else (0, law)
+
+    def roots(kind, value, direction, p, T0, H, Y0, F, t_end, nsub):  # pragma: no cover - compiled
         """(times, upward) where quantity ``kind`` (a state index, or 7 for g_n) minus ``value`` changes
         sign in the direction ``direction`` (1 up, -1 down, 0 both) on the dense output; each step is
         scanned at ``nsub`` sub-intervals and each sign change bisected to float resolution in t;
@@ -713,11 +741,11 @@ def _root_finder(component: int):
             y_old = Y0[k]
             if component == 1 and cannot_cross(F, k, y_old, kind, value):
                 continue
-            fa = _quantity_at(component, kind, law, p, F, k, y_old, 0.0, buf) - value
+            fa = _quantity_at(component, kind, law_code, p, F, k, y_old, 0.0, buf) - value
             xa = 0.0
             for i in range(1, nsub + 1):
                 xb = xend * i / nsub
-                fb = _quantity_at(component, kind, law, p, F, k, y_old, xb, buf) - value
+                fb = _quantity_at(component, kind, law_code, p, F, k, y_old, xb, buf) - value
                 up = fa < 0.0 and fb >= 0.0
                 down = fa > 0.0 and fb <= 0.0
                 if (up and direction >= 0) or (down and direction <= 0):
@@ -726,7 +754,7 @@ def _root_finder(component: int):
                         if (hi - lo) * h <= eps4 * max(1.0, abs(T0[k])):
                             break
                         mid = 0.5 * (lo + hi)
-                        fm = _quantity_at(component, kind, law, p, F, k, y_old, mid, buf) - value
+                        fm = _quantity_at(component, kind, law_code, p, F, k, y_old, mid, buf) - value
                         if (fm < 0.0) == up:
                             lo = mid
                         else:
@@ -746,11 +774,11 @@ def _root_finder(component: int):
                 xa = xb
         return out[:n_out].copy(), ups[:n_out].copy()
 
-    roots.__qualname__ += f"_{component}"
-    return numba.njit(**_JIT)(roots)
+    return _compiled(roots, "component" if law is None else f"state_{law}")
 
 
-_ROOTS = {component: _root_finder(component) for component in (0, 1)}
+#: the scans of :func:`roots`: None on one component of the interpolant, a law's code on the whole state
+_ROOTS = {law: _root_finder(law) for law in (None, VISCOUS, COULOMB, POLE)}
 
 
 def roots(kind: int, value: float, direction: int, law: int, p: FloatArray, T0: FloatArray, H: FloatArray,
@@ -760,8 +788,7 @@ def roots(kind: int, value: float, direction: int, law: int, p: FloatArray, T0: 
     law ``law``, up to ``t_end``; each step is scanned at ``nsub`` sub-intervals and each sign change
     bisected to float resolution in t (the compiled scan of :func:`_root_finder` for the kind of
     quantity); ``upward`` is 1 at an upward crossing, 0 at a downward one."""
-    component = 1 if kind < _N and law != POLE else 0
-    return _ROOTS[component](kind, value, direction, law, p, T0, H, Y0, F, t_end, nsub)
+    return _ROOTS[None if kind < _N and law != POLE else law](kind, value, direction, p, T0, H, Y0, F, t_end, nsub)
 
 
 @numba.njit(**_KERNEL)
@@ -950,11 +977,8 @@ def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatA
 def _loop(law: int):
     """The integration loop, :func:`run` below, compiled for the friction law ``law`` (a code of
     :data:`tippetop.motion.FRICTION_LAWS`, or :data:`tippetop.motion.POLE`): a closure, so that the
-    law is a constant of its own compiled function (numba keys each closure's cache by its constant).
-    Each law's closure has its own qualified name, ``_loop.<locals>.run_<law>``: numba names a
-    compiled function's symbols by its qualified name and a counter of the process that compiled it,
-    so two laws' loops of one name, compiled in two processes and loaded from the cache into a third,
-    could share a symbol (seen: the second one returned an array without its type, a SystemError)."""
+    law is a constant of its own compiled function (numba keys each closure's cache by its constant),
+    under a qualified name of its own, ``_loop.<locals>.run_<law>`` (:func:`_compiled`)."""
 
     def run(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
             A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
@@ -1031,8 +1055,7 @@ def _loop(law: int):
             advance(y, y_new, K, g_old, g_new)
         return Y, k, OK, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
 
-    run.__qualname__ = f"{run.__qualname__}_{law}"
-    return numba.njit(**_JIT)(run)
+    return _compiled(run, law)
 
 
 #: the compiled loop (:func:`run`) of each friction law (a new law adds one) and of the viscous law in
