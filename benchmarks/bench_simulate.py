@@ -59,12 +59,10 @@ print(t1 - t0, t2 - t1, t3 - t2)
 """
 
 
-def first_call(cache_dir: str | None, t_end: float = 12.0) -> tuple[float, float, float]:
-    """(import, first simulate, second simulate) CPU seconds in a fresh interpreter; a fresh
-    ``cache_dir`` forces numba to compile, None uses the default on-disk cache."""
-    env = dict(os.environ)
-    if cache_dir is not None:
-        env["NUMBA_CACHE_DIR"] = cache_dir
+def first_call(cache_dir: str, t_end: float = 12.0) -> tuple[float, float, float]:
+    """(import, first simulate, second simulate) CPU seconds in a fresh interpreter with numba's
+    on-disk cache in ``cache_dir``: an empty one forces numba to compile (and fills it)."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     out = subprocess.run([sys.executable, "-c", _FIRST_CALL, repr(t_end)], env=env, capture_output=True, text=True, check=True)
     a, b, c = (float(x) for x in out.stdout.split())
     return a, b, c
@@ -157,9 +155,9 @@ def bench_simulate(repeat: int, baseline_repeat: int, t_end: float = 12.0, cold:
     print(f"== simulate vs plain SciPy: Fig. 3 run of Example 1 (mu 0.3, theta0 0.1, omega3(0) 155 rad/s, "
           f"t_end {t_end:g} s); CPU times; {load()}")
     if cold:
-        with tempfile.TemporaryDirectory() as tmp:
+        with tempfile.TemporaryDirectory() as tmp:  # the second process loads what the first one wrote
             imp, first, warm_fresh = first_call(tmp, t_end)
-        imp2, cached, _ = first_call(None, t_end)
+            imp2, cached, _ = first_call(tmp, t_end)
     top = tippetop.TippeTop.example1()
     tippetop.simulate(top, 0.3, 0.1, 155.0, 1e-3)  # load the compiled code in this process
     for rhs_of in (plain_rhs, public_rhs):  # and SciPy's solver modules: no first-call cost in a timing
@@ -208,8 +206,8 @@ def bench_simulate(repeat: int, baseline_repeat: int, t_end: float = 12.0, cold:
     if cold:
         print(f"numba compile  : import {imp:.2f} s CPU, first call {first:.2f} s CPU with an empty cache "
               f"(compile + save), then {warm_fresh * 1e3:.0f} ms")
-        print(f"numba cached   : import {imp2:.2f} s CPU, first call {cached:.2f} s CPU in a fresh process with the "
-              f"on-disk cache")
+        print(f"numba cached   : import {imp2:.2f} s CPU, first call {cached:.2f} s CPU in a second fresh process, "
+              f"with the on-disk cache the first one wrote")
     coh = tippetop.TippeTop.cohen()
     timed = best_times({"simulate": lambda: tippetop.simulate(coh, **run, omega3_0=100.0),
                         "plain": lambda: baseline_rk45(coh, **run, omega3_0=100.0)}, {"simulate": repeat, "plain": 1})
