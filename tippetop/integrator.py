@@ -779,6 +779,7 @@ def _root_finder(law: int | None):
 
 #: the scans of :func:`roots`: None on one component of the interpolant, a law's code on the whole state
 _ROOTS = {law: _root_finder(law) for law in (None, VISCOUS, COULOMB, POLE)}
+assert set(_ROOTS) == set(_motion.FRICTION_LAWS.values()) | {POLE, None}
 
 
 def roots(kind: int, value: float, direction: int, law: int, p: FloatArray, T0: FloatArray, H: FloatArray,
