@@ -617,7 +617,7 @@ class DenseOutput:
         return self.crossings(quantity, value, direction, t_span)[0]
 
     def crossings(self, quantity: str, value: float = 0.0, direction: int = 0,
-                  t_span: tuple[float, float] | None = None) -> tuple[FloatArray, NDArray[np.bool_]]:
+                  t_span: tuple[float, float] | None = None) -> tuple[FloatArray, np.ndarray]:
         """(times, upward): :meth:`locate`'s times, and whether each crossing is upwards, from the same
         scan (so that maxima and minima come from one pass over the steps).
 
