@@ -381,7 +381,7 @@ def test_each_rows_bound_is_the_largest_value_of_its_factor(row):
     """An interpolant with one row of coefficients, c, reaches c x^a (1 - x)^b at most, at x = a / (a + b)
     (a = ceil((row + 1) / 2), b = floor((row + 1) / 2), the factors of dense_eval's Horner scheme):
     cannot_cross must let the scan look at a level it reaches there (the value from dense_component, not
-    from the bound) and may pass over a level 1e-9 beyond it (so no bound is loose by more)."""
+    from the bound) and must pass over a level 1e-9 beyond it (so no bound is loose by more)."""
     from tippetop import integrator as I
 
     a, b = (row + 2) // 2, (row + 1) // 2
