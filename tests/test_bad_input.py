@@ -84,6 +84,7 @@ VALID = {
     "name": "x", "lo": 0.0, "hi": 1.0,
     "ax": AXES, "fractions": [0.2, 0.5], "eps_marks": (0.1,), "title": "a run",
     "path": Path(tempfile.mkdtemp(prefix="tippetop-bad-input-")) / "atlas.npz", "seed": None, "s": 0.5, "lam_ratio": 2.0, "dense": True, "friction": "viscous",
+    "controller": "standard",
 }
 SANDBOX_ATLAS = Path(tempfile.mkdtemp(prefix="tippetop-bad-input-")) / "default-atlas.npz"
 #: per-callable valid values where a name means something else there
@@ -118,7 +119,7 @@ BAD_NUMBERS = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1.0, 0.0, 
                [], np.float32(1e38), np.array([0.1, 0.2])]
 BAD_OBJECTS = [None, "x", 1.0, [1.0], [], SHORT_VEC]
 #: the arguments that take a string option, and what is drawn for them
-OPTIONS = {"friction", "cone", "solver", "integrator", "start", "method", "pole", "kind"}
+OPTIONS = {"friction", "cone", "solver", "integrator", "start", "method", "pole", "kind", "controller"}
 BAD_OPTIONS = [np.array(["viscous", "coulomb"]), ["viscous"], {"a": 1}, None, 1.0, "nope", b"viscous"]
 
 MODULES = tuple(importlib.import_module(f"tippetop.{m}") for m in (

@@ -204,6 +204,59 @@ def test_compiled_integrator_agrees_with_scipy_dop853(name):
     assert abs(fast.info["nfev"] - ref.info["nfev"]) < 0.2 * ref.info["nfev"]
 
 
+def _scipy_dop853_with_the_pi_rule():
+    """SciPy's DOP853 with Gustafsson's PI rule after an accepted step, h * min(10, 0.9 err^(-0.7/8)
+    max(err_prev, 1e-4)^(0.4/8)) (Hairer and Wanner, Solving ODEs II, Section IV.2), SciPy's rule after
+    a rejection: written here from SciPy's own step (``RungeKutta._step_impl``) and the formula, not from
+    tippetop's loop, as the reference for ``simulate(controller="pi")``."""
+    from scipy.integrate import DOP853 as ScipyDOP853
+    from scipy.integrate._ivp.rk import rk_step
+
+    class PIDOP853(ScipyDOP853):
+        err_prev = 1e-4
+
+        def _step_impl(self):
+            t, y = self.t, self.y
+            min_step = 10 * np.abs(np.nextafter(t, np.inf) - t)
+            h_abs, rejected = max(self.h_abs, min_step), False
+            while True:
+                if h_abs < min_step:
+                    return False, self.TOO_SMALL_STEP
+                t_new = min(t + h_abs, self.t_bound)
+                h = t_new - t
+                h_abs = abs(h)
+                y_new, f_new = rk_step(self.fun, t, y, self.f, h, self.A, self.B, self.C, self.K)
+                err = self._estimate_error_norm(self.K, h, self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol)
+                if err < 1:
+                    factor = 10.0 if err == 0 else min(10.0, 0.9 * err ** (-0.7 / 8) * max(self.err_prev, 1e-4) ** (0.4 / 8))
+                    h_abs *= min(1.0, factor) if rejected else factor
+                    self.err_prev = err
+                    break
+                h_abs *= max(0.2, 0.9 * err ** (-1 / 8))
+                rejected = True
+            self.h_previous, self.y_old, self.t, self.y, self.h_abs, self.f = h, y, t_new, y_new, h_abs, f_new
+            return True, None
+
+    return PIDOP853
+
+
+def test_the_pi_controller_takes_the_steps_of_scipys_dop853_with_the_pi_rule():
+    """Same steps as the reference (their number exactly, their times to round-off), and not the steps
+    of the standard rule: the controller is in effect and is the rule its docstring states."""
+    from scipy.integrate import solve_ivp
+
+    ref = solve_ivp(lambda _t, y: rhs(EX1, 0.3, y)[0], (0.0, 3.0), [0.1, 0.0, 0.0, 0.0, 155.0, 0.0, 0.0],
+                    method=_scipy_dop853_with_the_pi_rule(), rtol=1e-10, atol=1e-12, dense_output=True)
+    fast = simulate(EX1, 0.3, 0.1, 155.0, 3.0, controller="pi")
+    standard = simulate(EX1, 0.3, 0.1, 155.0, 3.0)
+    steps = ref.sol.ts[:-1]
+    assert fast.info["controller"] == "pi" and fast.info["nsteps"] == steps.size == fast.dense.t0.size
+    assert np.max(np.abs(fast.dense.t0 - steps)) < 1e-7  # 1.1e-8 s measured: the two right-hand sides' round-off
+    assert abs(standard.info["nsteps"] - steps.size) > 0.1 * steps.size  # 2105 against 2584
+    scale = np.max(np.abs(fast.state), axis=1)
+    assert np.max(np.abs(fast.dense(3.0) - ref.y[:, -1]) / scale) < 1e-9
+
+
 @pytest.mark.parametrize("sim", [simulate, simulate_vector], ids=["simulate", "simulate_vector"])
 def test_runs_end_at_t_end(sim):
     """Output times: 0.3 / 1e-5 steps of 1e-5 land on 0.30000000000000004: the last sample is t_end itself, not

@@ -1080,6 +1080,7 @@ def simulate(
     friction: str = "viscous",
     stop_theta: float | None = None,
     max_switches: int = MAX_SWITCHES,
+    controller: str = "standard",
 ) -> Trajectory:
     """Integrate (ddth3)-(nu_y3) with g_n from (equ_for_g_n) from t = 0 to ``t_end``.
 
@@ -1091,8 +1092,8 @@ def simulate(
     ``t_end``).
 
     The integrator is a numba-compiled Dormand-Prince 8(5,3) (SciPy's DOP853 algorithm) with a
-    compiled right-hand side; ``info`` records the method, the number of right-hand-side
-    evaluations ``nfev`` and of steps ``nsteps``. With ``dense`` (default) the trajectory keeps
+    compiled right-hand side; ``info`` records the method, the step-size ``controller``, the number of
+    right-hand-side evaluations ``nfev`` and of steps ``nsteps``. With ``dense`` (default) the trajectory keeps
     the integrator's dense output (:class:`DenseOutput`, up to ``DENSE_MAX_STEPS`` steps), for
     :meth:`Trajectory.at` and :meth:`Trajectory.locate`.
 
@@ -1148,6 +1149,13 @@ def simulate(
         on the dense output; the last sample is that point, ``info["stopped"]`` says so).
     max_switches : int
         The most stick-slip switches of a Coulomb run, in [0, 1e7] (default ``MAX_SWITCHES``).
+    controller : str
+        The step-size rule after an accepted step: ``"standard"`` (default), SciPy's DOP853 rule
+        h min(10, 0.9 err^(-1/8)), which every run of the book uses (each step as SciPy's, to round-off);
+        or ``"pi"``, Gustafsson's proportional-integral rule h min(10, 0.9 err^(-0.7/8) max(err_prev,
+        1e-4)^(0.4/8)), err_prev the error norm of the step before (Hairer and Wanner, Solving Ordinary
+        Differential Equations II, Section IV.2): other steps than SciPy's, and on the Fig. 3 run measured
+        by ``benchmarks/bench_peers.py`` a given error in less time. After a rejected step both take SciPy's.
 
     Returns
     -------
@@ -1168,8 +1176,8 @@ def simulate(
         "nu_y0": nu_y0, "t_end": t_end, "dt_out": dt_out, "rtol": rtol, "atol": atol})
     if not isinstance(dense, bool | np.bool_):
         raise ArgumentError("dense", "True or False", dense)
-    theta0 = start.theta0
-    y0 = start.state()
+    choice("controller", controller, tuple(_int.CONTROLLERS))
+    theta0, y0 = start.theta0, start.state()
     t_eval = output_times(run.t_end, run.dt_out)
     if stop_theta is not None:
         stop_theta = check_finite("stop_theta", stop_theta)
@@ -1179,7 +1187,7 @@ def simulate(
     max_switches = integer("max_switches", max_switches, 0, 10**7)
     events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())
     r = _run(law, p, y0, t_eval, run, events, switching=law == COULOMB and mu > 0,
-             dense_max=DENSE_MAX_STEPS if dense else 0, max_switches=max_switches)
+             dense_max=DENSE_MAX_STEPS if dense else 0, max_switches=max_switches, controller=controller)
     info, t_stop, Ys, n, status = r.info, r.t_stop, r.states, r.n, r.status
     info["dense"] = _dense_note(r, dense)
     t_out = t_eval[:n]
@@ -1275,13 +1283,14 @@ def _dense_part(out: _int.Integration, nd: int, t_last: float, pp: FloatArray, l
 
 
 def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSettings, events: tuple, *,
-         switching: bool, dense_max: int, max_switches: int = MAX_SWITCHES) -> _RunResult:
+         switching: bool, dense_max: int, max_switches: int = MAX_SWITCHES, controller: str = "standard") -> _RunResult:
     """Integrate phase by phase: with ``switching`` (Coulomb, mu > 0) each phase adds its switching
     event (:data:`_SWITCH_EVENTS`) to ``events``; a switch ends the phase and the next starts from
     the state there (with v_A = 0 after the gliding stops); a stop event or a failure ends the run.
     The viscous law changes to the polar chart inside the polar cap pi - theta < POLE_CAP_IN and back
     at POLE_CAP_OUT (:data:`_CAP_EVENTS`); the samples and the result are Euler-angle states.
-    ``run`` gives t_end and the tolerances; the dense output is kept for at most ``dense_max`` steps."""
+    ``run`` gives t_end and the tolerances; the dense output is kept for at most ``dense_max`` steps; the
+    step-size rule is ``controller`` (a name of :data:`tippetop.integrator.CONTROLLERS`)."""
     charts = law == VISCOUS and _POLAR_CHART
     polar = charts and math.pi - y0[0] < POLE_CAP_IN
     (pp, y), t0, k0, mode = (_to_pole(p, y0) if polar else (p, y0)), 0.0, 0, _mode(law, p, y0)
@@ -1295,7 +1304,7 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
             codes=np.array([e[0] for e in phase_events], dtype=np.int64),
             directions=np.array([e[1] for e in phase_events], dtype=np.int64),
             dense_max=max(dense_max - nd_total, 0) if nd_total >= 0 else 0,
-            dense_cap=min(max(_DENSE_ROOM[code] * 5 // 4, 256), 16384))
+            dense_cap=min(max(_DENSE_ROOM[code] * 5 // 4, 256), 16384), controller=_int.CONTROLLERS[controller])
         n, status, nd, t_stop = out.n_out, out.status, out.n_dense, float(out.t_stop)
         nfev, nsteps, k0 = nfev + out.nfev, nsteps + out.nsteps, k0 + n
         Ys.append(_euler(pp, out.Y[:, :n]) if polar else out.Y[:, :n])
@@ -1332,7 +1341,7 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
         # round-off puts the force at the restart just inside)
         mode = _mode(law, p, y) if what is _Switch.ROLL else "gliding"
         t0 = t_stop
-    info = {"method": "numba DOP853", "nfev": int(nfev), "nsteps": int(nsteps), "rtol": run.rtol, "atol": run.atol,
+    info = {"method": "numba DOP853", "controller": controller, "nfev": int(nfev), "nsteps": int(nsteps), "rtol": run.rtol, "atol": run.atol,
             "phases": tuple(phases), "switch_events": switches, "polar_chart": tuple(caps)}
     dense_out = None
     if dense_parts and nd_total > 0:

@@ -381,6 +381,15 @@ the first-same-as-last and dense-output stages). The tableau :func:`tippetop.sim
 
 _N = 7
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -1.0 / 8.0
+#: step-size controllers of :func:`run`: ``STANDARD``, SciPy's rule for the next step after an accepted
+#: one, h * min(10, 0.9 err^(-1/8)); ``PI``, Gustafsson's proportional-integral rule
+#: h * min(10, 0.9 err^(-0.7/8) max(err_prev, 1e-4)^(0.4/8)) with err_prev the error norm of the last
+#: accepted step (Hairer and Wanner, Solving Ordinary Differential Equations II, Section IV.2, the
+#: coefficients alpha = 0.7/k and beta = 0.4/k recommended there, k = 8 for this error estimate; the
+#: floor 1e-4 and its start value are their DOPRI5's FACOLD). After a rejection both use SciPy's rule.
+STANDARD, PI = 0, 1
+CONTROLLERS = {"standard": STANDARD, "pi": PI}
+_PI_ALPHA, _PI_BETA, _PI_FLOOR = 0.7 / 8.0, 0.4 / 8.0, 1e-4
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The kernels of every step are inlined into the loop at numba IR level (a compiled call costs about
 # 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds one: the
@@ -551,10 +560,16 @@ def error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc):  # pragma: no cover
 
 
 @numba.njit(**_KERNEL)
-def step_factor(err, rejected):  # pragma: no cover - compiled
-    """(accepted, factor for the next step length) after a step with error norm ``err``."""
+def step_factor(err, rejected, controller, err_prev):  # pragma: no cover - compiled
+    """(accepted, factor for the next step length) after a step with error norm ``err``, by the rule
+    ``controller`` (STANDARD or PI; ``err_prev``: the error norm of the last accepted step)."""
     if err < 1.0:
-        factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
+        if err == 0.0:
+            factor = _MAX_FACTOR
+        elif controller == PI:
+            factor = min(_MAX_FACTOR, _SAFETY * err ** -_PI_ALPHA * max(err_prev, _PI_FLOOR) ** _PI_BETA)
+        else:
+            factor = min(_MAX_FACTOR, _SAFETY * err**_ERR_EXP)
         if rejected:
             factor = min(1.0, factor)
         return True, factor
@@ -962,7 +977,8 @@ class Integration(NamedTuple):
 
 def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatArray, t_end: float, *,
               rtol: float, atol: float, max_steps: int, codes: NDArray[np.int64], directions: NDArray[np.int64],
-              dense_max: int, dense_cap: int = 16384, tableau: RungeKuttaTableau = DOP853) -> Integration:
+              dense_max: int, dense_cap: int = 16384, tableau: RungeKuttaTableau = DOP853,
+              controller: int = STANDARD) -> Integration:
     """:func:`run` for the friction law ``law`` (a code of :data:`tippetop.motion.FRICTION_LAWS`),
     through that law's compiled entry (:data:`_ENTRIES`), which is compiled, or loaded from numba's
     cache, on its first call: a process that runs the viscous law only never compiles the Coulomb loop.
@@ -972,7 +988,7 @@ def integrate(law: int, p: FloatArray, y0: FloatArray, t0: float, t_eval: FloatA
     no record types for numba to unpack in the loop)."""
     t = tableau
     return Integration(*_ENTRIES[law](p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-                                      t.A, t.B, t.E3, t.E5, t.D, dense_max, dense_cap))
+                                      t.A, t.B, t.E3, t.E5, t.D, dense_max, dense_cap, controller))
 
 
 def _loop(law: int):
@@ -982,7 +998,7 @@ def _loop(law: int):
     under a qualified name of its own, ``_loop.<locals>.run_<law>`` (:func:`_compiled`)."""
 
     def run(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
-            A, B, E3, E5, D, dense_max, dense_cap):  # pragma: no cover - compiled
+            A, B, E3, E5, D, dense_max, dense_cap, controller):  # pragma: no cover - compiled
         """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
         events ``codes`` crossing 0 in ``directions``; returns (Y, n_out, status, event index, t_stop,
         y_stop, nfev, nsteps, (T0, H, Y0, F), n_dense).
@@ -993,7 +1009,7 @@ def _loop(law: int):
         dense output of the first n_dense steps is kept for at most ``dense_max`` steps (n_dense = -1
         when the run took more, 0 when dense_max = 0), in a store with room for ``dense_cap`` steps at
         first and twice as much at each growth. ``B`` is not read: the step's weights are the
-        first-same-as-last row of ``A``.
+        first-same-as-last row of ``A``. ``controller`` is the step-size rule, STANDARD (SciPy's) or PI.
 
         The friction law ``law`` is the closure's constant: numba folds the branches on it before typing
         (a viscous loop types and compiles no Coulomb or polar-chart code), and none is left in the
@@ -1008,7 +1024,7 @@ def _loop(law: int):
             return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
         h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
         k = sample_start(t_eval, t, y, Y)
-        nfev, nsteps, gn_new = 2, 0, 0.0
+        nfev, nsteps, gn_new, err_prev = 2, 0, 0.0, _PI_FLOOR  # err_prev: the last accepted step's error norm
         while t < t_end:
             min_step = 10 * abs(np.nextafter(t, np.inf) - t)
             h_abs = max(h_abs, min_step)
@@ -1030,10 +1046,12 @@ def _loop(law: int):
                 gn_new = gn  # g_n at y_new: its last stage is f(y_new)
                 for j in range(_N):  # y_new: the first-same-as-last stage, y + h sum_q A[12, q] K[q]
                     y_new[j] = ytmp[j]
-                accepted, factor = step_factor(error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc), rejected)
+                err = error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc)
+                accepted, factor = step_factor(err, rejected, controller, err_prev)
                 h_abs *= factor
                 rejected = rejected or not accepted
                 if accepted:
+                    err_prev = err
                     nsteps += 1
                     if not _finite(y_new):
                         return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
