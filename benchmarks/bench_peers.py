@@ -6,7 +6,10 @@ Peers, each with the same compiled right-hand side (:func:`tippetop.motion.rhs_n
 viscous law) and the same output grid:
 
 - ``simulate``: tippetop's compiled DOP853, as a user calls it (argument checks, dense output kept,
-  the integrals of the run computed, events g_n = 0 and sin(theta) = 0 watched);
+  the integrals of the run computed, events g_n = 0 and sin(theta) = 0 watched), with SciPy's step-size
+  rule (the default, ``controller="standard"``: each step as SciPy's DOP853 takes it);
+- ``simulate, PI``: the same with ``controller="pi"``, Gustafsson's proportional-integral step-size rule
+  (other steps, so its errors at a given rtol differ from the others');
 - ``numbalsoda dop853`` (optional; ``pip install numbalsoda``, which builds from source and needs a
   Fortran compiler, e.g. ``apt-get install gfortran``): Hairer's DOP853 in C++, the right-hand side a
   numba ``cfunc`` of ``rhs_nb``; no events, no dense output kept, no integrals;
@@ -16,7 +19,16 @@ viscous law) and the same output grid:
 
 Error: max |theta - theta_ref| on the output grid, against ``simulate`` at rtol 1e-13, atol 1e-15.
 Times are CPU times (``time.process_time``), the methods interleaved in rounds, best of
-``--repeat``; the load average is printed (the machine may be shared). Run from the repository root:
+``--repeat``; the load average is printed (the machine may be shared).
+
+At matched error: the methods sharing SciPy's step-size rule make the same steps, so at one rtol their
+errors agree and the table compares them as they stand. ``simulate, PI`` makes other steps, so every
+method is also run on a ladder of rtol, from ten times the loosest of ``--rtol`` to a third of the
+tightest in steps of sqrt(10), and the time each takes at a given error is read off a least-squares line
+of log time against log error through its runs within a decade of that error (the error is not monotone
+in rtol, so no single run is the match; "n/a" where fewer than two runs fall within the decade). The
+errors compared at are the peer's at each of ``--rtol``; the same reading for ``simulate``, whose steps
+are the peer's, shows how far it can stray from the table's ratio. Run from the repository root:
 
     python benchmarks/bench_peers.py [--repeat 7] [--rtol 1e-6 1e-8 1e-10 1e-12] [--scipy]
 """
@@ -41,15 +53,38 @@ from tippetop.motion import VISCOUS, rhs_nb
 TOP = tippetop.TippeTop.example1()
 RUN = {"mu": 0.3, "theta0": 0.1, "omega3_0": 155.0}
 ATOL = 1e-12
+OURS = ("simulate", "simulate, PI")
 
 
 def _y0() -> np.ndarray:
     return np.array([RUN["theta0"], 0.0, 0.0, 0.0, RUN["omega3_0"], 0.0, 0.0])
 
 
-def run_simulate(t_eval: np.ndarray, rtol: float) -> np.ndarray:
+def run_simulate(t_eval: np.ndarray, rtol: float, controller: str = "standard") -> np.ndarray:
     """theta on the grid from :func:`tippetop.simulate` (output every 1 ms)."""
-    return tippetop.simulate(TOP, **RUN, t_end=float(t_eval[-1]), rtol=rtol, atol=ATOL).theta
+    return tippetop.simulate(TOP, **RUN, t_end=float(t_eval[-1]), rtol=rtol, atol=ATOL, controller=controller).theta
+
+
+def run_simulate_pi(t_eval: np.ndarray, rtol: float) -> np.ndarray:
+    """:func:`run_simulate` with the PI step-size rule."""
+    return run_simulate(t_eval, rtol, "pi")
+
+
+def ladder(rtols: list[float]) -> list[float]:
+    """rtol from ten times the loosest of ``rtols`` to a third of the tightest, in steps of sqrt(10)."""
+    hi, lo = math.log10(max(rtols)) + 1.0, math.log10(min(rtols)) - 0.5
+    return [10.0 ** (hi - 0.5 * i) for i in range(round((hi - lo) / 0.5) + 1)]
+
+
+def time_at_error(points: list[tuple[float, float]], error: float) -> tuple[float, int]:
+    """(time at ``error``, runs used) from a least-squares line of log time against log error through the
+    (error, time) ``points`` within a decade of ``error``; (NaN, runs) with fewer than two such runs."""
+    near = [(math.log10(e), math.log10(t)) for e, t in points if e > 0 and t > 0 and abs(math.log10(e / error)) <= 1.0]
+    if len(near) < 2 or len({x for x, _ in near}) < 2:
+        return math.nan, len(near)
+    x, y = np.array(near).T
+    slope, intercept = np.polyfit(x, y, 1)
+    return float(10.0 ** (intercept + slope * math.log10(error))), len(near)
 
 
 def numbalsoda_peer() -> Callable | None:
@@ -146,7 +181,7 @@ def main(argv: list[str] | None = None) -> None:
           f"numpy {np.__version__}, numba {numba.__version__}, load average "
           + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
     t_eval = output_times(args.t_end, 1e-3)
-    peers: dict[str, Callable] = {"simulate": run_simulate}
+    peers: dict[str, Callable] = {"simulate": run_simulate, "simulate, PI": run_simulate_pi}
     for name, make, how in (("numbalsoda dop853", numbalsoda_peer, "pip install numbalsoda (needs gfortran)"),
                             ("diffrax Dopri8", diffrax_peer, "pip install diffrax")):
         peer = make()
@@ -160,14 +195,18 @@ def main(argv: list[str] | None = None) -> None:
     print(f"run     : Example 1, Fig. 3 start, t_end {args.t_end:g} s, {t_eval.size} output times, atol {ATOL:g}; "
           f"error max |theta - theta_ref| against simulate at rtol 1e-13, atol 1e-15; CPU time, best of "
           f"{args.repeat} interleaved rounds")
-    best = {(n, r): math.inf for n in peers for r in args.rtol}
+    steps = ladder(args.rtol)
+    rtols = dict.fromkeys(peers, sorted(set(args.rtol) | set(steps), reverse=True))
+    best = {(n, r): math.inf for n in peers for r in rtols[n]}
     err: dict[tuple[str, float], float] = {}
     for name, fn in peers.items():  # one untimed call each: numba's cache, JAX's trace
-        for rtol in args.rtol:
+        for rtol in rtols[name]:
             err[name, rtol] = float(np.max(np.abs(fn(t_eval, rtol) - reference)))
     for _ in range(args.repeat):
-        for rtol in args.rtol:
+        for rtol in sorted({r for n in peers for r in rtols[n]}, reverse=True):
             for name, fn in peers.items():
+                if rtol not in rtols[name]:
+                    continue
                 if name == "scipy DOP853" and math.isfinite(best[name, rtol]):
                     continue  # one timing is enough for the slow one
                 t0 = time.process_time()
@@ -183,6 +222,20 @@ def main(argv: list[str] | None = None) -> None:
             print(f"ratio   : {name} / simulate: "
                   + ", ".join(f"{_ratio(best[name, r], best['simulate', r]):.2f} at rtol {r:g}" for r in args.rtol))
     print("table   : CPU time (max |dtheta| rad against the reference) at each rtol")
+    print("ladder  : every method also at rtol " + ", ".join(f"{r:.3g}" for r in steps))
+    points = {n: [(err[n, r], best[n, r]) for r in rtols[n]] for n in peers}
+    for name in peers:
+        if name in OURS:
+            continue
+        for ours in OURS:
+            cells = []
+            for r in args.rtol:
+                (t_peer, k_peer), (t_ours, k_ours) = (time_at_error(points[n], err[name, r]) for n in (name, ours))
+                ratio = _ratio(t_peer, t_ours) if math.isfinite(t_peer) and math.isfinite(t_ours) else math.nan
+                cells.append(f"{ratio:.2f} at {err[name, r]:.1e} ({k_peer}, {k_ours} runs)" if math.isfinite(ratio)
+                             else f"n/a at {err[name, r]:.1e} ({k_peer}, {k_ours} runs)")
+            print(f"matched : {name} / {ours} at {name}'s errors at rtol {', '.join(format(r, 'g') for r in args.rtol)}: "
+                  + ", ".join(cells))
 
 
 if __name__ == "__main__":

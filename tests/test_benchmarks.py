@@ -9,6 +9,7 @@ package (numbalsoda, diffrax, MuJoCo, Dask, mutmut) reports it as skipped rather
 from __future__ import annotations
 
 import importlib.util
+import math
 import os
 import subprocess
 import sys
@@ -27,7 +28,8 @@ TINY = {
                            "widgets.model.TopExplorer: non-simulating moves",
                            "OscillationExplorer: simulating updates", "machine stalls"]),
     "bench_peers.py": (["--t-end", "0.05", "--repeat", "1", "--rtol", "1e-6", "1e-8", "--scipy"],
-                       ["simulate", "scipy DOP853", "ratio   : scipy DOP853 / simulate", "table"]),
+                       ["simulate", "simulate, PI", "scipy DOP853", "ratio   : scipy DOP853 / simulate", "table",
+                        "ladder  : ", "matched : scipy DOP853 / simulate, PI"]),
     "bench_atlas.py": (["--grids", "1x2", "1x4", "--workers", "1", "--t-max", "0.5", "--repeat", "1"],
                        ["cost per run : dask, 1 worker", "where it goes : dask, 1 worker", "bit-identical"]),
     "bench_engine.py": (["--repeat", "1", "--t-end", "1.0"], ["ratio MuJoCo / simulate (viscous)"]),
@@ -86,3 +88,18 @@ def test_the_studies_not_run_here_still_load():
         assert out.returncode == 0, out.stderr[-2000:]
     out = _run([str(BENCH / "mutation.py"), "--help"])
     assert out.returncode == 0 and "usage" in out.stdout, out.stderr[-2000:]
+
+
+def test_bench_peers_reads_the_time_at_an_error_off_the_runs_within_a_decade():
+    """The matched-error reading of bench_peers.py: on runs that follow t = 2 e^(-1/8) exactly it returns
+    that law's time, it ignores runs more than a decade away, and it says n/a with fewer than two runs."""
+    spec = importlib.util.spec_from_file_location("bench_peers", BENCH / "bench_peers.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    law = [(e, 2.0 * e ** -0.125) for e in (1e-4, 2e-5, 5e-6, 1e-6, 1e-7)]
+    t, used = bench.time_at_error([*law, (1e-12, 1e6)], 4e-6)  # the far run would bend the line
+    assert used == 3 and t == pytest.approx(2.0 * 4e-6 ** -0.125, rel=1e-12)
+    t, used = bench.time_at_error(law, 1e-10)
+    assert used == 0 and math.isnan(t)
+    steps = bench.ladder([1e-6, 1e-8, 1e-10, 1e-12])
+    assert steps[0] == pytest.approx(1e-5) and steps[-1] == pytest.approx(10 ** -12.5) and len(steps) == 16
