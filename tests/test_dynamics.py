@@ -257,6 +257,18 @@ def test_the_pi_controller_takes_the_steps_of_scipys_dop853_with_the_pi_rule():
     assert np.max(np.abs(fast.dense(3.0) - ref.y[:, -1]) / scale) < 1e-9
 
 
+@pytest.mark.parametrize("run", [{"friction": "coulomb", "t_end": 12.0}, {"t_end": 30.0}], ids=["coulomb", "polar-cap"])
+def test_the_pi_controller_runs_in_every_loop(run):
+    """Coulomb's loop and the polar chart's (a viscous run past the inversion) take the PI rule too: other
+    steps than the standard rule's, the same motion to far below the tolerance (1.3e-11 and 6.3e-9 rad
+    measured), the polar stretch entered in both."""
+    standard = simulate(EX1, 0.3, 0.1, 155.0, **run)
+    pi = simulate(EX1, 0.3, 0.1, 155.0, controller="pi", **run)
+    assert pi.info["nsteps"] > 1.1 * standard.info["nsteps"]  # 9094 against 7209, 9226 against 6948
+    assert len(pi.info["polar_chart"]) == len(standard.info["polar_chart"]) == (0 if "friction" in run else 1)
+    assert np.max(np.abs(pi.theta - standard.theta)) < 1e-7
+
+
 @pytest.mark.parametrize("sim", [simulate, simulate_vector], ids=["simulate", "simulate_vector"])
 def test_runs_end_at_t_end(sim):
     """Output times: 0.3 / 1e-5 steps of 1e-5 land on 0.30000000000000004: the last sample is t_end itself, not
