@@ -196,17 +196,15 @@ def main(argv: list[str] | None = None) -> None:
           f"error max |theta - theta_ref| against simulate at rtol 1e-13, atol 1e-15; CPU time, best of "
           f"{args.repeat} interleaved rounds")
     steps = ladder(args.rtol)
-    rtols = dict.fromkeys(peers, sorted(set(args.rtol) | set(steps), reverse=True))
-    best = {(n, r): math.inf for n in peers for r in rtols[n]}
+    rtols = sorted(set(args.rtol) | set(steps), reverse=True)  # every method runs at all of them
+    best = {(n, r): math.inf for n in peers for r in rtols}
     err: dict[tuple[str, float], float] = {}
     for name, fn in peers.items():  # one untimed call each: numba's cache, JAX's trace
-        for rtol in rtols[name]:
+        for rtol in rtols:
             err[name, rtol] = float(np.max(np.abs(fn(t_eval, rtol) - reference)))
     for _ in range(args.repeat):
-        for rtol in sorted({r for n in peers for r in rtols[n]}, reverse=True):
+        for rtol in rtols:
             for name, fn in peers.items():
-                if rtol not in rtols[name]:
-                    continue
                 if name == "scipy DOP853" and math.isfinite(best[name, rtol]):
                     continue  # one timing is enough for the slow one
                 t0 = time.process_time()
@@ -223,7 +221,7 @@ def main(argv: list[str] | None = None) -> None:
                   + ", ".join(f"{_ratio(best[name, r], best['simulate', r]):.2f} at rtol {r:g}" for r in args.rtol))
     print("table   : CPU time (max |dtheta| rad against the reference) at each rtol")
     print("ladder  : every method also at rtol " + ", ".join(f"{r:.3g}" for r in steps))
-    points = {n: [(err[n, r], best[n, r]) for r in rtols[n]] for n in peers}
+    points = {n: [(err[n, r], best[n, r]) for r in rtols] for n in peers}
     for name in peers:
         if name in OURS:
             continue
