@@ -53,11 +53,12 @@ def test_small_mu_coulomb_glides_and_inverts():
 
 
 @pytest.mark.parametrize(("kw", "name"), [({"friction": "tanh"}, "friction"), ({"start": "sliding"}, "start"),
-                                          ({"mu": -0.1}, "mu"), ({"omega3_0": 0.0}, "omega3_0")])
+                                          ({"mu": -0.1}, "mu"), ({"omega3_0": 0.0}, "omega3_0"),
+                                          ({"controller": "adaptive"}, "controller")])
 def test_law_run_refuses_bad_input(kw, name):
-    args = {"friction": "coulomb", "mu": 0.3, "omega3_0": 155.0, "start": "rolling", **kw}
+    args = {"friction": "coulomb", "mu": 0.3, "omega3_0": 155.0, "start": "rolling", "controller": "standard", **kw}
     with pytest.raises(ValueError, match=name):
-        laws.law_run(EX1, args["friction"], args["mu"], args["omega3_0"], args["start"])
+        laws.law_run(EX1, args["friction"], args["mu"], args["omega3_0"], args["start"], controller=args["controller"])
 
 
 def test_scan_matches_single_runs():
@@ -121,6 +122,26 @@ def test_ranges_are_the_sliders():
     e = FrictionLawExplorer(mu=RANGES["mu"][0], omega3_0=RANGES["omega3_0"][1], t_end=RANGES["t_end"][0])
     for name, rng in RANGES.items():
         assert e.slider_range(name) == rng
+
+
+@pytest.mark.parametrize("friction, mu, omega3_0, start, t_end", [
+    ("viscous", 0.3, 155.0, "rolling", 12.0),     # the largest theta difference measured
+    ("coulomb", 0.0021, 155.0, "rolling", 200.0),  # glides, then inverts near the end
+    ("coulomb", 0.3, 155.0, "in place", 200.0),   # glides, then rolls to the end
+])
+def test_the_explorer_runs_are_as_close_to_a_precise_run_as_its_docstring_says(explorer, friction, mu, omega3_0,
+                                                                               start, t_end):
+    """The explorer's run (PI rule, rtol 3e-6) against the same run at rtol 1e-11 with SciPy's rule: the
+    same outcome, theta within 1e-4 rad at every sample and the inversion time within 1e-4 s."""
+    r = explorer.run(friction, mu, omega3_0, start, t_end)
+    ref = laws.law_run(explorer.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02, rtol=1e-11, atol=1e-13)
+    assert r.traj.info["controller"] == "pi" and r.traj.info["rtol"] == 3e-6
+    assert r.outcome == ref.outcome
+    t, i, j = np.intersect1d(r.traj.t, ref.traj.t, return_indices=True)  # the output grid (not a stop's time)
+    assert t.size >= ref.traj.t.size - 1
+    assert np.max(np.abs(r.traj.theta[i] - ref.traj.theta[j])) < 1e-4
+    if ref.outcome == "inverted":
+        assert abs(r.t_inverted - ref.t_inverted) < 1e-4
 
 
 def test_a_move_redraws(explorer):

@@ -1151,7 +1151,8 @@ def simulate(
         The most stick-slip switches of a Coulomb run, in [0, 1e7] (default ``MAX_SWITCHES``).
     controller : str
         The step-size rule after an accepted step: ``"standard"`` (default), SciPy's DOP853 rule
-        h min(10, 0.9 err^(-1/8)), which every run of the book uses (each step as SciPy's, to round-off);
+        h min(10, 0.9 err^(-1/8)), which every run of the book's chapters uses (each step as SciPy's, to
+        round-off; the friction-law explorer's slider moves take ``"pi"``);
         or ``"pi"``, Gustafsson's proportional-integral rule h min(10, 0.9 err^(-0.7/8) max(err_prev,
         1e-4)^(0.4/8)), err_prev the error norm of the step before (Hairer and Wanner, Solving Ordinary
         Differential Equations II, Section IV.2): other steps than SciPy's, and on the Fig. 3 run measured

@@ -24,7 +24,8 @@ Example
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -106,7 +107,9 @@ class LawRun:
     ``t_roll`` (end of the first gliding phase, when the top starts to roll; NaN if it never rolls)
     and the run ``traj`` (up to a loss of contact). ``t_half`` is the first time theta rises
     through pi/2 and ``roll_band`` the (lowest, highest) located extrema of theta over the last
-    rolling phase (NaN where there is none), both from the dense output.
+    rolling phase (NaN where there is none), both from the dense output; ``roll_band`` is found on
+    first use (a scan of every step of that phase: 20 ms on 200 s of rolling, which a picture of
+    theta(t) does not need) unless the outcome needed it.
 
     Parameters
     ----------
@@ -130,8 +133,6 @@ class LawRun:
         The run (None if it stopped at once).
     t_half : float, optional
         When theta first reached pi/2 (s); NaN if never.
-    roll_band : tuple of float, optional
-        (lowest, highest) theta while rolling (rad); NaN if it never rolls.
     """
 
     friction: str
@@ -144,7 +145,12 @@ class LawRun:
     t_roll: float
     traj: Trajectory | None
     t_half: float = math.nan
-    roll_band: tuple[float, float] = (math.nan, math.nan)
+
+    @cached_property
+    def roll_band(self) -> tuple[float, float]:
+        """(lowest, highest) theta over the last rolling phase (rad), from its located extrema and its ends
+        on the dense output; NaN where the run does not end rolling or has no dense output."""
+        return _last_roll_band(self.traj)
 
     @property
     def phases(self) -> tuple[tuple[float, float, str], ...]:
@@ -228,7 +234,7 @@ def sampled_phases(traj: GlidingRun) -> tuple[tuple[float, float, str], ...]:
 
 def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str = "rolling", *,
             t_end: float = 12.0, theta0: float = 0.1, dt_out: float = 0.01, rtol: float = 1e-8,
-            atol: float = 1e-10) -> LawRun:
+            atol: float = 1e-10, controller: str = "standard") -> LawRun:
     """Run :func:`tippetop.simulate` with ``friction`` from theta(0) = ``theta0``, omega3(0), the
     ``start`` velocity (:func:`start_velocity`) until theta rises through pi - MARGIN (the event
     ``stop_theta``, set 1e-6 rad past it so that :func:`tippetop.inversion_times` locates the
@@ -257,6 +263,8 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
         Relative tolerance in [100 machine epsilons, 1e-3].
     atol : float, optional
         Absolute tolerance in (0, 1e-3].
+    controller : {"standard", "pi"}, optional
+        The step-size rule (:func:`tippetop.simulate`; default SciPy's).
 
     Returns
     -------
@@ -273,7 +281,7 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     omega3_0 = check_positive("omega3_0", omega3_0)
     nx, ny = start_velocity(top, theta0, omega3_0, start)
     return start_run(top, friction, mu, Start(theta0, omega3_0, 0.0, 0.0, nx, ny), t_end=t_end, dt_out=dt_out,
-                     rtol=rtol, atol=atol, label=start)
+                     rtol=rtol, atol=atol, label=start, controller=controller)
 
 
 def _roll_band(tr: Trajectory, a: float, b: float) -> tuple[float, float]:
@@ -289,8 +297,17 @@ def _roll_band(tr: Trajectory, a: float, b: float) -> tuple[float, float]:
     return float(np.min(np.concatenate([lo, ends]))), float(np.max(np.concatenate([hi, ends])))
 
 
+def _last_roll_band(tr: Trajectory | None) -> tuple[float, float]:
+    """:func:`_roll_band` over the last phase of ``tr`` if that phase is rolling and has length; else NaN."""
+    phases = tr.info.get("phases", ()) if tr is not None and tr.dense is not None else ()
+    last = phases[-1] if phases else None
+    if last is None or last[2] != "rolling" or not last[1] > last[0]:
+        return math.nan, math.nan
+    return _roll_band(tr, last[0], last[1])
+
+
 def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: float = 12.0, dt_out: float = 0.01,
-              rtol: float = 1e-8, atol: float = 1e-10, label: str = "given") -> LawRun:
+              rtol: float = 1e-8, atol: float = 1e-10, label: str = "given", controller: str = "standard") -> LawRun:
     """:func:`law_run` from any :class:`~tippetop.dynamics.Start` (``label`` names it in the result).
 
     Parameters
@@ -313,6 +330,8 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
         Absolute tolerance in (0, 1e-3].
     label : str, optional
         The start's name in the result.
+    controller : {"standard", "pi"}, optional
+        The step-size rule (:func:`tippetop.simulate`; default SciPy's).
 
     Returns
     -------
@@ -331,7 +350,7 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
     try:
         tr = simulate(top, mu, **start.kwargs(), t_end=t_end, friction=friction,
                       stop_theta=math.pi - MARGIN + _STOP_PAST, dt_out=dt_out, rtol=rtol, atol=atol,
-                      max_switches=MAX_SWITCHES)
+                      max_switches=MAX_SWITCHES, controller=controller)
         outcome = "inverted" if "stopped" in tr.info else "not inverted"
     except SimulationError as exc:
         if exc.reason.name not in ("CONTACT", "NO_CONTACT", "SWITCH_LIMIT"):
@@ -341,16 +360,16 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
     t_inv = inversion_times(tr, MARGIN).t_inverted if outcome == "inverted" else math.nan
     phases = tr.info.get("phases", ()) if tr is not None else ()
     t_roll = next((a for a, _b, m in phases if m == "rolling"), math.nan)
-    t_half, band = math.nan, (math.nan, math.nan)
+    t_half = math.nan
     if tr is not None and tr.dense is not None:
         up = tr.locate("theta", math.pi / 2, 1)
         t_half = float(tr.t[0]) if tr.theta[0] >= math.pi / 2 else (float(up[0]) if up.size else math.nan)
-        last = phases[-1] if phases else None
-        if last is not None and last[2] == "rolling" and last[1] > last[0]:
-            band = _roll_band(tr, last[0], last[1])
-            if outcome == "not inverted" and not math.isnan(t_half) and band[0] > math.pi / 2:
-                outcome = "rolls past pi/2"
-    return LawRun(friction, mu, start.omega3_0, label, outcome, t_inv, t_stop, float(t_roll), tr, t_half, band)
+    run = LawRun(friction, mu, start.omega3_0, label, outcome, t_inv, t_stop, float(t_roll), tr, t_half)
+    if outcome == "not inverted" and not math.isnan(t_half) and run.roll_band[0] > math.pi / 2:
+        band = run.roll_band
+        run = replace(run, outcome="rolls past pi/2")
+        run.__dict__["roll_band"] = band  # where cached_property keeps it: the scan is not repeated
+    return run
 
 
 @dataclass(frozen=True)
