@@ -107,3 +107,33 @@ def test_g_n_of_many_states_does_not_go_through_numbas_compiler_again():
         assert compiles.buffer == [] and gn.shape == run.t.shape, name
     with pytest.raises(ValueError, match=r"law must be one of \[0, 1\] \(FRICTION_LAWS\); got law=2"):
         M.normal_force_many(M.POLE, _params(top, 0.3), Y, np.empty(3))
+
+
+def test_each_laws_own_right_hand_side_is_that_law_of_rhs_nb():
+    """law_rhs(law), which the integrator's per-law stages inline instead of rhs_nb, gives rhs_nb(law)'s
+    floats (derivatives and g_n) at gliding and rolling states for each law, and at states of the polar
+    chart, and
+    refuses an unknown law by name."""
+    import numba
+
+    from tippetop import motion as M
+    from tippetop.dynamics import _params
+
+    @numba.njit
+    def both(law, f, p, y):
+        a, b = np.empty(7), np.empty(7)
+        return M.rhs_nb(law, p, y, a), a, f(p, y, b), b
+
+    p = _params(tt.TippeTop.example1(), 0.3)
+    states = [np.array([0.4, 2.0, 3.0, 2.0, 150.0, 0.01, -0.02]), np.array([1.2, 0.2, -2.0, 5.0, 90.0, 0.0, 0.0]),
+              np.array([2.9, 0.3, 0.5, -1.0, 40.0, -0.3, 0.1])]
+    polar = [np.array([0.01, -0.02, 1.0, 2.0, 150.0, 0.001, 0.002]), np.array([-0.1, 0.05, -3.0, 0.5, 80.0, 0.0, 0.01])]
+    for law, ys in ((M.VISCOUS, states), (M.COULOMB, states), (M.POLE, polar)):
+        for y in ys:
+            gn, dy, gn_own, dy_own = both(law, M.law_rhs(law), p, y)
+            assert np.isfinite(gn) and np.all(np.isfinite(dy)), (law, y)
+            assert gn == gn_own and np.array_equal(dy, dy_own), (law, y)
+    _, dy_v, _, dy_c = both(M.VISCOUS, M.law_rhs(M.COULOMB), p, states[0])
+    assert not np.array_equal(dy_v, dy_c)  # the laws differ where the top glides: the check can fail
+    with pytest.raises(ValueError, match=r"law must be one of \[0, 1, 2\] \(FRICTION_LAWS or POLE\); got law=7"):
+        M.law_rhs(7)

@@ -45,8 +45,8 @@ from .motion import (
     VISCOUS,
     euler_from_pole,
     event_nb,
+    law_rhs,
     normal_force_nb,
-    rhs_nb,
 )
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
@@ -393,7 +393,8 @@ _PI_ALPHA, _PI_BETA, _PI_FLOOR = 0.7 / 8.0, 0.4 / 8.0, 1e-4
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The kernels of every step are inlined into the loop at numba IR level (a compiled call costs about
 # 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds one: the
-# step's stages and the dense-output stages share one call of :func:`stages`. What runs once per run or
+# step's stages and the dense-output stages share one call of the law's stages (:func:`_stages_for`,
+# which inlines that law's right-hand side only, :func:`tippetop.motion.law_rhs`). What runs once per run or
 # once per event calls it through :func:`rhs_once` and :func:`event_once` (below). The loop is compiled
 # once per friction law, on first use (see integrate), with the law a constant of its closure (:func:`_loop`),
 # so numba folds every branch on the law before it types the loop: a viscous run types and compiles no
@@ -424,8 +425,10 @@ def _once(law: int):
     """(f(y), an event's value) under the law ``law`` as two compiled calls: closures with the law as
     their constant and qualified names of their own (:func:`_compiled`)."""
 
+    rhs_of = law_rhs(law)
+
     def rhs(p, y, out):  # pragma: no cover - compiled
-        return rhs_nb(law, p, y, out)
+        return rhs_of(p, y, out)
 
     def event(code, p, y):  # pragma: no cover - compiled
         return event_nb(code, law, p, y)
@@ -491,37 +494,45 @@ def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compile
     return h_abs
 
 
-@numba.njit(**_KERNEL)
-def stages(law, p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compiled
-    """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y)); returns g_n at the
-    last one (for the step's stages, at y_new: the value of the contact event there).
+def _stages_for(law: int):
+    """The step's stages for the law ``law``, :func:`stages` below, an inlined kernel per law: a closure
+    holding that law's right-hand side (:func:`tippetop.motion.law_rhs`), so that a law's loop inlines
+    no other law's code (qualified name ``stages_<law>``, as :func:`_compiled`)."""
+    rhs_of = law_rhs(law)
 
-    Each component's sum runs over the stages q in increasing order, as SciPy's ``K[:s].T @ A[s, :s]``
-    reads; the loop over q is outside the loop over the components, so that the seven sums are
-    independent chains the processor runs side by side, and the zero entries of A are skipped
-    (adding a zero product changes no sum)."""
-    gn = 0.0
-    for s in range(first, last):
-        s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
-        for q in range(s):
-            a = A[s, q]
-            if a != 0.0:
-                s0 += K[q, 0] * a
-                s1 += K[q, 1] * a
-                s2 += K[q, 2] * a
-                s3 += K[q, 3] * a
-                s4 += K[q, 4] * a
-                s5 += K[q, 5] * a
-                s6 += K[q, 6] * a
-        ytmp[0] = y[0] + s0 * h
-        ytmp[1] = y[1] + s1 * h
-        ytmp[2] = y[2] + s2 * h
-        ytmp[3] = y[3] + s3 * h
-        ytmp[4] = y[4] + s4 * h
-        ytmp[5] = y[5] + s5 * h
-        ytmp[6] = y[6] + s6 * h
-        gn = rhs_nb(law, p, ytmp, K[s])
-    return gn
+    def stages(p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compiled
+        """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y)); returns g_n at the
+        last one (for the step's stages, at y_new: the value of the contact event there).
+
+        Each component's sum runs over the stages q in increasing order, as SciPy's ``K[:s].T @ A[s, :s]``
+        reads; the loop over q is outside the loop over the components, so that the seven sums are
+        independent chains the processor runs side by side, and the zero entries of A are skipped
+        (adding a zero product changes no sum)."""
+        gn = 0.0
+        for s in range(first, last):
+            s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
+            for q in range(s):
+                a = A[s, q]
+                if a != 0.0:
+                    s0 += K[q, 0] * a
+                    s1 += K[q, 1] * a
+                    s2 += K[q, 2] * a
+                    s3 += K[q, 3] * a
+                    s4 += K[q, 4] * a
+                    s5 += K[q, 5] * a
+                    s6 += K[q, 6] * a
+            ytmp[0] = y[0] + s0 * h
+            ytmp[1] = y[1] + s1 * h
+            ytmp[2] = y[2] + s2 * h
+            ytmp[3] = y[3] + s3 * h
+            ytmp[4] = y[4] + s4 * h
+            ytmp[5] = y[5] + s5 * h
+            ytmp[6] = y[6] + s6 * h
+            gn = rhs_of(p, ytmp, K[s])
+        return gn
+
+    stages.__qualname__ = f"stages_{law}"
+    return numba.njit(**_KERNEL)(stages)
 
 
 @numba.njit(**_KERNEL)
@@ -997,6 +1008,8 @@ def _loop(law: int):
     law is a constant of its own compiled function (numba keys each closure's cache by its constant),
     under a qualified name of its own, ``_loop.<locals>.run_<law>`` (:func:`_compiled`)."""
 
+    stages = _stages_for(law)
+
     def run(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
             A, B, E3, E5, D, dense_max, dense_cap, controller):  # pragma: no cover - compiled
         """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
@@ -1038,7 +1051,7 @@ def _loop(law: int):
                     t_new = min(t + h_abs, t_end)
                     h = t_new - t
                     h_abs = abs(h)
-                gn = stages(law, p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
+                gn = stages(p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
                 if first > 1:
                     nfev += n_ext - n_st - 1
                     break

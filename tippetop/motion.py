@@ -244,6 +244,39 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
 
 
 @numba.njit(**_INLINE)
+def _viscous_rhs(p, y, out):  # pragma: no cover - compiled
+    """:func:`rhs_nb` under the paper's law, the law's own function (:func:`law_rhs`)."""
+    return _viscous(p, p[6], y, out)
+
+
+def law_rhs(law: int) -> numba.core.registry.CPUDispatcher:
+    """The right-hand side of one law, ``f(p, y, out) -> g_n`` (:func:`rhs_nb` with the law chosen here,
+    in Python), for the integrator's per-law kernels to inline. Inlining :func:`rhs_nb` itself copies every
+    law's code into the caller before numba folds the branch on the law: 0.7 s of a viscous run's first
+    compile went to inlining Coulomb's law, which the run never types.
+
+    Parameters
+    ----------
+    law : int
+        A code of :data:`FRICTION_LAWS`, or :data:`POLE`.
+
+    Returns
+    -------
+    numba.core.registry.CPUDispatcher
+        The compiled function (inlined where it is called from compiled code, but the polar chart's).
+
+    Raises
+    ------
+    ValueError
+        ``law`` is not such a code.
+    """
+    functions = {VISCOUS: _viscous_rhs, COULOMB: _coulomb, POLE: pole_rhs}
+    if law not in functions:
+        raise ValueError(f"law must be one of {sorted(functions)} (FRICTION_LAWS or POLE); got law={law!r}")
+    return functions[law]
+
+
+@numba.njit(**_INLINE)
 def _normal_force_many(law, p, Y, out):  # pragma: no cover - compiled
     """g_n at the states ``Y`` (7, n) into ``out`` (n,) for the law ``law``; inlined into each law's entry
     below, where the law is a constant, so numba drops the other law's branch before typing it (the
