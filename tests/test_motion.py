@@ -110,12 +110,12 @@ def test_g_n_of_many_states_does_not_go_through_numbas_compiler_again():
 
 
 def test_each_laws_own_right_hand_side_is_that_law_of_rhs_nb():
-    """law_rhs(law), which the integrator's per-law stages inline instead of rhs_nb, gives rhs_nb(law)'s
-    floats (derivatives and g_n) at gliding and rolling states for each law, and at states of the polar
-    chart, and
-    refuses an unknown law by name."""
+    """The right-hand sides the integrator's per-law kernels call instead of rhs_nb (viscous_rhs,
+    coulomb_rhs, pole_rhs, and the once-per-run compiled call of each law) give rhs_nb(law)'s floats
+    (derivatives and g_n) at gliding and rolling states for each law, and at states of the polar chart."""
     import numba
 
+    from tippetop import integrator as I
     from tippetop import motion as M
     from tippetop.dynamics import _params
 
@@ -128,12 +128,36 @@ def test_each_laws_own_right_hand_side_is_that_law_of_rhs_nb():
     states = [np.array([0.4, 2.0, 3.0, 2.0, 150.0, 0.01, -0.02]), np.array([1.2, 0.2, -2.0, 5.0, 90.0, 0.0, 0.0]),
               np.array([2.9, 0.3, 0.5, -1.0, 40.0, -0.3, 0.1])]
     polar = [np.array([0.01, -0.02, 1.0, 2.0, 150.0, 0.001, 0.002]), np.array([-0.1, 0.05, -3.0, 0.5, 80.0, 0.0, 0.01])]
-    for law, ys in ((M.VISCOUS, states), (M.COULOMB, states), (M.POLE, polar)):
+    for law, ys, own, once in ((M.VISCOUS, states, M.viscous_rhs, I._rhs_viscous), (M.COULOMB, states, M.coulomb_rhs,
+                                I._rhs_coulomb), (M.POLE, polar, M.pole_rhs, I._rhs_pole)):
         for y in ys:
-            gn, dy, gn_own, dy_own = both(law, M.law_rhs(law), p, y)
-            assert np.isfinite(gn) and np.all(np.isfinite(dy)), (law, y)
-            assert gn == gn_own and np.array_equal(dy, dy_own), (law, y)
-    _, dy_v, _, dy_c = both(M.VISCOUS, M.law_rhs(M.COULOMB), p, states[0])
+            for f in (own, once):
+                gn, dy, gn_own, dy_own = both(law, f, p, y)
+                assert np.isfinite(gn) and np.all(np.isfinite(dy)), (law, y)
+                assert gn == gn_own and np.array_equal(dy, dy_own), (law, y, f)
+    _, dy_v, _, dy_c = both(M.VISCOUS, M.coulomb_rhs, p, states[0])
     assert not np.array_equal(dy_v, dy_c)  # the laws differ where the top glides: the check can fail
-    with pytest.raises(ValueError, match=r"law must be one of \[0, 1, 2\] \(FRICTION_LAWS or POLE\); got law=7"):
-        M.law_rhs(7)
+
+
+def test_a_second_process_loads_the_step_loop_from_the_cache(tmp_path):
+    """A viscous simulate in a fresh process with an empty numba cache compiles the step loop and its
+    once-per-run calls and saves them; a second fresh process with that cache compiles none of them (a
+    closure over a compiled function, rather than over the law's code, was compiled again in every
+    process: numba keys a closure's cache by its pickled variables)."""
+    import ast
+    import os
+    import subprocess
+    import sys
+
+    from cpu_limit import cpu_limited
+
+    code = ("import tippetop as tt; from numba.core import event; rec = event.RecordingListener()\n"
+            "with event.install_listener('numba:compile', rec):\n"
+            "    tt.simulate(tt.TippeTop.example1(), 0.3, 0.1, 155.0, 0.05)\n"
+            "print(sorted({e.data['dispatcher'].py_func.__qualname__ for _, e in rec.buffer if e.is_start}))")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env,
+                           preexec_fn=cpu_limited(300)).stdout.strip() for _ in range(2)]
+    first, second = (ast.literal_eval(r.splitlines()[-1]) for r in runs)
+    assert "_loop.<locals>.run_0" in first and "_once.<locals>.rhs_0" in first
+    assert not [name for name in second if "_loop" in name or "_once" in name], second

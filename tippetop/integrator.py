@@ -43,10 +43,12 @@ from .motion import (
     EVENT_CONTACT,
     POLE,
     VISCOUS,
+    coulomb_rhs,
     euler_from_pole,
     event_nb,
-    law_rhs,
     normal_force_nb,
+    pole_rhs,
+    viscous_rhs,
 )
 
 __all__ = ["DOP853", "RungeKuttaTableau"]
@@ -394,7 +396,7 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The kernels of every step are inlined into the loop at numba IR level (a compiled call costs about
 # 25 ns). Compile time grows with every inlined copy of the right-hand side, so the loop holds one: the
 # step's stages and the dense-output stages share one call of the law's stages (:func:`_stages_for`,
-# which inlines that law's right-hand side only, :func:`tippetop.motion.law_rhs`). What runs once per run or
+# which inlines that law's right-hand side only, :func:`tippetop.motion.viscous_rhs`). What runs once per run or
 # once per event calls it through :func:`rhs_once` and :func:`event_once` (below). The loop is compiled
 # once per friction law, on first use (see integrate), with the law a constant of its closure (:func:`_loop`),
 # so numba folds every branch on the law before it types the loop: a viscous run types and compiles no
@@ -425,10 +427,12 @@ def _once(law: int):
     """(f(y), an event's value) under the law ``law`` as two compiled calls: closures with the law as
     their constant and qualified names of their own (:func:`_compiled`)."""
 
-    rhs_of = law_rhs(law)
-
     def rhs(p, y, out):  # pragma: no cover - compiled
-        return rhs_of(p, y, out)
+        if law == COULOMB:  # folded before the callee is inlined (tippetop.motion.viscous_rhs)
+            return coulomb_rhs(p, y, out)
+        if law == POLE:
+            return pole_rhs(p, y, out)
+        return viscous_rhs(p, y, out)
 
     def event(code, p, y):  # pragma: no cover - compiled
         return event_nb(code, law, p, y)
@@ -496,9 +500,12 @@ def initial_step(law, p, y, f, t_end, rtol, atol):  # pragma: no cover - compile
 
 def _stages_for(law: int):
     """The step's stages for the law ``law``, :func:`stages` below, an inlined kernel per law: a closure
-    holding that law's right-hand side (:func:`tippetop.motion.law_rhs`), so that a law's loop inlines
-    no other law's code (qualified name ``stages_<law>``, as :func:`_compiled`)."""
-    rhs_of = law_rhs(law)
+    with the law its constant, which calls the law's own right-hand side under a branch on it that numba
+    folds before it inlines the callee (:func:`tippetop.motion.viscous_rhs`), so that a law's loop
+    inlines no other law's code. Its only closure variable is the law: numba keys a closure's cache by
+    its variables' pickled bytes, and a compiled function pickles differently in every process, so a
+    closure over one would be compiled again in each (qualified name ``stages_<law>``, as
+    :func:`_compiled`)."""
 
     def stages(p, y, h, A, K, first, last, ytmp):  # pragma: no cover - compiled
         """Stages ``first`` to ``last - 1`` into the rows of ``K`` (K[0] holds f(y)); returns g_n at the
@@ -528,11 +535,21 @@ def _stages_for(law: int):
             ytmp[4] = y[4] + s4 * h
             ytmp[5] = y[5] + s5 * h
             ytmp[6] = y[6] + s6 * h
-            gn = rhs_of(p, ytmp, K[s])
+            if law == COULOMB:
+                gn = coulomb_rhs(p, ytmp, K[s])
+            elif law == POLE:
+                gn = pole_rhs(p, ytmp, K[s])
+            else:
+                gn = viscous_rhs(p, ytmp, K[s])
         return gn
 
     stages.__qualname__ = f"stages_{law}"
     return numba.njit(**_KERNEL)(stages)
+
+
+#: the stages of each law (:func:`_stages_for`), module globals for the loop (:func:`_loop`) to call under
+#: a branch on its law, for the same reason
+_stages_viscous, _stages_coulomb, _stages_pole = (_stages_for(law) for law in (VISCOUS, COULOMB, POLE))
 
 
 @numba.njit(**_KERNEL)
@@ -1008,8 +1025,6 @@ def _loop(law: int):
     law is a constant of its own compiled function (numba keys each closure's cache by its constant),
     under a qualified name of its own, ``_loop.<locals>.run_<law>`` (:func:`_compiled`)."""
 
-    stages = _stages_for(law)
-
     def run(p, y0, t0, t_eval, t_end, rtol, atol, max_steps, codes, directions,
             A, B, E3, E5, D, dense_max, dense_cap, controller):  # pragma: no cover - compiled
         """DOP853 from t = ``t0`` (state ``y0``) to ``t_end`` for friction law ``law`` with the terminal
@@ -1032,18 +1047,15 @@ def _loop(law: int):
         nd = np.int64(0)  # not a literal 0: numba would compile grow_dense for it too (0.3 s of a first run)
         n_st, n_ext = _N_STAGES, _N_EXT
         Y, K, acc, y, y_new, ytmp, g_old, g_new = workspace(t_eval, y0, codes)
-        t = t0
         if first_values(law, p, y, K[0], codes, g_old) <= 0.0:
-            return Y, 0, NO_CONTACT, -1, t, y, 1, 0, (DT, DH, DY, DF), nd
+            return Y, 0, NO_CONTACT, -1, t0, y, 1, 0, (DT, DH, DY, DF), nd
         h_abs = initial_step(law, p, y, K[0], t_end - t0, rtol, atol)
-        k = sample_start(t_eval, t, y, Y)
-        nfev, nsteps, gn_new, err_prev = 2, 0, 0.0, _PI_FLOOR  # err_prev: the last accepted step's error norm
+        k = sample_start(t_eval, t0, y, Y)
+        t, nfev, nsteps, gn_new, err_prev = t0, 2, 0, 0.0, _PI_FLOOR  # err_prev: the last accepted step's error norm
         while t < t_end:
             min_step = 10 * abs(np.nextafter(t, np.inf) - t)
             h_abs = max(h_abs, min_step)
-            rejected = False
-            h, t_new = 0.0, t
-            first = 1  # the step's stages 1-12 until a step is accepted, then the dense-output stages 13-15
+            rejected, h, t_new, first = False, 0.0, t, 1  # first: stages 1-12 until accepted, then 13-15 (dense)
             while True:  # one call of stages, so that one copy of the right-hand side is compiled into it
                 if first == 1:
                     if h_abs < min_step:
@@ -1051,21 +1063,24 @@ def _loop(law: int):
                     t_new = min(t + h_abs, t_end)
                     h = t_new - t
                     h_abs = abs(h)
-                gn = stages(p, y, h, A, K, first, n_st + 1 if first == 1 else n_ext, ytmp)
+                last = n_st + 1 if first == 1 else n_ext
+                if law == COULOMB:
+                    gn = _stages_coulomb(p, y, h, A, K, first, last, ytmp)
+                elif law == POLE:
+                    gn = _stages_pole(p, y, h, A, K, first, last, ytmp)
+                else:
+                    gn = _stages_viscous(p, y, h, A, K, first, last, ytmp)
                 if first > 1:
                     nfev += n_ext - n_st - 1
                     break
-                nfev += n_st
-                gn_new = gn  # g_n at y_new: its last stage is f(y_new)
+                nfev, gn_new = nfev + n_st, gn  # g_n at y_new: its last stage is f(y_new)
                 for j in range(_N):  # y_new: the first-same-as-last stage, y + h sum_q A[12, q] K[q]
                     y_new[j] = ytmp[j]
                 err = error_norm(K, y, y_new, h_abs, rtol, atol, E3, E5, acc)
                 accepted, factor = step_factor(err, rejected, controller, err_prev)
-                h_abs *= factor
-                rejected = rejected or not accepted
+                h_abs, rejected = h_abs * factor, rejected or not accepted
                 if accepted:
-                    err_prev = err
-                    nsteps += 1
+                    err_prev, nsteps = err, nsteps + 1
                     if not _finite(y_new):
                         return Y, k, NONFINITE, -1, t, y, nfev, nsteps, (DT, DH, DY, DF), nd
                     first = n_st + 1

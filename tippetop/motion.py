@@ -16,8 +16,10 @@ function as an argument). Two laws exist:
   ``p[P_SLIP_EPS]`` (:data:`EVENT_SLIP_STOP`) and the rolling force reaching the cone
   (:data:`EVENT_STICK_LIMIT`); :func:`tippetop.simulate` restarts the run at each.
 
-A new law is one function here, one branch in :func:`rhs_nb` and :func:`normal_force_nb`, its name in
-:data:`FRICTION_LAWS`, and, where it switches, an event code in :func:`event_nb`.
+A new law is one function here (with a branch-free entry, as :func:`viscous_rhs`), one branch in
+:func:`rhs_nb` and :func:`normal_force_nb` and in the integrator's per-law kernels
+(:mod:`tippetop.integrator`, ``_stages_for`` and ``_once``), its name in :data:`FRICTION_LAWS`, and,
+where it switches, an event code in :func:`event_nb`.
 
 The plain-Python forms of the same functions (``.py_func``) are the reference path that
 :func:`tippetop.simulate_reference` integrates with SciPy; the independent checks of the algebra
@@ -35,9 +37,9 @@ import numpy as np
 
 __all__ = ["COULOMB", "EVENT_CAP", "EVENT_CONTACT", "EVENT_POLE", "EVENT_SLIP_STOP", "EVENT_STICK_LIMIT",
            "EVENT_THETA", "FRICTION_LAWS", "N_PARAMS", "POLE", "POLE_CAP_IN", "POLE_CAP_OUT", "P_PHI_REF",
-           "P_SLIP_EPS", "P_THETA_STOP", "VISCOUS", "check_friction", "equations", "euler_from_pole",
+           "P_SLIP_EPS", "P_THETA_STOP", "VISCOUS", "check_friction", "coulomb_rhs", "equations", "euler_from_pole",
            "euler_from_pole_many", "event_nb", "normal_force_many", "normal_force_nb", "pole_from_euler",
-           "pole_rhs", "required_force", "rhs_nb", "rolling_force", "vector_form"]
+           "pole_rhs", "required_force", "rhs_nb", "rolling_force", "vector_form", "viscous_rhs"]
 
 #: the paper's viscous friction law F = -mu g_n v_A, (friction)
 VISCOUS = 0
@@ -244,36 +246,20 @@ def rhs_nb(law, p, y, out):  # pragma: no cover - compiled
 
 
 @numba.njit(**_INLINE)
-def _viscous_rhs(p, y, out):  # pragma: no cover - compiled
-    """:func:`rhs_nb` under the paper's law, the law's own function (:func:`law_rhs`)."""
+def viscous_rhs(p, y, out):  # pragma: no cover - compiled
+    """:func:`rhs_nb` under the paper's law, without the branch on the law.
+
+    The integrator's kernels are compiled once per law, with the law a constant of their closure, and
+    call the law's own function under a branch on it, which numba folds before it inlines the callee;
+    inlining :func:`rhs_nb` itself copied every law's code into the caller before the branch inside it
+    was folded (0.7 s of a viscous run's first compile went to inlining Coulomb's law, never typed)."""
     return _viscous(p, p[6], y, out)
 
 
-def law_rhs(law: int) -> numba.core.registry.CPUDispatcher:
-    """The right-hand side of one law, ``f(p, y, out) -> g_n`` (:func:`rhs_nb` with the law chosen here,
-    in Python), for the integrator's per-law kernels to inline. Inlining :func:`rhs_nb` itself copies every
-    law's code into the caller before numba folds the branch on the law: 0.7 s of a viscous run's first
-    compile went to inlining Coulomb's law, which the run never types.
-
-    Parameters
-    ----------
-    law : int
-        A code of :data:`FRICTION_LAWS`, or :data:`POLE`.
-
-    Returns
-    -------
-    numba.core.registry.CPUDispatcher
-        The compiled function (inlined where it is called from compiled code, but the polar chart's).
-
-    Raises
-    ------
-    ValueError
-        ``law`` is not such a code.
-    """
-    functions = {VISCOUS: _viscous_rhs, COULOMB: _coulomb, POLE: pole_rhs}
-    if law not in functions:
-        raise ValueError(f"law must be one of {sorted(functions)} (FRICTION_LAWS or POLE); got law={law!r}")
-    return functions[law]
+@numba.njit(**_INLINE)
+def coulomb_rhs(p, y, out):  # pragma: no cover - compiled
+    """:func:`rhs_nb` under Coulomb's law, without the branch on the law (as :func:`viscous_rhs`)."""
+    return _coulomb(p, y, out)
 
 
 @numba.njit(**_INLINE)
