@@ -108,8 +108,8 @@ class LawRun:
     and the run ``traj`` (up to a loss of contact). ``t_half`` is the first time theta rises
     through pi/2 and ``roll_band`` the (lowest, highest) located extrema of theta over the last
     rolling phase (NaN where there is none), both from the dense output; ``roll_band`` is found on
-    first use (a scan of every step of that phase: 20 ms on 200 s of rolling, which a picture of
-    theta(t) does not need) unless the outcome needed it.
+    first use (a scan of every step of that phase, which a picture of theta(t) does not need) unless
+    the outcome needed it.
 
     Parameters
     ----------

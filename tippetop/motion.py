@@ -4,9 +4,10 @@ level)`` and the state ``y = (theta, phi, theta_dot, phi_dot, omega3, nu_x, nu_y
 
 :func:`equations` is the one copy of (ddth3)-(nu_y3), for any tangential friction force at the
 contact point; a friction law is one function that gives it that force and g_n, chosen by an integer
-code (:data:`FRICTION_LAWS`) inside the one compiled right-hand side :func:`rhs_nb`, so the integrator
-never receives a function as an argument (numba 0.68 does not cache a function that takes a jitted
-function as an argument). Two laws exist:
+code (:data:`FRICTION_LAWS`): inside the one compiled right-hand side :func:`rhs_nb`, and in the
+integrator's per-law kernels by a branch on that code to the law's own entry (:func:`viscous_rhs`), so
+the integrator never receives a function as an argument (numba 0.68 does not cache a function that
+takes a jitted function as an argument). Two laws exist:
 
 - ``"viscous"``, the paper's F = -mu g_n v_A (friction), for which :func:`equations` are the printed
   equations and g_n is (equ_for_g_n);
