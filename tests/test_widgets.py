@@ -11,6 +11,9 @@ import math
 import pkgutil
 
 import ipywidgets
+import matplotlib
+import matplotlib.figure
+import matplotlib.text
 import numpy as np
 import PIL.Image
 import pytest
@@ -89,6 +92,49 @@ def test_replayed_strings_draw_the_same_picture(cls):
         ex.png()
         assert np.array_equal(np.asarray(ex.figure.canvas.buffer_rgba()), replayed), (
             f"moving {name} of {cls.__name__}: the replayed strings differ from the drawn ones")
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)
+def test_the_looked_up_line_heights_draw_the_same_picture(cls):
+    """An explorer's renderer looks each font's line height up once (matplotlib's hook for it); the
+    picture is the one drawn with matplotlib reading the font's tables for every text, and so are the
+    text boxes of every moved picture."""
+    ex = cls()
+    renderer = ex.figure.canvas.get_renderer()
+    for name, control in ex.controls.items():
+        ex.update(**{name: _far_value(control)})
+        looked_up = _pixels(ex)
+        boxes = [t.get_window_extent(renderer).bounds for t in ex.figure.findobj(matplotlib.text.Text) if t.get_text()]
+        assert boxes, f"{cls.__name__} drew no text"
+        hook = renderer.__dict__.pop("_get_font_height_metrics")
+        try:
+            ex._text_cache.clear()
+            assert np.array_equal(_pixels(ex), looked_up), f"moving {name} of {cls.__name__}: the line heights differ"
+            assert [t.get_window_extent(renderer).bounds for t in ex.figure.findobj(matplotlib.text.Text)
+                    if t.get_text()] == boxes
+        finally:
+            renderer._get_font_height_metrics = hook
+
+
+def test_line_heights_are_matplotlibs_and_follow_the_font_settings(monkeypatch):
+    """The looked-up line height of a font is the one matplotlib lays a text out with (a text's box
+    height from the font's tables), at each resolution and size, and a change of the font lists that
+    matplotlib's font lookup reads is a new lookup, not the old answer."""
+    import matplotlib.font_manager as fm
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    for dpi, size in ((72.0, 9.0), (90.0, 12.0), (200.0, 7.5)):
+        prop = fm.FontProperties(size=size)
+        ascent, descent, gap = widgets_pkg._font_height_metrics(prop, dpi)
+        fig = matplotlib.figure.Figure(dpi=dpi)
+        text = fig.text(0, 0, "x", fontproperties=prop)  # one line, below the ascent: its box is the font's height
+        h = text.get_window_extent(RendererAgg(100, 100, dpi)).height
+        assert math.isclose(h, ascent + descent, rel_tol=1e-12) and gap is not None
+    prop = fm.FontProperties(family="serif", size=10.0)
+    first = widgets_pkg._font_height_metrics(prop, 90.0)
+    monkeypatch.setitem(matplotlib.rcParams, "font.serif", ["DejaVu Sans"])
+    widgets_pkg._font_height_metrics(prop, 90.0)
+    assert len({k[2] for k in widgets_pkg._HEIGHTS if k[:2] == (hash(prop), 90.0)}) == 2, first
 
 
 def test_string_cache_is_bounded_and_keyed_by_place(monkeypatch):

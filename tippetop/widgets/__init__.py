@@ -25,6 +25,7 @@ import PIL.PngImagePlugin
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.font_manager import fontManager, get_font
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 
 from ..model import TippeTop, check_top
@@ -129,6 +130,40 @@ def _text_key(renderer: Any, gc: Any, x: float, y: float, s: str, prop: Any, ang
     return key
 
 
+#: the font tables matplotlib reads for a text's line height: (table, line gap, ascent, descent)
+_HEIGHT_TABLES = (("OS/2", "sTypoLineGap", "sTypoAscender", "sTypoDescender"), ("hhea", "lineGap", "ascent", "descent"))
+#: the settings matplotlib's font lookup (``findfont``) reads besides the font properties
+_FONT_LISTS = ("font.serif", "font.sans-serif", "font.cursive", "font.fantasy", "font.monospace")
+#: line-height metrics by font properties, resolution and font lists (:func:`_font_height_metrics`)
+_HEIGHTS: dict[tuple, tuple[float | None, float | None, float | None]] = {}
+
+
+def _font_height_metrics(prop: Any, dpi: float) -> tuple[float | None, float | None, float | None]:
+    """(ascent, descent, line gap) in pixels of the font of ``prop`` at ``dpi``: what matplotlib's
+    ``Text._get_layout`` reads from the font's tables for every text it lays out (a font lookup and
+    three table reads each time, about a sixth of an explorer's redraw), the same arithmetic on the
+    same tables, looked up once per font properties (keyed by their hash, as matplotlib's own font
+    lookup is), resolution and font lists; (None, None, None) where the font has neither table
+    (matplotlib then measures the text instead)."""
+    key = (hash(prop), dpi, tuple(tuple(matplotlib.rcParams[k]) for k in _FONT_LISTS))
+    found = _HEIGHTS.get(key)
+    if found is not None:
+        return found
+    found = None, None, None
+    font = get_font(fontManager._find_fonts_by_props(prop))
+    for table_name, gap_key, ascent_key, descent_key in _HEIGHT_TABLES:
+        table = font.get_sfnt_table(table_name)
+        if table is None:
+            continue
+        scale = 1 / font.get_sfnt_table("head")["unitsPerEm"] * prop.get_size_in_points() * dpi / 72
+        found = table[ascent_key] * scale, -table[descent_key] * scale, table[gap_key] * scale
+        break
+    if len(_HEIGHTS) >= 256:
+        _HEIGHTS.clear()
+    _HEIGHTS[key] = found
+    return found
+
+
 def _cache_text(renderer: Any, cache: dict) -> None:
     """Make ``renderer`` (an Agg renderer) replay strings it has drawn before.
 
@@ -169,6 +204,9 @@ def _cache_text(renderer: Any, cache: dict) -> None:
         return None
 
     renderer.draw_text = draw_text
+    # matplotlib's own hook for the line-height metrics (the PDF and PS renderers have one; Agg reads
+    # the tables each time): the same numbers, looked up once per font, size and resolution
+    renderer._get_font_height_metrics = lambda prop: _font_height_metrics(prop, renderer.dpi)
     renderer._tippetop_text_cache = cache
 
 
