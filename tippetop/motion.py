@@ -74,9 +74,10 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # The paper's law is inlined into the right-hand side and it into the integrator's kernels (numba IR
 # level): a compiled call per evaluation costs about 25 ns, 16 per step, +25 % run time. So is Coulomb's
 # gliding law, _coulomb, now that each law's loop types only its own law (one more second of the first
-# Coulomb compile, runs about a sixth faster); the functions it calls while the top rolls stay compiled
-# calls (inlined, rolling_force added 4.5 s to that compile and nothing measurable to the runs; with
-# every law's code typed in every loop, inlining them all once took 122 s instead of 10 s).
+# Coulomb compile, runs about a sixth faster). Its rolling force is inlined too, sharing sin/cos(theta)
+# with the equations (_rolling_force, _equations): a rolling evaluation fell from about 115 to 72 ns,
+# the Coulomb explorer's 200 s move by 13 %, for one to three more seconds of the first Coulomb compile
+# (with every law's code typed in every loop, inlining them all once took 122 s instead of 10 s).
 _INLINE = _JIT | {"inline": "always"}
 
 
@@ -104,12 +105,12 @@ def check_friction(friction: str) -> int:
 
 
 @numba.njit(**_INLINE)
-def _contact_terms(p, y):  # pragma: no cover - compiled
+def _contact_terms(p, y, s, c):  # pragma: no cover - compiled
     """(N0, Dg, kappa) of the vertical contact condition g_n Dg = N0 - kappa F_x, where F_x is the
-    friction force along 2-hat x z-hat; with the paper's F_x = -mu g_n nu_x it is (equ_for_g_n)."""
+    friction force along 2-hat x z-hat; with the paper's F_x = -mu g_n nu_x it is (equ_for_g_n).
+    ``s, c`` are sin(theta), cos(theta), computed once by the caller (as in :func:`_equations`)."""
     m, R, a, I1, I3, g = p[0], p[1], p[2], p[3], p[4], p[5]
-    th, thd, phd, w3 = y[0], y[2], y[3], y[4]
-    s, c = math.sin(th), math.cos(th)
+    thd, phd, w3 = y[2], y[3], y[4]
     n0 = m * g * I1 + m * R * a * (c * (I1 * phd * phd * s * s + I1 * thd * thd) - I3 * phd * w3 * s * s)
     return n0, I1 + m * R * R * a * a * s * s, m * R * R * a * s * (1 - a * c)
 
@@ -133,9 +134,15 @@ def equations(p, y, gn, k, ex, ey, out):  # pragma: no cover - compiled
     The paper's law is k = mu g_n, (ex, ey) = (nu_x, nu_y): then these are the printed equations,
     term by term in the printed order (so a run is bit-identical to one of the printed form); any
     other force is k = 1, (ex, ey) = -(F_x, F_y)."""
+    _equations(p, y, math.sin(y[0]), math.cos(y[0]), gn, k, ex, ey, out)
+
+
+@numba.njit(**_INLINE)
+def _equations(p, y, s, c, gn, k, ex, ey, out):  # pragma: no cover - compiled
+    """:func:`equations` with ``s, c`` = sin(theta), cos(theta) given: the rolling force and the
+    equations share them (computed in each, a rolling right-hand side took about 1.6 times as long)."""
     m, R, a, I1, I3 = p[0], p[1], p[2], p[3], p[4]
-    th, thd, phd, w3, nx, ny = y[0], y[2], y[3], y[4], y[5], y[6]
-    s, c = math.sin(th), math.cos(th)
+    thd, phd, w3, nx, ny = y[2], y[3], y[4], y[5], y[6]
     out[0] = thd
     out[1] = phd
     out[2] = s / I1 * (I1 * phd * phd * c - I3 * w3 * phd - R * a * gn) + R * k * ex / I1 * (1 - a * c)
@@ -158,10 +165,15 @@ def required_force(p, y):  # pragma: no cover - compiled
     """(g_n, F_x, F_y) at a state with v_A = 0: the friction force that keeps v_A = 0
     (d nu_x/dt = d nu_y/dt = 0 in (nu_x3), (nu_y3)) and g_n from the contact condition with it,
     whether or not the cone allows it."""
+    return _required_force(p, y, math.sin(y[0]), math.cos(y[0]))
+
+
+@numba.njit(**_INLINE)
+def _required_force(p, y, s, c):  # pragma: no cover - compiled
+    """:func:`required_force` with ``s, c`` = sin(theta), cos(theta) given."""
     m, R, a, I1, I3 = p[0], p[1], p[2], p[3], p[4]
-    th, thd, phd, w3 = y[0], y[2], y[3], y[4]
-    s, c = math.sin(th), math.cos(th)
-    n0, dg, kappa = _contact_terms(p, y)
+    thd, phd, w3 = y[2], y[3], y[4]
+    n0, dg, kappa = _contact_terms(p, y, s, c)
     # nu_x3 at nu = 0: A_x + Q_x g_n + c_xx F_x = 0 with g_n = (N0 - kappa F_x) / Dg
     ax = R * s / I1 * (phd * w3 * (I3 * (1 - a * c) - I1) - I1 * a * (thd * thd + phd * phd * s * s))
     qx = R * s / I1 * R * a * (1 - a * c)
@@ -179,15 +191,24 @@ def rolling_force(p, y):  # pragma: no cover - compiled
     """(g_n, F_x, F_y, inside) at a state with v_A = 0: the force of :func:`required_force` and
     whether it lies in the cone |F| <= mu g_n. Outside, the force is the cone's edge in its direction
     (the Coulomb force at the onset of gliding, continuous with the rolling force at the cone)."""
+    return _rolling_force(p, y, math.sin(y[0]), math.cos(y[0]))
+
+
+@numba.njit(**_INLINE)
+def _rolling_force(p, y, s, c):  # pragma: no cover - compiled
+    """:func:`rolling_force` with ``s, c`` = sin(theta), cos(theta) given, inlined into the Coulomb
+    law's right-hand side (one exit: with an early return for the inside of the cone the inlined copy
+    ran as slowly as a compiled call)."""
     mu = p[6]
-    gn, fx, fy = required_force(p, y)
+    gn, fx, fy = _required_force(p, y, s, c)
     f = math.hypot(fx, fy)
-    if f <= mu * gn:
-        return gn, fx, fy, True
-    n0, dg, kappa = _contact_terms(p, y)
-    ux, uy = fx / f, fy / f
-    gn = n0 / (dg + kappa * mu * ux)
-    return gn, mu * gn * ux, mu * gn * uy, False
+    inside = f <= mu * gn
+    if not inside:
+        n0, dg, kappa = _contact_terms(p, y, s, c)
+        ux, uy = fx / f, fy / f
+        gn = n0 / (dg + kappa * mu * ux)
+        fx, fy = mu * gn * ux, mu * gn * uy
+    return gn, fx, fy, inside
 
 
 @numba.njit(**_INLINE)
@@ -206,8 +227,9 @@ def _coulomb(p, y, out):  # pragma: no cover - compiled
     speed = math.hypot(y[5], y[6])
     if speed > 0.0:
         return _viscous(p, p[6] / speed, y, out)
-    gn, fx, fy, inside = rolling_force(p, y)
-    equations(p, y, gn, 1.0, -fx, -fy, out)
+    s, c = math.sin(y[0]), math.cos(y[0])
+    gn, fx, fy, inside = _rolling_force(p, y, s, c)
+    _equations(p, y, s, c, gn, 1.0, -fx, -fy, out)
     if inside:
         out[5] = 0.0
         out[6] = 0.0
