@@ -289,6 +289,7 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
           f"cost is its best time over the {repeat} repeats (timeit's rule: slower repeats are the machine, "
           f"not the code); the limit applies to the slowest move. Single times are shown too.")
     from tippetop import rolling
+    from tippetop.cache import RUNS
 
     calls = {"n": 0, "t": 0.0}
     # the integrations made by an update: simulate calls dynamics._run, simulate_rolling
@@ -326,8 +327,11 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
                 print(f"{modname}.{cls.__name__}: cannot be built with defaults ({type(exc).__name__}: {exc})")
                 continue
             ex.update()
-            sim_t: list[float] = []
-            sim_run: list[float] = []  # of each simulating update, the CPU time inside dynamics._run
+            # the explorer's text layouts, kept across redraws (tippetop.widgets.Explorer); a new run's new
+            # tick labels and readouts are laid out on its first visit, about 30 ms of the Coulomb explorer's
+            texts: dict = getattr(ex, "_text_cache", {})
+            # of each simulating move, its (CPU time, the part of it inside the integrations) per repeat
+            sim: dict[tuple, list[tuple[float, float]]] = {}
             plain: dict[tuple, list[float]] = {}
             for name, control in ex.controls.items():
                 old = control.value
@@ -336,21 +340,31 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
                     for v in targets:
                         for key, value in (((name, v, "to"), v), ((name, v, "back"), old)):
                             calls["n"], calls["t"] = 0, 0.0
+                            cached = set(RUNS.keys())
+                            laid_out = set(texts)
                             t0 = time.process_time()
                             ex.update(**{name: value})
                             dt = time.process_time() - t0
                             if calls["n"]:
-                                sim_t.append(dt)
-                                sim_run.append(calls["t"])
+                                sim.setdefault(key, []).append((dt, calls["t"]))
+                                # its next repeat is a first visit again: a new run, new text layouts
+                                for new in set(RUNS.keys()) - cached:
+                                    RUNS.discard(new)
+                                for new in set(texts) - laid_out:
+                                    del texts[new]
                             else:
                                 plain.setdefault(key, []).append(dt)
             label = f"{modname}.{cls.__name__}"
-            if sim_t:
-                k = int(np.argmax(sim_t))
-                print(f"{label}: simulating updates ({len(sim_t)}, each a new run, not repeatable): median "
-                      f"{statistics.median(sim_t) * 1e3:.0f} ms, worst {sim_t[k] * 1e3:.0f} ms (of which "
-                      f"{sim_run[k] * 1e3:.0f} ms integrating), limit {SIM_LIMIT * 1e3:.0f} ms: "
-                      f"{'PASS' if max(sim_t) < SIM_LIMIT else 'FAIL'}")
+            if sim:
+                best_sim = [min(ts) for ts in sim.values()]  # (time, integrating) of its fastest repeat
+                slowest = max(best_sim)
+                single_sim = [t for ts in sim.values() for t, _ in ts]
+                print(f"{label}: simulating moves ({len(sim)}, each repeat a new run: the cache entries a "
+                      f"move made, runs and text layouts, are dropped after it): median {statistics.median(b[0] for b in best_sim) * 1e3:.0f} "
+                      f"ms, slowest {slowest[0] * 1e3:.0f} ms (of which {slowest[1] * 1e3:.0f} ms integrating), limit "
+                      f"{SIM_LIMIT * 1e3:.0f} ms: {'PASS' if slowest[0] < SIM_LIMIT else 'FAIL'}; single times "
+                      f"({len(single_sim)}) worst {max(single_sim) * 1e3:.0f} ms, "
+                      f"{sum(t >= SIM_LIMIT for t in single_sim)} at or over {SIM_LIMIT * 1e3:.0f} ms")
             if plain:
                 best = [min(ts) for ts in plain.values()]
                 single = [t for ts in plain.values() for t in ts]

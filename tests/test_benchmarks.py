@@ -26,7 +26,7 @@ TINY = {
                            "--no-cold", "--explorers", "model", "oscillation", "--positions", "2"],
                           ["speed-up", "public rhs", "Jellett drift", "Cohen run",
                            "widgets.model.TopExplorer: non-simulating moves",
-                           "OscillationExplorer: simulating updates", "machine stalls"]),
+                           "OscillationExplorer: simulating moves", "machine stalls"]),
     "bench_peers.py": (["--t-end", "0.05", "--repeat", "1", "--rtol", "1e-6", "1e-8", "--scipy"],
                        ["simulate", "simulate, PI", "scipy DOP853", "ratio   : scipy DOP853 / simulate", "table",
                         "ladder  : ", "matched : scipy DOP853 / simulate, PI"]),

@@ -56,6 +56,18 @@ def test_the_size_is_bounded_and_the_least_recently_used_goes_first():
     assert 0 in cache and 1 not in cache  # 1 was the least recently used, not 0
 
 
+def test_a_discarded_entry_is_computed_again_and_frees_its_bytes():
+    cache = RunCache(4)
+    cache.get("b", lambda: np.zeros(10))
+    only_b = cache.nbytes
+    cache.get("a", lambda: np.zeros(1000))
+    assert cache.keys() == ["b", "a"] and cache.nbytes >= only_b + 8000
+    cache.discard("a")
+    cache.discard("missing")  # no entry: nothing happens
+    assert cache.keys() == ["b"] and cache.nbytes == only_b
+    assert cache.get("a", lambda: "recomputed") == "recomputed" and cache.keys() == ["b", "a"]
+
+
 def test_a_failed_computation_is_not_stored():
     cache = RunCache(2)
 

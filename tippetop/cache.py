@@ -252,6 +252,28 @@ class RunCache:
     def __len__(self) -> int:
         return len(self._data)
 
+    def keys(self) -> list[Hashable]:
+        """The keys stored, least recently used first.
+
+        Returns
+        -------
+        list
+            A new list of the keys.
+        """
+        return list(self._data)
+
+    def discard(self, key: Hashable) -> None:
+        """Drop the entry stored under ``key``, if there is one (its bytes are freed from the bound).
+
+        Parameters
+        ----------
+        key : collections.abc.Hashable
+            The key.
+        """
+        if key in self._data:
+            del self._data[key]
+            self.nbytes -= self._sizes.pop(key)
+
     def clear(self) -> None:
         """Drop every entry (and reset the hit and miss counts)."""
         self._data.clear()
