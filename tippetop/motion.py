@@ -76,7 +76,7 @@ _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 # gliding law, _coulomb, now that each law's loop types only its own law (one more second of the first
 # Coulomb compile, runs about a sixth faster). Its rolling force is inlined too, sharing sin/cos(theta)
 # with the equations (_rolling_force, _equations): a rolling evaluation fell from about 115 to 72 ns,
-# the Coulomb explorer's 200 s move by 13 %, for one to three more seconds of the first Coulomb compile
+# the Coulomb explorer's 200 s move by 13 %, for one to four more seconds of the first Coulomb compile
 # (with every law's code typed in every loop, inlining them all once took 122 s instead of 10 s).
 _INLINE = _JIT | {"inline": "always"}
 
