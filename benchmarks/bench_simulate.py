@@ -389,7 +389,7 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
 def bench_suite() -> None:
     """Time README command 1's build (into a fresh folder: every chapter executes) and then command 2's
     test run against that site, the order CI uses."""
-    print("== book build, then the whole test suite against it (limit 300 s each)")
+    print("== book build, then the whole test suite against it (wall-clock times)")
     jb = Path(sys.executable).with_name("jupyter-book")
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
