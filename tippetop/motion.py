@@ -40,7 +40,8 @@ __all__ = ["COULOMB", "EVENT_CAP", "EVENT_CONTACT", "EVENT_POLE", "EVENT_SLIP_ST
            "EVENT_THETA", "FRICTION_LAWS", "N_PARAMS", "POLE", "POLE_CAP_IN", "POLE_CAP_OUT", "P_PHI_REF",
            "P_SLIP_EPS", "P_THETA_STOP", "VISCOUS", "check_friction", "coulomb_rhs", "equations", "euler_from_pole",
            "euler_from_pole_many", "event_nb", "normal_force_many", "normal_force_nb", "pole_from_euler",
-           "pole_rhs", "required_force", "rhs_nb", "rolling_force", "vector_form", "viscous_rhs"]
+           "pole_rhs", "required_force", "rhs_nb", "rolling_force", "state_event_nb", "vector_form",
+           "viscous_rhs"]
 
 #: the paper's viscous friction law F = -mu g_n v_A, (friction)
 VISCOUS = 0
@@ -344,6 +345,14 @@ def event_nb(code, law, p, y):  # pragma: no cover - compiled
     """The value of event ``code`` at the state ``y`` (see :data:`EVENT_CONTACT` and the others)."""
     if code == EVENT_CONTACT:
         return normal_force_nb(law, p, y)
+    return state_event_nb(code, law, p, y)
+
+
+@numba.njit(**_INLINE)
+def state_event_nb(code, law, p, y):  # pragma: no cover - compiled
+    """:func:`event_nb` for every event but the contact (``code`` is not :data:`EVENT_CONTACT`): what the
+    integration loop inlines, which has g_n from the right-hand side (a copy of the g_n formula there
+    would only lengthen its compile)."""
     if law == POLE:
         return _pole_event(code, p, y)
     if code == EVENT_POLE:
