@@ -128,6 +128,25 @@ def test_stick_slip_switches_both_ways_at_the_cone(ex1, stick_slip):
             assert math.hypot(y_end[5], y_end[6]) == pytest.approx(SLIP_STOP, rel=1e-2)
 
 
+def test_at_a_loose_atol_the_gliding_stops_instead_of_wandering(ex1, monkeypatch):
+    """Example 1 at mu = 0.0182, 80 rad/s from the rolling start, at rtol 3e-6, atol 3e-8 (the
+    explorer's): the last gliding phase ends near 10.73 s, where |v_A| falls below atol. With the stop
+    level at 1e-9 m/s, which that atol does not resolve, |v_A| wanders above it for hundreds of thousands
+    of steps; at slip_stop(atol) = 3e-7 m/s the run takes a few thousand, and its switches are a tight
+    run's (rtol 1e-11, atol 1e-13, where the level is 1e-9 m/s)."""
+    def run(rtol, atol):
+        return tt.simulate(ex1, 0.0182, 0.1, 80.0, 12.0, friction="coulomb", rtol=rtol, atol=atol,
+                           controller="pi" if rtol > 1e-10 else "standard")
+
+    assert tt.slip_stop(3e-8) == pytest.approx(3e-7, rel=1e-15) and tt.slip_stop(1e-10) == SLIP_STOP
+    loose, tight = run(3e-6, 3e-8), run(1e-11, 1e-13)
+    assert loose.info["nsteps"] < 5000, loose.info["nsteps"]
+    assert [m for _, _, m in loose.info["phases"]] == [m for _, _, m in tight.info["phases"]]
+    assert abs(loose.info["phases"][-1][0] - tight.info["phases"][-1][0]) < 2e-3  # 0.97 ms measured
+    monkeypatch.setattr(tt.dynamics, "SLIP_STOP_ATOL", 0.0)  # the level 1e-9 m/s at every atol
+    assert run(3e-6, 3e-8).info["nsteps"] > 100_000
+
+
 def test_the_rolling_force_keeps_the_contact_point_at_rest(ex1):
     """At random states with v_A = 0, the force of rolling_force put into the general equations gives
     d nu/dt = 0 (to round-off), and its g_n is the rolling top's of the vector model."""

@@ -63,6 +63,7 @@ __all__ = [
     "MAX_RUN_OUTPUT",
     "MAX_SWITCHES",
     "SLIP_STOP",
+    "SLIP_STOP_ATOL",
     "STATE_NAMES",
     "DenseOutput",
     "RunSettings",
@@ -77,6 +78,7 @@ __all__ = [
     "rhs",
     "simulate",
     "simulate_reference",
+    "slip_stop",
 ]
 
 STATE_NAMES = ("theta", "phi", "theta_dot", "phi_dot", "omega3", "nu_x", "nu_y")
@@ -717,7 +719,7 @@ MAX_SWITCHES = 10_000
 class _Switch(enum.Enum):
     """What a Coulomb run does at a switching event (the run goes on, in the other mode)."""
 
-    ROLL = "the gliding stopped: the top rolls"  #: |v_A| fell to SLIP_STOP: v_A is set to 0
+    ROLL = "the gliding stopped: the top rolls"  #: |v_A| fell to slip_stop(atol): v_A is set to 0
     GLIDE = "rolling needs more friction than mu g_n: the top glides"  #: the rolling force left the cone
     THETA = "theta reached the stop level"  #: the run ends there (simulate's stop_theta)
     CAP_IN = "pi - theta fell to POLE_CAP_IN: the run goes on in the polar chart"  #: viscous law only
@@ -726,7 +728,7 @@ class _Switch(enum.Enum):
 
 #: the events of a run, as data: (event code, direction, what it means) - g_n and sin(theta)
 #: reaching 0 from above end the run; the Coulomb law adds one switch per phase: while gliding,
-#: |v_A| falling to SLIP_STOP; while rolling, the rolling force reaching the cone
+#: |v_A| falling to slip_stop(atol); while rolling, the rolling force reaching the cone
 _EVENTS = ((EVENT_CONTACT, -1, StopReason.CONTACT), (EVENT_POLE, -1, StopReason.POLE))
 _SWITCH_EVENTS = {"gliding": ((EVENT_SLIP_STOP, -1, _Switch.ROLL),), "rolling": ((EVENT_STICK_LIMIT, -1, _Switch.GLIDE),)}
 _THETA_EVENT = (EVENT_THETA, 1, _Switch.THETA)
@@ -743,14 +745,41 @@ def _with_cap(events: tuple, polar: bool) -> tuple:
     return tuple(e for e in events if e[0] != EVENT_POLE) + _CAP_EVENTS[polar]
 
 
-#: Coulomb's law: the gliding stops (v_A is set to 0 and the top rolls) when |v_A| falls to this, in m/s
+#: Coulomb's law: the gliding stops (v_A is set to 0 and the top rolls) when |v_A| falls to
+#: slip_stop(atol) = max(SLIP_STOP, SLIP_STOP_ATOL * atol), in m/s. The step-size control holds the
+#: components of v_A only to about atol once |v_A| is that small, and the friction direction v_A / |v_A|
+#: turns at a rate ~ 1 / |v_A|: below a few atol the numerical |v_A| wanders instead of falling (at rtol
+#: 3e-6, atol 3e-8, Example 1 at mu = 0.0182, 80 rad/s, rolling start: |v_A| between 3e-9 and 5e-8 for 60 ms,
+#: 658 000 steps, before it happened to reach 1e-9). At atol <= 1e-10, the book's runs, the level is 1e-9.
 SLIP_STOP = 1e-9
+SLIP_STOP_ATOL = 10.0
 
 
-def _params(top: TippeTop, mu: float, theta_stop: float = math.pi) -> FloatArray:
-    """p = (m, R, alpha, I1, I3, g, mu, theta level of the stop event, slip speed of the stick event, phi
-    where a run enters the polar chart)."""
-    return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, theta_stop, SLIP_STOP, 0.0], dtype=np.float64)
+def slip_stop(atol: float) -> float:
+    """The gliding speed at which a Coulomb run of :func:`simulate` rolls (v_A is set to 0).
+
+    Parameters
+    ----------
+    atol : float
+        The run's absolute tolerance, in (0, 1e-3].
+
+    Returns
+    -------
+    float
+        The larger of :data:`SLIP_STOP` and :data:`SLIP_STOP_ATOL` times ``atol``, m/s.
+
+    Raises
+    ------
+    ValueError
+        If ``atol`` is not a real number in (0, 1e-3].
+    """
+    return max(SLIP_STOP, SLIP_STOP_ATOL * real("atol", atol, 0.0, TOL_MAX, lo_open=True))
+
+
+def _params(top: TippeTop, mu: float, theta_stop: float = math.pi, slip: float = SLIP_STOP) -> FloatArray:
+    """p = (m, R, alpha, I1, I3, g, mu, theta level of the stop event, slip speed of the stick event
+    (:func:`slip_stop`), phi where a run enters the polar chart)."""
+    return np.array([top.m, top.R, top.alpha, top.I1, top.I3, top.g, mu, theta_stop, slip, 0.0], dtype=np.float64)
 
 
 def _rhs_fast(top: TippeTop, mu: float, y: ArrayLike) -> tuple[FloatArray, float]:
@@ -1109,8 +1138,8 @@ def simulate(
     ``friction`` names the friction law (:data:`tippetop.motion.FRICTION_LAWS`): ``"viscous"``, the
     paper's F = -mu g_n v_A, or ``"coulomb"``, |F| = mu g_n against v_A while the top glides and the
     rolling top (v_A = 0) while the force rolling needs lies in the cone |F| <= mu g_n. A Coulomb run
-    switches at events: when |v_A| falls to :data:`SLIP_STOP` (1e-9 m/s) v_A is set to 0 and the top
-    rolls; when the rolling force reaches the cone it glides again. ``info["phases"]`` lists the
+    switches at events: when |v_A| falls to :func:`slip_stop` (1e-9 m/s, or 10 atol if that is
+    larger) v_A is set to 0 and the top rolls; when the rolling force reaches the cone it glides again. ``info["phases"]`` lists the
     stretches as (t_start, t_end, "gliding" | "rolling"); at mu = 0 no switch exists and the run is
     the viscous law's.
 
@@ -1184,7 +1213,7 @@ def simulate(
         stop_theta = check_finite("stop_theta", stop_theta)
         if not theta0 < stop_theta < math.pi:
             raise ValueError(f"stop_theta must lie in (theta0, pi) = ({theta0!r}, pi); got stop_theta={stop_theta!r}")
-    p = _params(top, mu, math.pi if stop_theta is None else stop_theta)  # pi: a level theta never reaches
+    p = _params(top, mu, math.pi if stop_theta is None else stop_theta, slip_stop(run.atol))  # pi: never reached
     max_switches = integer("max_switches", max_switches, 0, 10**7)
     events = _EVENTS + ((_THETA_EVENT,) if stop_theta is not None else ())
     r = _run(law, p, y0, t_eval, run, events, switching=law == COULOMB and mu > 0,
@@ -1337,7 +1366,7 @@ def _run(law: int, p: FloatArray, y0: FloatArray, t_eval: FloatArray, run: RunSe
             status = _SWITCHES
             break
         y = y_stop.copy()
-        y[5] = y[6] = 0.0  # v_A = 0 at a switch (the interpolant's is 1e-9 m/s or less)
+        y[5] = y[6] = 0.0  # v_A = 0 at a switch (the interpolant's is slip_stop(atol) or less)
         # after the gliding stops, it rolls if the cone allows; past the cone, it glides (even where
         # round-off puts the force at the restart just inside)
         mode = _mode(law, p, y) if what is _Switch.ROLL else "gliding"
