@@ -157,6 +157,28 @@ def test_a_move_redraws(explorer):
     assert explorer.png() == before
 
 
+def test_a_run_the_integrator_cannot_finish_is_shown_not_raised_past_the_picture(monkeypatch):
+    """A slider move whose run fails (here a law_run made to fail as the step limit does) leaves the
+    last picture, says why under it and raises no RuntimeError out of the slider's callback."""
+    from tippetop import cache, widgets
+    from tippetop.dynamics import SimulationError
+
+    e = FrictionLawExplorer(t_end=12.0)
+    before = e.png()
+
+    def failing(*_a, **_k):
+        raise SimulationError("integrator failure: the step limit was reached", 98.1)
+
+    monkeypatch.setattr(widgets.beyond, "law_run", failing)
+    monkeypatch.setattr(cache.RUNS, "get", lambda key, make: make())  # no cached run stands in for the failing one
+    with pytest.raises(ValueError, match="could not finish this run") as info:
+        e.update(omega3_0=80.0)
+    assert isinstance(info.value.__cause__, SimulationError)
+    assert "step limit" in e.refused and e.values()["omega3_0"] == 155.0 and e.png() == before
+    e.controls["omega3_0"].value = 80.0  # the slider's own callback: refused, nothing raised
+    assert "step limit" in e.refused and e.values()["omega3_0"] == 155.0
+
+
 def test_clicking_a_toggle_redraws_and_the_widget_shows_the_toggles():
     e = FrictionLawExplorer()
     e.choices["friction"].value = "viscous"  # as a click does

@@ -9,6 +9,7 @@ import math
 import ipywidgets
 
 from ..cache import RUNS
+from ..dynamics import SimulationError
 from ..laws import STARTS, LawRun, law_run, sampled_phases
 from ..model import TippeTop
 from ..motion import FRICTION_LAWS
@@ -31,9 +32,11 @@ class FrictionLawExplorer(Explorer):
     """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
     :func:`tippetop.laws.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
     theta >= pi - 0.1 or t_end) and redraws theta(t). The runs take the PI step-size rule
-    (``controller="pi"`` of :func:`tippetop.simulate`) at rtol 3e-6, atol 3e-8, so that the longest move
-    (200 s of a top rolling at 250 rad/s, tens of thousands of steps) stays well under a second
-    (``benchmarks/bench_simulate.py`` prints the slowest moves). Against SciPy's rule at rtol 1e-6, measured
+    (``controller="pi"`` of :func:`tippetop.simulate`) at rtol 3e-6, atol 3e-8, so that the longest moves
+    (200 s of a top that rolls, about 60 000 to 120 000 steps) take a few tenths of a second; most moves
+    take far less (``benchmarks/bench_simulate.py`` prints the slowest moves, and the slowest setting on a grid
+    over every control's whole range). At this atol a Coulomb run's gliding stops at |v_A| = 3e-7 m/s
+    (:func:`tippetop.dynamics.slip_stop`). Against SciPy's rule at rtol 1e-6, measured
     on 23 settings of the controls (12 to 200 s): as close to a run at rtol 1e-11 (theta within 3.4e-5
     rad against 3.3e-5, inversion times within 5.2e-5 s against 4.2e-5; the tests hold 1e-4 rad and
     1e-4 s) and up to 17 % faster (11 % on 200 s rolling at 155 rad/s, none at 250 rad/s). Runs are
@@ -170,11 +173,17 @@ class FrictionLawExplorer(Explorer):
         Raises
         ------
         ValueError
-            Bad input (:func:`tippetop.laws.law_run`).
+            Bad input (:func:`tippetop.laws.law_run`), or a run that the integrator could not finish (its
+            :class:`~tippetop.dynamics.SimulationError` as the cause): :meth:`update` then shows why and
+            goes back to the last picture.
         """
         key = ("law_run", self.top, friction, float(mu), float(omega3_0), start, float(t_end))
-        return RUNS.get(key, lambda: law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
-                                             rtol=RTOL, atol=ATOL, controller="pi"))
+        try:
+            return RUNS.get(key, lambda: law_run(self.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02,
+                                                 rtol=RTOL, atol=ATOL, controller="pi"))
+        except SimulationError as exc:  # a slider callback must not raise past the picture
+            raise ValueError(f"the integrator could not finish this run ({exc}); the picture is the last one "
+                             "that drew") from exc
 
     def draw(self, friction: str, mu: float, omega3_0: float, start: str, t_end: float) -> None:
         """Run (or fetch) and draw theta(t), shading the rolling phases.
