@@ -15,7 +15,11 @@ is what a user calling the public function would get. All are timed in this one 
 (``time.process_time``), interleaved in rounds, best of ``--repeat`` (the machine may be shared; the
 load average is printed).
 
-``--t-end``, ``--no-cold``, ``--explorers`` and the repeats shrink the run (``tests/test_benchmarks.py``
+The widgets: every slider moved from its default across its range and back, and, for an explorer
+whose moves simulate, every combination of its controls on a grid over their whole ranges
+(``--range-points`` values per slider, every choice), each a first visit.
+
+``--t-end``, ``--no-cold``, ``--explorers``, ``--range-points`` and the repeats shrink the run (``tests/test_benchmarks.py``
 runs it so, to keep it from rotting); the figures in ``benchmarks/README.md`` are of the full run.
 """
 
@@ -25,6 +29,7 @@ import argparse
 import gc
 import importlib
 import inspect
+import itertools
 import math
 import os
 import pkgutil
@@ -253,6 +258,27 @@ def _positions(control, n: int = 5) -> list[float]:
     return out
 
 
+def _range_values(control, n: int) -> list:
+    """``n`` values of a slider spread over its whole range, ends included, on its step grid; every
+    option of a choice (toggle buttons); nothing for other controls."""
+    options = getattr(control, "options", None)
+    if options is not None:
+        return [o[1] if isinstance(o, tuple) else o for o in options]
+    step, lo, hi = getattr(control, "step", None), getattr(control, "min", None), getattr(control, "max", None)
+    if step is None or lo is None or hi is None:
+        return []
+    xs = sorted({min(lo + round((x - lo) / step) * step, hi) for x in np.linspace(lo, hi, n)})
+    return [float(control.base ** x) if isinstance(control, ipywidgets.FloatLogSlider) else float(x) for x in xs]
+
+
+def _range_settings(ex, n: int) -> list[dict]:
+    """Every combination of the explorer's controls and choices, each at :func:`_range_values`."""
+    controls = {**ex.controls, **getattr(ex, "choices", {})}
+    axes = {name: _range_values(c, n) for name, c in controls.items()}
+    axes = {name: v for name, v in axes.items() if v}
+    return [dict(zip(axes, combo, strict=True)) for combo in itertools.product(*axes.values())]
+
+
 def _stall_reference(samples: int) -> tuple[float, float, int]:
     """The same drawing redone ``samples`` times: one unchanging matplotlib figure (a line in one axes,
     Agg draw and PNG, the work of a widget update with nothing moved). Returns median, worst (s) and how
@@ -280,7 +306,7 @@ def _stall_reference(samples: int) -> tuple[float, float, int]:
     return statistics.median(ts), max(ts), sum(t >= 0.1 for t in ts)
 
 
-def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5) -> None:
+def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5, range_points: int = 3) -> None:
     import tippetop.dynamics as dyn
 
     print(f"== widget updates: Explorer.update(name=value) (redraw + PNG) moving each slider from its default "
@@ -355,6 +381,35 @@ def bench_widgets(repeat: int, only: list[str] | None = None, positions: int = 5
                             else:
                                 plain.setdefault(key, []).append(dt)
             label = f"{modname}.{cls.__name__}"
+            if sim and range_points > 1:
+                # a grid over the whole range: not only moves from the defaults, each setting a first visit
+                settings = _range_settings(ex, range_points)
+                timed, refused = [], []
+                for setting in settings:
+                    calls["n"], calls["t"] = 0, 0.0
+                    cached, laid_out = set(RUNS.keys()), set(texts)
+                    t0 = time.process_time()
+                    try:
+                        ex.update(**setting)
+                    except ValueError as exc:
+                        refused.append((setting, str(exc)[:160]))
+                    else:
+                        timed.append((time.process_time() - t0, calls["t"], setting))
+                    for new in set(RUNS.keys()) - cached:
+                        RUNS.discard(new)
+                    for new in set(texts) - laid_out:
+                        del texts[new]
+                timed.sort(key=lambda x: x[0])
+                over = [x for x in timed if x[0] >= SIM_LIMIT]
+                worst = timed[-1] if timed else (math.nan, math.nan, {})
+                shown = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in worst[2].items())
+                print(f"{label}: range grid ({len(settings)} settings: every slider at {range_points} values from "
+                      f"end to end, every choice; one run each, a first visit): median "
+                      f"{statistics.median(x[0] for x in timed) * 1e3:.0f} ms, slowest {worst[0] * 1e3:.0f} ms (of which "
+                      f"{worst[1] * 1e3:.0f} ms integrating) at {shown}; {len(over)} at or over {SIM_LIMIT * 1e3:.0f} "
+                      f"ms: {'PASS' if not over and not refused else 'FAIL'}; refused {len(refused)}")
+                for setting, why in refused:
+                    print(f"    refused at {setting}: {why}")
             if sim:
                 best_sim = [min(ts) for ts in sim.values()]  # (time, integrating) of its fastest repeat
                 slowest = max(best_sim)
@@ -417,12 +472,14 @@ def main() -> None:
     parser.add_argument("--explorers", nargs="*", default=None,
                         help="widget modules to time (default: all; none: skip the widgets)")
     parser.add_argument("--positions", type=int, default=5, help="slider positions across each range")
+    parser.add_argument("--range-points", type=int, default=3,
+                        help="values per slider of a simulating explorer's whole-range grid (1: skip it)")
     args = parser.parse_args()
     print(f"machine        : {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}, numpy {_version('numpy')}; {load()}")
     bench_simulate(args.repeat, args.baseline_repeat, args.t_end, not args.no_cold)
     if args.explorers is None or args.explorers:
-        bench_widgets(args.widget_repeat, args.explorers, args.positions)
+        bench_widgets(args.widget_repeat, args.explorers, args.positions, args.range_points)
     if args.suite:
         bench_suite()
 

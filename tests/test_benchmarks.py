@@ -23,10 +23,11 @@ BENCH = ROOT / "benchmarks"
 # each benchmark with the arguments that make it tiny, and what its output must contain
 TINY = {
     "bench_simulate.py": (["--t-end", "0.05", "--repeat", "1", "--baseline-repeat", "1", "--widget-repeat", "1",
-                           "--no-cold", "--explorers", "model", "oscillation", "--positions", "2"],
+                           "--no-cold", "--explorers", "model", "oscillation", "--positions", "2", "--range-points", "2"],
                           ["speed-up", "public rhs", "Jellett drift", "Cohen run",
                            "widgets.model.TopExplorer: non-simulating moves",
-                           "OscillationExplorer: simulating moves", "machine stalls"]),
+                           "OscillationExplorer: simulating moves", "OscillationExplorer: range grid (8 settings",
+                           "machine stalls"]),
     "bench_peers.py": (["--t-end", "0.05", "--repeat", "1", "--rtol", "1e-6", "1e-8", "--scipy"],
                        ["simulate", "simulate, PI", "scipy DOP853", "ratio   : scipy DOP853 / simulate", "table",
                         "ladder  : ", "matched : scipy DOP853 / simulate, PI"]),
