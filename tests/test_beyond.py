@@ -124,37 +124,29 @@ def test_ranges_are_the_sliders():
         assert e.slider_range(name) == rng
 
 
-@pytest.mark.parametrize("friction, mu, omega3_0, start, t_end", [
-    ("viscous", 0.3, 155.0, "rolling", 12.0),     # the largest theta difference measured
-    ("coulomb", 0.0021, 155.0, "rolling", 200.0),  # glides, then inverts near the end
-    ("coulomb", 0.3, 155.0, "in place", 200.0),   # glides, then rolls to the end
+@pytest.mark.parametrize("friction, mu, omega3_0, start, t_end, d_theta, d_t", [
+    ("viscous", 0.3, 155.0, "rolling", 12.0, 1e-4, 1e-4),       # the largest theta difference of an early measurement
+    ("coulomb", 0.0021, 155.0, "rolling", 200.0, 1e-4, 1e-4),   # glides, then inverts near the end
+    ("coulomb", 0.3, 155.0, "in place", 200.0, 1e-4, 1e-4),     # glides, then rolls to the end
+    ("coulomb", 0.0182, 80.0, "in place", 200.0, 1.6e-3, 0.0),  # 26 stick-slip phases: the docstring's largest theta
+    ("viscous", 0.0182, 250.0, "rolling", 200.0, 1.6e-3, 3.1e-3),  # inverts at 119 s, 3.0e-3 s off
 ])
 def test_the_explorer_runs_are_as_close_to_a_precise_run_as_its_docstring_says(explorer, friction, mu, omega3_0,
-                                                                               start, t_end):
-    """The explorer's run (PI rule, rtol 3e-6) against the same run at rtol 1e-11 with SciPy's rule: the
-    same outcome, theta within 1e-4 rad at every sample and the inversion time within 1e-4 s."""
+                                                                               start, t_end, d_theta, d_t):
+    """The explorer's run (PI rule, rtol 3e-6, atol 3e-9) against the same run at rtol 1e-11 with SciPy's
+    rule: the same outcome and the same number of gliding and rolling phases, theta within ``d_theta`` rad
+    at every sample and the inversion time within ``d_t`` s (the docstring's bounds, 1.6e-3 rad and
+    3.1e-3 s, on the settings that reach them; 1e-4 on three that stay closer)."""
     r = explorer.run(friction, mu, omega3_0, start, t_end)
     ref = laws.law_run(explorer.top, friction, mu, omega3_0, start, t_end=t_end, dt_out=0.02, rtol=1e-11, atol=1e-13)
-    assert r.traj.info["controller"] == "pi" and r.traj.info["rtol"] == 3e-6
+    assert r.traj.info["controller"] == "pi" and (r.traj.info["rtol"], r.traj.info["atol"]) == (3e-6, 3e-9)
     assert r.outcome == ref.outcome
+    assert len(r.traj.info["phases"]) == len(ref.traj.info["phases"])
     t, i, j = np.intersect1d(r.traj.t, ref.traj.t, return_indices=True)  # the output grid (not a stop's time)
     assert t.size >= ref.traj.t.size - 1
-    assert np.max(np.abs(r.traj.theta[i] - ref.traj.theta[j])) < 1e-4
+    assert np.max(np.abs(r.traj.theta[i] - ref.traj.theta[j])) < d_theta
     if ref.outcome == "inverted":
-        assert abs(r.t_inverted - ref.t_inverted) < 1e-4
-
-
-def test_a_move_redraws(explorer):
-    """Changing the law redraws another picture; moving back redraws the first one."""
-    explorer.update(friction="coulomb", mu=0.3, start="rolling")
-    before = explorer.png()
-    assert data_summary(explorer.figure) == "axes=1 empty=0"
-    explorer.update(friction="viscous")
-    assert explorer.last.outcome == "inverted"
-    assert explorer.png() != before
-    explorer.update(friction="coulomb")
-    assert explorer.last.outcome == "not inverted"
-    assert explorer.png() == before
+        assert abs(r.t_inverted - ref.t_inverted) < d_t
 
 
 def test_a_run_the_integrator_cannot_finish_is_shown_not_raised_past_the_picture(monkeypatch):

@@ -24,7 +24,7 @@ _LOG_MU = (math.log10(0.002), math.log10(0.5))
 #: the slider ranges, (min, max) of each numeric control, as :meth:`Explorer.slider_range` gives them
 #: (for the log slider 10**min, 10**max, which may differ from 0.002 and 0.5 in the last bit)
 #: the tolerances of the explorer's runs (with the PI step-size rule)
-RTOL, ATOL = 3e-6, 3e-8
+RTOL, ATOL = 3e-6, 3e-9
 RANGES = {"mu": (10 ** _LOG_MU[0], 10 ** _LOG_MU[1]), "omega3_0": (80.0, 250.0), "t_end": (12.0, 200.0)}
 
 
@@ -32,14 +32,15 @@ class FrictionLawExplorer(Explorer):
     """Controls for the law, mu (log slider), omega3(0), the start and t_end; each change runs
     :func:`tippetop.laws.law_run` (theta(0) = 0.1 rad, output every 20 ms, until
     theta >= pi - 0.1 or t_end) and redraws theta(t). The runs take the PI step-size rule
-    (``controller="pi"`` of :func:`tippetop.simulate`) at rtol 3e-6, atol 3e-8, so that the longest moves
+    (``controller="pi"`` of :func:`tippetop.simulate`) at rtol 3e-6, atol 3e-9, so that the longest moves
     (200 s of a top that rolls, about 60 000 to 120 000 steps) take a few tenths of a second; most moves
     take far less (``benchmarks/bench_simulate.py`` prints the slowest moves, and the slowest setting on a grid
-    over every control's whole range). At this atol a Coulomb run's gliding stops at |v_A| = 3e-7 m/s
-    (:func:`tippetop.dynamics.slip_stop`). Against SciPy's rule at rtol 1e-6, measured
-    on 23 settings of the controls (12 to 200 s): as close to a run at rtol 1e-11 (theta within 3.4e-5
-    rad against 3.3e-5, inversion times within 5.2e-5 s against 4.2e-5; the tests hold 1e-4 rad and
-    1e-4 s) and up to 17 % faster (11 % on 200 s rolling at 155 rad/s, none at 250 rad/s). Runs are
+    over every control's whole range). A Coulomb run's gliding stops at |v_A| = 10 atol = 3e-8 m/s
+    (:func:`tippetop.dynamics.slip_stop`). Measured against runs at rtol 1e-11, atol 1e-13 on 120 settings
+    of 200 s (each law and start, mu = 0.002, 0.032, 0.5, 0.0182 and 0.006, omega3(0) = 80, 165 and
+    250 rad/s): the same outcome and the same number of gliding and rolling phases in every one, theta
+    within 1.6e-3 rad, inversion times within 3.1e-3 s (19 inversions). At atol 3e-8 (3 % fewer steps over
+    those settings) one stick-slip run lost 4 of its 26 phases and was 0.095 rad off. Runs are
     kept in the library's run cache (:data:`tippetop.cache.RUNS`, keyed by the exact control values and
     bounded by 64 entries and 256 MiB, dense output included), not by this explorer: 40 moves of mu at
     200 s and 250 rad/s grew the process by 1 GB when each explorer kept its own runs.
