@@ -752,6 +752,7 @@ def _with_cap(events: tuple, polar: bool) -> tuple:
 #: 3e-6, atol 3e-8, Example 1 at mu = 0.0182, 80 rad/s, rolling start: |v_A| between 3e-9 and 5e-8 for 60 ms,
 #: 658 000 steps, before it happened to reach 1e-9). At atol <= 1e-10, the book's runs, the level is 1e-9.
 SLIP_STOP = 1e-9
+#: the multiple of a run's atol below which a Coulomb run's gliding speed is not followed (:func:`slip_stop`)
 SLIP_STOP_ATOL = 10.0
 
 
@@ -1139,9 +1140,9 @@ def simulate(
     paper's F = -mu g_n v_A, or ``"coulomb"``, |F| = mu g_n against v_A while the top glides and the
     rolling top (v_A = 0) while the force rolling needs lies in the cone |F| <= mu g_n. A Coulomb run
     switches at events: when |v_A| falls to :func:`slip_stop` (1e-9 m/s, or 10 atol if that is
-    larger) v_A is set to 0 and the top rolls; when the rolling force reaches the cone it glides again. ``info["phases"]`` lists the
-    stretches as (t_start, t_end, "gliding" | "rolling"); at mu = 0 no switch exists and the run is
-    the viscous law's.
+    larger) v_A is set to 0 and the top rolls; when the rolling force reaches the cone it glides
+    again. ``info["phases"]`` lists the stretches as (t_start, t_end, "gliding" | "rolling"); at
+    mu = 0 no switch exists and the run is the viscous law's.
 
     Parameters
     ----------
