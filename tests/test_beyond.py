@@ -232,6 +232,21 @@ def test_the_category_needs_the_rolling_end_and_the_pass():
     assert r.outcome == "not inverted" and math.isnan(r.roll_band[0])  # gliding throughout: no rolling band
 
 
+def test_without_dense_output_a_run_past_half_is_refused_not_mislabelled(monkeypatch):
+    """Example 1, Coulomb, mu = 0.0182, 80 rad/s from the rolling start rolls above pi/2 from about
+    10 s. With its dense output dropped (DENSE_MAX_STEPS lowered below its step count) "rolls past pi/2"
+    cannot be located, and law_run says so instead of calling it "not inverted"; a run that stays
+    below pi/2 keeps its label without the dense output."""
+    from tippetop import dynamics
+
+    assert laws.law_run(EX1, "coulomb", 0.0182, 80.0, "rolling", t_end=15.0).outcome == "rolls past pi/2"
+    monkeypatch.setattr(dynamics, "DENSE_MAX_STEPS", 100)
+    with pytest.raises(ValueError, match="DENSE_MAX_STEPS"):
+        laws.law_run(EX1, "coulomb", 0.0182, 80.0, "rolling", t_end=15.0)
+    low = laws.law_run(EX1, "coulomb", 0.3, 155.0, "rolling", t_end=2.0)
+    assert low.traj.dense is None and low.outcome == "not inverted"
+
+
 def test_start_run_refuses_a_start_that_is_not_a_start():
     with pytest.raises(ArgumentError, match="^start "):
         laws.start_run(LG, "coulomb", 0.3, (0.1, 180.0))

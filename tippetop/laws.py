@@ -274,7 +274,9 @@ def law_run(top: TippeTop, friction: str, mu: float, omega3_0: float, start: str
     Raises
     ------
     ValueError
-        If an argument is out of its range; the message names it, its value and the valid range.
+        If an argument is out of its range (the message names it, its value and the valid range), or
+        the run passed pi/2 and kept no dense output (more than DENSE_MAX_STEPS steps), so that its
+        outcome cannot be located (:func:`start_run`).
     """
     friction = _check_law(friction)
     mu = check_mu(mu)
@@ -341,7 +343,10 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
     Raises
     ------
     ValueError
-        If an argument is out of its range; the message names it, its value and the valid range.
+        If an argument is out of its range (the message names it, its value and the valid range), or
+        the run passed pi/2 and kept no dense output (more than
+        :data:`tippetop.dynamics.DENSE_MAX_STEPS` steps): "rolls past pi/2" and "not inverted" are told
+        apart on the located minima of theta, never on the samples.
     """
     friction = _check_law(friction)
     mu = check_mu(mu)
@@ -364,6 +369,12 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
     if tr is not None and tr.dense is not None:
         up = tr.locate("theta", math.pi / 2, 1)
         t_half = float(tr.t[0]) if tr.theta[0] >= math.pi / 2 else (float(up[0]) if up.size else math.nan)
+    elif outcome == "not inverted" and tr is not None and np.any(tr.theta >= math.pi / 2):
+        # "rolls past pi/2" is decided on the located minima of theta: without the dense output it
+        # cannot be told from "not inverted", and neither label may be given on the samples' word
+        raise ValueError(f"the run took {tr.info['nsteps']} steps, more than tippetop.dynamics.DENSE_MAX_STEPS, "
+                         "so its dense output was dropped; theta passed pi/2 and whether the top then rolls above "
+                         "it needs that output: shorten t_end or loosen rtol")
     run = LawRun(friction, mu, start.omega3_0, label, outcome, t_inv, t_stop, float(t_roll), tr, t_half)
     if outcome == "not inverted" and not math.isnan(t_half) and run.roll_band[0] > math.pi / 2:
         band = run.roll_band
