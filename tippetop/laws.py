@@ -345,7 +345,7 @@ def start_run(top: TippeTop, friction: str, mu: float, start: Start, *, t_end: f
     ValueError
         If an argument is out of its range (the message names it, its value and the valid range), or
         the run passed pi/2 and kept no dense output (more than
-        :data:`tippetop.dynamics.DENSE_MAX_STEPS` steps): "rolls past pi/2" and "not inverted" are told
+        ``tippetop.dynamics.DENSE_MAX_STEPS`` steps): "rolls past pi/2" and "not inverted" are told
         apart on the located minima of theta, never on the samples.
     """
     friction = _check_law(friction)
