@@ -149,6 +149,36 @@ def test_the_explorer_runs_are_as_close_to_a_precise_run_as_its_docstring_says(e
         assert abs(r.t_inverted - ref.t_inverted) < d_t
 
 
+def test_every_run_on_a_grid_over_the_explorer_range_finishes_with_its_dense_output(explorer):
+    """Each law and start with mu, omega3(0) and t_end at the ends and the middle of their sliders (the
+    benchmark's range grid), and mu = 0.0182 at 80 rad/s, where a gliding speed below atol used to wander:
+    every run finishes (no integrator failure) and keeps its dense output (at most DENSE_MAX_STEPS
+    steps), from which the inversions are located."""
+    import itertools
+
+    from tippetop.dynamics import DENSE_MAX_STEPS
+
+    lo, hi = RANGES["mu"]
+    grid = itertools.product(("viscous", "coulomb"), ("rolling", "in place"), (lo, math.sqrt(lo * hi), hi, 0.0182),
+                             (80.0, 165.0, 250.0), (12.0, 200.0))
+    for friction, start, mu, omega3_0, t_end in grid:
+        r = explorer.run(friction, mu, omega3_0, start, t_end)
+        assert r.traj.dense is not None and r.traj.info["nsteps"] <= DENSE_MAX_STEPS, (friction, start, mu, omega3_0)
+
+
+def test_a_move_redraws(explorer):
+    """Changing the law redraws another picture; moving back redraws the first one."""
+    explorer.update(friction="coulomb", mu=0.3, start="rolling")
+    before = explorer.png()
+    assert data_summary(explorer.figure) == "axes=1 empty=0"
+    explorer.update(friction="viscous")
+    assert explorer.last.outcome == "inverted"
+    assert explorer.png() != before
+    explorer.update(friction="coulomb")
+    assert explorer.last.outcome == "not inverted"
+    assert explorer.png() == before
+
+
 def test_a_run_the_integrator_cannot_finish_is_shown_not_raised_past_the_picture(monkeypatch):
     """A slider move whose run fails (here a law_run made to fail as the step limit does) leaves the
     last picture, says why under it and raises no RuntimeError out of the slider's callback."""
