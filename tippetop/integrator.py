@@ -652,9 +652,8 @@ def dense_component(F, row, y_old, x, j):  # pragma: no cover - compiled
 @numba.njit(**_KERNEL)
 def dense_eval(F, row, y_old, x, out):  # pragma: no cover - compiled
     """DOP853 dense output at fraction x of the step whose coefficients are F[row] (SciPy's
-    Dop853DenseOutput), a component at a time (:func:`dense_component`): the same floats as the seven
-    interleaved sums it replaced, as fast, and 58 typed variables where it is inlined instead of 122
-    (three copies in the loop: a shorter first compile)."""
+    Dop853DenseOutput), a component at a time (:func:`dense_component`), which keeps the copies inlined
+    into the loop short (a shorter first compile)."""
     for j in range(_N):
         out[j] = dense_component(F, row, y_old, x, j)
 
